@@ -1,0 +1,23 @@
+// Isotropic linear-elastic material of the cast (paper, "Engineering analysis": PP/HDPE).
+#pragma once
+
+#include <string>
+
+namespace orthocast::fem {
+
+struct Material {
+  std::string name = "PP";
+  double density_g_cm3 = 0.90;  ///< g/cm³ (polypropylene 0.90, HDPE 0.95)
+  double E_mpa = 1300.0;        ///< Young's modulus, MPa (paper: 1300)
+  double nu = 0.42;             ///< Poisson ratio (paper: 0.42)
+  double yield_mpa = 35.0;      ///< yield strength, MPa (paper: about 35)
+
+  /// Lamé parameters, MPa.
+  double lambda_mpa() const { return E_mpa * nu / ((1 + nu) * (1 - 2 * nu)); }
+  double mu_mpa() const { return E_mpa / (2 * (1 + nu)); }
+};
+
+/// @throws std::invalid_argument naming the out-of-range field (E > 0, -1 < nu < 0.5, yield > 0, density > 0).
+void validate(const Material& material);
+
+}  // namespace orthocast::fem

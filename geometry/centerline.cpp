@@ -1,0 +1,273 @@
+#include "geometry/centerline.hpp"
+
+#include "geometry/cgal_types.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace orthocast::geometry {
+namespace {
+
+using CellBase = CGAL::Triangulation_cell_base_with_info_3<int, Kernel>;
+using Tds = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_3<Kernel>, CellBase>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using AabbPrimitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
+using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
+
+double polyline_length(const std::vector<Vec3>& pts) {
+  double len = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) len += (pts[i] - pts[i - 1]).norm();
+  return len;
+}
+
+// Surface samples for the Delaunay triangulation: (a subset of) the tube's vertices plus points on the
+// fan caps of every boundary loop, so that the Voronoi diagram is bounded at the open ends too.
+std::vector<Point3> sample_points(const SurfaceMesh& capped_source, const std::vector<std::vector<int>>& loops,
+                                  const std::vector<Vec3>& cap_centres, int max_points, double spacing) {
+  std::vector<Point3> pts;
+  const std::size_t nv = capped_source.vertices.size();
+  const std::size_t stride = std::max<std::size_t>(1, (nv + max_points - 1) / std::max(1, max_points));
+  for (std::size_t i = 0; i < nv; i += stride) pts.push_back(to_point(capped_source.vertices[i]));
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    const Vec3& c = cap_centres[l];
+    double rmax = 0;
+    for (int v : loops[l]) rmax = std::max(rmax, (capped_source.vertices[v] - c).norm());
+    const int rings = std::max(1, static_cast<int>(std::ceil(rmax / spacing)));
+    pts.push_back(to_point(c));
+    for (int r = 1; r < rings; ++r) {
+      const double t = static_cast<double>(r) / rings;
+      // Keep the along-ring density close to `spacing`: fewer points on inner rings.
+      const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(1.0 / std::max(t, 1e-3)) * stride);
+      for (std::size_t i = 0; i < loops[l].size(); i += step)
+        pts.push_back(to_point(c + t * (capped_source.vertices[loops[l][i]] - c)));
+    }
+  }
+  return pts;
+}
+
+std::vector<Vec3> smooth_polyline(std::vector<Vec3> pts, int iterations, double factor) {
+  if (pts.size() < 3) return pts;
+  std::vector<Vec3> next = pts;
+  for (int it = 0; it < iterations; ++it) {
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i)
+      next[i] = pts[i] + factor * (0.5 * (pts[i - 1] + pts[i + 1]) - pts[i]);
+    std::swap(pts, next);
+  }
+  return pts;
+}
+
+}  // namespace
+
+std::vector<Vec3> resample_polyline(const std::vector<Vec3>& input, double spacing_mm) {
+  // Drop repeated points, which would give zero-length parameter intervals.
+  std::vector<Vec3> pts;
+  for (const Vec3& p : input)
+    if (pts.empty() || (p - pts.back()).norm() > 1e-9) pts.push_back(p);
+  if (pts.size() < 2) return pts;
+  std::vector<double> s(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  const double total = s.back();
+  const int n = std::max(1, static_cast<int>(std::round(total / spacing_mm)));
+  std::vector<Vec3> out;
+  out.reserve(n + 1);
+  std::size_t seg = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double target = total * k / n;
+    while (seg + 2 < pts.size() && s[seg + 1] < target) ++seg;
+    const double u = std::clamp((target - s[seg]) / (s[seg + 1] - s[seg]), 0.0, 1.0);
+    // Catmull-Rom segment between pts[seg] and pts[seg+1] (end tangents mirrored).
+    const Vec3& p1 = pts[seg];
+    const Vec3& p2 = pts[seg + 1];
+    const Vec3 p0 = seg > 0 ? pts[seg - 1] : 2 * p1 - p2;
+    const Vec3 p3 = seg + 2 < pts.size() ? pts[seg + 2] : 2 * p2 - p1;
+    const double u2 = u * u, u3 = u2 * u;
+    out.push_back(0.5 * ((2 * p1) + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u2 + (-p0 + 3 * p1 - 3 * p2 + p3) * u3));
+  }
+  out.front() = pts.front();
+  out.back() = pts.back();
+  return out;
+}
+
+std::vector<Vec3> Centerline::tangents() const {
+  std::vector<Vec3> t(points.size(), Vec3::UnitZ());
+  const std::size_t n = points.size();
+  if (n < 2) return t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = points[std::min(i + 1, n - 1)] - points[i > 0 ? i - 1 : 0];
+    if (d.norm() > 0) t[i] = d.normalized();
+  }
+  return t;
+}
+
+Vec3 Centerline::closest_point(const Vec3& p, double* arc_length_mm) const {
+  Vec3 best = points.empty() ? Vec3::Zero() : points.front();
+  double best_d2 = std::numeric_limits<double>::infinity(), best_s = 0, s = 0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Vec3 d = points[i + 1] - points[i];
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((p - points[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 q = points[i] + u * d;
+    const double d2 = (p - q).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+      best_s = s + u * std::sqrt(len2);
+    }
+    s += std::sqrt(len2);
+  }
+  if (arc_length_mm) *arc_length_mm = best_s;
+  return best;
+}
+
+Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& params,
+                              const std::function<void(double)>& progress) {
+  auto report = [&](double f) {
+    if (progress) progress(f);
+  };
+  if (params.spacing_mm <= 0 || params.max_surface_points < 100 || params.smoothing_factor <= 0 ||
+      params.smoothing_factor > 1 || params.smoothing_iterations < 0)
+    throw std::invalid_argument("centerline parameters out of range (spacing_mm > 0, max_surface_points >= 100, "
+                                "0 < smoothing_factor <= 1, smoothing_iterations >= 0)");
+  const std::vector<std::vector<int>> loops = boundary_loops(tube);
+  if (loops.size() < 2)
+    throw std::invalid_argument("the clipped scan has " + std::to_string(loops.size()) +
+                                " open end(s), a tube needs two; place the clip planes across the limb");
+
+  // 1. Close every loop for the inside test; the two longest loops are the tube's ends (VMTK's seeds).
+  SurfaceMesh capped = tube;
+  const std::vector<Vec3> cap_centres = cap_boundary_loops(capped);  // same order as `loops`
+  const CgalMesh capped_cgal = to_cgal(capped);
+  const CGAL::Side_of_triangle_mesh<CgalMesh, Kernel> inside(capped_cgal);
+  report(0.05);
+
+  // 2. Delaunay tetrahedralization of the surface samples; its cells' circumcentres are the Voronoi vertices.
+  const double edge = mean_edge_length(tube);
+  const std::vector<Point3> samples = sample_points(tube, loops, cap_centres, params.max_surface_points,
+                                                    edge * std::max<std::size_t>(1, tube.vertices.size() / params.max_surface_points));
+  Delaunay dt(samples.begin(), samples.end());
+  report(0.35);
+
+  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius (the circumradius).
+  std::vector<Delaunay::Cell_handle> cells;
+  cells.reserve(dt.number_of_finite_cells());
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+    c->info() = -1;
+    cells.push_back(c);
+  }
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
+    if (dt.is_infinite(c)) c->info() = -1;
+  std::vector<Vec3> centre(cells.size());
+  std::vector<double> radius(cells.size());
+  std::vector<char> interior(cells.size(), 0);
+  inside(Point3(0, 0, 0));  // builds the AABB tree once, before the parallel queries
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(cells.size()); ++i) {
+    const auto& c = cells[i];
+    const Point3 cc = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                                         c->vertex(3)->point());
+    centre[i] = to_vec(cc);
+    radius[i] = std::sqrt(CGAL::squared_distance(cc, c->vertex(0)->point()));
+    interior[i] = inside(cc) == CGAL::ON_BOUNDED_SIDE;
+  }
+  int nodes = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (interior[i]) cells[i]->info() = nodes++;
+  std::vector<int> cell_of_node(nodes);
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (interior[i]) cell_of_node[cells[i]->info()] = static_cast<int>(i);
+  report(0.7);
+  if (nodes < 2) throw std::invalid_argument("the clipped scan encloses no volume; check the clip planes");
+
+  // 4. Minimal path on the interior Voronoi graph, cost = integral of 1/R along the edges.
+  auto nearest_node = [&](const Vec3& p) {
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int n = 0; n < nodes; ++n) {
+      const double d = (centre[cell_of_node[n]] - p).squaredNorm();
+      if (d < best_d) best_d = d, best = n;
+    }
+    return best;
+  };
+  const int source = nearest_node(cap_centres[0]);
+  const int target = nearest_node(cap_centres[1]);
+  std::vector<double> cost(nodes, std::numeric_limits<double>::infinity());
+  std::vector<int> previous(nodes, -1);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  cost[source] = 0;
+  queue.push({0.0, source});
+  while (!queue.empty()) {
+    const auto [d, n] = queue.top();
+    queue.pop();
+    if (d > cost[n]) continue;
+    if (n == target) break;
+    const int ci = cell_of_node[n];
+    for (int k = 0; k < 4; ++k) {
+      const int m = cells[ci]->neighbor(k)->info();
+      if (m < 0) continue;
+      const int cm = cell_of_node[m];
+      const double w = (centre[ci] - centre[cm]).norm() * 0.5 * (1.0 / radius[ci] + 1.0 / radius[cm]);
+      if (d + w < cost[m]) {
+        cost[m] = d + w;
+        previous[m] = n;
+        queue.push({cost[m], m});
+      }
+    }
+  }
+  if (previous[target] < 0 && target != source)
+    throw std::invalid_argument("no interior path joins the two open ends of the clipped scan; the clip planes may "
+                                "cut two different limbs");
+  std::vector<Vec3> path{cap_centres[1]};
+  for (int n = target; n >= 0; n = previous[n]) path.push_back(centre[cell_of_node[n]]);
+  path.push_back(cap_centres[0]);
+  std::reverse(path.begin(), path.end());
+  report(0.85);
+
+  // 5. Smooth the zigzag Voronoi path and resample it at uniform spacing.
+  Centerline result;
+  result.voronoi_vertices = static_cast<std::size_t>(nodes);
+  const std::vector<Vec3> uniform = resample_polyline(path, params.spacing_mm);
+  result.points = resample_polyline(smooth_polyline(uniform, params.smoothing_iterations, params.smoothing_factor),
+                                    params.spacing_mm);
+  result.length_mm = polyline_length(result.points);
+
+  // 6. Radius along it: distance to the (uncapped) surface, the maximal inscribed sphere there.
+  const CgalMesh tube_cgal = to_cgal(tube);
+  AabbTree tree(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
+  tree.accelerate_distance_queries();
+  result.radius_mm.reserve(result.points.size());
+  for (const Vec3& p : result.points) result.radius_mm.push_back(std::sqrt(tree.squared_distance(to_point(p))));
+  report(1.0);
+  return result;
+}
+
+EndPlanes end_planes(const Centerline& centerline, int tangent_count) {
+  const std::size_t n = centerline.points.size();
+  if (n < 2) throw std::invalid_argument("a centerline needs at least two points to define end planes");
+  if (tangent_count < 1) throw std::invalid_argument("tangent_count must be at least 1");
+  const std::vector<Vec3> t = centerline.tangents();
+  const std::size_t k = std::min<std::size_t>(tangent_count, n);
+  Vec3 first = Vec3::Zero(), last = Vec3::Zero();
+  for (std::size_t i = 0; i < k; ++i) {
+    first += t[i];
+    last += t[n - 1 - i];
+  }
+  EndPlanes planes;
+  planes.first = {centerline.points.front(), first.normalized()};
+  planes.second = {centerline.points.back(), -last.normalized()};
+  return planes;
+}
+
+}  // namespace orthocast::geometry

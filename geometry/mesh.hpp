@@ -1,0 +1,77 @@
+// Plain surface-mesh types shared by every geometry stage, and the few plain-array
+// queries (boundary loops, components, normals) that the stages need without CGAL.
+#pragma once
+
+#include <Eigen/Dense>  // Geometry module: cross products
+
+#include <array>
+#include <vector>
+
+namespace orthocast::geometry {
+
+using Vec3 = Eigen::Vector3d;
+using Triangle = std::array<int, 3>;
+
+/// An indexed triangle mesh. Lengths in millimetres.
+/// @note Triangles are counter-clockwise seen from outside (right-hand normal points outward).
+struct SurfaceMesh {
+  std::vector<Vec3> vertices;       ///< #V positions, mm
+  std::vector<Triangle> triangles;  ///< #F vertex-index triples into `vertices`
+};
+
+/// An oriented plane; `normal` is unit length and points into the half-space that is kept.
+struct Plane {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  /// Signed distance (mm), positive on the kept side.
+  double signed_distance(const Vec3& p) const { return normal.dot(p - point); }
+};
+
+struct BoundingBox {
+  Vec3 min = Vec3::Constant(0.0);
+  Vec3 max = Vec3::Constant(0.0);
+  Vec3 extent() const { return max - min; }
+};
+
+/// Axis-aligned bounding box of the vertices (all zero for an empty mesh).
+BoundingBox bounding_box(const SurfaceMesh& mesh);
+
+/// Boundary loops as ordered vertex-index cycles, each following the orientation of its triangles.
+/// @pre the mesh is an oriented 2-manifold with boundary (every edge in at most two triangles,
+///      used once in each direction).
+std::vector<std::vector<int>> boundary_loops(const SurfaceMesh& mesh);
+
+/// Connected-component label per triangle (triangles sharing a vertex are connected), labels 0..n-1
+/// ordered by first appearance; `component_count` receives n.
+std::vector<int> triangle_components(const SurfaceMesh& mesh, int* component_count = nullptr);
+
+/// The sub-mesh of the triangles with keep[f] true, with unused vertices dropped and indices compacted.
+SurfaceMesh extract_triangles(const SurfaceMesh& mesh, const std::vector<bool>& keep);
+
+/// Area-weighted unit vertex normals (zero for isolated vertices).
+std::vector<Vec3> vertex_normals(const SurfaceMesh& mesh);
+
+/// Vertex-to-vertex adjacency lists (each neighbour once).
+std::vector<std::vector<int>> vertex_neighbours(const SurfaceMesh& mesh);
+
+/// Sum of triangle areas, mm².
+double surface_area(const SurfaceMesh& mesh);
+
+/// Signed volume enclosed by the triangles (divergence theorem), mm³; positive for a closed,
+/// outward-oriented mesh.
+double signed_volume(const SurfaceMesh& mesh);
+
+/// Mean edge length, mm (each triangle edge counted once per triangle).
+double mean_edge_length(const SurfaceMesh& mesh);
+
+/// Best-fit plane (least squares) through points; normal sign is arbitrary.
+Plane fit_plane(const std::vector<Vec3>& points);
+
+/// Reverses the orientation of every triangle.
+void reverse_orientation(SurfaceMesh& mesh);
+
+/// Closes every boundary loop with a fan of triangles around the loop centroid (used where a closed
+/// surface is needed for an inside/outside test, never for output geometry). Returns the centroids.
+std::vector<Vec3> cap_boundary_loops(SurfaceMesh& mesh);
+
+}  // namespace orthocast::geometry

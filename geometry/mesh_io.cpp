@@ -1,0 +1,177 @@
+#include "geometry/mesh_io.hpp"
+
+#include "geometry/cgal_types.hpp"
+
+#include <CGAL/IO/polygon_soup_io.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace orthocast::geometry {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// An STL is ASCII when it starts with "solid" and its first kilobyte mentions "facet";
+// binary STLs exported by some tools also start with "solid" in the header.
+bool stl_is_ascii(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::size_t start = head.find_first_not_of(" \t\r\n");
+  return start != std::string::npos && head.compare(start, 5, "solid") == 0 &&
+         head.find("facet") != std::string::npos;
+}
+
+void check_binary_stl_size(const std::filesystem::path& path, std::uintmax_t size) {
+  if (size < 84)
+    throw std::invalid_argument("'" + path.string() + "' is truncated: a binary STL needs an 84-byte header, the file has " +
+                                std::to_string(size) + " bytes; re-export the scan");
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(80);
+  std::uint32_t count = 0;
+  in.read(reinterpret_cast<char*>(&count), 4);
+  const std::uintmax_t expected = 84 + 50ull * count;
+  if (size < expected)
+    throw std::invalid_argument("'" + path.string() + "' is truncated: its header announces " + std::to_string(count) +
+                                " triangles (" + std::to_string(expected) + " bytes) but the file has " +
+                                std::to_string(size) + " bytes; re-export or re-download the scan");
+  if (count == 0)
+    throw std::invalid_argument("'" + path.string() + "' holds no triangles; export the scan as a triangle mesh");
+}
+
+}  // namespace
+
+PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw std::invalid_argument("scan file '" + path.string() + "' does not exist; check the path");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument("'" + path.string() + "' is not a regular file; pass a mesh file (.stl, .obj, .ply)");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size == 0) throw std::invalid_argument("scan file '" + path.string() + "' is empty; re-export the scan");
+
+  PolygonSoup soup;
+  const std::string ext = lower_extension(path);
+  if (ext == ".stl") {
+    soup.format = stl_is_ascii(path) ? "stl-ascii" : "stl-binary";
+    if (soup.format == "stl-binary") check_binary_stl_size(path, size);
+  } else if (ext == ".obj" || ext == ".ply" || ext == ".off") {
+    soup.format = ext.substr(1);
+  } else {
+    throw std::invalid_argument("unknown mesh format '" + ext + "' of '" + path.string() +
+                                "'; convert the scan to .stl, .obj or .ply");
+  }
+
+  std::vector<Point3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path.string(), points, polygons, CGAL::parameters::verbose(false));
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  if (!ok)
+    throw std::invalid_argument("could not parse '" + path.string() + "' as " + soup.format +
+                                " (truncated or malformed); re-export the scan");
+  if (polygons.empty())
+    throw std::invalid_argument("'" + path.string() + "' holds no triangles; export the scan as a triangle mesh");
+
+  soup.points.reserve(points.size());
+  for (const Point3& p : points) soup.points.emplace_back(p.x(), p.y(), p.z());
+  soup.polygons.reserve(polygons.size());
+  for (const auto& poly : polygons) {
+    std::vector<int> ids;
+    ids.reserve(poly.size());
+    for (std::size_t id : poly) {
+      if (id >= points.size())
+        throw std::invalid_argument("'" + path.string() + "' refers to vertex " + std::to_string(id) + " of " +
+                                    std::to_string(points.size()) + "; the file is corrupt, re-export it");
+      ids.push_back(static_cast<int>(id));
+    }
+    soup.polygons.push_back(std::move(ids));
+  }
+  return soup;
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
+                       bool binary) {
+  std::random_device rd;
+  const std::filesystem::path tmp =
+      path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(rd() % 1000000));
+  {
+    std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'; check that the folder is writable");
+    write(out);
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("writing '" + path.string() + "' failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error("cannot move '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  }
+}
+
+void write_stl(const std::filesystem::path& path, const SurfaceMesh& mesh) {
+  write_file_atomic(
+      path,
+      [&](std::ostream& out) {
+        char header[80] = {};
+        std::snprintf(header, sizeof header, "orthocast binary STL, units: mm");
+        out.write(header, 80);
+        const std::uint32_t count = static_cast<std::uint32_t>(mesh.triangles.size());
+        out.write(reinterpret_cast<const char*>(&count), 4);
+        for (const Triangle& t : mesh.triangles) {
+          const Vec3& a = mesh.vertices[t[0]];
+          const Vec3& b = mesh.vertices[t[1]];
+          const Vec3& c = mesh.vertices[t[2]];
+          Vec3 n = (b - a).cross(c - a);
+          if (n.norm() > 0) n.normalize();
+          float record[12];
+          for (int k = 0; k < 3; ++k) {
+            record[k] = static_cast<float>(n[k]);
+            record[3 + k] = static_cast<float>(a[k]);
+            record[6 + k] = static_cast<float>(b[k]);
+            record[9 + k] = static_cast<float>(c[k]);
+          }
+          out.write(reinterpret_cast<const char*>(record), sizeof record);
+          const std::uint16_t attribute = 0;
+          out.write(reinterpret_cast<const char*>(&attribute), 2);
+        }
+      },
+      true);
+}
+
+void write_polyline_vtk(const std::filesystem::path& path, const std::vector<Vec3>& points,
+                        const std::string& scalar_name, const std::vector<double>& scalars) {
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.precision(9);
+    out << "# vtk DataFile Version 3.0\northocast polyline, units: mm\nASCII\nDATASET POLYDATA\n";
+    out << "POINTS " << points.size() << " double\n";
+    for (const Vec3& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    out << "LINES 1 " << points.size() + 1 << '\n' << points.size();
+    for (std::size_t i = 0; i < points.size(); ++i) out << ' ' << i;
+    out << '\n';
+    if (!scalars.empty()) {
+      out << "POINT_DATA " << points.size() << "\nSCALARS " << scalar_name << " double 1\nLOOKUP_TABLE default\n";
+      for (double s : scalars) out << s << '\n';
+    }
+  });
+}
+
+}  // namespace orthocast::geometry

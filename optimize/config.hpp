@@ -1,0 +1,43 @@
+// The design config: one typed parameter struct per stage, loaded from JSON with defaults and range
+// checks, and written back (defaults filled in) into every output so each result can be reproduced.
+#pragma once
+
+#include "fem/material.hpp"
+#include "geometry/centerline.hpp"
+#include "geometry/fine_clip.hpp"
+#include "geometry/flare.hpp"
+#include "geometry/mesh.hpp"
+#include "geometry/remesh.hpp"
+#include "geometry/solid.hpp"
+
+#include <array>
+#include <filesystem>
+#include <string>
+
+namespace orthocast::optimize {
+
+struct DesignConfig {
+  std::string units = "mm";                  ///< unit of the scan file and of the clip points: mm, cm, m or in
+  std::array<geometry::Plane, 2> clip;       ///< required: raw clip planes, normals into the kept part (scan units)
+  geometry::CenterlineParams centerline;
+  geometry::FineClipParams fine_clip;
+  geometry::FlareParams flare;
+  geometry::RemeshParams remesh;
+  geometry::SolidParams solid;
+  fem::Material material;
+
+  /// Factor from `units` to mm.
+  double unit_scale_to_mm() const;
+};
+
+/// Parses a JSON config. Every key except "clip" is optional; unknown keys are rejected by name.
+/// @throws std::invalid_argument naming the key, the problem and the accepted range.
+DesignConfig parse_design_config(const std::string& json_text);
+
+/// Reads and parses a config file. @throws std::invalid_argument (missing file, bad JSON, bad values).
+DesignConfig load_design_config(const std::filesystem::path& path);
+
+/// The config as applied, every default filled in, as JSON text (round-trips through parse_design_config).
+std::string design_config_json(const DesignConfig& config, int indent = 2);
+
+}  // namespace orthocast::optimize

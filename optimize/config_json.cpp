@@ -1,0 +1,185 @@
+#include "optimize/config_json.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace orthocast::optimize {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+JsonReader::JsonReader(const nlohmann::json& object, std::string path) : object_(object), path_(std::move(path)) {
+  if (!object_.is_object())
+    throw std::invalid_argument((path_.empty() ? std::string("the config") : "'" + path_ + "'") +
+                                " must be a JSON object {...}");
+}
+
+void JsonReader::allow_only(std::initializer_list<const char*> allowed) const {
+  for (const auto& [key, unused] : object_.items()) {
+    bool ok = false;
+    for (const char* a : allowed) ok |= key == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      throw std::invalid_argument("unknown key '" + key_path(key.c_str()) + "'; allowed here: " + list);
+    }
+  }
+}
+
+const nlohmann::json& JsonReader::at(const char* key) const { return object_.at(key); }
+
+void JsonReader::number(const char* key, double& value, double lo, double hi, bool open_lo) const {
+  if (!has(key)) return;
+  const auto& v = object_.at(key);
+  if (!v.is_number()) throw std::invalid_argument("'" + key_path(key) + "' must be a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x) || (open_lo ? x <= lo : x < lo) || x > hi)
+    throw std::invalid_argument("'" + key_path(key) + "' = " + num(x) + " is out of range; it must be " +
+                                (open_lo ? "> " : ">= ") + num(lo) + " and <= " + num(hi));
+  value = x;
+}
+
+void JsonReader::integer(const char* key, int& value, int lo, int hi) const {
+  if (!has(key)) return;
+  const auto& v = object_.at(key);
+  if (!v.is_number_integer()) throw std::invalid_argument("'" + key_path(key) + "' must be a whole number");
+  const long long x = v.get<long long>();
+  if (x < lo || x > hi)
+    throw std::invalid_argument("'" + key_path(key) + "' = " + std::to_string(x) + " is out of range [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  value = static_cast<int>(x);
+}
+
+void JsonReader::boolean(const char* key, bool& value) const {
+  if (!has(key)) return;
+  if (!object_.at(key).is_boolean()) throw std::invalid_argument("'" + key_path(key) + "' must be true or false");
+  value = object_.at(key).get<bool>();
+}
+
+void JsonReader::string(const char* key, std::string& value) const {
+  if (!has(key)) return;
+  if (!object_.at(key).is_string()) throw std::invalid_argument("'" + key_path(key) + "' must be a string");
+  value = object_.at(key).get<std::string>();
+}
+
+void JsonReader::vec3(const char* key, geometry::Vec3& value, bool nonzero) const {
+  if (!has(key)) return;
+  const auto& v = object_.at(key);
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    throw std::invalid_argument("'" + key_path(key) + "' must be an array of three numbers [x, y, z]");
+  geometry::Vec3 x(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  if (!x.allFinite()) throw std::invalid_argument("'" + key_path(key) + "' has a non-finite component");
+  if (nonzero && x.norm() < 1e-12) throw std::invalid_argument("'" + key_path(key) + "' must not be the zero vector");
+  value = x;
+}
+
+JsonReader JsonReader::child(const char* key) const { return JsonReader(object_.at(key), key_path(key)); }
+
+DesignConfig design_config_from_json(const nlohmann::json& j) {
+  DesignConfig c;
+  const JsonReader root(j, "");
+  root.allow_only({"units", "clip", "centerline", "fine_clip", "flare", "remesh", "solid", "material"});
+  root.string("units", c.units);
+  c.unit_scale_to_mm();  // validates the unit name
+
+  if (!root.has("clip"))
+    throw std::invalid_argument("'clip' is required: two planes [{\"point\": [x,y,z], \"normal\": [x,y,z]}, {...}] "
+                                "with normals pointing into the part to keep");
+  const auto& clip = root.at("clip");
+  if (!clip.is_array() || clip.size() != 2)
+    throw std::invalid_argument("'clip' must be an array of exactly two planes {\"point\": [...], \"normal\": [...]}");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const JsonReader plane(clip[i], "clip[" + std::to_string(i) + "]");
+    plane.allow_only({"point", "normal"});
+    if (!plane.has("point") || !plane.has("normal"))
+      throw std::invalid_argument("'clip[" + std::to_string(i) + "]' needs both \"point\" and \"normal\"");
+    plane.vec3("point", c.clip[i].point);
+    plane.vec3("normal", c.clip[i].normal, true);
+    c.clip[i].normal.normalize();
+  }
+  if (c.clip[0].normal.dot(c.clip[1].normal) > -0.2 || c.clip[0].signed_distance(c.clip[1].point) <= 0 ||
+      c.clip[1].signed_distance(c.clip[0].point) <= 0)
+    throw std::invalid_argument("the two clip planes must face each other: each normal points from its plane "
+                                "towards the other plane's point");
+
+  if (root.has("centerline")) {
+    const JsonReader r = root.child("centerline");
+    r.allow_only({"max_surface_points", "spacing_mm", "smoothing_iterations", "smoothing_factor"});
+    r.integer("max_surface_points", c.centerline.max_surface_points, 1000, 2000000);
+    r.number("spacing_mm", c.centerline.spacing_mm, 0.05, 20.0);
+    r.integer("smoothing_iterations", c.centerline.smoothing_iterations, 0, 100000);
+    r.number("smoothing_factor", c.centerline.smoothing_factor, 0.0, 1.0, true);
+  }
+  if (root.has("fine_clip")) {
+    const JsonReader r = root.child("fine_clip");
+    r.allow_only({"tangent_points"});
+    r.integer("tangent_points", c.fine_clip.tangent_points, 1, 100);
+  }
+  if (root.has("flare")) {
+    const JsonReader r = root.child("flare");
+    r.allow_only({"band_mm", "max_coefficient"});
+    r.number("band_mm", c.flare.band_mm, 0.0, 100.0, true);
+    r.number("max_coefficient", c.flare.max_coefficient, 1.0, 2.0);
+  }
+  if (root.has("remesh")) {
+    const JsonReader r = root.child("remesh");
+    r.allow_only({"target_edge_mm", "iterations"});
+    r.number("target_edge_mm", c.remesh.target_edge_mm, 0.05, 20.0);
+    r.integer("iterations", c.remesh.iterations, 1, 50);
+  }
+  if (root.has("solid")) {
+    const JsonReader r = root.child("solid");
+    r.allow_only({"thickness_mm", "step_mm", "smoothing_iterations"});
+    r.number("thickness_mm", c.solid.thickness_mm, 0.0, 30.0, true);
+    r.number("step_mm", c.solid.step_mm, 0.0, 30.0, true);
+    r.integer("smoothing_iterations", c.solid.smoothing_iterations, 0, 100);
+  }
+  if (root.has("material")) {
+    const JsonReader r = root.child("material");
+    r.allow_only({"name", "density_g_cm3", "E_mpa", "nu", "yield_mpa"});
+    r.string("name", c.material.name);
+    r.number("density_g_cm3", c.material.density_g_cm3, 0.0, 30.0, true);
+    r.number("E_mpa", c.material.E_mpa, 0.0, 1e6, true);
+    r.number("nu", c.material.nu, -0.999, 0.499);
+    r.number("yield_mpa", c.material.yield_mpa, 0.0, 1e5, true);
+  }
+  fem::validate(c.material);
+  return c;
+}
+
+nlohmann::json to_json(const geometry::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json to_json(const geometry::Plane& p) {
+  return {{"point", to_json(p.point)}, {"normal", to_json(p.normal)}};
+}
+
+nlohmann::json to_json(const DesignConfig& c) {
+  nlohmann::json j;
+  j["units"] = c.units;
+  j["clip"] = nlohmann::json::array({to_json(c.clip[0]), to_json(c.clip[1])});
+  j["centerline"] = {{"max_surface_points", c.centerline.max_surface_points},
+                     {"spacing_mm", c.centerline.spacing_mm},
+                     {"smoothing_iterations", c.centerline.smoothing_iterations},
+                     {"smoothing_factor", c.centerline.smoothing_factor}};
+  j["fine_clip"] = {{"tangent_points", c.fine_clip.tangent_points}};
+  j["flare"] = {{"band_mm", c.flare.band_mm}, {"max_coefficient", c.flare.max_coefficient}};
+  j["remesh"] = {{"target_edge_mm", c.remesh.target_edge_mm}, {"iterations", c.remesh.iterations}};
+  j["solid"] = {{"thickness_mm", c.solid.thickness_mm},
+                {"step_mm", c.solid.step_mm},
+                {"smoothing_iterations", c.solid.smoothing_iterations}};
+  j["material"] = {{"name", c.material.name},
+                   {"density_g_cm3", c.material.density_g_cm3},
+                   {"E_mpa", c.material.E_mpa},
+                   {"nu", c.material.nu},
+                   {"yield_mpa", c.material.yield_mpa}};
+  return j;
+}
+
+}  // namespace orthocast::optimize

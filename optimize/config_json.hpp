@@ -1,0 +1,43 @@
+// JSON mapping of the config structs (nlohmann). Private to optimize/*.cpp and the tools that write reports.
+#pragma once
+
+#include "optimize/config.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <initializer_list>
+#include <string>
+
+namespace orthocast::optimize {
+
+/// Reads config fields from JSON objects, checking names, types and ranges, with the dotted key path in
+/// every error ("flare.band_mm must be > 0 ...").
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& object, std::string path);
+
+  /// Rejects any key not in `allowed`, naming it and listing the allowed ones.
+  void allow_only(std::initializer_list<const char*> allowed) const;
+  bool has(const char* key) const { return object_.contains(key); }
+
+  /// Reads `key` into `value` if present; checks lo <= value <= hi (inclusive unless `open`).
+  void number(const char* key, double& value, double lo, double hi, bool open_lo = false) const;
+  void integer(const char* key, int& value, int lo, int hi) const;
+  void boolean(const char* key, bool& value) const;
+  void string(const char* key, std::string& value) const;
+  void vec3(const char* key, geometry::Vec3& value, bool nonzero = false) const;
+  JsonReader child(const char* key) const;
+  const nlohmann::json& at(const char* key) const;
+  std::string key_path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  const nlohmann::json& object_;
+  std::string path_;
+};
+
+DesignConfig design_config_from_json(const nlohmann::json& j);
+nlohmann::json to_json(const DesignConfig& config);
+nlohmann::json to_json(const geometry::Vec3& v);
+nlohmann::json to_json(const geometry::Plane& p);
+
+}  // namespace orthocast::optimize

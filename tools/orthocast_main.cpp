@@ -1,0 +1,112 @@
+// orthocast command line: parses arguments, calls the pipeline, reports. No algorithm lives here.
+//
+// Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
+// produce a valid result, 4 internal error.
+#include "optimize/config.hpp"
+#include "optimize/design.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+using orthocast::optimize::DesignObserver;
+
+// Stage lines on stderr, and a progress bar on long stages when stderr is a terminal.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+  DesignObserver observer() {
+    DesignObserver o;
+    if (quiet_) return o;
+    o.on_stage = [this](std::string_view stage, int index, int count) {
+      finish_line();
+      std::fprintf(stderr, "[%d/%d] %.*s", index, count, static_cast<int>(stage.size()), stage.data());
+      start_ = std::chrono::steady_clock::now();
+      open_ = true;
+    };
+    o.on_progress = [this](double f) {
+      if (!tty_ || !open_) return;
+      const int width = 30, filled = static_cast<int>(f * width + 0.5);
+      std::fprintf(stderr, "\r\033[K  [%.*s%.*s] %3d%%", filled, "##############################", width - filled,
+                   "..............................", static_cast<int>(f * 100 + 0.5));
+    };
+    return o;
+  }
+  void finish_line() {
+    if (!open_) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s %.2f s\n", tty_ ? "" : "", s);
+    open_ = false;
+  }
+
+ private:
+  bool quiet_, tty_;
+  bool open_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
+                       bool keep_stages, bool quiet, bool largest_component) {
+  const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
+  ProgressPrinter printer(quiet);
+  orthocast::optimize::DesignOptions options;
+  options.keep_largest_component = largest_component;
+  const auto result = orthocast::optimize::run_design(scan, config, options, printer.observer());
+  printer.finish_line();
+  orthocast::optimize::write_design_outputs(outdir, scan, config, result, keep_stages);
+  if (!quiet) {
+    const auto& s = result.solid.report;
+    std::fprintf(stderr,
+                 "cast: %zu triangles, closed %s, self-intersections %zu, volume %.0f mm3, mass %.1f g (%s), "
+                 "thickness %.2f mm (measured %.2f-%.2f mm), centerline %.1f mm; %.2f s\nwrote %s/cast.stl, %s/design.json\n",
+                 s.triangles, s.closed ? "yes" : "no", s.self_intersections, s.volume_mm3, result.mass_g,
+                 config.material.name.c_str(), config.solid.thickness_mm, result.solid.thickness_min_mm,
+                 result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds, outdir.c_str(),
+                 outdir.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"orthocast: patient-specific, ventilated 3D-printed orthopedic casts from limb scans (units: mm, MPa, N, g)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "orthocast 0.1.0");
+
+  std::string scan, config, outdir;
+  bool keep_stages = false, quiet = false, largest = false;
+  CLI::App* design = app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
+  design->add_option("scan", scan, "limb scan: STL (binary/ASCII), OBJ or PLY")->required();
+  design->add_option("--config,-c", config, "JSON config (see tools/examples/forearm.json)")->required();
+  design->add_option("-o,--output", outdir, "output folder (created if missing)")->required();
+  design->add_flag("--keep-stages", keep_stages, "also write every stage's mesh and the centerline (.vtk)");
+  design->add_flag("--quiet,-q", quiet, "no progress on stderr");
+  design->add_flag("--largest-component", largest, "keep only the largest piece of a multi-piece scan");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*design) return run_design_command(scan, config, outdir, keep_stages, quiet, largest);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "\northocast: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "\northocast: failed: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "\northocast: internal error: " << e.what() << '\n';
+    return 4;
+  }
+  return 1;
+}

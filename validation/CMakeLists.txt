@@ -1,0 +1,2 @@
+add_executable(design_benchmark design_benchmark.cpp)
+target_link_libraries(design_benchmark PRIVATE orthocast_optimize)

@@ -1,0 +1,74 @@
+// Design benchmark: runs `orthocast design` stage by stage on a scan and prints each stage's wall time
+// and its share of the total (units: s, %). Usage:
+//   design_benchmark SCAN CONFIG.json [--repeat N] [--dump DIR]
+// --dump writes every stage mesh (even when the solid is invalid) for inspection.
+#include "geometry/mesh_io.hpp"
+#include "optimize/config.hpp"
+#include "optimize/design.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s SCAN CONFIG.json [--repeat N] [--dump DIR]\n", argv[0]);
+    return 1;
+  }
+  int repeat = 1;
+  std::string dump;
+  for (int i = 3; i + 1 < argc; i += 2) {
+    if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (std::string(argv[i]) == "--dump") dump = argv[i + 1];
+  }
+  using namespace orthocast;
+  try {
+    const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
+    std::map<std::string, std::vector<double>> times;
+    std::vector<std::string> order;
+    std::vector<double> totals;
+    optimize::DesignResult last;
+    for (int r = 0; r < repeat; ++r) {
+      last = optimize::run_design(argv[1], config, {});
+      for (const auto& t : last.timings) {
+        if (!times.count(t.stage)) order.push_back(t.stage);
+        times[t.stage].push_back(t.seconds);
+      }
+      totals.push_back(last.total_seconds);
+    }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    const double total = median(totals);
+    std::printf("design benchmark: %s (%zu triangles), %d run(s), median wall time per stage\n", argv[1],
+                last.input.triangles, repeat);
+    std::printf("%-12s %10s %8s\n", "stage", "seconds", "share");
+    for (const auto& name : order) {
+      const double s = median(times[name]);
+      std::printf("%-12s %10.3f %7.1f%%\n", name.c_str(), s, 100.0 * s / total);
+    }
+    std::printf("%-12s %10.3f %7.1f%%\n", "total", total, 100.0);
+    const auto& s = last.solid.report;
+    std::printf("solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f g\n",
+                s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
+    for (const auto& p : s.self_intersection_sites) std::printf("  self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
+    if (!dump.empty()) {
+      std::filesystem::create_directories(dump);
+      geometry::write_stl(dump + "/raw_clip.stl", last.raw_clip.mesh);
+      geometry::write_stl(dump + "/fine_clip.stl", last.fine_clip.tube.mesh);
+      geometry::write_stl(dump + "/flared.stl", last.flared);
+      geometry::write_stl(dump + "/remeshed.stl", last.remeshed);
+      geometry::write_stl(dump + "/solid.stl", last.solid.mesh);
+      geometry::write_polyline_vtk(dump + "/centerline.vtk", last.fine_clip.centerline.points, "radius_mm", last.fine_clip.centerline.radius_mm);
+    }
+    return s.valid() ? 0 : 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "design_benchmark: %s\n", e.what());
+    return 2;
+  }
+}
