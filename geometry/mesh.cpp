@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -13,6 +14,32 @@ namespace {
 std::uint64_t edge_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
+
+// Directed edges grouped by their start vertex (compressed rows): every edge query the topology checks
+// need is a scan of one vertex's few outgoing edges, with no hash map over all edges.
+class OutgoingEdges {
+ public:
+  explicit OutgoingEdges(const SurfaceMesh& mesh) : offset_(mesh.vertices.size() + 1, 0) {
+    for (const Triangle& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) ++offset_[t[k] + 1];
+    for (std::size_t i = 1; i < offset_.size(); ++i) offset_[i] += offset_[i - 1];
+    target_.resize(offset_.back());
+    std::vector<std::size_t> fill(offset_.begin(), offset_.end() - 1);
+    for (const Triangle& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) target_[fill[t[k]]++] = t[(k + 1) % 3];
+  }
+  int vertex_count() const { return static_cast<int>(offset_.size()) - 1; }
+  std::span<const int> targets(int a) const { return {target_.data() + offset_[a], target_.data() + offset_[a + 1]}; }
+  int count(int a, int b) const {
+    int n = 0;
+    for (int t : targets(a)) n += t == b;
+    return n;
+  }
+
+ private:
+  std::vector<std::size_t> offset_;
+  std::vector<int> target_;
+};
 
 struct UnionFind {
   std::vector<int> parent;
@@ -37,23 +64,32 @@ BoundingBox bounding_box(const SurfaceMesh& mesh) {
   return box;
 }
 
+EdgeTopology edge_topology(const SurfaceMesh& mesh) {
+  const OutgoingEdges out(mesh);
+  EdgeTopology topo;
+  for (int a = 0; a < out.vertex_count(); ++a)
+    for (int b : out.targets(a)) {
+      const int forward = out.count(a, b), backward = out.count(b, a);
+      if (forward > 1) ++topo.misoriented_edges;  // counted once per duplicate use
+      if (backward == 0) ++topo.boundary_edges;
+      if (a < b || backward == 0) {
+        ++topo.edges;
+        if (forward + backward > 2) ++topo.non_manifold_edges;
+      }
+    }
+  return topo;
+}
+
 std::vector<std::vector<int>> boundary_loops(const SurfaceMesh& mesh) {
-  std::unordered_map<std::uint64_t, int> directed;
-  directed.reserve(mesh.triangles.size() * 3);
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) directed.emplace(edge_key(t[k], t[(k + 1) % 3]), 1);
+  const OutgoingEdges out(mesh);
   // A boundary edge a->b of a triangle has no twin b->a; the boundary loop walks a->b, so the
   // next boundary edge starts at b.
   std::unordered_map<int, int> next;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      if (!directed.count(edge_key(b, a))) {
-        if (!next.emplace(a, b).second)
-          throw std::runtime_error("boundary_loops: vertex " + std::to_string(a) +
-                                   " lies on two boundary loops (pinched boundary); repair the mesh");
-      }
-    }
+  for (int a = 0; a < out.vertex_count(); ++a)
+    for (int b : out.targets(a))
+      if (out.count(b, a) == 0 && !next.emplace(a, b).second)
+        throw std::runtime_error("boundary_loops: vertex " + std::to_string(a) +
+                                 " lies on two boundary loops (pinched boundary); repair the mesh");
   std::vector<std::vector<int>> loops;
   std::unordered_map<int, bool> visited;
   for (const auto& [start, unused] : next) {

@@ -36,6 +36,16 @@ struct BoundingBox {
 /// Axis-aligned bounding box of the vertices (all zero for an empty mesh).
 BoundingBox bounding_box(const SurfaceMesh& mesh);
 
+/// Edge-use counts of a triangle soup: the facts that decide whether it is an oriented 2-manifold.
+struct EdgeTopology {
+  std::size_t edges = 0;               ///< undirected edges
+  std::size_t boundary_edges = 0;      ///< used by one triangle
+  std::size_t non_manifold_edges = 0;  ///< used by more than two triangles
+  std::size_t misoriented_edges = 0;   ///< used twice in the same direction (inconsistent orientation)
+  bool closed_manifold() const { return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0; }
+};
+EdgeTopology edge_topology(const SurfaceMesh& mesh);
+
 /// Boundary loops as ordered vertex-index cycles, each following the orientation of its triangles.
 /// @pre the mesh is an oriented 2-manifold with boundary (every edge in at most two triangles,
 ///      used once in each direction).

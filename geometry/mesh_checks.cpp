@@ -4,7 +4,6 @@
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
-#include <unordered_map>
 #include <vector>
 
 namespace orthocast::geometry {
@@ -15,32 +14,20 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
   SolidReport r;
   r.vertices = mesh.vertices.size();
   r.triangles = mesh.triangles.size();
-  std::unordered_map<std::uint64_t, int> directed;
-  directed.reserve(mesh.triangles.size() * 3);
-  bool manifold = true;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t key = (std::uint64_t(std::uint32_t(t[k])) << 32) | std::uint32_t(t[(k + 1) % 3]);
-      manifold &= directed.emplace(key, 1).second;
-    }
-  bool closed = true;
-  for (const auto& [key, unused] : directed) {
-    const std::uint64_t twin = (key << 32) | (key >> 32);
-    closed &= directed.count(twin) > 0;
-  }
-  r.manifold = manifold;
-  r.closed = closed;
+  const EdgeTopology topology = edge_topology(mesh);
+  r.manifold = topology.non_manifold_edges == 0 && topology.misoriented_edges == 0;
+  r.closed = topology.boundary_edges == 0;
   r.components = 0;
   triangle_components(mesh, &r.components);
   r.volume_mm3 = signed_volume(mesh);
   r.outward = r.volume_mm3 > 0;
   r.surface_area_mm2 = surface_area(mesh);
-  if (closed && manifold) {
-    const long long e = static_cast<long long>(directed.size() / 2);
+  if (r.closed && r.manifold) {
+    const long long e = static_cast<long long>(topology.edges);
     const long long chi = static_cast<long long>(r.vertices) - e + static_cast<long long>(r.triangles);
     r.genus = static_cast<int>(r.components - chi / 2);
   }
-  if (manifold) {
+  if (r.manifold) {
     const CgalMesh cgal = to_cgal(mesh);
     if (PMP::does_self_intersect<CGAL::Parallel_if_available_tag>(cgal)) {
       std::vector<std::pair<CgalMesh::Face_index, CgalMesh::Face_index>> pairs;

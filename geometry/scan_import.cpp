@@ -20,11 +20,6 @@ std::string fmt(double v) {
   return s.str();
 }
 
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-}
-
 }  // namespace
 
 ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
@@ -58,17 +53,10 @@ ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
     throw std::invalid_argument("the scan has no usable triangles; export it as a triangle mesh");
 
   // Non-manifold edges make every later stage ill-defined: refuse them, naming how many.
-  {
-    std::unordered_map<std::uint64_t, int> uses;
-    uses.reserve(mesh.triangles.size() * 2);
-    for (const Triangle& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) ++uses[undirected_key(t[k], t[(k + 1) % 3])];
-    std::size_t bad = 0;
-    for (const auto& [key, n] : uses) bad += n > 2;
-    if (bad)
-      throw std::invalid_argument("the scan is non-manifold: " + std::to_string(bad) +
-                                  " edges are shared by more than two triangles; repair it (e.g. admesh, meshfix) first");
-  }
+  const EdgeTopology topology = edge_topology(mesh);
+  if (topology.non_manifold_edges)
+    throw std::invalid_argument("the scan is non-manifold: " + std::to_string(topology.non_manifold_edges) +
+                                " edges are shared by more than two triangles; repair it (e.g. admesh, meshfix) first");
 
   int ncomp = 0;
   std::vector<int> comp = triangle_components(mesh, &ncomp);
@@ -91,13 +79,7 @@ ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
 
   // Consistent orientation: every interior edge must be used once in each direction.
   {
-    std::unordered_map<std::uint64_t, int> directed;
-    bool consistent = true;
-    for (const Triangle& t : mesh.triangles)
-      for (int k = 0; k < 3 && consistent; ++k) {
-        const std::uint64_t key = (static_cast<std::uint64_t>(t[k]) << 32) | static_cast<std::uint32_t>(t[(k + 1) % 3]);
-        consistent = directed.emplace(key, 1).second;
-      }
+    const bool consistent = topology.misoriented_edges == 0;
     if (!consistent) {
       std::vector<Point3> pts;
       pts.reserve(mesh.vertices.size());

@@ -12,7 +12,7 @@
 namespace orthocast::optimize {
 namespace {
 
-constexpr int kStageCount = 8;  // import, raw clip, centerline, fine clip, flare, remesh, solid, (write)
+constexpr int kStageCount = 7;  // import, raw clip, centerline, fine clip, flare, remesh, solid
 
 class StageClock {
  public:

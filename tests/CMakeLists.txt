@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# Test data: the shared limb meshes beside the checkout (CI lays them there); tests that need them
+# skip when they are missing.
+set(ORTHOCAST_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "folder of the shared limb meshes")
+
+function(orthocast_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE orthocast_optimize GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ORTHOCAST_SHARED_DATA="${ORTHOCAST_SHARED_DATA}"
+                                             ORTHOCAST_CLI="$<TARGET_FILE:orthocast>"
+                                             ORTHOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+orthocast_test(geometry_tests
+  geometry/mesh_test.cpp
+  geometry/scan_import_test.cpp
+  geometry/clip_test.cpp
+  geometry/centerline_test.cpp
+  geometry/fine_clip_test.cpp
+  geometry/flare_test.cpp
+  geometry/solid_test.cpp
+)
+orthocast_test(optimize_tests
+  optimize/config_test.cpp
+  optimize/design_test.cpp
+)
+orthocast_test(tools_tests tools/cli_test.cpp)
+add_dependencies(tools_tests orthocast)

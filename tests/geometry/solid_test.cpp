@@ -1,0 +1,74 @@
+// Stages 5-6: remeshing and the offset solid of eq. (3).
+#include "geometry/solid.hpp"
+
+#include "geometry/remesh.hpp"
+#include "test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+namespace orthocast::geometry {
+namespace {
+
+TEST(Remesh, ReachesTargetEdgeAndKeepsRimsPlanar) {
+  const SurfaceMesh tube = test::open_cylinder(15, 60, 120, 100, 1e-3);  // ~0.8 mm edges
+  const SurfaceMesh r = remesh_isotropic(tube, {1.5, 3});
+  EXPECT_NEAR(mean_edge_length(r), 1.5, 0.3);
+  const auto loops = boundary_loops(r);
+  ASSERT_EQ(loops.size(), 2u);
+  for (const auto& loop : loops) {
+    const double z0 = r.vertices[loop[0]].z();
+    for (int v : loop) EXPECT_NEAR(r.vertices[v].z(), z0, 1e-9);
+  }
+  EXPECT_NEAR(surface_area(r), surface_area(tube), 0.01 * surface_area(tube));
+}
+
+TEST(Remesh, RejectsBadParameters) {
+  const SurfaceMesh tube = test::open_cylinder(15, 60, 16, 6);
+  EXPECT_THROW(remesh_isotropic(tube, {0.0, 3}), std::invalid_argument);
+  EXPECT_THROW(remesh_isotropic(tube, {1.0, 0}), std::invalid_argument);
+}
+
+TEST(Solid, OfACylinderHasTheAnalyticVolume) {
+  const double r = 20, L = 80, t = 2;
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(r, L, 120, 60, 1e-3), {1.0, 3});
+  const CastSolid s = build_solid(tube, {t, 1.0, 3});
+  EXPECT_TRUE(s.report.closed);
+  EXPECT_TRUE(s.report.manifold);
+  EXPECT_TRUE(s.report.outward);
+  EXPECT_EQ(s.report.self_intersections, 0u);
+  EXPECT_EQ(s.report.components, 1);
+  EXPECT_EQ(s.report.genus, 1);  // a tube wall is a solid torus
+  EXPECT_EQ(s.steps, 2);
+  const double analytic = M_PI * ((r + t) * (r + t) - r * r) * L;
+  EXPECT_NEAR(s.report.volume_mm3, analytic, 0.01 * analytic);
+  EXPECT_NEAR(s.thickness_mean_mm, t, 0.02 * t);
+  EXPECT_GT(s.thickness_min_mm, 0.95 * t);
+}
+
+TEST(Solid, IsPoseInvariant) {
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.5, 2});
+  const double v0 = build_solid(tube, {2.0, 1.0, 3}).report.volume_mm3;
+  const double v1 = build_solid(test::transformed(tube, test::some_rigid_motion()), {2.0, 1.0, 3}).report.volume_mm3;
+  EXPECT_NEAR(v1, v0, 1e-6 * v0);
+}
+
+TEST(Solid, ScalesWithTheUnit) {
+  // The same tube at 1e3 and 1e-3 of the size (in consistent units) gives volumes scaled by the cube.
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.5, 2});
+  const double v = build_solid(tube, {2.0, 1.0, 3}).report.volume_mm3;
+  for (double k : {1e3, 1e-3}) {
+    const SurfaceMesh scaled = test::transformed(tube, test::scaling(k));
+    const double vk = build_solid(scaled, {2.0 * k, 1.0 * k, 3}).report.volume_mm3;
+    EXPECT_NEAR(vk / (k * k * k), v, 1e-6 * v);
+  }
+}
+
+TEST(Solid, RejectsBadParameters) {
+  const SurfaceMesh tube = test::open_cylinder(15, 60, 16, 6);
+  EXPECT_THROW(build_solid(tube, {0.0, 1.0, 3}), std::invalid_argument);
+  EXPECT_THROW(build_solid(tube, {-2.0, 1.0, 3}), std::invalid_argument);
+  EXPECT_THROW(build_solid(tube, {2.0, 0.0, 3}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orthocast::geometry

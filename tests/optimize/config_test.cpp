@@ -1,0 +1,83 @@
+// The config: defaults, range checks, unknown keys, and the round trip through design.json.
+#include "optimize/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace orthocast::optimize {
+namespace {
+
+const std::string kClip =
+    R"("clip": [{"point": [0, 0, 10], "normal": [0, 0, 1]}, {"point": [0, 0, 90], "normal": [0, 0, -1]}])";
+
+std::string with(const std::string& extra) { return "{" + kClip + (extra.empty() ? "" : ", " + extra) + "}"; }
+
+void expect_error(const std::string& json, const std::string& fragment) {
+  try {
+    parse_design_config(json);
+    FAIL() << "accepted: " << json;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, DefaultsAreThePapers) {
+  const DesignConfig c = parse_design_config(with(""));
+  EXPECT_EQ(c.units, "mm");
+  EXPECT_DOUBLE_EQ(c.flare.band_mm, 5.0);
+  EXPECT_DOUBLE_EQ(c.flare.max_coefficient, 1.15);
+  EXPECT_DOUBLE_EQ(c.solid.thickness_mm, 2.0);
+  EXPECT_DOUBLE_EQ(c.solid.step_mm, 1.0);
+  EXPECT_EQ(c.fine_clip.tangent_points, 5);
+  EXPECT_DOUBLE_EQ(c.material.E_mpa, 1300);
+  EXPECT_DOUBLE_EQ(c.material.nu, 0.42);
+  EXPECT_DOUBLE_EQ(c.material.yield_mpa, 35);
+  EXPECT_DOUBLE_EQ(c.material.density_g_cm3, 0.90);
+}
+
+TEST(Config, RoundTripsThroughItsJson) {
+  const DesignConfig c = parse_design_config(with(R"("solid": {"thickness_mm": 3.5}, "units": "cm")"));
+  const DesignConfig d = parse_design_config(design_config_json(c));
+  EXPECT_EQ(design_config_json(c), design_config_json(d));
+  EXPECT_DOUBLE_EQ(d.solid.thickness_mm, 3.5);
+  EXPECT_DOUBLE_EQ(d.unit_scale_to_mm(), 10.0);
+}
+
+TEST(Config, ClipIsRequiredAndChecked) {
+  expect_error("{}", "'clip' is required");
+  expect_error(R"({"clip": [{"point": [0,0,0], "normal": [0,0,1]}]})", "exactly two planes");
+  expect_error(R"({"clip": [{"point": [0,0,0], "normal": [0,0,0]}, {"point": [0,0,9], "normal": [0,0,-1]}]})",
+               "zero vector");
+  expect_error(R"({"clip": [{"point": [0,0,0], "normal": [0,0,1]}, {"point": [0,0,9], "normal": [0,0,1]}]})",
+               "face each other");
+  expect_error(R"({"clip": [{"point": [0,0,0]}, {"point": [0,0,9], "normal": [0,0,-1]}]})", "needs both");
+  expect_error(R"({"clip": [{"point": [0,0], "normal": [0,0,1]}, {"point": [0,0,9], "normal": [0,0,-1]}]})",
+               "three numbers");
+}
+
+TEST(Config, UnknownKeysAreRejectedByName) {
+  expect_error(with(R"("flare": {"bnad_mm": 4})"), "unknown key 'flare.bnad_mm'");
+  expect_error(with(R"("thickness": 2)"), "unknown key 'thickness'");
+}
+
+TEST(Config, OutOfRangeValuesAreRejected) {
+  expect_error(with(R"("solid": {"thickness_mm": 0})"), "solid.thickness_mm");
+  expect_error(with(R"("solid": {"thickness_mm": -1})"), "solid.thickness_mm");
+  expect_error(with(R"("solid": {"step_mm": 0})"), "solid.step_mm");
+  expect_error(with(R"("flare": {"max_coefficient": 0.9})"), "flare.max_coefficient");
+  expect_error(with(R"("flare": {"band_mm": 0})"), "flare.band_mm");
+  expect_error(with(R"("material": {"nu": 0.5})"), "material.nu");
+  expect_error(with(R"("material": {"E_mpa": -3})"), "material.E_mpa");
+  expect_error(with(R"("units": "furlong")"), "units");
+  expect_error(with(R"("remesh": {"iterations": 2.5})"), "whole number");
+  expect_error(with(R"("solid": {"thickness_mm": "2"})"), "must be a number");
+}
+
+TEST(Config, BadJsonAndMissingFile) {
+  expect_error("{\"clip\": ", "not valid JSON");
+  EXPECT_THROW(load_design_config("/nonexistent/config.json"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orthocast::optimize

@@ -1,0 +1,106 @@
+// The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
+// output files; good input writes cast.stl and design.json.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path err = fs::path(::testing::TempDir()) / "cli_stderr.txt";
+  const std::string cmd = std::string(ORTHOCAST_CLI) + " " + args + " 2>" + err.string() + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / "cli_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    config_ = write("config.json", R"({"clip": [{"point": [327.10, 336.81, 32.70], "normal": [0.5226, -0.4599, 0.7179]},
+      {"point": [425.28, 250.41, 167.57], "normal": [-0.5226, 0.4599, -0.7179]}], "remesh": {"target_edge_mm": 2.5}})");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  // Runs a design expected to fail: exit code 2, a one-line error naming `fragment`, no output folder.
+  void expect_bad_input(const std::string& scan, const fs::path& config, const std::string& fragment) {
+    const fs::path out = dir_ / "out";
+    const CliRun r = run("design " + scan + " --config " + config.string() + " -o " + out.string() + " --quiet");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    std::string line = r.err;
+    while (!line.empty() && (line.front() == '\n')) line.erase(line.begin());
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << "one line expected: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "no output may be written on bad input";
+  }
+  fs::path dir_, config_;
+};
+
+const std::string kCoarse = std::string(ORTHOCAST_SHARED_DATA) + "/forearm_hand_coarse.stl";
+
+TEST_F(Cli, MissingScan) { expect_bad_input((dir_ / "none.stl").string(), config_, "does not exist"); }
+
+TEST_F(Cli, EmptyAndTruncatedScan) {
+  expect_bad_input(write("empty.stl", "").string(), config_, "empty");
+  expect_bad_input(write("trunc.stl", std::string(84, '\x01')).string(), config_, "truncated");
+}
+
+TEST_F(Cli, UnknownFormat) { expect_bad_input(write("scan.3mf", "x").string(), config_, "unknown mesh format"); }
+
+TEST_F(Cli, BadConfig) {
+  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  expect_bad_input(kCoarse, write("bad.json", R"({"clip": [], "flare": {}})"), "exactly two planes");
+  expect_bad_input(kCoarse, write("typo.json", R"({"clip": [{"point": [0,0,0], "normal": [0,0,1]},
+    {"point": [0,0,9], "normal": [0,0,-1]}], "solid": {"thicknes_mm": 2}})"), "unknown key 'solid.thicknes_mm'");
+  expect_bad_input(kCoarse, dir_ / "no-config.json", "cannot be read");
+}
+
+TEST_F(Cli, ScanInMetresWhenUnitsSayMm) {
+  // A 0.3 m limb written in metres.
+  std::ostringstream s;
+  s << "solid m\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.3 0 0\nvertex 0 0.1 0\nendloop\nendfacet\nendsolid m\n";
+  expect_bad_input(write("metres.stl", s.str()).string(), config_, "not in mm");
+}
+
+TEST_F(Cli, ClipPlaneMissingTheScan) {
+  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  expect_bad_input(kCoarse, write("miss.json", R"({"clip": [{"point": [3000, 0, 0], "normal": [1, 0, 0]},
+    {"point": [4000, 0, 0], "normal": [-1, 0, 0]}]})"), "misses the scan");
+}
+
+TEST_F(Cli, DesignsTheCoarseForearm) {
+  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  const fs::path out = dir_ / "cast";
+  const CliRun r = run("design " + kCoarse + " --config " + config_.string() + " -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "cast.stl"));
+  EXPECT_TRUE(fs::exists(out / "design.json"));
+  EXPECT_NE(r.err.find("[7/7] solid"), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string()[0], '.') << "temp file left";
+}
+
+TEST_F(Cli, UsageErrorWithoutArguments) { EXPECT_NE(run("").exit_code, 0); }
+
+}  // namespace
