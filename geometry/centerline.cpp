@@ -32,28 +32,16 @@ double polyline_length(const std::vector<Vec3>& pts) {
   return len;
 }
 
-// Surface samples for the Delaunay triangulation: (a subset of) the tube's vertices plus points on the
-// fan caps of every boundary loop, so that the Voronoi diagram is bounded at the open ends too.
-std::vector<Point3> sample_points(const SurfaceMesh& capped_source, const std::vector<std::vector<int>>& loops,
-                                  const std::vector<Vec3>& cap_centres, int max_points, double spacing) {
+// Surface samples for the Delaunay triangulation: (a uniform subset of) the wall's vertices. The caps are
+// not sampled: a capped end has a medial cone, not an axis, near it, and the minimal path would detour
+// over that cone to reach the cap centre. Voronoi vertices beyond the open ends fall outside the capped
+// surface and are dropped by the inside test instead.
+std::vector<Point3> sample_points(const SurfaceMesh& tube, int max_points) {
   std::vector<Point3> pts;
-  const std::size_t nv = capped_source.vertices.size();
+  const std::size_t nv = tube.vertices.size();
   const std::size_t stride = std::max<std::size_t>(1, (nv + max_points - 1) / std::max(1, max_points));
-  for (std::size_t i = 0; i < nv; i += stride) pts.push_back(to_point(capped_source.vertices[i]));
-  for (std::size_t l = 0; l < loops.size(); ++l) {
-    const Vec3& c = cap_centres[l];
-    double rmax = 0;
-    for (int v : loops[l]) rmax = std::max(rmax, (capped_source.vertices[v] - c).norm());
-    const int rings = std::max(1, static_cast<int>(std::ceil(rmax / spacing)));
-    pts.push_back(to_point(c));
-    for (int r = 1; r < rings; ++r) {
-      const double t = static_cast<double>(r) / rings;
-      // Keep the along-ring density close to `spacing`: fewer points on inner rings.
-      const std::size_t step = std::max<std::size_t>(1, static_cast<std::size_t>(1.0 / std::max(t, 1e-3)) * stride);
-      for (std::size_t i = 0; i < loops[l].size(); i += step)
-        pts.push_back(to_point(c + t * (capped_source.vertices[loops[l][i]] - c)));
-    }
-  }
+  pts.reserve(nv / stride + 1);
+  for (std::size_t i = 0; i < nv; i += stride) pts.push_back(to_point(tube.vertices[i]));
   return pts;
 }
 
@@ -153,33 +141,34 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   report(0.05);
 
   // 2. Delaunay tetrahedralization of the surface samples; its cells' circumcentres are the Voronoi vertices.
-  const double edge = mean_edge_length(tube);
-  const std::vector<Point3> samples = sample_points(tube, loops, cap_centres, params.max_surface_points,
-                                                    edge * std::max<std::size_t>(1, tube.vertices.size() / params.max_surface_points));
+  const std::vector<Point3> samples = sample_points(tube, params.max_surface_points);
   Delaunay dt(samples.begin(), samples.end());
   report(0.35);
 
-  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius (the circumradius).
+  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius. The radius is measured as the
+  // distance to the tube wall rather than taken as the circumradius: near the open ends the empty spheres
+  // bulge out through the opening and their circumradii overstate the inscribed sphere.
   std::vector<Delaunay::Cell_handle> cells;
   cells.reserve(dt.number_of_finite_cells());
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
-    c->info() = -1;
-    cells.push_back(c);
-  }
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c)
-    if (dt.is_infinite(c)) c->info() = -1;
+  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = -1;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) cells.push_back(c);
+  const CgalMesh tube_cgal = to_cgal(tube);
+  AabbTree wall(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
+  wall.accelerate_distance_queries();
   std::vector<Vec3> centre(cells.size());
-  std::vector<double> radius(cells.size());
+  std::vector<double> radius(cells.size(), 0.0);
   std::vector<char> interior(cells.size(), 0);
   inside(Point3(0, 0, 0));  // builds the AABB tree once, before the parallel queries
+  wall.squared_distance(Point3(0, 0, 0));
 #pragma omp parallel for schedule(dynamic, 4096)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(cells.size()); ++i) {
     const auto& c = cells[i];
     const Point3 cc = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
                                          c->vertex(3)->point());
     centre[i] = to_vec(cc);
-    radius[i] = std::sqrt(CGAL::squared_distance(cc, c->vertex(0)->point()));
-    interior[i] = inside(cc) == CGAL::ON_BOUNDED_SIDE;
+    if (!centre[i].allFinite() || inside(cc) != CGAL::ON_BOUNDED_SIDE) continue;
+    radius[i] = std::sqrt(wall.squared_distance(cc));
+    interior[i] = radius[i] > 0;
   }
   int nodes = 0;
   for (std::size_t i = 0; i < cells.size(); ++i)
@@ -243,12 +232,9 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
                                     params.spacing_mm);
   result.length_mm = polyline_length(result.points);
 
-  // 6. Radius along it: distance to the (uncapped) surface, the maximal inscribed sphere there.
-  const CgalMesh tube_cgal = to_cgal(tube);
-  AabbTree tree(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
-  tree.accelerate_distance_queries();
+  // 6. Radius along it: distance to the wall, the maximal inscribed sphere there.
   result.radius_mm.reserve(result.points.size());
-  for (const Vec3& p : result.points) result.radius_mm.push_back(std::sqrt(tree.squared_distance(to_point(p))));
+  for (const Vec3& p : result.points) result.radius_mm.push_back(std::sqrt(wall.squared_distance(to_point(p))));
   report(1.0);
   return result;
 }

@@ -67,6 +67,9 @@ TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in
   check_plane("first", a, scan);
   check_plane("second", b, scan);
 
+  if (a.signed_distance(b.point) <= 0 || b.signed_distance(a.point) <= 0)
+    throw std::invalid_argument("the two clip planes leave no room between them: each normal must point from its "
+                                "plane towards the other plane");
   SurfaceMesh band = drop_outside(scan, a, b);
   if (band.triangles.empty())
     throw std::invalid_argument("the two clip planes leave nothing of the scan between them; check that each normal "

@@ -1,21 +1,70 @@
 #include "geometry/fine_clip.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
 namespace orthocast::geometry {
 namespace {
 
-// The plane at centerline point k, its normal the mean of `count` tangents walking in direction `dir`.
-Plane plane_at(const Centerline& c, const std::vector<Vec3>& tangents, std::size_t k, int dir, int count) {
-  Vec3 n = Vec3::Zero();
-  for (int i = 0; i < count; ++i) {
-    const long j = static_cast<long>(k) + dir * i;
-    if (j < 0 || j >= static_cast<long>(tangents.size())) break;
-    n += tangents[j];
+// Arc-length access to a centerline: positions, tangents and radii anywhere along it, so that the end
+// planes can be placed continuously rather than snapped to the 1 mm sample points (a snap would make the
+// cast's length, and its volume, jump with the scan's pose).
+class Arc {
+ public:
+  explicit Arc(const Centerline& c) : c_(c), s_(c.points.size(), 0.0), t_(c.tangents()) {
+    for (std::size_t i = 1; i < s_.size(); ++i) s_[i] = s_[i - 1] + (c.points[i] - c.points[i - 1]).norm();
   }
-  return {c.points[k], (dir > 0 ? n : -n).normalized()};
+  double length() const { return s_.back(); }
+  double spacing() const { return length() / static_cast<double>(s_.size() - 1); }
+  double arc(std::size_t i) const { return s_[i]; }
+  Vec3 point(double s) const { return lerp(c_.points, s); }
+  Vec3 tangent(double s) const { return lerp(t_, s).normalized(); }
+  double radius(double s) const {
+    const auto [i, u] = locate(s);
+    return (1 - u) * c_.radius_mm[i] + u * c_.radius_mm[i + 1];
+  }
+  // The plane at arc length s; its normal is the mean of `count` tangents one spacing apart, walking
+  // into the tube (direction dir = +1 from the first end, -1 from the second): the paper's 5 tangents.
+  Plane plane(double s, int dir, int count) const {
+    Vec3 n = Vec3::Zero();
+    for (int i = 0; i < count; ++i) n += tangent(std::clamp(s + dir * i * spacing(), 0.0, length()));
+    return {point(s), (dir > 0 ? n : Vec3(-n)).normalized()};
+  }
+
+ private:
+  std::pair<std::size_t, double> locate(double s) const {
+    s = std::clamp(s, 0.0, length());
+    const std::size_t i = std::min<std::size_t>(
+        s_.size() - 2, static_cast<std::size_t>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin()) - 1);
+    const double len = s_[i + 1] - s_[i];
+    return {i, len > 0 ? (s - s_[i]) / len : 0.0};
+  }
+  Vec3 lerp(const std::vector<Vec3>& v, double s) const {
+    const auto [i, u] = locate(s);
+    return (1 - u) * v[i] + u * v[i + 1];
+  }
+  const Centerline& c_;
+  std::vector<double> s_;
+  std::vector<Vec3> t_;
+};
+
+// The first arc length, walking from `start` by `step`, whose plane clears the rim, refined by bisection.
+double first_clear(const Arc& arc, double start, double step, int dir, int count,
+                   const std::function<bool(const Plane&)>& clears) {
+  double prev = start, s = start;
+  while (!clears(arc.plane(s, dir, count))) {
+    prev = s;
+    s += step;
+    if (s < 0 || s > arc.length()) return -1;
+  }
+  if (s == start) return s;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (prev + s);
+    (clears(arc.plane(mid, dir, count)) ? s : prev) = mid;
+  }
+  return s;
 }
 
 }  // namespace
@@ -38,39 +87,39 @@ FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerlin
   if ((centroid(loops[0]) - centerline.points.front()).norm() > (centroid(loops[1]) - centerline.points.front()).norm())
     std::swap(loops[0], loops[1]);
 
-  const std::vector<Vec3> tangents = centerline.tangents();
-  const double margin = 0.5 * mean_edge_length(raw.mesh);
-  auto clears_rim = [&](const Plane& p, const std::vector<int>& rim) {
-    for (int v : rim)
-      if (p.signed_distance(raw.mesh.vertices[v]) > -margin) return false;
-    return true;
+  const Arc arc(centerline);
+  const double margin = 0.25 * mean_edge_length(raw.mesh);  // keeps the fine rim off the raw rim: no slivers
+  auto clears_rim = [&](const std::vector<int>& rim) {
+    return [&, rim](const Plane& p) {
+      for (int v : rim)
+        if (p.signed_distance(raw.mesh.vertices[v]) > -margin) return false;
+      return true;
+    };
   };
-  std::size_t first = 0, last = n - 1;
-  Plane first_plane, last_plane;
-  for (; first < n; ++first) {
-    first_plane = plane_at(centerline, tangents, first, +1, params.tangent_points);
-    if (clears_rim(first_plane, loops[0])) break;
-  }
-  for (; last > first; --last) {
-    last_plane = plane_at(centerline, tangents, last, -1, params.tangent_points);
-    if (clears_rim(last_plane, loops[1])) break;
-  }
-  if (first >= n || last <= first + 1)
+  const int count = params.tangent_points;
+  const double s_first = first_clear(arc, 0.0, arc.spacing(), +1, count, clears_rim(loops[0]));
+  const double s_last =
+      s_first < 0 ? -1 : first_clear(arc, arc.length(), -arc.spacing(), -1, count, clears_rim(loops[1]));
+  if (s_first < 0 || s_last < 0 || s_last - s_first < 2 * arc.spacing())
     throw std::invalid_argument("no plane perpendicular to the centerline fits between the raw clip planes; move the "
                                 "clip planes further apart or make them less oblique to the limb");
 
   FineClip result;
-  result.ends = {first_plane, last_plane};
-  result.centerline.points.assign(centerline.points.begin() + first, centerline.points.begin() + last + 1);
-  result.centerline.radius_mm.assign(centerline.radius_mm.begin() + first, centerline.radius_mm.begin() + last + 1);
-  result.centerline.voronoi_vertices = centerline.voronoi_vertices;
-  for (std::size_t i = 1; i < result.centerline.points.size(); ++i)
-    result.centerline.length_mm += (result.centerline.points[i] - result.centerline.points[i - 1]).norm();
-  double s_first = 0, s_last = 0;
-  for (std::size_t i = 1; i <= first; ++i) s_first += (centerline.points[i] - centerline.points[i - 1]).norm();
-  for (std::size_t i = last + 1; i < n; ++i) s_last += (centerline.points[i] - centerline.points[i - 1]).norm();
+  result.ends = {arc.plane(s_first, +1, count), arc.plane(s_last, -1, count)};
+  Centerline& trimmed = result.centerline;
+  trimmed.voronoi_vertices = centerline.voronoi_vertices;
+  auto add = [&](double s) {
+    trimmed.points.push_back(arc.point(s));
+    trimmed.radius_mm.push_back(arc.radius(s));
+  };
+  add(s_first);
+  for (std::size_t i = 0; i < n; ++i)
+    if (arc.arc(i) > s_first + 1e-9 && arc.arc(i) < s_last - 1e-9) add(arc.arc(i));
+  add(s_last);
+  for (std::size_t i = 1; i < trimmed.points.size(); ++i)
+    trimmed.length_mm += (trimmed.points[i] - trimmed.points[i - 1]).norm();
   result.trimmed_mm[0] = s_first;
-  result.trimmed_mm[1] = s_last;
+  result.trimmed_mm[1] = arc.length() - s_last;
   const Vec3 middle = result.centerline.points[result.centerline.points.size() / 2];
   result.tube = clip_tube(scan, result.ends.first, result.ends.second, middle);
   return result;

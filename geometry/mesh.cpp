@@ -67,16 +67,20 @@ BoundingBox bounding_box(const SurfaceMesh& mesh) {
 EdgeTopology edge_topology(const SurfaceMesh& mesh) {
   const OutgoingEdges out(mesh);
   EdgeTopology topo;
-  for (int a = 0; a < out.vertex_count(); ++a)
-    for (int b : out.targets(a)) {
+  for (int a = 0; a < out.vertex_count(); ++a) {
+    const std::span<const int> targets = out.targets(a);
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const int b = targets[i];
+      if (std::find(targets.begin(), targets.begin() + i, b) != targets.begin() + i) continue;  // each a->b once
       const int forward = out.count(a, b), backward = out.count(b, a);
-      if (forward > 1) ++topo.misoriented_edges;  // counted once per duplicate use
+      topo.misoriented_edges += forward - 1;
       if (backward == 0) ++topo.boundary_edges;
       if (a < b || backward == 0) {
         ++topo.edges;
         if (forward + backward > 2) ++topo.non_manifold_edges;
       }
     }
+  }
   return topo;
 }
 
@@ -219,9 +223,21 @@ void reverse_orientation(SurfaceMesh& mesh) {
 std::vector<Vec3> cap_boundary_loops(SurfaceMesh& mesh) {
   std::vector<Vec3> centroids;
   for (const std::vector<int>& loop : boundary_loops(mesh)) {
+    // The area centroid of the loop's fan, not the mean of its vertices: it does not move when a rim is
+    // subdivided differently (a clip's rim vertices depend on where the scan's edges cross the plane).
+    Vec3 apex = Vec3::Zero();
+    for (int v : loop) apex += mesh.vertices[v];
+    apex /= static_cast<double>(loop.size());
     Vec3 c = Vec3::Zero();
-    for (int v : loop) c += mesh.vertices[v];
-    c /= static_cast<double>(loop.size());
+    double area = 0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Vec3& p = mesh.vertices[loop[i]];
+      const Vec3& q = mesh.vertices[loop[(i + 1) % loop.size()]];
+      const double a = 0.5 * (p - apex).cross(q - apex).norm();
+      c += a * (apex + p + q) / 3.0;
+      area += a;
+    }
+    c = area > 0 ? Vec3(c / area) : apex;
     const int ci = static_cast<int>(mesh.vertices.size());
     mesh.vertices.push_back(c);
     // The loop runs along its triangles' edges; the cap uses each edge reversed.

@@ -80,8 +80,9 @@ Plane fit_plane(const std::vector<Vec3>& points);
 /// Reverses the orientation of every triangle.
 void reverse_orientation(SurfaceMesh& mesh);
 
-/// Closes every boundary loop with a fan of triangles around the loop centroid (used where a closed
-/// surface is needed for an inside/outside test, never for output geometry). Returns the centroids.
+/// Closes every boundary loop with a fan of triangles around the loop's area centroid (used where a closed
+/// surface is needed for an inside/outside test, never for output geometry). Returns the centroids, in
+/// the order of boundary_loops().
 std::vector<Vec3> cap_boundary_loops(SurfaceMesh& mesh);
 
 }  // namespace orthocast::geometry

@@ -65,7 +65,7 @@ TEST(Clip, PlanesFacingAwayLeaveNothing) {
     clip_tube(tube(), {Vec3(0, 0, 60), Vec3(0, 0, 1)}, {Vec3(0, 0, 40), Vec3(0, 0, -1)});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("nothing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("leave no room"), std::string::npos) << e.what();
   }
 }
 

@@ -31,8 +31,9 @@ TEST(FineClip, SquaresObliqueRawCuts) {
     EXPECT_GT(a.signed_distance(v), -1e-6);
     EXPECT_GT(b.signed_distance(v), -1e-6);
   }
-  // The first cut leans 0.4 rad-ish: the square end must move in by about r * tan(tilt).
-  EXPECT_NEAR(fine.trimmed_mm[0], 15 * 0.4, 2.0);
+  // The first cut has slope 0.4: the square end must move in by at least r * 0.4 past the raw centroid.
+  EXPECT_GT(fine.trimmed_mm[0], 15 * 0.4);
+  EXPECT_LT(fine.trimmed_mm[0], 15 * 0.4 + 1.5);
   EXPECT_GT(fine.centerline.length_mm, 100);
 }
 

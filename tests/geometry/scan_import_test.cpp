@@ -144,7 +144,7 @@ TEST_F(ScanImport, NanCoordinate) {
 
 TEST_F(ScanImport, NonManifoldEdge) {
   SurfaceMesh m = tube();
-  const Triangle t = m.triangles[0];
+  const Triangle t = m.triangles[m.triangles.size() / 2];  // an interior edge: now in three triangles
   m.vertices.push_back(Vec3(0, 0, 75));
   m.triangles.push_back({t[0], t[1], static_cast<int>(m.vertices.size() - 1)});
   write_stl(dir_ / "nm.stl", m);

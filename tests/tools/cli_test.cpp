@@ -20,8 +20,14 @@ struct CliRun {
   std::string err;
 };
 
+// Each test gets its own folder: ctest runs the tests of this file in parallel processes.
+fs::path test_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return fs::path(::testing::TempDir()) / (std::string("cli_") + info->name());
+}
+
 CliRun run(const std::string& args) {
-  const fs::path err = fs::path(::testing::TempDir()) / "cli_stderr.txt";
+  const fs::path err = test_dir() / "stderr.txt";
   const std::string cmd = std::string(ORTHOCAST_CLI) + " " + args + " 2>" + err.string() + " >/dev/null";
   const int status = std::system(cmd.c_str());
   std::ifstream in(err);
@@ -33,7 +39,7 @@ CliRun run(const std::string& args) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "cli_test";
+    dir_ = test_dir();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     config_ = write("config.json", R"({"clip": [{"point": [327.10, 336.81, 32.70], "normal": [0.5226, -0.4599, 0.7179]},
@@ -54,6 +60,7 @@ class Cli : public ::testing::Test {
     while (!line.empty() && (line.front() == '\n')) line.erase(line.begin());
     EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << "one line expected: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << "no output may be written on bad input";
+    fs::remove(dir_ / "stderr.txt");
   }
   fs::path dir_, config_;
 };
