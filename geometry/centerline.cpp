@@ -145,9 +145,8 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   Delaunay dt(samples.begin(), samples.end());
   report(0.35);
 
-  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius. The radius is measured as the
-  // distance to the tube wall rather than taken as the circumradius: near the open ends the empty spheres
-  // bulge out through the opening and their circumradii overstate the inscribed sphere.
+  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius, the circumradius (the empty
+  // Delaunay sphere touches its four surface samples and contains none).
   std::vector<Delaunay::Cell_handle> cells;
   cells.reserve(dt.number_of_finite_cells());
   for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = -1;
@@ -167,7 +166,7 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
                                          c->vertex(3)->point());
     centre[i] = to_vec(cc);
     if (!centre[i].allFinite() || inside(cc) != CGAL::ON_BOUNDED_SIDE) continue;
-    radius[i] = std::sqrt(wall.squared_distance(cc));
+    radius[i] = std::sqrt(CGAL::squared_distance(cc, c->vertex(0)->point()));
     interior[i] = radius[i] > 0;
   }
   int nodes = 0;
