@@ -1,0 +1,46 @@
+// Tetrahedral meshes on plain arrays: linear (4-node) and quadratic (10-node) tetrahedra.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <vector>
+
+namespace orthocast::fem {
+
+using Vec3 = Eigen::Vector3d;
+
+/// A tetrahedral mesh. Lengths in mm.
+/// Node order per element follows CalculiX/Abaqus C3D4 / C3D10: corners 1-4 with positive volume
+/// (det[x2-x1, x3-x1, x4-x1] > 0), then the mid-edge nodes of edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4.
+struct TetMesh {
+  std::vector<Vec3> nodes;        ///< #N positions, mm
+  int nodes_per_element = 10;     ///< 4 (linear) or 10 (quadratic)
+  std::vector<int> connectivity;  ///< #E x nodes_per_element node indices, row-major
+
+  std::size_t element_count() const { return connectivity.size() / nodes_per_element; }
+  const int* element(std::size_t e) const { return connectivity.data() + e * nodes_per_element; }
+};
+
+/// A boundary face of the mesh: its corner nodes (3) and, for quadratic meshes, mid-edge nodes of edges
+/// a-b, b-c, c-a; ordered so that the right-hand normal points out of the solid.
+struct BoundaryFace {
+  std::array<int, 6> nodes{-1, -1, -1, -1, -1, -1};
+  int element = -1;     ///< the element the face belongs to
+  int local_face = -1;  ///< CalculiX face number 1..4 (S1: 1-2-3, S2: 1-4-2, S3: 2-4-3, S4: 3-4-1)
+};
+
+/// Mid-edge mid-points turn a linear mesh into a quadratic one (straight edges: exact for a mesh of a
+/// polyhedral surface). Elements are re-oriented to positive volume.
+TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets);
+
+/// The linear mesh itself (re-oriented to positive volume), for comparisons with linear elements.
+TetMesh make_linear(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets);
+
+/// Faces that belong to exactly one element, outward-oriented.
+std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
+
+/// Sum of element volumes, mm³.
+double mesh_volume(const TetMesh& mesh);
+
+}  // namespace orthocast::fem

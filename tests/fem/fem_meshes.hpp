@@ -1,0 +1,50 @@
+// Structured tetrahedral meshes for the FEM tests: a grid of hexahedra, each split into six tetrahedra
+// along its main diagonal (conforming across neighbours), mapped through any function of (i, j, k).
+#pragma once
+
+#include "fem/tet_mesh.hpp"
+
+#include <array>
+#include <functional>
+#include <random>
+#include <vector>
+
+namespace orthocast::test {
+
+struct GridMesh {
+  std::vector<fem::Vec3> nodes;
+  std::vector<std::array<int, 4>> tets;
+  int nx, ny, nz;
+  int node(int i, int j, int k) const { return (k * (ny + 1) + j) * (nx + 1) + i; }
+};
+
+/// Nodes at map(i / nx, j / ny, k / nz) for 0 <= i <= nx, ...
+inline GridMesh grid_mesh(int nx, int ny, int nz, const std::function<fem::Vec3(double, double, double)>& map) {
+  GridMesh g{{}, {}, nx, ny, nz};
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) g.nodes.push_back(map(double(i) / nx, double(j) / ny, double(k) / nz));
+  static constexpr int kTets[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        int c[8];
+        for (int b = 0; b < 8; ++b) c[b] = g.node(i + (b & 1), j + ((b >> 1) & 1), k + ((b >> 2) & 1));
+        for (const auto& t : kTets) g.tets.push_back({c[t[0]], c[t[1]], c[t[2]], c[t[3]]});
+      }
+  return g;
+}
+
+/// A box [0,a]x[0,b]x[0,c]; interior nodes moved randomly by up to `jitter` of a cell (irregular mesh).
+inline GridMesh box_mesh(double a, double b, double c, int nx, int ny, int nz, double jitter = 0.0, unsigned seed = 3) {
+  GridMesh g = grid_mesh(nx, ny, nz, [&](double x, double y, double z) { return fem::Vec3(a * x, b * y, c * z); });
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  for (int k = 1; k < nz; ++k)
+    for (int j = 1; j < ny; ++j)
+      for (int i = 1; i < nx; ++i)
+        g.nodes[g.node(i, j, k)] += fem::Vec3(u(rng) * a / nx, u(rng) * b / ny, u(rng) * c / nz);
+  return g;
+}
+
+}  // namespace orthocast::test
