@@ -6,6 +6,9 @@ add_library(orthocast_fem
   material.cpp
   tet_mesh.cpp
   elasticity.cpp
+  tetgen_mesher.cpp
+  analysis.cpp
+  results_io.cpp
 )
 target_include_directories(orthocast_fem PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(orthocast_fem PUBLIC Eigen3::Eigen PRIVATE ${CHOLMOD_LIBRARY} OpenMP::OpenMP_CXX)
+target_link_libraries(orthocast_fem PUBLIC Eigen3::Eigen PRIVATE ${CHOLMOD_LIBRARY} tet OpenMP::OpenMP_CXX)

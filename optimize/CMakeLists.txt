@@ -4,6 +4,7 @@ add_library(orthocast_optimize
   config.cpp
   config_json.cpp
   design.cpp
+  analysis.cpp
 )
 target_include_directories(orthocast_optimize PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthocast_optimize PUBLIC orthocast_geometry orthocast_fem PRIVATE nlohmann_json::nlohmann_json)

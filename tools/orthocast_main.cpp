@@ -2,6 +2,7 @@
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
 // produce a valid result, 4 internal error.
+#include "optimize/analysis.hpp"
 #include "optimize/config.hpp"
 #include "optimize/design.hpp"
 
@@ -74,6 +75,27 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
   return 0;
 }
 
+int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir, bool export_ccx,
+                        bool quiet) {
+  const orthocast::fem::AnalysisSpec spec = orthocast::optimize::load_analysis_spec(loads);
+  if (!quiet) std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
+  const auto a = orthocast::optimize::analyze_solid_file(solid, spec);
+  orthocast::optimize::write_analysis_outputs(outdir, solid, spec, a, export_ccx);
+  if (!quiet) {
+    const auto& r = a.fea;
+    std::fprintf(stderr,
+                 "mesh: %zu nodes, %zu elements (%s), %zu dofs; loaded area %.1f mm2, applied force %.1f N\n"
+                 "max displacement %.4f mm; max von Mises %.2f MPa (Gauss points), %.2f MPa (nodal); min safety factor "
+                 "%.2f (yield %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu%s\n",
+                 r.mesh.nodes.size(), r.mesh.element_count(), r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4",
+                 r.solution.dofs, r.loaded_area_mm2, r.solution.applied_force.norm(), r.max_displacement_mm,
+                 r.max_von_mises_gauss_mpa, r.max_von_mises_nodal_mpa, r.min_safety_factor, spec.material.yield_mpa,
+                 r.solution.equilibrium_error, r.total_s, outdir.c_str(), outdir.c_str(),
+                 export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,6 +113,15 @@ int main(int argc, char** argv) {
   design->add_flag("--quiet,-q", quiet, "no progress on stderr");
   design->add_flag("--largest-component", largest, "keep only the largest piece of a multi-piece scan");
 
+  std::string solid, loads, analyze_out;
+  bool export_ccx = false;
+  CLI::App* analyze = app.add_subcommand("analyze", "closed solid + load case -> TetGen mesh, linear-elastic FEA (fea.json, fea.vtu)");
+  analyze->add_option("solid", solid, "closed solid: STL, OBJ or PLY (e.g. a cast's fea_model.stl)")->required();
+  analyze->add_option("--loads,-l", loads, "load-case JSON (README: selectors, pressure, material, mesh)")->required();
+  analyze->add_option("-o,--output", analyze_out, "output folder (created if missing)")->required();
+  analyze->add_flag("--export-ccx", export_ccx, "also write model.inp, a CalculiX deck of the same analysis");
+  analyze->add_flag("--quiet,-q", quiet, "no progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +129,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*design) return run_design_command(scan, config, outdir, keep_stages, quiet, largest);
+    if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';
     return 2;

@@ -1,0 +1,200 @@
+#include "fem/analysis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace orthocast::fem {
+namespace {
+
+bool picks(const Selector& s, const Vec3& a, const Vec3& b, const Vec3& c) {
+  switch (s.kind) {
+    case Selector::Kind::plane: {
+      const Vec3 n = s.direction.normalized();
+      for (const Vec3* p : {&a, &b, &c})
+        if (std::abs(n.dot(*p - s.point)) > s.tolerance_mm) return false;
+      return true;
+    }
+    case Selector::Kind::cylinder: {
+      const Vec3 axis = s.direction.normalized();
+      for (const Vec3* p : {&a, &b, &c}) {
+        const Vec3 d = *p - s.point;
+        if (std::abs((d - d.dot(axis) * axis).norm() - s.radius_mm) > s.tolerance_mm) return false;
+      }
+      return true;
+    }
+    case Selector::Kind::sphere:
+      return ((a + b + c) / 3.0 - s.point).norm() <= s.radius_mm;
+    case Selector::Kind::box: {
+      const Vec3 m = (a + b + c) / 3.0;
+      return (m.array() >= s.box_min.array()).all() && (m.array() <= s.box_max.array()).all();
+    }
+    default:
+      return false;
+  }
+}
+
+double triangle_area(const std::vector<Vec3>& x, const std::array<int, 3>& t) {
+  return 0.5 * (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).norm();
+}
+
+std::vector<int> select_nonempty(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                                 const Selector& s, const char* role) {
+  std::vector<int> picked = select_triangles(points, triangles, s);
+  if (picked.empty())
+    throw std::invalid_argument(std::string("the ") + role + " selector " + (s.label.empty() ? "" : "'" + s.label + "' ") +
+                                "selects no triangle of the solid; check its position, size and tolerance_mm");
+  return picked;
+}
+
+// Interpolates displacement and von Mises stress at a point (probe), searching the containing element.
+ProbeResult probe(const TetMesh& m, const Material& mat, const ElasticSolution& s, const Vec3& x) {
+  ProbeResult r;
+  r.point = x;
+  double best = -1e300;
+  std::size_t best_e = 0;
+  Vec3 best_xi = Vec3::Zero();
+  for (std::size_t e = 0; e < m.element_count(); ++e) {
+    const int* el = m.element(e);
+    Eigen::Matrix3d J;
+    for (int k = 0; k < 3; ++k) J.col(k) = m.nodes[el[k + 1]] - m.nodes[el[0]];
+    const Vec3 xi = J.inverse() * (x - m.nodes[el[0]]);
+    const double worst = std::min({xi.x(), xi.y(), xi.z(), 1 - xi.sum()});  // >= 0 inside
+    if (worst > best) best = worst, best_e = e, best_xi = xi;
+  }
+  r.inside = best > -1e-6;
+  const int* el = m.element(best_e);
+  const double L[4] = {1 - best_xi.sum(), best_xi.x(), best_xi.y(), best_xi.z()};
+  if (m.nodes_per_element == 4) {
+    for (int a = 0; a < 4; ++a) r.displacement_mm += L[a] * s.displacement.segment<3>(3 * el[a]);
+  } else {
+    static constexpr int kEdge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+    for (int a = 0; a < 4; ++a) r.displacement_mm += L[a] * (2 * L[a] - 1) * s.displacement.segment<3>(3 * el[a]);
+    for (int k = 0; k < 6; ++k)
+      r.displacement_mm += 4 * L[kEdge[k][0]] * L[kEdge[k][1]] * s.displacement.segment<3>(3 * el[4 + k]);
+  }
+  r.von_mises_mpa = von_mises(element_stress(m, best_e, mat, s.displacement, best_xi));
+  return r;
+}
+
+}  // namespace
+
+std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                                  const Selector& s) {
+  std::vector<int> out;
+  if (s.kind == Selector::Kind::triangles) {
+    for (int t : s.triangles) {
+      if (t < 0 || static_cast<std::size_t>(t) >= triangles.size())
+        throw std::invalid_argument("selector " + s.label + " names triangle " + std::to_string(t) + " but the solid has " +
+                                    std::to_string(triangles.size()));
+      out.push_back(t);
+    }
+  } else if (s.kind == Selector::Kind::any) {
+    for (const Selector& sub : s.any) {
+      const auto part = select_triangles(points, triangles, sub);
+      out.insert(out.end(), part.begin(), part.end());
+    }
+  } else {
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      if (picks(s, points[triangles[t][0]], points[triangles[t][1]], points[triangles[t][2]]))
+        out.push_back(static_cast<int>(t));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                               const AnalysisSpec& spec) {
+  const auto t_start = std::chrono::steady_clock::now();
+  validate(spec.material);
+  if (spec.element_nodes != 4 && spec.element_nodes != 10)
+    throw std::invalid_argument("element order must be quadratic (10 nodes) or linear (4 nodes)");
+  if (spec.fixed.empty() && spec.roller.empty())
+    throw std::invalid_argument("too few constraints: the load case has no \"fixed\" or \"roller\" selector");
+
+  // Select on the input surface first: a selector that misses fails before the expensive meshing.
+  std::vector<std::vector<int>> fixed_sel, roller_sel, pressure_sel;
+  for (const Selector& s : spec.fixed) fixed_sel.push_back(select_nonempty(points, triangles, s, "fixed"));
+  for (const Selector& s : spec.roller) roller_sel.push_back(select_nonempty(points, triangles, s, "roller"));
+  for (const PressureLoad& p : spec.pressure)
+    pressure_sel.push_back(select_nonempty(points, triangles, p.faces, "pressure"));
+
+  AnalysisResult r;
+  r.meshing = tetrahedralize(points, triangles, spec.mesh);
+  if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
+  r.mesh_s = r.meshing.seconds;
+  r.mesh = spec.element_nodes == 10 ? make_quadratic(r.meshing.nodes, r.meshing.tets)
+                                    : make_linear(r.meshing.nodes, r.meshing.tets);
+  r.meshing.nodes = {};
+  r.meshing.tets = {};
+  r.surface = boundary_faces(r.mesh);
+
+  // Map each input triangle to the boundary face of the tet mesh on it (TetGen -Y keeps the triangles).
+  std::map<std::array<int, 3>, int> face_of_corners;
+  for (std::size_t f = 0; f < r.surface.size(); ++f) {
+    std::array<int, 3> key{r.surface[f].nodes[0], r.surface[f].nodes[1], r.surface[f].nodes[2]};
+    std::sort(key.begin(), key.end());
+    face_of_corners.emplace(key, static_cast<int>(f));
+  }
+  std::vector<int> face_of_triangle(triangles.size(), -1);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    std::array<int, 3> key = triangles[t];
+    std::sort(key.begin(), key.end());
+    auto it = face_of_corners.find(key);
+    if (it != face_of_corners.end()) face_of_triangle[t] = it->second;
+  }
+  auto face = [&](int t) -> const BoundaryFace& {
+    if (face_of_triangle[t] < 0)
+      throw std::runtime_error("TetGen did not keep surface triangle " + std::to_string(t) +
+                               " (the -Y switch failed); remesh the surface");
+    return r.surface[face_of_triangle[t]];
+  };
+
+  LoadCase lc;
+  const int corner_and_mid = spec.element_nodes == 10 ? 6 : 3;
+  std::vector<char> fixed_node(r.mesh.nodes.size(), 0);
+  for (const auto& sel : fixed_sel)
+    for (int t : sel) {
+      for (int k = 0; k < corner_and_mid; ++k) fixed_node[face(t).nodes[k]] = 1;
+      r.fixed_area_mm2 += triangle_area(points, triangles[t]);
+    }
+  for (std::size_t v = 0; v < fixed_node.size(); ++v)
+    if (fixed_node[v]) lc.fixed_nodes.push_back(static_cast<int>(v));
+  std::map<int, Vec3> roller_normal;
+  for (const auto& sel : roller_sel)
+    for (int t : sel) {
+      const Vec3 n = (points[triangles[t][1]] - points[triangles[t][0]]).cross(points[triangles[t][2]] - points[triangles[t][0]]);
+      for (int k = 0; k < corner_and_mid; ++k) roller_normal[face(t).nodes[k]] += n;
+    }
+  for (const auto& [v, n] : roller_normal)
+    if (!fixed_node[v]) lc.roller_nodes.push_back({v, n.normalized()});
+  for (std::size_t i = 0; i < pressure_sel.size(); ++i)
+    for (int t : pressure_sel[i]) {
+      lc.pressure.push_back({face(t), spec.pressure[i].mpa});
+      r.loaded_area_mm2 += triangle_area(points, triangles[t]);
+    }
+
+  r.solution = solve_elasticity(r.mesh, spec.material, lc);
+  r.load = std::move(lc);
+  const ElasticSolution& s = r.solution;
+  for (std::size_t v = 0; v < r.mesh.nodes.size(); ++v) {
+    const double d = s.displacement.segment<3>(3 * v).norm();
+    if (d > r.max_displacement_mm) r.max_displacement_mm = d, r.max_displacement_at = r.mesh.nodes[v];
+    if (s.von_mises_nodal[v] > r.max_von_mises_nodal_mpa)
+      r.max_von_mises_nodal_mpa = s.von_mises_nodal[v], r.max_von_mises_nodal_at = r.mesh.nodes[v];
+  }
+  for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q)
+    if (s.von_mises_gauss[q] > r.max_von_mises_gauss_mpa)
+      r.max_von_mises_gauss_mpa = s.von_mises_gauss[q], r.max_von_mises_gauss_at = s.gauss_points[q];
+  r.min_safety_factor = r.max_von_mises_gauss_mpa > 0 ? spec.material.yield_mpa / r.max_von_mises_gauss_mpa
+                                                      : std::numeric_limits<double>::infinity();
+  for (const Vec3& p : spec.probes) r.probes.push_back(probe(r.mesh, spec.material, s, p));
+  r.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return r;
+}
+
+}  // namespace orthocast::fem

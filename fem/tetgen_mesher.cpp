@@ -1,0 +1,187 @@
+#include "fem/tetgen_mesher.hpp"
+
+#define TETLIBRARY
+#include <tetgen.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <map>
+#include <sstream>
+
+namespace orthocast::fem {
+namespace {
+
+// Child -> parent protocol over a pipe: int32 status, then counts and arrays.
+bool write_all(int fd, const void* data, std::size_t bytes) {
+  const char* p = static_cast<const char*>(data);
+  while (bytes) {
+    const ssize_t n = ::write(fd, p, bytes);
+    if (n <= 0) return false;
+    p += n;
+    bytes -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+bool read_all(int fd, void* data, std::size_t bytes) {
+  char* p = static_cast<char*>(data);
+  while (bytes) {
+    const ssize_t n = ::read(fd, p, bytes);
+    if (n <= 0) return false;
+    p += n;
+    bytes -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+[[noreturn]] void run_child(int fd, const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                            const std::string& switches) {
+  tetgenio in, out;
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(points.size());
+  in.pointlist = new REAL[3 * points.size()];
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = points[i][k];
+  in.numberoffacets = static_cast<int>(triangles.size());
+  in.facetlist = new tetgenio::facet[triangles.size()];
+  in.facetmarkerlist = new int[triangles.size()];
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    tetgenio::facet& facet = in.facetlist[f];
+    tetgenio::init(&facet);
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&facet.polygonlist[0]);
+    facet.polygonlist[0].numberofvertices = 3;
+    facet.polygonlist[0].vertexlist = new int[3]{triangles[f][0], triangles[f][1], triangles[f][2]};
+    in.facetmarkerlist[f] = static_cast<int>(f) + 1;  // 0 means "no marker" to TetGen
+  }
+  std::int32_t status = 0;
+  try {
+    std::vector<char> sw(switches.begin(), switches.end());
+    sw.push_back('\0');
+    tetrahedralize(sw.data(), &in, &out);
+  } catch (int code) {
+    status = code == 0 ? 99 : code;
+  } catch (...) {
+    status = 98;
+  }
+  write_all(fd, &status, 4);
+  if (status == 0) {
+    const std::int32_t np = out.numberofpoints, nt = out.numberoftetrahedra, nf = out.numberoftrifaces;
+    write_all(fd, &np, 4);
+    write_all(fd, out.pointlist, sizeof(REAL) * 3 * np);
+    write_all(fd, &nt, 4);
+    for (int t = 0; t < nt; ++t) write_all(fd, out.tetrahedronlist + t * out.numberofcorners, 4 * sizeof(int));
+    write_all(fd, &nf, 4);
+    write_all(fd, out.trifacelist, sizeof(int) * 3 * nf);
+    write_all(fd, out.trifacemarkerlist, sizeof(int) * nf);
+  }
+  ::close(fd);
+  ::_exit(0);
+}
+
+std::string describe_code(int code) {
+  switch (code) {
+    case 1: return "out of memory";
+    case 2: return "internal error";
+    case 3: return "the surface self-intersects";
+    case 4: return "a very small input feature (sliver or near-duplicate point)";
+    case 5: return "two very close input facets";
+    case 10: return "an input error";
+    default: return "error code " + std::to_string(code);
+  }
+}
+
+}  // namespace
+
+TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                            const TetgenParams& params) {
+  TetgenResult result;
+  if (!(params.max_edge_mm > 0) || !(params.radius_edge >= 1.0)) {
+    result.message = "mesh.max_edge_mm must be > 0 and the radius-edge bound >= 1";
+    return result;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  // Volume of a regular tetrahedron of edge e: e^3 / (6 sqrt 2).
+  const double max_volume = std::pow(params.max_edge_mm, 3) / (6.0 * std::sqrt(2.0));
+  std::ostringstream sw;
+  sw << "pq" << params.radius_edge << "a" << max_volume << (params.keep_surface ? "Y" : "") << "Q";
+  result.switches = sw.str();
+
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    result.message = "cannot create a pipe for the TetGen process";
+    return result;
+  }
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    result.message = "cannot start the TetGen process";
+    return result;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    run_child(fds[1], points, triangles, result.switches);
+  }
+  ::close(fds[1]);
+  std::int32_t status = -1;
+  bool ok = read_all(fds[0], &status, 4);
+  if (ok && status == 0) {
+    std::int32_t np = 0, nt = 0, nf = 0;
+    std::vector<double> xyz;
+    ok = read_all(fds[0], &np, 4);
+    if (ok) {
+      xyz.resize(3 * static_cast<std::size_t>(np));
+      ok = read_all(fds[0], xyz.data(), sizeof(double) * xyz.size());
+    }
+    ok = ok && read_all(fds[0], &nt, 4);
+    if (ok) {
+      result.tets.resize(nt);
+      ok = read_all(fds[0], result.tets.data(), sizeof(int) * 4 * nt);
+    }
+    ok = ok && read_all(fds[0], &nf, 4);
+    if (ok) {
+      result.surface.resize(nf);
+      result.surface_source.resize(nf);
+      ok = read_all(fds[0], result.surface.data(), sizeof(int) * 3 * nf) &&
+           read_all(fds[0], result.surface_source.data(), sizeof(int) * nf);
+    }
+    if (ok) {
+      result.nodes.resize(np);
+      for (int i = 0; i < np; ++i) result.nodes[i] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      for (int& s : result.surface_source) s -= 1;  // markers were index + 1
+    }
+  }
+  ::close(fds[0]);
+  int wstatus = 0;
+  ::waitpid(pid, &wstatus, 0);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (WIFSIGNALED(wstatus)) {
+    result.status = TetgenStatus::crashed;
+    result.message = std::string("TetGen aborted (") + strsignal(WTERMSIG(wstatus)) +
+                     "): the surface probably has slivers or self-intersections; remesh and check it first";
+    return result;
+  }
+  if (!ok || status != 0) {
+    result.status = TetgenStatus::failed;
+    result.message = "TetGen failed: " + (ok ? describe_code(status) : std::string("no output")) +
+                     "; check that the surface is closed and free of self-intersections";
+    return result;
+  }
+  if (result.tets.empty()) {
+    result.status = TetgenStatus::failed;
+    result.message = "TetGen produced no tetrahedra; the surface may not enclose a volume";
+    return result;
+  }
+  result.status = TetgenStatus::ok;
+  return result;
+}
+
+}  // namespace orthocast::fem

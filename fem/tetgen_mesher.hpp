@@ -1,0 +1,38 @@
+// TetGen wrapper: a closed triangle surface in, a quality tetrahedral mesh that keeps that surface out.
+#pragma once
+
+#include "fem/tet_mesh.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace orthocast::fem {
+
+struct TetgenParams {
+  double max_edge_mm = 1.5;     ///< target edge length: the volume bound is that of a regular tet of this edge
+  double radius_edge = 1.414;   ///< TetGen -q quality bound (radius-edge ratio)
+  bool keep_surface = true;     ///< -Y: no Steiner points on the surface, so surface triangles stay exact
+};
+
+enum class TetgenStatus { ok, failed, crashed };
+
+struct TetgenResult {
+  TetgenStatus status = TetgenStatus::failed;
+  std::string message;                       ///< why it failed, one line
+  std::vector<Vec3> nodes;                   ///< the input points first (same indices), then Steiner points
+  std::vector<std::array<int, 4>> tets;
+  std::vector<std::array<int, 3>> surface;   ///< boundary triangles as TetGen returns them
+  std::vector<int> surface_source;           ///< index of the input triangle each boundary triangle lies on
+  std::string switches;                      ///< the TetGen command line used
+  double seconds = 0;
+};
+
+/// Tetrahedralizes the closed surface (points, triangles). TetGen runs in a child process: Debian's
+/// TetGen keeps its asserts and can abort on a surface with slivers or self-intersections; the child's
+/// death is reported as status `crashed`, never taking the caller down.
+/// @pre the surface is closed, manifold and free of self-intersections (check it first).
+TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                            const TetgenParams& params);
+
+}  // namespace orthocast::fem
