@@ -164,14 +164,27 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     }
   for (std::size_t v = 0; v < fixed_node.size(); ++v)
     if (fixed_node[v]) lc.fixed_nodes.push_back(static_cast<int>(v));
-  std::map<int, Vec3> roller_normal;
+  // Roller normals per node, clustered: a node on an edge where two roller planes meet gets one
+  // constraint per plane, not one along their mean.
+  std::map<int, std::vector<Vec3>> roller_normals;
   for (const auto& sel : roller_sel)
     for (int t : sel) {
-      const Vec3 n = (points[triangles[t][1]] - points[triangles[t][0]]).cross(points[triangles[t][2]] - points[triangles[t][0]]);
-      for (int k = 0; k < corner_and_mid; ++k) roller_normal[face(t).nodes[k]] += n;
+      const Vec3 n = (points[triangles[t][1]] - points[triangles[t][0]])
+                         .cross(points[triangles[t][2]] - points[triangles[t][0]])
+                         .normalized();
+      for (int k = 0; k < corner_and_mid; ++k) {
+        std::vector<Vec3>& clusters = roller_normals[face(t).nodes[k]];
+        auto same = std::find_if(clusters.begin(), clusters.end(),
+                                 [&](const Vec3& c) { return std::abs(c.normalized().dot(n)) > 0.985; });  // < 10 deg
+        if (same == clusters.end())
+          clusters.push_back(n);
+        else
+          *same += (same->dot(n) < 0 ? -n : n);
+      }
     }
-  for (const auto& [v, n] : roller_normal)
-    if (!fixed_node[v]) lc.roller_nodes.push_back({v, n.normalized()});
+  for (const auto& [v, clusters] : roller_normals)
+    if (!fixed_node[v])
+      for (const Vec3& n : clusters) lc.roller_nodes.push_back({v, n.normalized()});
   for (std::size_t i = 0; i < pressure_sel.size(); ++i)
     for (int t : pressure_sel[i]) {
       lc.pressure.push_back({face(t), spec.pressure[i].mpa});

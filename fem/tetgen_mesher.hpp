@@ -10,7 +10,10 @@
 namespace orthocast::fem {
 
 struct TetgenParams {
-  double max_edge_mm = 1.5;     ///< target edge length: the volume bound is that of a regular tet of this edge
+  /// Target edge length: the volume bound is that of a regular tet of this edge. With keep_surface (-Y)
+  /// TetGen adds no surface points, so the surface triangles' size bounds the tets near the surface: a
+  /// surface much coarser than max_edge_mm stays coarse (remesh the surface to refine the mesh).
+  double max_edge_mm = 1.5;
   double radius_edge = 1.414;   ///< TetGen -q quality bound (radius-edge ratio)
   bool keep_surface = true;     ///< -Y: no Steiner points on the surface, so surface triangles stay exact
 };

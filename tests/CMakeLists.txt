@@ -31,7 +31,7 @@ orthocast_test(tools_tests tools/cli_test.cpp)
 add_dependencies(tools_tests orthocast)
 
 # fem/ is tested alone: no geometry, no CGAL.
-add_executable(fem_tests fem/elasticity_test.cpp)
+add_executable(fem_tests fem/elasticity_test.cpp fem/analysis_test.cpp)
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,8 @@
 // The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
 // output files; good input writes cast.stl and design.json.
+#include "geometry/mesh_io.hpp"
+#include "test_meshes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -106,6 +109,46 @@ TEST_F(Cli, DesignsTheCoarseForearm) {
   EXPECT_TRUE(fs::exists(out / "design.json"));
   EXPECT_NE(r.err.find("[7/7] solid"), std::string::npos) << r.err;
   for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string()[0], '.') << "temp file left";
+}
+
+TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
+  orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
+  const std::string fixed = R"({"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}})";
+  const fs::path good = write("good.json", R"({"fixed": [)" + fixed + R"(], "pressure": [{"mpa": 1.0, "faces":
+      {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}], "mesh": {"max_edge_mm": 2}})");
+  const fs::path out = dir_ / "fea";
+  CliRun r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + good.string() + " -o " + out.string() +
+                 " --export-ccx");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"fea.json", "fea.vtu", "model.inp"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream json(out / "fea.json");
+  const std::string text((std::istreambuf_iterator<char>(json)), {});
+  for (const char* key : {"max_von_mises_gauss_mpa", "min_safety_factor", "equilibrium_error", "loaded_area_mm2"})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+
+  struct Bad {
+    std::string json, fragment;
+  };
+  const std::vector<Bad> bad = {
+      {R"({"pressure": []})", "at least one \"fixed\""},
+      {R"({"fixed": [{"sphere": {"center": [99, 99, 99], "radius_mm": 1}}]})", "selects no triangle"},
+      {R"({"fixed": [)" + fixed + R"(], "mesh": {"max_edge": 2}})", "unknown key 'mesh.max_edge'"},
+      {R"({"fixed": [{"cone": {}}]})", "must be one of"},
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    const fs::path loads = write("bad" + std::to_string(i) + ".json", bad[i].json);
+    const fs::path o = dir_ / ("bad_out" + std::to_string(i));
+    const CliRun b = run("analyze " + (dir_ / "block.stl").string() + " --loads " + loads.string() + " -o " + o.string());
+    EXPECT_EQ(b.exit_code, 2) << bad[i].json << ": " << b.err;
+    EXPECT_NE(b.err.find(bad[i].fragment), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(o));
+  }
+  // An open surface is not a solid.
+  orthocast::geometry::write_stl(dir_ / "tube.stl", orthocast::test::open_cylinder(5, 20, 12, 4));
+  const CliRun open = run("analyze " + (dir_ / "tube.stl").string() + " --loads " + good.string() + " -o " +
+                          (dir_ / "open_out").string());
+  EXPECT_EQ(open.exit_code, 2) << open.err;
+  EXPECT_NE(open.err.find("not a closed solid"), std::string::npos) << open.err;
 }
 
 TEST_F(Cli, UsageErrorWithoutArguments) { EXPECT_NE(run("").exit_code, 0); }
