@@ -11,6 +11,8 @@ add_library(orthocast_geometry
   remesh.cpp
   solid.cpp
   mesh_checks.cpp
+  level_set_cut.cpp
+  surface_pattern.cpp
 )
 target_include_directories(orthocast_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthocast_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)

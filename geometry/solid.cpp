@@ -5,7 +5,6 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Polygon_mesh_processing/extrude.h>
 
 #include <cmath>
 #include <limits>
@@ -18,23 +17,18 @@ using AabbPrimitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
 using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
 
 // Offsets positions in `steps` equal steps along recomputed normals (eq. 3 applied repeatedly).
-std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing) {
+// rim_axis[v] is the normal of the flat rim plane vertex v lies on (zero if none); boundary[v] marks every
+// boundary vertex (kept out of the smoothing, which would pull open edges inwards).
+std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing,
+                                   const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary) {
   SurfaceMesh shell = surface;
   const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
-  // Rim vertices offset within their loop's plane, so the stitched end faces are planar.
-  std::vector<Vec3> rim_axis(surface.vertices.size(), Vec3::Zero());
-  std::vector<char> on_rim(surface.vertices.size(), 0);
-  for (const std::vector<int>& loop : boundary_loops(surface)) {
-    std::vector<Vec3> pts;
-    for (int v : loop) pts.push_back(surface.vertices[v]);
-    const Vec3 axis = fit_plane(pts).normal;
-    for (int v : loop) rim_axis[v] = axis, on_rim[v] = 1;
-  }
+  const std::vector<char>& on_rim = boundary;
   const double h = thickness / steps;
   for (int s = 0; s < steps; ++s) {
     std::vector<Vec3> n = vertex_normals(shell);
     for (std::size_t v = 0; v < n.size(); ++v)
-      if (on_rim[v]) {
+      if (rim_axis[v].squaredNorm() > 0) {
         n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];
         if (n[v].norm() > 0) n[v].normalize();
       }
@@ -60,26 +54,65 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
 
 }  // namespace
 
-CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params) {
+CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims_in) {
   if (!(params.thickness_mm > 0) || !std::isfinite(params.thickness_mm))
     throw std::invalid_argument("solid.thickness_mm must be > 0");
   if (!(params.step_mm > 0) || !std::isfinite(params.step_mm)) throw std::invalid_argument("solid.step_mm must be > 0");
   if (params.smoothing_iterations < 0) throw std::invalid_argument("solid.smoothing_iterations must be >= 0");
 
   CastSolid result;
-  result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
-  const std::vector<Vec3> outer = offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations);
+  const std::vector<std::vector<int>> loops = boundary_loops(surface);
+  std::vector<Plane> flat_rims = flat_rims_in;
+  if (flat_rims.empty())
+    for (std::size_t l = 0; l < loops.size() && l < 2; ++l) {
+      std::vector<Vec3> pts;
+      for (int v : loops[l]) pts.push_back(surface.vertices[v]);
+      flat_rims.push_back(fit_plane(pts));
+    }
+  const double tol = 1e-6 * std::max(1.0, bounding_box(surface).extent().maxCoeff());
+  std::vector<Vec3> rim_axis(surface.vertices.size(), Vec3::Zero());
+  std::vector<char> boundary(surface.vertices.size(), 0);
+  result.loop_is_rim.assign(loops.size(), false);
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    for (int v : loops[l]) {
+      boundary[v] = 1;
+      for (const Plane& p : flat_rims)
+        if (std::abs(p.signed_distance(surface.vertices[v])) < tol) {
+          rim_axis[v] = p.normal.normalized();
+          result.loop_is_rim[l] = true;
+        }
+    }
 
-  // Stitch: the inner shell is the surface itself, the outer shell the offset copy, and extrude_mesh
-  // joins every boundary loop of the two with a band of quads split into triangles.
+  result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
+  const std::vector<Vec3> outer =
+      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary);
+
+  // Stitch: inner shell = the surface reversed (its normals then point out of the solid, into the limb),
+  // outer shell = the offset copy, and one wall quad per boundary edge a -> b: (a, b, b', a').
+  const int n = static_cast<int>(surface.vertices.size());
+  SurfaceMesh& solid = result.mesh;
+  solid.vertices = surface.vertices;
+  solid.vertices.insert(solid.vertices.end(), outer.begin(), outer.end());
+  for (const Triangle& t : surface.triangles) {
+    solid.triangles.push_back({t[0], t[2], t[1]});
+    result.face_kind.push_back(SolidFace::inner);
+  }
+  for (const Triangle& t : surface.triangles) {
+    solid.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+    result.face_kind.push_back(SolidFace::outer);
+  }
+  result.wall_loop.assign(solid.triangles.size(), -1);
+  for (std::size_t l = 0; l < loops.size(); ++l)
+    for (std::size_t i = 0; i < loops[l].size(); ++i) {
+      const int a = loops[l][i], b = loops[l][(i + 1) % loops[l].size()];
+      solid.triangles.push_back({a, b, b + n});
+      solid.triangles.push_back({a, b + n, a + n});
+      for (int k = 0; k < 2; ++k) {
+        result.face_kind.push_back(SolidFace::wall);
+        result.wall_loop.push_back(static_cast<int>(l));
+      }
+    }
   const CgalMesh inner = to_cgal(surface);
-  CgalMesh solid;
-  auto solid_points = get(CGAL::vertex_point, solid);
-  CGAL::Polygon_mesh_processing::extrude_mesh(
-      inner, solid, [&](CgalMesh::Vertex_index, CgalMesh::Vertex_index) {},
-      [&](CgalMesh::Vertex_index vin, CgalMesh::Vertex_index vout) { put(solid_points, vout, to_point(outer[vin.idx()])); });
-  result.mesh = from_cgal(solid);
-  if (signed_volume(result.mesh) < 0) reverse_orientation(result.mesh);
 
   // Achieved thickness: distance of each outer vertex to the inner shell.
   AabbTree tree(faces(inner).first, faces(inner).second, inner);

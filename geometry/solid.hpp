@@ -13,8 +13,14 @@ struct SolidParams {
   int smoothing_iterations = 3;  ///< tangential smoothing passes after each step (keeps concave regions unfolded)
 };
 
+/// Which part of the solid a triangle belongs to.
+enum class SolidFace : int { inner = 0, outer = 1, wall = 2 };
+
 struct CastSolid {
-  SurfaceMesh mesh;  ///< closed, outward-oriented solid: inner shell (reversed), outer shell, end rims
+  SurfaceMesh mesh;  ///< closed, outward-oriented solid: inner shell (reversed), outer shell, walls
+  std::vector<SolidFace> face_kind;  ///< per triangle of `mesh`
+  std::vector<int> wall_loop;        ///< per triangle: the surface boundary loop a wall face closes, else -1
+  std::vector<bool> loop_is_rim;     ///< per boundary loop: lies on one of the flat rim planes
   SolidReport report;
   int steps = 0;                 ///< offset steps taken
   double thickness_min_mm = 0;   ///< distance from outer-shell vertices to the inner shell
@@ -24,11 +30,14 @@ struct CastSolid {
 
 /// Offsets `surface` (outward-oriented open tube: skin side) along its vertex normals,
 /// p' = p + t n (eq. 3), in ceil(thickness/step) equal steps with normals recomputed and tangential
-/// smoothing in between; rim vertices move within their rim's best-fit plane, so the end faces are flat
-/// annuli. The shells are stitched along every boundary loop (CGAL PMP::extrude_mesh).
+/// smoothing in between. Boundary vertices on one of `flat_rims` move within that plane, so the end faces
+/// are flat annuli; other boundary vertices (hole and gap edges) move along the surface normal, so hole
+/// and gap walls are square to the skin. Every boundary loop is stitched with a wall of quads (each loop
+/// pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
+/// @param flat_rims planes of the flat end rims; empty = the best-fit planes of the two longest loops.
 /// @pre surface is an oriented 2-manifold with boundary, normals pointing out of the limb.
 /// @throws std::invalid_argument for thickness <= 0 or step <= 0; the returned report says whether the
 ///         solid is closed and free of self-intersections (the caller decides whether that is fatal).
-CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params);
+CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims = {});
 
 }  // namespace orthocast::geometry

@@ -1,0 +1,321 @@
+#include "geometry/surface_pattern.hpp"
+
+#include "geometry/cgal_types.hpp"
+#include "geometry/level_set_cut.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_slicer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+
+namespace orthocast::geometry {
+namespace {
+
+using AabbPrimitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
+using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
+using Slicer = CGAL::Polygon_mesh_slicer<CgalMesh, Kernel>;
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+// Arc-length parametrisation of the centerline.
+struct ArcTable {
+  explicit ArcTable(const Centerline& c) : c(c), s(c.points.size(), 0.0) {
+    for (std::size_t i = 1; i < s.size(); ++i) s[i] = s[i - 1] + (c.points[i] - c.points[i - 1]).norm();
+  }
+  Vec3 at(double x) const {
+    x = std::clamp(x, 0.0, s.back());
+    const std::size_t i = std::min<std::size_t>(s.size() - 2, std::upper_bound(s.begin(), s.end(), x) - s.begin() - 1);
+    const double len = s[i + 1] - s[i];
+    return c.points[i] + (len > 0 ? (x - s[i]) / len : 0.0) * (c.points[i + 1] - c.points[i]);
+  }
+  const Centerline& c;
+  std::vector<double> s;
+};
+
+// First hit of the ray origin + t d (t > 0, d in the loop's plane) with the closed polyline; falls back
+// to the loop point nearest the ray when the ray misses (a loop that does not surround the origin).
+Vec3 ray_hit(const std::vector<Vec3>& loop, const Vec3& origin, const Vec3& d, const Vec3& normal) {
+  const Vec3 e = normal.cross(d).normalized();  // in-plane, perpendicular to d
+  double best_t = std::numeric_limits<double>::infinity();
+  Vec3 best = loop.front();
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec3& p = loop[i];
+    const Vec3& q = loop[(i + 1) % loop.size()];
+    const double hp = e.dot(p - origin), hq = e.dot(q - origin);  // signed offsets from the ray's line
+    if ((hp > 0) == (hq > 0) || hp == hq) continue;
+    const double u = hp / (hp - hq);
+    const Vec3 x = p + u * (q - p);
+    const double t = d.dot(x - origin);
+    if (t > 0 && t < best_t) best_t = t, best = x;
+  }
+  if (std::isfinite(best_t)) return best;
+  double best_dist = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : loop) {
+    const double t = std::max(0.0, d.dot(p - origin));
+    const double dist = (p - (origin + t * d)).norm();
+    if (dist < best_dist) best_dist = dist, best = p;
+  }
+  return best;
+}
+
+double distance_to_polyline(const Vec3& x, const std::vector<Vec3>& line) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Vec3 d = line[i + 1] - line[i];
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((x - line[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (x - line[i] - u * d).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
+int nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
+  int best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    const double d = (m.vertices[v] - p).squaredNorm();
+    if (d < best_d) best_d = d, best = static_cast<int>(v);
+  }
+  return best;
+}
+
+// Dijkstra on the mesh graph (edge length weights): the vertex path from a to b.
+std::vector<int> graph_geodesic(const SurfaceMesh& m, const std::vector<std::vector<int>>& adj, int a, int b) {
+  std::vector<double> dist(m.vertices.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> prev(m.vertices.size(), -1);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  dist[a] = 0;
+  queue.push({0, a});
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (v == b) break;
+    if (d > dist[v]) continue;
+    for (int w : adj[v]) {
+      const double nd = d + (m.vertices[v] - m.vertices[w]).norm();
+      if (nd < dist[w]) dist[w] = nd, prev[w] = v, queue.push({nd, w});
+    }
+  }
+  std::vector<int> path;
+  for (int v = b; v >= 0; v = prev[v]) {
+    path.push_back(v);
+    if (v == a) break;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace
+
+HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params) {
+  const VentilationParams& vp = params.ventilation;
+  if (vp.holes_per_row < 2) throw std::invalid_argument("ventilation.holes_per_row must be at least 2 (eq. 2 divides by m - 1)");
+  if (!(vp.blank_angle_deg >= 0 && vp.blank_angle_deg < 180))
+    throw std::invalid_argument("ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
+  if (!(vp.hole_diameter_mm > 0)) throw std::invalid_argument("ventilation.hole_diameter_mm must be > 0");
+  if (!(vp.row_spacing_mm > 0)) throw std::invalid_argument("ventilation.row_spacing_mm must be > 0");
+  if (vp.row_spacing_mm < vp.hole_diameter_mm + vp.min_ligament_mm)
+    throw std::invalid_argument("ventilation: rows " + num(vp.row_spacing_mm) + " mm apart leave no ligament between " +
+                                num(vp.hole_diameter_mm) + " mm holes (need row_spacing_mm >= hole_diameter_mm + " +
+                                "min_ligament_mm = " + num(vp.hole_diameter_mm + vp.min_ligament_mm) + " mm)");
+  if (centerline.points.size() < 2) throw std::invalid_argument("the surface pattern needs a centerline");
+
+  const CgalMesh mesh = to_cgal(surface);
+  AabbTree tree(faces(mesh).first, faces(mesh).second, mesh);
+  tree.accelerate_distance_queries();
+  const double marker_distance = std::sqrt(tree.squared_distance(to_point(params.marker)));
+  if (marker_distance > 10.0)
+    throw std::invalid_argument("the marker lies " + num(marker_distance) + " mm off the cast surface; place it on the "
+                                "limb where the opening gap should run (within 10 mm of the skin)");
+
+  HoleLayout layout;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& t : centerline.tangents()) mean += t;
+  layout.axis = mean.normalized();
+  layout.beta_deg = (360.0 - 2.0 * vp.blank_angle_deg) / (vp.holes_per_row - 1);  // eq. (2)
+  layout.marker_foot = centerline.closest_point(params.marker);
+
+  const ArcTable arc(centerline);
+  const double total = arc.s.back();
+  layout.effective_length_mm = total - params.margin_mm[0] - params.margin_mm[1];
+  if (layout.effective_length_mm < 0)
+    throw std::invalid_argument("the margins (" + num(params.margin_mm[0]) + " + " + num(params.margin_mm[1]) +
+                                " mm) are longer than the centerline (" + num(total) + " mm); reduce margin_mm");
+  const int rows = static_cast<int>(std::floor(layout.effective_length_mm / vp.row_spacing_mm + 1e-9)) + 1;
+  const double first = params.margin_mm[0] + 0.5 * (layout.effective_length_mm - (rows - 1) * vp.row_spacing_mm);
+
+  Slicer slicer(mesh);
+  const Vec3 reference_raw = params.marker - layout.marker_foot;
+  for (int k = 0; k < rows; ++k) {
+    HoleRow row;
+    row.arc_mm = first + k * vp.row_spacing_mm;
+    const Vec3 c = arc.at(row.arc_mm);
+    row.plane = {c, layout.axis};
+    std::vector<std::vector<Point3>> polylines;
+    slicer(Kernel::Plane_3(to_point(c), Vector3(layout.axis.x(), layout.axis.y(), layout.axis.z())),
+           std::back_inserter(polylines));
+    // The loop that surrounds C_ai: the one with the most points near it (a tube gives exactly one).
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& pl : polylines) {
+      if (pl.size() < 3) continue;
+      Vec3 centroid = Vec3::Zero();
+      for (const Point3& p : pl) centroid += to_vec(p);
+      centroid /= static_cast<double>(pl.size());
+      const double d = (centroid - c).norm();
+      if (d < best) {
+        best = d;
+        row.loop.clear();
+        for (const Point3& p : pl) row.loop.push_back(to_vec(p));
+        if (row.loop.size() > 1 && (row.loop.front() - row.loop.back()).norm() < 1e-12) row.loop.pop_back();
+      }
+    }
+    if (row.loop.empty()) continue;  // a plane that misses the surface (cannot happen inside the margins)
+    // Reference direction: C_u -> marker, carried to C_ai (parallel), in the cutting plane.
+    Vec3 ref = reference_raw - reference_raw.dot(layout.axis) * layout.axis;
+    if (ref.norm() < 1e-9)
+      throw std::invalid_argument("the marker lies on the centerline; place it on the limb's surface");
+    ref.normalize();
+    row.alpha = ray_hit(row.loop, c, ref, layout.axis);
+    const Vec3 side = layout.axis.cross(ref);
+    for (int j = 0; j < vp.holes_per_row; ++j) {
+      const double phi = vp.blank_angle_deg + j * layout.beta_deg;  // from θ to 360 - θ
+      const Vec3 d = std::cos(phi * kDeg) * ref + std::sin(phi * kDeg) * side;
+      row.hole_centres.push_back(ray_hit(row.loop, c, d, layout.axis));
+      row.hole_angles_deg.push_back(phi);
+    }
+    // Neighbouring holes of a row must leave a ligament.
+    for (std::size_t j = 0; j + 1 < row.hole_centres.size(); ++j) {
+      const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
+      if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
+        throw std::invalid_argument("ventilation: " + std::to_string(vp.holes_per_row) + " holes of " +
+                                    num(vp.hole_diameter_mm) + " mm per row are only " + num(gap) +
+                                    " mm apart on the narrowest loop, which leaves no " + num(vp.min_ligament_mm) +
+                                    " mm ligament; use fewer or smaller holes");
+    }
+    layout.rows.push_back(std::move(row));
+  }
+  if (layout.rows.empty()) throw std::invalid_argument("no cutting plane crosses the cast surface; check the margins");
+  return layout;
+}
+
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline) {
+  if (alpha_points.empty()) throw std::invalid_argument("the opening gap needs at least one alpha point");
+  GapPath gap;
+  // End points: the rim points nearest the first and last alpha points (paper, Fig. 5).
+  const std::vector<std::vector<int>> loops = boundary_loops(surface);
+  if (loops.size() < 2) throw std::invalid_argument("the opening gap needs a tube with two open ends");
+  auto nearest_on = [&](const std::vector<int>& loop, const Vec3& p) {
+    int best = loop.front();
+    for (int v : loop)
+      if ((surface.vertices[v] - p).squaredNorm() < (surface.vertices[best] - p).squaredNorm()) best = v;
+    return best;
+  };
+  // The rim at the centerline's first end is the loop whose centroid is nearest its first point.
+  auto centroid = [&](const std::vector<int>& loop) {
+    Vec3 c = Vec3::Zero();
+    for (int v : loop) c += surface.vertices[v];
+    return Vec3(c / static_cast<double>(loop.size()));
+  };
+  const bool swap = (centroid(loops[0]) - centerline.points.front()).norm() > (centroid(loops[1]) - centerline.points.front()).norm();
+  const std::vector<int>& rim_first = swap ? loops[1] : loops[0];
+  const std::vector<int>& rim_last = swap ? loops[0] : loops[1];
+  gap.control_points.push_back(surface.vertices[nearest_on(rim_first, alpha_points.front())]);
+  for (const Vec3& a : alpha_points) gap.control_points.push_back(a);
+  gap.control_points.push_back(surface.vertices[nearest_on(rim_last, alpha_points.back())]);
+
+  // Geodesics on the mesh graph between consecutive control points (Dijkstra, as the paper does).
+  const std::vector<std::vector<int>> adj = vertex_neighbours(surface);
+  std::vector<Vec3> raw;
+  int previous = nearest_vertex(surface, gap.control_points.front());
+  raw.push_back(surface.vertices[previous]);
+  for (std::size_t i = 1; i < gap.control_points.size(); ++i) {
+    const int next = nearest_vertex(surface, gap.control_points[i]);
+    const std::vector<int> piece = graph_geodesic(surface, adj, previous, next);
+    for (std::size_t k = 1; k < piece.size(); ++k) raw.push_back(surface.vertices[piece[k]]);
+    previous = next;
+  }
+  // The graph path zigzags along mesh edges: smooth it (ends fixed), keep it on the surface, resample.
+  const CgalMesh mesh = to_cgal(surface);
+  AabbTree tree(faces(mesh).first, faces(mesh).second, mesh);
+  tree.accelerate_distance_queries();
+  std::vector<Vec3> path = resample_polyline(raw, 0.5);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<Vec3> next = path;
+    for (int it = 0; it < 10; ++it) {
+      for (std::size_t i = 1; i + 1 < path.size(); ++i) next[i] = 0.5 * path[i] + 0.25 * (path[i - 1] + path[i + 1]);
+      std::swap(path, next);
+    }
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) path[i] = to_vec(tree.closest_point(to_point(path[i])));
+  }
+  gap.path = resample_polyline(path, 0.5);
+  for (std::size_t i = 1; i < gap.path.size(); ++i) gap.length_mm += (gap.path[i] - gap.path[i - 1]).norm();
+  return gap;
+}
+
+SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
+                                    const std::array<Plane, 2>& ends, const PatternParams& params) {
+  SurfacePattern pattern;
+  const VentilationParams& vp = params.ventilation;
+  const bool holes = vp.enabled, gap = params.gap.enabled;
+  if (gap && !(params.gap.width_mm > 0)) throw std::invalid_argument("gap.width_mm must be > 0");
+  pattern.layout = plan_ventilation(surface, centerline, params);
+  if (gap) {
+    std::vector<Vec3> alphas;
+    for (const HoleRow& row : pattern.layout.rows) alphas.push_back(row.alpha);
+    pattern.gap = plan_gap(surface, alphas, centerline);
+  }
+  const double r = 0.5 * vp.hole_diameter_mm;
+  if (holes) {
+    const std::vector<Vec3> normals = vertex_normals(surface);
+    for (std::size_t k = 0; k < pattern.layout.rows.size(); ++k)
+      for (const Vec3& c : pattern.layout.rows[k].hole_centres) {
+        bool ok = true;
+        for (const Plane& end : ends) ok &= std::abs(end.signed_distance(c)) >= r + vp.min_ligament_mm;
+        if (gap) ok &= distance_to_polyline(c, pattern.gap.path) >= r + 0.5 * params.gap.width_mm + vp.min_ligament_mm;
+        for (const Hole& h : pattern.holes) ok &= (h.centre - c).norm() >= 2 * r + vp.min_ligament_mm;
+        if (!ok) {
+          ++pattern.holes_dropped;
+          continue;
+        }
+        pattern.holes.push_back({c, normals[nearest_vertex(surface, c)], static_cast<int>(k)});
+      }
+  }
+  // Level-set booleans: f_holes = min_i |x - c_i| - r (spheres), f_gap = dist(x, path) - w/2 (swept tube).
+  // The gap's curve is extended past both rims so that the tube cuts cleanly through the rim edges.
+  std::vector<Vec3> extended = pattern.gap.path;
+  if (gap && extended.size() >= 2) {
+    const double reach = 2.0 * params.gap.width_mm + 2.0;
+    const Vec3 t0 = (extended[0] - extended[1]).normalized(), t1 = (extended.back() - extended[extended.size() - 2]).normalized();
+    extended.insert(extended.begin(), extended.front() + reach * t0);
+    extended.push_back(extended.back() + reach * t1);
+  }
+  auto f_holes = [&](const Vec3& x) {
+    double f = std::numeric_limits<double>::infinity();
+    for (const Hole& h : pattern.holes) f = std::min(f, (x - h.centre).norm() - r);
+    return f;
+  };
+  auto f_gap = [&](const Vec3& x) { return distance_to_polyline(x, extended) - 0.5 * params.gap.width_mm; };
+  const double snap = 0.15 * mean_edge_length(surface);
+  pattern.with_holes = pattern.holes.empty() ? surface : cut_where_negative(surface, f_holes, snap);
+  pattern.with_holes_and_gap =
+      gap ? cut_where_negative(surface, [&](const Vec3& x) { return std::min(f_holes(x), f_gap(x)); }, snap)
+          : pattern.with_holes;
+  return pattern;
+}
+
+}  // namespace orthocast::geometry

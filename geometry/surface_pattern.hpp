@@ -1,0 +1,89 @@
+// The cast surface pattern (paper, "Cast surface pattern", eq. 2, Figs. 3-5): ventilation holes on slice
+// loops, placed around a blank strip that a user marker defines, and the opening gap along that strip.
+#pragma once
+
+#include "geometry/centerline.hpp"
+#include "geometry/mesh.hpp"
+
+#include <array>
+#include <vector>
+
+namespace orthocast::geometry {
+
+struct VentilationParams {
+  bool enabled = true;
+  double hole_diameter_mm = 3.0;  ///< paper: 2-3 mm for upper or lower limbs
+  int holes_per_row = 10;         ///< m of eq. (2)
+  double row_spacing_mm = 8.0;    ///< distance between the cutting planes along the centerline
+  double blank_angle_deg = 25.0;  ///< θ of eq. (2): half-width of the blank strip around the marker
+  double min_ligament_mm = 1.5;   ///< least material between a hole and a rim, the gap or another hole
+};
+
+struct GapParams {
+  bool enabled = true;
+  double width_mm = 2.0;  ///< diameter of the swept tube (paper: about 2 mm)
+};
+
+struct PatternParams {
+  Vec3 marker = Vec3::Zero();              ///< user-specified point: the blank strip's centre line
+  std::array<double, 2> margin_mm{15, 15};  ///< centerline length without holes at the first / second end
+  VentilationParams ventilation;
+  GapParams gap;
+};
+
+/// One cutting plane and what it gives (Fig. 3).
+struct HoleRow {
+  double arc_mm = 0;               ///< position of C_ai along the centerline from its first point
+  Plane plane;                     ///< through C_ai, normal = mean centerline tangent
+  std::vector<Vec3> loop;          ///< the polyline loop the plane cuts from the surface
+  Vec3 alpha = Vec3::Zero();       ///< alpha point: where the reference direction meets the loop
+  std::vector<Vec3> hole_centres;  ///< one per vector line of the bundle (before ligament checks)
+  std::vector<double> hole_angles_deg;  ///< angle of each vector line from the reference direction
+};
+
+struct HoleLayout {
+  Vec3 axis = Vec3::UnitZ();         ///< mean centerline tangent: the cutting planes' normal
+  Vec3 marker_foot = Vec3::Zero();   ///< C_u: the centerline point nearest the marker
+  double effective_length_mm = 0;    ///< centerline length minus the two margins
+  double beta_deg = 0;               ///< eq. (2): (360 - 2θ) / (m - 1)
+  std::vector<HoleRow> rows;
+};
+
+/// Places the rows and hole centres (eq. 2) on the flared surface.
+/// @throws std::invalid_argument for m < 2, θ outside [0, 180), a marker more than 10 mm off the surface,
+///         margins that leave no effective length, or a diameter that leaves no ligament between
+///         neighbouring holes of a row or between rows.
+HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params);
+
+struct GapPath {
+  std::vector<Vec3> control_points;  ///< alpha points, densified, plus the two end points on the rims
+  std::vector<Vec3> path;            ///< smoothed, on the surface, rim to rim, mm
+  double length_mm = 0;
+};
+
+/// The opening gap's centre curve: Dijkstra geodesics on the mesh graph between consecutive control
+/// points, smoothed (Laplacian, projected back onto the surface) and resampled at 0.5 mm.
+/// @param alpha_points the rows' alpha points in order along the centerline (at least one).
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline);
+
+struct Hole {
+  Vec3 centre = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  ///< outward surface normal at the centre: the hole's axis
+  int row = 0;
+};
+
+struct SurfacePattern {
+  HoleLayout layout;
+  GapPath gap;
+  std::vector<Hole> holes;        ///< kept holes
+  int holes_dropped = 0;          ///< too close to a rim, the gap or another hole (min_ligament_mm)
+  SurfaceMesh with_holes;         ///< the surface with the holes cut (the FEA model, gap bonded)
+  SurfaceMesh with_holes_and_gap; ///< ... and the gap cut (the printable cast)
+};
+
+/// Plans holes and gap, drops holes that violate the ligament, and cuts the surface (level-set booleans).
+/// @param ends the two end planes (rims), for the rim ligament check.
+SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
+                                    const std::array<Plane, 2>& ends, const PatternParams& params);
+
+}  // namespace orthocast::geometry
