@@ -223,4 +223,35 @@ void write_polyline_vtk(const std::filesystem::path& path, const std::vector<Vec
   });
 }
 
+void write_polylines_vtk(const std::filesystem::path& path, const std::vector<std::vector<Vec3>>& lines) {
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.precision(9);
+    std::size_t total = 0;
+    for (const auto& l : lines) total += l.size();
+    out << "# vtk DataFile Version 3.0\northocast polylines, units: mm\nASCII\nDATASET POLYDATA\n";
+    out << "POINTS " << total << " double\n";
+    for (const auto& l : lines)
+      for (const Vec3& p : l) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    out << "LINES " << lines.size() << ' ' << total + lines.size() << '\n';
+    std::size_t base = 0;
+    for (const auto& l : lines) {
+      out << l.size();
+      for (std::size_t i = 0; i < l.size(); ++i) out << ' ' << base + i;
+      out << '\n';
+      base += l.size();
+    }
+  });
+}
+
+void write_points_vtk(const std::filesystem::path& path, const std::vector<Vec3>& points) {
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.precision(9);
+    out << "# vtk DataFile Version 3.0\northocast points, units: mm\nASCII\nDATASET POLYDATA\n";
+    out << "POINTS " << points.size() << " double\n";
+    for (const Vec3& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    out << "VERTICES " << points.size() << ' ' << 2 * points.size() << '\n';
+    for (std::size_t i = 0; i < points.size(); ++i) out << "1 " << i << '\n';
+  });
+}
+
 }  // namespace orthocast::geometry

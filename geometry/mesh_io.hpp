@@ -36,4 +36,10 @@ void write_stl(const std::filesystem::path& path, const SurfaceMesh& mesh);
 void write_polyline_vtk(const std::filesystem::path& path, const std::vector<Vec3>& points,
                         const std::string& scalar_name, const std::vector<double>& scalars);
 
+/// Several polylines (closed ones repeat their first point) in one legacy VTK PolyData file.
+void write_polylines_vtk(const std::filesystem::path& path, const std::vector<std::vector<Vec3>>& lines);
+
+/// A point cloud (one VTK vertex per point) in a legacy VTK PolyData file.
+void write_points_vtk(const std::filesystem::path& path, const std::vector<Vec3>& points);
+
 }  // namespace orthocast::geometry

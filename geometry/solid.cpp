@@ -20,18 +20,44 @@ using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
 // rim_axis[v] is the normal of the flat rim plane vertex v lies on (zero if none); boundary[v] marks every
 // boundary vertex (kept out of the smoothing, which would pull open edges inwards).
 std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing,
-                                   const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary) {
+                                   const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary,
+                                   const std::vector<std::vector<int>>& loops) {
   SurfaceMesh shell = surface;
   const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
   const std::vector<char>& on_rim = boundary;
   const double h = thickness / steps;
   for (int s = 0; s < steps; ++s) {
     std::vector<Vec3> n = vertex_normals(shell);
+    // Boundary vertices offset square to their boundary curve: a normal tilted along the edge (a gap running
+    // down a steep flare) would shear the wall quads until neighbouring ones fold over each other.
+    for (const std::vector<int>& loop : loops)
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Vec3 t = shell.vertices[loop[(i + 1) % loop.size()]] - shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
+        if (t.norm() == 0) continue;
+        const Vec3 u = t.normalized();
+        Vec3& nv = n[loop[i]];
+        nv -= nv.dot(u) * u;
+        if (nv.norm() > 0) nv.normalize();
+      }
     for (std::size_t v = 0; v < n.size(); ++v)
       if (rim_axis[v].squaredNorm() > 0) {
         n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];
         if (n[v].norm() > 0) n[v].normalize();
       }
+    // Blend the corrected boundary directions into the interior: a few Jacobi passes of neighbour averaging
+    // on the interior normals (boundary ones held), so the offset direction field has no kink one ring in
+    // from a hole or gap edge on a steep flare.
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<Vec3> averaged = n;
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(n.size()); ++v) {
+        if (boundary[v]) continue;
+        Vec3 sum = n[v];
+        for (int w : neighbours[v]) sum += n[w];
+        if (sum.norm() > 0) averaged[v] = sum.normalized();
+      }
+      n.swap(averaged);
+    }
     for (std::size_t v = 0; v < n.size(); ++v) shell.vertices[v] += h * n[v];  // eq. (3), one step
     // Tangential Laplacian smoothing: evens the vertex spacing where the offset converges (concave
     // regions) without shrinking the shell, since the normal component of the update is removed.
@@ -46,6 +72,22 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
         d -= d.dot(n[v]) * n[v];
         next[v] = shell.vertices[v] + 0.5 * d;
       }
+      // Hole and gap edges: the same smoothing along the edge curve (the two loop neighbours), so that an
+      // edge crossing a concave crease (the flare band's inner edge) does not fold into a swallowtail.
+      // Rim vertices stay, which keeps the end faces flat.
+      for (const std::vector<int>& loop : loops)
+        for (std::size_t i = 0; i < loop.size(); ++i) {
+          const int v = loop[i];
+          if (rim_axis[v].squaredNorm() > 0) continue;
+          const Vec3& prev = shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
+          const Vec3& succ = shell.vertices[loop[(i + 1) % loop.size()]];
+          const Vec3 t = succ - prev;
+          if (t.norm() == 0) continue;
+          const Vec3 u = t.normalized();
+          // Along the edge only: sliding the vertex along the curve evens the spacing without pulling the
+          // edge inwards (a hole would shrink).
+          next[v] = shell.vertices[v] + 0.5 * (0.5 * (prev + succ) - shell.vertices[v]).dot(u) * u;
+        }
       shell.vertices.swap(next);
     }
   }
@@ -85,7 +127,7 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, con
 
   result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
   const std::vector<Vec3> outer =
-      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary);
+      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary, loops);
 
   // Stitch: inner shell = the surface reversed (its normals then point out of the solid, into the limb),
   // outer shell = the offset copy, and one wall quad per boundary edge a -> b: (a, b, b', a').

@@ -213,7 +213,8 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   return layout;
 }
 
-GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline) {
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline,
+                 const Vec3& reference) {
   if (alpha_points.empty()) throw std::invalid_argument("the opening gap needs at least one alpha point");
   GapPath gap;
   // End points: the rim points nearest the first and last alpha points (paper, Fig. 5).
@@ -234,9 +235,17 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
   const bool swap = (centroid(loops[0]) - centerline.points.front()).norm() > (centroid(loops[1]) - centerline.points.front()).norm();
   const std::vector<int>& rim_first = swap ? loops[1] : loops[0];
   const std::vector<int>& rim_last = swap ? loops[0] : loops[1];
-  gap.control_points.push_back(surface.vertices[nearest_on(rim_first, alpha_points.front())]);
+  auto rim_point = [&](const std::vector<int>& rim) {
+    std::vector<Vec3> pts;
+    for (int v : rim) pts.push_back(surface.vertices[v]);
+    const Plane plane = fit_plane(pts);
+    Vec3 dir = reference - reference.dot(plane.normal) * plane.normal;
+    return dir.norm() > 1e-9 ? ray_hit(pts, plane.point, dir.normalized(), plane.normal)
+                             : surface.vertices[nearest_on(rim, alpha_points.front())];
+  };
+  gap.control_points.push_back(rim_point(rim_first));
   for (const Vec3& a : alpha_points) gap.control_points.push_back(a);
-  gap.control_points.push_back(surface.vertices[nearest_on(rim_last, alpha_points.back())]);
+  gap.control_points.push_back(rim_point(rim_last));
 
   // Geodesics on the mesh graph between consecutive control points (Dijkstra, as the paper does).
   const std::vector<std::vector<int>> adj = vertex_neighbours(surface);
@@ -277,7 +286,9 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   if (gap) {
     std::vector<Vec3> alphas;
     for (const HoleRow& row : pattern.layout.rows) alphas.push_back(row.alpha);
-    pattern.gap = plan_gap(surface, alphas, centerline);
+    Vec3 reference = params.marker - pattern.layout.marker_foot;
+    reference -= reference.dot(pattern.layout.axis) * pattern.layout.axis;
+    pattern.gap = plan_gap(surface, alphas, centerline, reference.normalized());
   }
   const double r = 0.5 * vp.hole_diameter_mm;
   if (holes) {

@@ -63,8 +63,13 @@ struct GapPath {
 
 /// The opening gap's centre curve: Dijkstra geodesics on the mesh graph between consecutive control
 /// points, smoothed (Laplacian, projected back onto the surface) and resampled at 0.5 mm.
+/// The two end control points lie on the rims in the reference direction (the marker's side) from each
+/// rim's centre, so that the gap leaves each rim square to it rather than at the slant towards the rim
+/// point nearest the last alpha point (a slanted exit leaves an acute sliver of wall at the rim).
 /// @param alpha_points the rows' alpha points in order along the centerline (at least one).
-GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline);
+/// @param reference unit direction from the centerline towards the marker.
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline,
+                 const Vec3& reference);
 
 struct Hole {
   Vec3 centre = Vec3::Zero();

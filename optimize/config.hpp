@@ -9,12 +9,23 @@
 #include "geometry/mesh.hpp"
 #include "geometry/remesh.hpp"
 #include "geometry/solid.hpp"
+#include "geometry/surface_pattern.hpp"
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace orthocast::optimize {
+
+/// The paper's load case for fea_model.stl (written to loads.json): pressure on the outer surface in a ring
+/// around the holes, the two end rims fixed. The paper does not give the loaded area, so it is a choice.
+struct LoadParams {
+  double pressure_mpa = 3.0;  ///< paper: 3 MPa
+  double ring_mm = 1.5;       ///< width of the loaded ring around each hole's edge, mm
+  int holes = -1;             ///< rings around all holes (-1) or the N holes nearest `center`
+  std::optional<geometry::Vec3> center;  ///< for `holes` = N; default: the middle of the centerline
+};
 
 struct DesignConfig {
   std::string units = "mm";                  ///< unit of the scan file and of the clip points: mm, cm, m or in
@@ -23,8 +34,14 @@ struct DesignConfig {
   geometry::FineClipParams fine_clip;
   geometry::FlareParams flare;
   geometry::RemeshParams remesh;
+  std::optional<geometry::Vec3> marker;    ///< user point of the blank strip and gap (scan units); none = no pattern
+  std::array<double, 2> margin_mm{15, 15};  ///< centerline length kept free of holes at each end
+  geometry::VentilationParams ventilation;
+  geometry::GapParams gap;
   geometry::SolidParams solid;
   fem::Material material;
+  LoadParams load;
+  double fea_max_edge_mm = 1.5;            ///< "fea": {"max_edge_mm"} written into loads.json
 
   /// Factor from `units` to mm.
   double unit_scale_to_mm() const;

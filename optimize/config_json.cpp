@@ -85,7 +85,8 @@ JsonReader JsonReader::child(const char* key) const { return JsonReader(object_.
 DesignConfig design_config_from_json(const nlohmann::json& j) {
   DesignConfig c;
   const JsonReader root(j, "");
-  root.allow_only({"units", "clip", "centerline", "fine_clip", "flare", "remesh", "solid", "material"});
+  root.allow_only({"units", "clip", "centerline", "fine_clip", "flare", "remesh", "marker", "margin_mm", "ventilation",
+                   "gap", "solid", "material", "load", "fea"});
   root.string("units", c.units);
   c.unit_scale_to_mm();  // validates the unit name
 
@@ -134,6 +135,60 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
     r.number("target_edge_mm", c.remesh.target_edge_mm, 0.05, 20.0);
     r.integer("iterations", c.remesh.iterations, 1, 50);
   }
+  if (root.has("marker")) {
+    geometry::Vec3 m;
+    root.vec3("marker", m);
+    c.marker = m;
+  }
+  if (root.has("margin_mm")) {
+    const auto& m = root.at("margin_mm");
+    if (!m.is_array() || m.size() != 2 || !m[0].is_number() || !m[1].is_number() || m[0].get<double>() < 0 ||
+        m[1].get<double>() < 0)
+      throw std::invalid_argument("'margin_mm' must be two lengths >= 0 [first end, second end], mm");
+    c.margin_mm = {m[0].get<double>(), m[1].get<double>()};
+  }
+  if (root.has("ventilation")) {
+    const JsonReader r = root.child("ventilation");
+    r.allow_only({"enabled", "hole_diameter_mm", "holes_per_row", "row_spacing_mm", "blank_angle_deg", "min_ligament_mm"});
+    auto& v = c.ventilation;
+    r.boolean("enabled", v.enabled);
+    r.number("hole_diameter_mm", v.hole_diameter_mm, 0.0, 50.0, true);
+    r.integer("holes_per_row", v.holes_per_row, 2, 200);
+    r.number("row_spacing_mm", v.row_spacing_mm, 0.0, 500.0, true);
+    r.number("blank_angle_deg", v.blank_angle_deg, 0.0, 179.999);
+    r.number("min_ligament_mm", v.min_ligament_mm, 0.0, 50.0);
+  }
+  if (root.has("gap")) {
+    const JsonReader r = root.child("gap");
+    r.allow_only({"enabled", "width_mm"});
+    r.boolean("enabled", c.gap.enabled);
+    r.number("width_mm", c.gap.width_mm, 0.0, 50.0, true);
+  }
+  if (root.has("load")) {
+    const JsonReader r = root.child("load");
+    r.allow_only({"pressure_mpa", "ring_mm", "holes", "center"});
+    r.number("pressure_mpa", c.load.pressure_mpa, -1e4, 1e4);
+    r.number("ring_mm", c.load.ring_mm, 0.0, 100.0, true);
+    if (r.has("holes")) {
+      const auto& h = r.at("holes");
+      if (h.is_string() && h.get<std::string>() == "all")
+        c.load.holes = -1;
+      else if (h.is_number_integer() && h.get<int>() >= 1)
+        c.load.holes = h.get<int>();
+      else
+        throw std::invalid_argument("'load.holes' must be \"all\" or a whole number >= 1");
+    }
+    if (r.has("center")) {
+      geometry::Vec3 p;
+      r.vec3("center", p);
+      c.load.center = p;
+    }
+  }
+  if (root.has("fea")) {
+    const JsonReader r = root.child("fea");
+    r.allow_only({"max_edge_mm"});
+    r.number("max_edge_mm", c.fea_max_edge_mm, 0.05, 50.0);
+  }
   if (root.has("solid")) {
     const JsonReader r = root.child("solid");
     r.allow_only({"thickness_mm", "step_mm", "smoothing_iterations"});
@@ -171,6 +226,22 @@ nlohmann::json to_json(const DesignConfig& c) {
   j["fine_clip"] = {{"tangent_points", c.fine_clip.tangent_points}};
   j["flare"] = {{"band_mm", c.flare.band_mm}, {"max_coefficient", c.flare.max_coefficient}};
   j["remesh"] = {{"target_edge_mm", c.remesh.target_edge_mm}, {"iterations", c.remesh.iterations}};
+  if (c.marker) j["marker"] = to_json(*c.marker);
+  j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]};
+  j["ventilation"] = {{"enabled", c.ventilation.enabled},
+                      {"hole_diameter_mm", c.ventilation.hole_diameter_mm},
+                      {"holes_per_row", c.ventilation.holes_per_row},
+                      {"row_spacing_mm", c.ventilation.row_spacing_mm},
+                      {"blank_angle_deg", c.ventilation.blank_angle_deg},
+                      {"min_ligament_mm", c.ventilation.min_ligament_mm}};
+  j["gap"] = {{"enabled", c.gap.enabled}, {"width_mm", c.gap.width_mm}};
+  j["load"] = {{"pressure_mpa", c.load.pressure_mpa}, {"ring_mm", c.load.ring_mm}};
+  if (c.load.holes < 0)
+    j["load"]["holes"] = "all";
+  else
+    j["load"]["holes"] = c.load.holes;
+  if (c.load.center) j["load"]["center"] = to_json(*c.load.center);
+  j["fea"] = {{"max_edge_mm", c.fea_max_edge_mm}};
   j["solid"] = {{"thickness_mm", c.solid.thickness_mm},
                 {"step_mm", c.solid.step_mm},
                 {"smoothing_iterations", c.solid.smoothing_iterations}};

@@ -12,14 +12,16 @@
 namespace orthocast::optimize {
 namespace {
 
-constexpr int kStageCount = 7;  // import, raw clip, centerline, fine clip, flare, remesh, solid
+// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model]
+int stage_count(const DesignConfig& c) { return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 9 : 7; }
 
 class StageClock {
  public:
-  StageClock(DesignResult& result, const DesignObserver& observer) : result_(result), observer_(observer) {}
+  StageClock(DesignResult& result, const DesignObserver& observer, int count)
+      : result_(result), observer_(observer), count_(count) {}
   template <class F>
   auto run(const char* name, F&& body) {
-    if (observer_.on_stage) observer_.on_stage(name, ++index_, kStageCount);
+    if (observer_.on_stage) observer_.on_stage(name, ++index_, count_);
     const auto start = std::chrono::steady_clock::now();
     auto value = body();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -32,10 +34,55 @@ class StageClock {
  private:
   DesignResult& result_;
   const DesignObserver& observer_;
+  int count_;
   int index_ = 0;
 };
 
 geometry::Plane scaled(const geometry::Plane& p, double scale) { return {p.point * scale, p.normal}; }
+
+// Rings of outer-shell triangles around the loaded holes: centroid within r + ring_mm of the hole axis and
+// within a thickness of the hole centre along it; the end-rim walls are fixed.
+PaperLoadCase paper_load_case(const DesignResult& r, const DesignConfig& config) {
+  PaperLoadCase lc;
+  const geometry::CastSolid& fea = r.fea_model;
+  const auto& holes = r.pattern->holes;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f)
+    if (fea.face_kind[f] == geometry::SolidFace::wall && fea.loop_is_rim[fea.wall_loop[f]])
+      lc.fixed_triangles.push_back(static_cast<int>(f));
+  std::vector<int> order(holes.size());
+  for (std::size_t i = 0; i < holes.size(); ++i) order[i] = static_cast<int>(i);
+  if (config.load.holes > 0) {
+    const auto& cl = r.fine_clip.centerline;
+    const geometry::Vec3 centre = config.load.center ? geometry::Vec3(*config.load.center * config.unit_scale_to_mm())
+                                                     : cl.points[cl.points.size() / 2];
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return (holes[a].centre - centre).norm() < (holes[b].centre - centre).norm();
+    });
+    order.resize(std::min<std::size_t>(order.size(), config.load.holes));
+  }
+  lc.loaded_holes = order;
+  const double reach = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm;
+  const double depth = config.solid.thickness_mm + 1.0;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    if (fea.face_kind[f] != geometry::SolidFace::outer) continue;
+    const auto& t = fea.mesh.triangles[f];
+    const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    for (int h : order) {
+      const geometry::Vec3 d = c - holes[h].centre;
+      const double along = d.dot(holes[h].normal);
+      if (along < -0.5 || along > depth) continue;
+      if ((d - along * holes[h].normal).norm() <= reach) {
+        lc.pressure_triangles.push_back(static_cast<int>(f));
+        lc.loaded_area_mm2 += 0.5 * (fea.mesh.vertices[t[1]] - fea.mesh.vertices[t[0]])
+                                        .cross(fea.mesh.vertices[t[2]] - fea.mesh.vertices[t[0]])
+                                        .norm();
+        break;
+      }
+    }
+  }
+  lc.total_force_n = config.load.pressure_mpa * lc.loaded_area_mm2;
+  return lc;
+}
 
 void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& config, const DesignObserver& observer,
                          DesignResult& r, StageClock& clock) {
@@ -53,8 +100,39 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
     return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends, config.flare);
   });
   r.remeshed = clock.run("remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
-  r.solid = clock.run("solid", [&] { return geometry::build_solid(r.remeshed, config.solid); });
+  const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
+  if (config.marker && (config.ventilation.enabled || config.gap.enabled)) {
+    r.pattern = clock.run("surface pattern", [&] {
+      geometry::PatternParams p;
+      p.marker = *config.marker * scale;
+      p.margin_mm = config.margin_mm;
+      p.ventilation = config.ventilation;
+      p.gap = config.gap;
+      geometry::SurfacePattern pattern =
+          geometry::make_surface_pattern(r.remeshed, r.fine_clip.centerline, {rims[0], rims[1]}, p);
+      // The booleans leave small triangles where the cut passes close to vertices; a short remesh evens
+      // them out (hole and gap edges stay on their cut curves), so the offset does not fold there.
+      geometry::RemeshParams clean = config.remesh;
+      clean.iterations = 2;
+      pattern.with_holes = geometry::remesh_isotropic(pattern.with_holes, clean);
+      pattern.with_holes_and_gap = geometry::remesh_isotropic(pattern.with_holes_and_gap, clean);
+      return pattern;
+    });
+  }
+  r.solid = clock.run("solid", [&] {
+    return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims);
+  });
+  r.fea_model = r.pattern ? clock.run("fea model", [&] { return geometry::build_solid(r.pattern->with_holes, config.solid, rims); })
+                          : r.solid;
   r.mass_g = r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
+  if (r.pattern) {
+    // The same cast without holes or gap: the reference for the volume the pattern removes.
+    r.unpatterned_volume_mm3 = geometry::build_solid(r.remeshed, config.solid, rims).report.volume_mm3;
+    r.load = paper_load_case(r, config);
+  } else {
+    r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
+  }
+  r.solid_mass_g = r.unpatterned_volume_mm3 * config.material.density_g_cm3 / 1000.0;
 }
 
 nlohmann::json to_json(const geometry::SolidReport& s) {
@@ -73,7 +151,8 @@ nlohmann::json to_json(const geometry::SolidReport& s) {
 }  // namespace
 
 void require_valid_solid(const DesignResult& r) {
-  const geometry::SolidReport& s = r.solid.report;
+  for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {
+  const geometry::SolidReport& s = solid->report;
   if (!s.closed || !s.manifold)
     throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
   if (s.self_intersections > 0) {
@@ -83,12 +162,13 @@ void require_valid_solid(const DesignResult& r) {
            "solid.smoothing_iterations or a larger remesh.target_edge_mm";
     throw std::runtime_error(msg.str());
   }
+  }
 }
 
 DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
   DesignResult r;
   r.input = scan.stats;
-  StageClock clock(r, observer);
+  StageClock clock(r, observer, stage_count(config));
   clock.skip_to(1);
   design_after_import(scan.mesh, config, observer, r, clock);
   return r;
@@ -97,7 +177,7 @@ DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& 
 DesignResult run_design(const std::filesystem::path& scan_path, const DesignConfig& config,
                         const DesignOptions& options, const DesignObserver& observer) {
   DesignResult r;
-  StageClock clock(r, observer);
+  StageClock clock(r, observer, stage_count(config));
   geometry::ImportParams import;
   import.unit_scale_to_mm = config.unit_scale_to_mm();
   import.keep_largest_component = options.keep_largest_component;
@@ -105,6 +185,17 @@ DesignResult run_design(const std::filesystem::path& scan_path, const DesignConf
   r.input = scan.stats;
   design_after_import(scan.mesh, config, observer, r, clock);
   return r;
+}
+
+std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) {
+  nlohmann::json j;
+  j["units"] = "mm";
+  j["material"] = {{"name", config.material.name}, {"density_g_cm3", config.material.density_g_cm3},
+                   {"E_mpa", config.material.E_mpa}, {"nu", config.material.nu}, {"yield_mpa", config.material.yield_mpa}};
+  j["mesh"] = {{"max_edge_mm", config.fea_max_edge_mm}};
+  j["fixed"] = nlohmann::json::array({{{"triangles", r.load.fixed_triangles}}});
+  j["pressure"] = nlohmann::json::array({{{"mpa", config.load.pressure_mpa}, {"faces", {{"triangles", r.load.pressure_triangles}}}}});
+  return j.dump();
 }
 
 std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& r) {
@@ -155,8 +246,43 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
                                     {"max", r.solid.thickness_max_mm},
                                     {"note", "distance from each outer-shell vertex to the inner shell"}};
   solid["mass_g"] = r.mass_g;
+  solid["mass_without_pattern_g"] = r.solid_mass_g;
   solid["material"] = config.material.name;
   j["solid"] = solid;
+  j["fea_model"] = to_json(r.fea_model.report);
+  if (r.pattern) {
+    const geometry::SurfacePattern& p = *r.pattern;
+    const double d = config.ventilation.hole_diameter_mm;
+    nlohmann::json centres = nlohmann::json::array();
+    for (const auto& h : p.holes) centres.push_back(to_json(h.centre));
+    const double hole_area = static_cast<double>(p.holes.size()) * M_PI * d * d / 4.0;
+    const double removed_by_holes = r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3;
+    j["holes"] = {{"count", p.holes.size()},
+                  {"dropped", p.holes_dropped},
+                  {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
+                  {"diameter_mm", d},
+                  {"rows", p.layout.rows.size()},
+                  {"holes_per_row", config.ventilation.holes_per_row},
+                  {"beta_deg", p.layout.beta_deg},
+                  {"effective_length_mm", p.layout.effective_length_mm},
+                  {"open_area_fraction", hole_area / geometry::surface_area(r.remeshed)},
+                  {"removed_volume_mm3", removed_by_holes},
+                  {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
+                  {"centers", centres}};
+    nlohmann::json path = nlohmann::json::array();
+    for (const auto& q : p.gap.path) path.push_back(to_json(q));
+    if (config.gap.enabled)
+      j["gap"] = {{"width_mm", config.gap.width_mm}, {"length_mm", p.gap.length_mm}, {"path", path}};
+    j["load"] = {{"file", "loads.json"},
+                 {"pressure_mpa", config.load.pressure_mpa},
+                 {"ring_mm", config.load.ring_mm},
+                 {"holes_loaded", r.load.loaded_holes.size()},
+                 {"loaded_area_mm2", r.load.loaded_area_mm2},
+                 {"total_force_n", r.load.total_force_n},
+                 {"fixed_triangles", r.load.fixed_triangles.size()}};
+  } else {
+    j["holes"] = {{"count", 0}, {"note", "no \"marker\" in the config: no ventilation holes or gap"}};
+  }
   nlohmann::json timings;
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
   timings["total"] = r.total_seconds;
@@ -178,7 +304,27 @@ void write_design_outputs(const std::filesystem::path& outdir, const std::filesy
     geometry::write_polyline_vtk(outdir / "centerline.vtk", r.fine_clip.centerline.points, "radius_mm",
                                  r.fine_clip.centerline.radius_mm);
   }
+  if (keep_stages && r.pattern) {
+    std::vector<std::vector<geometry::Vec3>> loops;
+    std::vector<geometry::Vec3> alphas, centres;
+    for (const auto& row : r.pattern->layout.rows) {
+      loops.push_back(row.loop);
+      if (!loops.back().empty()) loops.back().push_back(row.loop.front());
+      alphas.push_back(row.alpha);
+    }
+    for (const auto& h : r.pattern->holes) centres.push_back(h.centre);
+    geometry::write_polylines_vtk(outdir / "slice_loops.vtk", loops);
+    geometry::write_points_vtk(outdir / "alpha_points.vtk", alphas);
+    geometry::write_points_vtk(outdir / "hole_centres.vtk", centres);
+    geometry::write_polylines_vtk(outdir / "gap_path.vtk", {r.pattern->gap.path});
+    geometry::write_stl(outdir / "patterned_surface.stl", r.pattern->with_holes_and_gap);
+  }
   geometry::write_stl(outdir / "cast.stl", r.solid.mesh);
+  geometry::write_stl(outdir / "fea_model.stl", r.fea_model.mesh);
+  if (r.pattern) {
+    const std::string loads = paper_loads_json(config, r);
+    geometry::write_file_atomic(outdir / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
+  }
   const std::string report = design_report_json(scan, config, r);
   geometry::write_file_atomic(outdir / "design.json", [&](std::ostream& out) { out << report << '\n'; });
 }

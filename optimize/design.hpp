@@ -7,10 +7,12 @@
 #include "geometry/fine_clip.hpp"
 #include "geometry/scan_import.hpp"
 #include "geometry/solid.hpp"
+#include "geometry/surface_pattern.hpp"
 #include "optimize/config.hpp"
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +30,16 @@ struct StageTiming {
   double seconds = 0;
 };
 
+/// The paper's load case on fea_model.stl: both end rims fixed, pressure on the outer surface in rings
+/// around the holes.
+struct PaperLoadCase {
+  std::vector<int> fixed_triangles;     ///< the end-rim walls of fea_model.stl
+  std::vector<int> pressure_triangles;  ///< outer-shell triangles within ring_mm of a loaded hole's edge
+  std::vector<int> loaded_holes;        ///< indices into pattern->holes
+  double loaded_area_mm2 = 0;
+  double total_force_n = 0;             ///< pressure x loaded area
+};
+
 struct DesignResult {
   geometry::ImportStats input;
   geometry::TubeClip raw_clip;
@@ -35,8 +47,13 @@ struct DesignResult {
   geometry::FineClip fine_clip;      ///< fine surface, end planes and the centerline trimmed to them
   geometry::SurfaceMesh flared;
   geometry::SurfaceMesh remeshed;
-  geometry::CastSolid solid;
-  double mass_g = 0;  ///< solid volume x material density
+  std::optional<geometry::SurfacePattern> pattern;  ///< holes and gap (absent without a marker)
+  geometry::CastSolid fea_model;  ///< the closed structure the paper analyses: holes cut, gap bonded
+  geometry::CastSolid solid;      ///< the printable cast: holes and gap cut
+  double mass_g = 0;              ///< cast volume x material density
+  double solid_mass_g = 0;        ///< mass of the same cast without holes or gap (for the removed volume)
+  double unpatterned_volume_mm3 = 0;
+  PaperLoadCase load;             ///< the load case for fea_model (loads.json)
   std::vector<StageTiming> timings;
   double total_seconds = 0;
 };
@@ -62,6 +79,9 @@ void require_valid_solid(const DesignResult& result);
 /// design writes nothing.
 void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                           const DesignConfig& config, const DesignResult& result, bool keep_stages);
+
+/// loads.json's content: the paper's load case on fea_model.stl in `orthocast analyze` format.
+std::string paper_loads_json(const DesignConfig& config, const DesignResult& result);
 
 /// design.json's content.
 std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,

@@ -56,7 +56,14 @@ int main(int argc, char** argv) {
     const auto& s = last.solid.report;
     std::printf("solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f g\n",
                 s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
-    for (const auto& p : s.self_intersection_sites) std::printf("  self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
+    for (const auto& p : s.self_intersection_sites) std::printf("  cast self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
+    const auto& fm = last.fea_model.report;
+    std::printf("fea model: %zu triangles, closed %d, self-intersections %zu, genus %d\n", fm.triangles, fm.closed,
+                fm.self_intersections, fm.genus);
+    for (const auto& p : fm.self_intersection_sites) std::printf("  fea-model self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
+    if (last.pattern)
+      std::printf("holes: %zu kept, %d dropped; gap %.1f mm\n", last.pattern->holes.size(), last.pattern->holes_dropped,
+                  last.pattern->gap.length_mm);
     if (!dump.empty()) {
       std::filesystem::create_directories(dump);
       geometry::write_stl(dump + "/raw_clip.stl", last.raw_clip.mesh);
@@ -64,6 +71,11 @@ int main(int argc, char** argv) {
       geometry::write_stl(dump + "/flared.stl", last.flared);
       geometry::write_stl(dump + "/remeshed.stl", last.remeshed);
       geometry::write_stl(dump + "/solid.stl", last.solid.mesh);
+      geometry::write_stl(dump + "/fea_model.stl", last.fea_model.mesh);
+      if (last.pattern) {
+        geometry::write_stl(dump + "/patterned.stl", last.pattern->with_holes_and_gap);
+        geometry::write_polylines_vtk(dump + "/gap_path.vtk", {last.pattern->gap.path});
+      }
       geometry::write_polyline_vtk(dump + "/centerline.vtk", last.fine_clip.centerline.points, "radius_mm", last.fine_clip.centerline.radius_mm);
     }
     return s.valid() ? 0 : 3;
