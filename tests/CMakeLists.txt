@@ -22,6 +22,8 @@ orthocast_test(geometry_tests
   geometry/fine_clip_test.cpp
   geometry/flare_test.cpp
   geometry/solid_test.cpp
+  geometry/surface_pattern_test.cpp
+  geometry/level_set_cut_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config_test.cpp

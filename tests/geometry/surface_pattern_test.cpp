@@ -1,0 +1,169 @@
+// The surface pattern (eq. 2, ventilation holes, opening gap) on a cylinder, where every angle is known.
+#include "geometry/surface_pattern.hpp"
+
+#include "geometry/solid.hpp"
+#include "test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace orthocast::geometry {
+namespace {
+
+constexpr double kR = 20, kL = 120;
+
+const SurfaceMesh& tube() {
+  static const SurfaceMesh t = test::open_cylinder(kR, kL, 126, 120, 1e-4);  // ~1 mm edges
+  return t;
+}
+
+Centerline axis() {
+  Centerline c;
+  for (int i = 0; i <= static_cast<int>(kL); ++i) {
+    c.points.emplace_back(0, 0, i);
+    c.radius_mm.push_back(kR);
+  }
+  c.length_mm = kL;
+  return c;
+}
+
+PatternParams params() {
+  PatternParams p;
+  p.marker = Vec3(kR, 0, 60);  // reference direction +x
+  return p;
+}
+
+const std::array<Plane, 2> kEnds{Plane{Vec3(0, 0, 0), Vec3::UnitZ()}, Plane{Vec3(0, 0, kL), -Vec3::UnitZ()}};
+
+double angle_deg(const Vec3& p) {
+  double a = std::atan2(p.y(), p.x()) * 180 / M_PI;
+  return a < 0 ? a + 360 : a;
+}
+
+TEST(SurfacePattern, HoleCentresLieAtTheAnglesOfEquation2) {
+  const PatternParams p = params();
+  const HoleLayout layout = plan_ventilation(tube(), axis(), p);
+  const double theta = p.ventilation.blank_angle_deg;
+  const int m = p.ventilation.holes_per_row;
+  EXPECT_NEAR(layout.beta_deg, (360 - 2 * theta) / (m - 1), 1e-12);
+  ASSERT_FALSE(layout.rows.empty());
+  for (const HoleRow& row : layout.rows) {
+    ASSERT_EQ(static_cast<int>(row.hole_centres.size()), m);
+    EXPECT_NEAR(angle_deg(row.alpha), 0.0, 0.5);
+    for (int j = 0; j < m; ++j) {
+      const Vec3& c = row.hole_centres[j];
+      EXPECT_NEAR(angle_deg(c), theta + j * layout.beta_deg, 0.5) << "hole " << j;
+      EXPECT_NEAR(std::hypot(c.x(), c.y()), kR, 0.05);  // on the surface
+      // No hole centre inside the blank strip around the marker direction.
+      const double a = angle_deg(c);
+      EXPECT_GE(std::min(a, 360 - a), theta - 0.5);
+    }
+  }
+}
+
+TEST(SurfacePattern, RowsAreEquallySpacedInsideTheMargins) {
+  const PatternParams p = params();
+  const HoleLayout layout = plan_ventilation(tube(), axis(), p);
+  EXPECT_NEAR(layout.effective_length_mm, kL - 30, 1e-9);
+  EXPECT_EQ(layout.rows.size(), 12u);  // floor(90 / 8) + 1
+  for (std::size_t k = 1; k < layout.rows.size(); ++k) {
+    EXPECT_NEAR(layout.rows[k].arc_mm - layout.rows[k - 1].arc_mm, 8.0, 0.2);
+    EXPECT_NEAR(layout.rows[k].hole_centres[3].z() - layout.rows[k - 1].hole_centres[3].z(), 8.0, 0.2);
+  }
+  EXPECT_GE(layout.rows.front().arc_mm, 15.0);
+  EXPECT_LE(layout.rows.back().arc_mm, kL - 15.0);
+}
+
+TEST(SurfacePattern, GapPathIsASmoothCurveOnTheSurfaceFromRimToRim) {
+  const HoleLayout layout = plan_ventilation(tube(), axis(), params());
+  std::vector<Vec3> alphas;
+  for (const HoleRow& row : layout.rows) alphas.push_back(row.alpha);
+  const GapPath gap = plan_gap(tube(), alphas, axis(), Vec3::UnitX());
+  ASSERT_GT(gap.path.size(), 10u);
+  EXPECT_NEAR(gap.path.front().z(), 0, 1e-6);
+  EXPECT_NEAR(gap.path.back().z(), kL, 1e-6);
+  EXPECT_NEAR(gap.length_mm, kL, 1.0);  // the straight line along the marker side
+  for (const Vec3& q : gap.path) {
+    EXPECT_NEAR(std::hypot(q.x(), q.y()), kR, 0.1);  // kept on the surface
+    // Near the marker line (Dijkstra on the mesh graph plus smoothing is close to, not exactly, the
+    // geodesic: ~1.4 mm at most here).
+    EXPECT_LT(std::abs(angle_deg(q) > 180 ? angle_deg(q) - 360 : angle_deg(q)), 5.0);
+  }
+  // No zigzag: the turning angle per mm of path stays small.
+  for (std::size_t i = 1; i + 1 < gap.path.size(); ++i) {
+    const Vec3 a = gap.path[i] - gap.path[i - 1], b = gap.path[i + 1] - gap.path[i];
+    const double turn = std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
+    EXPECT_LT(turn / (0.5 * (a.norm() + b.norm())), 5.0) << "at " << i;
+  }
+}
+
+TEST(SurfacePattern, HolesAreThroughHolesAndTheGapOpensTheCast) {
+  const PatternParams p = params();
+  const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, p);
+  const std::size_t holes = pattern.holes.size();
+  EXPECT_EQ(holes + pattern.holes_dropped, 12u * 10u);
+  EXPECT_EQ(pattern.holes_dropped, 0);
+  EXPECT_EQ(boundary_loops(pattern.with_holes).size(), 2 + holes);
+  EXPECT_EQ(boundary_loops(pattern.with_holes_and_gap).size(), 1 + holes);  // the rims join through the gap
+  const SolidParams sp{2.0, 1.0, 3};
+  const std::vector<Plane> rims(kEnds.begin(), kEnds.end());
+  const CastSolid fea = build_solid(pattern.with_holes, sp, rims);
+  const CastSolid cast = build_solid(pattern.with_holes_and_gap, sp, rims);
+  const CastSolid plain = build_solid(tube(), sp, rims);
+  for (const CastSolid* s : {&fea, &cast}) {
+    EXPECT_TRUE(s->report.closed);
+    EXPECT_TRUE(s->report.manifold);
+    EXPECT_EQ(s->report.self_intersections, 0u);
+  }
+  EXPECT_EQ(fea.report.genus, static_cast<int>(1 + holes));
+  EXPECT_EQ(cast.report.genus, static_cast<int>(holes));
+  const double d = p.ventilation.hole_diameter_mm;
+  const double nominal = holes * M_PI * d * d / 4 * sp.thickness_mm;
+  EXPECT_NEAR(plain.report.volume_mm3 - fea.report.volume_mm3, nominal, 0.10 * nominal);
+  EXPECT_GT(fea.report.volume_mm3 - cast.report.volume_mm3, 0.5 * p.gap.width_mm * kL * sp.thickness_mm);
+}
+
+TEST(SurfacePattern, HolesTooCloseToTheGapAreDroppedAndCounted) {
+  PatternParams p = params();
+  p.ventilation.blank_angle_deg = 3;  // the first and last holes of each row sit on the gap
+  const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, p);
+  EXPECT_EQ(pattern.holes_dropped, 2 * 12);
+  for (const Hole& h : pattern.holes) {
+    const double a = angle_deg(h.centre);
+    EXPECT_GT(std::min(a, 360 - a), 3.0);
+  }
+}
+
+TEST(SurfacePattern, BadParametersAreRefused) {
+  auto expect = [](PatternParams p, const char* fragment) {
+    try {
+      plan_ventilation(tube(), axis(), p);
+      FAIL() << fragment;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  PatternParams p = params();
+  p.ventilation.holes_per_row = 1;
+  expect(p, "at least 2");
+  p = params();
+  p.ventilation.blank_angle_deg = 180;
+  expect(p, "[0, 180)");
+  p = params();
+  p.ventilation.hole_diameter_mm = 12;  // 10 holes of 12 mm on a 126 mm loop
+  p.ventilation.row_spacing_mm = 14;
+  expect(p, "no 1.5 mm ligament");
+  p = params();
+  p.ventilation.row_spacing_mm = 4;  // rows closer than a hole plus a ligament
+  expect(p, "leave no ligament");
+  p = params();
+  p.marker = Vec3(100, 0, 60);
+  expect(p, "off the cast surface");
+  p = params();
+  p.margin_mm = {70, 70};
+  expect(p, "longer than the centerline");
+}
+
+}  // namespace
+}  // namespace orthocast::geometry
