@@ -53,8 +53,11 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point start_;
 };
 
+int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir, bool export_ccx,
+                        bool quiet);
+
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
-                       bool keep_stages, bool quiet, bool largest_component) {
+                       bool keep_stages, bool quiet, bool largest_component, bool analyze, bool export_ccx) {
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
   ProgressPrinter printer(quiet);
   orthocast::optimize::DesignOptions options;
@@ -71,6 +74,15 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
                  config.material.name.c_str(), config.solid.thickness_mm, result.solid.thickness_min_mm,
                  result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds, outdir.c_str(),
                  outdir.c_str());
+    if (result.pattern)
+      std::fprintf(stderr, "holes: %zu (%d dropped), gap %.1f mm; load case: %.1f mm2 loaded, %.0f N -> %s/loads.json\n",
+                   result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
+                   result.load.loaded_area_mm2, result.load.total_force_n, outdir.c_str());
+  }
+  if (analyze) {
+    if (!result.pattern)
+      throw std::invalid_argument("--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
+    return run_analyze_command(outdir + "/fea_model.stl", outdir + "/loads.json", outdir, export_ccx, quiet);
   }
   return 0;
 }
@@ -112,6 +124,9 @@ int main(int argc, char** argv) {
   design->add_flag("--keep-stages", keep_stages, "also write every stage's mesh and the centerline (.vtk)");
   design->add_flag("--quiet,-q", quiet, "no progress on stderr");
   design->add_flag("--largest-component", largest, "keep only the largest piece of a multi-piece scan");
+  bool design_analyze = false, design_ccx = false;
+  design->add_flag("--analyze", design_analyze, "then run `orthocast analyze` on fea_model.stl with loads.json");
+  design->add_flag("--export-ccx", design_ccx, "with --analyze: also write the CalculiX deck model.inp");
 
   std::string solid, loads, analyze_out;
   bool export_ccx = false;
@@ -128,7 +143,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*design) return run_design_command(scan, config, outdir, keep_stages, quiet, largest);
+    if (*design)
+      return run_design_command(scan, config, outdir, keep_stages, quiet, largest, design_analyze, design_ccx);
     if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';
