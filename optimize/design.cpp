@@ -100,11 +100,15 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
     return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends, config.flare);
   });
   r.remeshed = clock.run("remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
+}
+
+// The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
+void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
   const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
   if (config.marker && (config.ventilation.enabled || config.gap.enabled)) {
     r.pattern = clock.run("surface pattern", [&] {
       geometry::PatternParams p;
-      p.marker = *config.marker * scale;
+      p.marker = *config.marker * config.unit_scale_to_mm();
       p.margin_mm = config.margin_mm;
       p.ventilation = config.ventilation;
       p.gap = config.gap;
@@ -165,12 +169,28 @@ void require_valid_solid(const DesignResult& r) {
   }
 }
 
-DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
   DesignResult r;
   r.input = scan.stats;
   StageClock clock(r, observer, stage_count(config));
   clock.skip_to(1);
   design_after_import(scan.mesh, config, observer, r, clock);
+  return r;
+}
+
+DesignResult complete_design(const DesignResult& prepared, const DesignConfig& config, const DesignObserver& observer) {
+  DesignResult r = prepared;
+  StageClock clock(r, observer, stage_count(config));
+  clock.skip_to(6);
+  design_pattern_and_solids(config, r, clock);
+  return r;
+}
+
+DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+  DesignResult r = prepare_design(scan, config, observer);
+  StageClock clock(r, observer, stage_count(config));
+  clock.skip_to(6);
+  design_pattern_and_solids(config, r, clock);
   return r;
 }
 
@@ -184,6 +204,7 @@ DesignResult run_design(const std::filesystem::path& scan_path, const DesignConf
   const geometry::ImportedScan scan = clock.run("import", [&] { return geometry::import_scan(scan_path, import); });
   r.input = scan.stats;
   design_after_import(scan.mesh, config, observer, r, clock);
+  design_pattern_and_solids(config, r, clock);
   return r;
 }
 

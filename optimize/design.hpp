@@ -67,6 +67,13 @@ struct DesignOptions {
 DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& config, const DesignOptions& options,
                         const DesignObserver& observer = {});
 
+/// The stages that do not depend on the surface pattern, thickness or load (raw clip ... remesh): what an
+/// optimizer computes once. complete_design adds the pattern, the solids and the load case.
+DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config,
+                            const DesignObserver& observer = {});
+DesignResult complete_design(const DesignResult& prepared, const DesignConfig& config,
+                             const DesignObserver& observer = {});
+
 /// Runs the stages after import on an already imported scan (mm). `timings` starts empty.
 DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                         const DesignObserver& observer = {});

@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""FEA studies on the bundled cast (units: mm, MPa, N, s, MiB). Standard library only.
+
+  fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
+  fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
+  fea_studies.py convergence [--holes 1]                  max displacement / stress at three mesh sizes, observed order
+
+Each study designs the bundled forearm (tools/examples) with the example config, varying only what it names, runs
+`orthocast analyze` on fea_model.stl with the generated loads.json, and prints a table. Run from the repository root
+after building (build/tools/orthocast); the calculix study needs `ccx` (Debian: calculix-ccx).
+"""
+import argparse, json, math, os, re, subprocess, sys, tempfile, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CLI = os.path.join(ROOT, 'build', 'tools', 'orthocast')
+SCAN = os.path.join(ROOT, 'tools', 'examples', 'forearm_hand_scan.stl')
+CONFIG = os.path.join(ROOT, 'tools', 'examples', 'forearm.json')
+
+
+def peak_rss_mib(cmd, cwd=None):
+    """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS MiB)."""
+    t0 = time.time()
+    p = subprocess.run(['/usr/bin/time', '-v'] + cmd, cwd=cwd, capture_output=True, text=True)
+    wall = time.time() - t0
+    if p.returncode != 0:
+        sys.exit(f'failed: {" ".join(cmd)}\n{p.stderr[-2000:]}')
+    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', p.stderr)
+    return wall, (int(m.group(1)) / 1024 if m else float('nan'))
+
+
+def design(out, remesh=None, holes=None, ring=None):
+    cfg = json.load(open(CONFIG))
+    if remesh: cfg['remesh']['target_edge_mm'] = remesh
+    if holes: cfg['load']['holes'] = holes if holes == 'all' else int(holes)
+    if ring: cfg['load']['ring_mm'] = ring
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, 'config.json')
+    json.dump(cfg, open(path, 'w'))
+    subprocess.run([CLI, 'design', SCAN, '-c', path, '-o', out, '-q'], check=True)
+    return json.load(open(os.path.join(out, 'design.json')))
+
+
+def analyze(out, ccx=False):
+    cmd = [CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', os.path.join(out, 'loads.json'), '-o', out, '-q']
+    if ccx: cmd.append('--export-ccx')
+    wall, rss = peak_rss_mib(cmd)
+    fea = json.load(open(os.path.join(out, 'fea.json')))
+    return fea, wall, rss
+
+
+def read_ccx_dat(path):
+    disp, vm_max, section = {}, 0.0, None
+    for line in open(path):
+        if 'displacements' in line: section = 'u'; continue
+        if 'stresses' in line: section = 's'; continue
+        try:
+            vals = [float(x) for x in line.split()]
+        except ValueError:
+            continue
+        if section == 'u' and len(vals) == 4:
+            disp[int(vals[0])] = vals[1:]
+        elif section == 's' and len(vals) == 8:
+            sxx, syy, szz, sxy, sxz, syz = vals[2:]
+            vm_max = max(vm_max, math.sqrt(0.5 * ((sxx - syy) ** 2 + (syy - szz) ** 2 + (szz - sxx) ** 2)
+                                           + 3 * (sxy ** 2 + sxz ** 2 + syz ** 2)))
+    return max(math.sqrt(sum(c * c for c in u)) for u in disp.values()), vm_max
+
+
+def study_calculix(a):
+    out = tempfile.mkdtemp(prefix='orthocast_ccx_')
+    d = design(out, remesh=a.remesh, holes=a.holes)
+    fea, ours_s, ours_mib = analyze(out, ccx=True)
+    env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 2))
+    t0 = time.time()
+    p = subprocess.run(['/usr/bin/time', '-v', 'ccx', '-i', 'model'], cwd=out, capture_output=True, text=True, env=env)
+    ccx_s = time.time() - t0
+    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', p.stderr)
+    ccx_mib = int(m.group(1)) / 1024 if m else float('nan')
+    ccx_u, ccx_vm = read_ccx_dat(os.path.join(out, 'model.dat'))
+    r, mesh = fea['results'], fea['mesh']
+    print(f'# orthocast vs CalculiX {subprocess.run(["ccx", "-v"], capture_output=True, text=True).stdout.strip()}')
+    print(f'mesh: {mesh["nodes"]} nodes, {mesh["elements"]} C3D10, {mesh["dofs"]} dofs (remesh {a.remesh} mm); '
+          f'load: {fea["loads"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa ({d["load"]["holes_loaded"]} hole rings)')
+    print(f'{"":34s} {"orthocast":>12s} {"CalculiX":>12s} {"rel. diff":>10s}')
+    print(f'{"max displacement (mm)":34s} {r["max_displacement_mm"]:12.6f} {ccx_u:12.6f} {abs(r["max_displacement_mm"] - ccx_u) / ccx_u:10.2e}')
+    print(f'{"max von Mises, Gauss points (MPa)":34s} {r["max_von_mises_gauss_mpa"]:12.4f} {ccx_vm:12.4f} '
+          f'{abs(r["max_von_mises_gauss_mpa"] - ccx_vm) / ccx_vm:10.2e}')
+    t = fea['timings_s']
+    print(f'{"wall time, whole run (s)":34s} {ours_s:12.1f} {ccx_s:12.1f} {"ratio " + format(ccx_s / ours_s, ".2f"):>10s}')
+    print(f'{"peak memory (MiB)":34s} {ours_mib:12.0f} {ccx_mib:12.0f}')
+    print(f'orthocast phases (s): mesh {t["mesh"]:.1f}, assemble {t["assemble"]:.1f}, solve {t["solve"]:.1f}, recover {t["recover"]:.1f}')
+    print(f'(CalculiX time excludes TetGen: it reads the exported mesh; ours includes meshing)  files in {out}')
+
+
+def study_table1(a):
+    print('# Table 1 (paper) and orthocast on the bundled forearm cast: 2 mm PP, 3 mm holes, 3 MPa, rim walls fixed')
+    print(f'remesh {a.remesh} mm; "loaded" = rings of width ring_mm around the named holes\' edges on the outer surface\n')
+    print('| case | loaded area (mm2) | total force p*A (N) | max von Mises (MPa) | max displacement (mm) | min safety factor |')
+    print('|---|---|---|---|---|---|')
+    print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | 0.15 | 3.44 |')
+    for holes, ring in [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]:
+        out = tempfile.mkdtemp(prefix='orthocast_t1_')
+        d = design(out, remesh=a.remesh, holes=holes, ring=ring)
+        fea, _, _ = analyze(out)
+        r = fea['results']
+        print(f'| {holes} hole(s), ring {ring} mm | {d["load"]["loaded_area_mm2"]:.1f} | {d["load"]["total_force_n"]:.0f} | '
+              f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} |')
+
+
+def study_convergence(a):
+    print(f'# mesh convergence on the bundled cast, load: {a.holes} hole ring(s) at 3 MPa')
+    print('| remesh edge (mm) | dofs | max displacement (mm) | max von Mises Gauss (MPa) | max von Mises nodal (MPa) |')
+    print('|---|---|---|---|---|')
+    rows = []
+    for h in (2.0, 1.4, 1.0):
+        out = tempfile.mkdtemp(prefix='orthocast_conv_')
+        design(out, remesh=h, holes=a.holes)
+        fea, _, _ = analyze(out)
+        r = fea['results']
+        rows.append((h, r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
+        print(f'| {h} | {fea["mesh"]["dofs"]} | {r["max_displacement_mm"]:.5f} | {r["max_von_mises_gauss_mpa"]:.3f} | '
+              f'{r["max_von_mises_nodal_mpa"]:.3f} |')
+    for k, name in ((1, 'displacement'), (2, 'stress')):
+        f1, f2, f3 = rows[0][k], rows[1][k], rows[2][k]
+        ratio = rows[0][0] / rows[1][0]
+        if (f1 - f2) * (f2 - f3) > 0:
+            p = math.log(abs(f1 - f2) / abs(f2 - f3)) / math.log(ratio)
+            print(f'observed order ({name}): {p:.2f}')
+        else:
+            print(f'observed order ({name}): not monotone ({f1:.4g}, {f2:.4g}, {f3:.4g}): the peak moves with the mesh')
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence'])
+    ap.add_argument('--remesh', type=float, default=1.5)
+    ap.add_argument('--holes', default='1')
+    a = ap.parse_args()
+    if not os.path.exists(CLI):
+        sys.exit('build first: tools/setup.sh test (or cmake --build build)')
+    {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence}[a.study](a)
+
+
+if __name__ == '__main__':
+    main()
