@@ -321,7 +321,10 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
     return f;
   };
   auto f_gap = [&](const Vec3& x) { return distance_to_polyline(x, extended) - 0.5 * params.gap.width_mm; };
-  const double snap = 0.15 * mean_edge_length(surface);
+  // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
+  // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
+  // care of the slivers the exact cut leaves.
+  const double snap = 1e-9 * mean_edge_length(surface);
   pattern.with_holes = pattern.holes.empty() ? surface : cut_where_negative(surface, f_holes, snap);
   pattern.with_holes_and_gap =
       gap ? cut_where_negative(surface, [&](const Vec3& x) { return std::min(f_holes(x), f_gap(x)); }, snap)

@@ -27,6 +27,18 @@ struct LoadParams {
   std::optional<geometry::Vec3> center;  ///< for `holes` = N; default: the middle of the centerline
 };
 
+/// `orthocast optimize`: minimum cast mass subject to the safety factor and displacement limits.
+struct OptimizeSettings {
+  std::array<double, 2> hole_diameter_mm{1.5, 6.0};
+  std::array<int, 2> holes_per_row{4, 20};  ///< integer: relaxed to a real variable and rounded (README)
+  std::array<double, 2> thickness_mm{1.5, 4.0};
+  double min_safety_factor = 3.0;           ///< yield / max von Mises (Gauss points) at least this
+  double max_displacement_mm = 4.9;         ///< the paper's allowable deformation
+  int max_evaluations = 60;
+  double time_limit_s = 1800;
+  double coarse_max_edge_mm = 3.0;          ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
+};
+
 struct DesignConfig {
   std::string units = "mm";                  ///< unit of the scan file and of the clip points: mm, cm, m or in
   std::array<geometry::Plane, 2> clip;       ///< required: raw clip planes, normals into the kept part (scan units)
@@ -42,6 +54,7 @@ struct DesignConfig {
   fem::Material material;
   LoadParams load;
   double fea_max_edge_mm = 1.5;            ///< "fea": {"max_edge_mm"} written into loads.json
+  OptimizeSettings optimize;
 
   /// Factor from `units` to mm.
   double unit_scale_to_mm() const;

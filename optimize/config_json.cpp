@@ -86,7 +86,7 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
   DesignConfig c;
   const JsonReader root(j, "");
   root.allow_only({"units", "clip", "centerline", "fine_clip", "flare", "remesh", "marker", "margin_mm", "ventilation",
-                   "gap", "solid", "material", "load", "fea"});
+                   "gap", "solid", "material", "load", "fea", "optimize"});
   root.string("units", c.units);
   c.unit_scale_to_mm();  // validates the unit name
 
@@ -189,6 +189,40 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
     r.allow_only({"max_edge_mm"});
     r.number("max_edge_mm", c.fea_max_edge_mm, 0.05, 50.0);
   }
+  if (root.has("optimize")) {
+    const JsonReader r = root.child("optimize");
+    r.allow_only({"variables", "min_safety_factor", "max_displacement_mm", "max_evaluations", "time_limit_s",
+                  "coarse_max_edge_mm"});
+    auto& o = c.optimize;
+    if (r.has("variables")) {
+      const JsonReader v = r.child("variables");
+      v.allow_only({"hole_diameter_mm", "holes_per_row", "thickness_mm"});
+      auto range = [&](const char* key, double lo_limit, double hi_limit, double& lo, double& hi, bool integer) {
+        if (!v.has(key)) return;
+        const auto& a = v.at(key);
+        if (!a.is_array() || a.size() != 2 || !a[0].is_number() || !a[1].is_number() ||
+            (integer && (!a[0].is_number_integer() || !a[1].is_number_integer())))
+          throw std::invalid_argument("'optimize.variables." + std::string(key) + "' must be a range [min, max]" +
+                                      (integer ? " of whole numbers" : ""));
+        lo = a[0].get<double>(), hi = a[1].get<double>();
+        if (!(lo < hi))
+          throw std::invalid_argument("'optimize.variables." + std::string(key) + "' is an empty range: min must be below max");
+        if (lo < lo_limit || hi > hi_limit)
+          throw std::invalid_argument("'optimize.variables." + std::string(key) + "' must lie within [" + num(lo_limit) +
+                                      ", " + num(hi_limit) + "]");
+      };
+      range("hole_diameter_mm", 0.1, 50, o.hole_diameter_mm[0], o.hole_diameter_mm[1], false);
+      double mlo = o.holes_per_row[0], mhi = o.holes_per_row[1];
+      range("holes_per_row", 2, 200, mlo, mhi, true);
+      o.holes_per_row = {static_cast<int>(mlo), static_cast<int>(mhi)};
+      range("thickness_mm", 0.1, 30, o.thickness_mm[0], o.thickness_mm[1], false);
+    }
+    r.number("min_safety_factor", o.min_safety_factor, 0.0, 1e3, true);
+    r.number("max_displacement_mm", o.max_displacement_mm, 0.0, 1e3, true);
+    r.integer("max_evaluations", o.max_evaluations, 1, 100000);
+    r.number("time_limit_s", o.time_limit_s, 0.0, 1e7, true);
+    r.number("coarse_max_edge_mm", o.coarse_max_edge_mm, 0.1, 20.0);
+  }
   if (root.has("solid")) {
     const JsonReader r = root.child("solid");
     r.allow_only({"thickness_mm", "step_mm", "smoothing_iterations"});
@@ -242,6 +276,16 @@ nlohmann::json to_json(const DesignConfig& c) {
     j["load"]["holes"] = c.load.holes;
   if (c.load.center) j["load"]["center"] = to_json(*c.load.center);
   j["fea"] = {{"max_edge_mm", c.fea_max_edge_mm}};
+  const auto& o = c.optimize;
+  j["optimize"] = {{"variables",
+                    {{"hole_diameter_mm", {o.hole_diameter_mm[0], o.hole_diameter_mm[1]}},
+                     {"holes_per_row", {o.holes_per_row[0], o.holes_per_row[1]}},
+                     {"thickness_mm", {o.thickness_mm[0], o.thickness_mm[1]}}}},
+                   {"min_safety_factor", o.min_safety_factor},
+                   {"max_displacement_mm", o.max_displacement_mm},
+                   {"max_evaluations", o.max_evaluations},
+                   {"time_limit_s", o.time_limit_s},
+                   {"coarse_max_edge_mm", o.coarse_max_edge_mm}};
   j["solid"] = {{"thickness_mm", c.solid.thickness_mm},
                 {"step_mm", c.solid.step_mm},
                 {"smoothing_iterations", c.solid.smoothing_iterations}};

@@ -1,10 +1,12 @@
 // orthocast command line: parses arguments, calls the pipeline, reports. No algorithm lives here.
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
-// produce a valid result, 4 internal error.
+// produce a valid result, 4 internal error, 5 optimize found no feasible design.
 #include "optimize/analysis.hpp"
 #include "optimize/config.hpp"
 #include "optimize/design.hpp"
+#include "optimize/optimizer.hpp"
+#include "optimize/report.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -108,6 +110,36 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
   return 0;
 }
 
+// Exit code 5: the search found no design that meets the constraints (outputs report the closest one).
+int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir, bool quiet,
+                         bool largest_component) {
+  const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
+  orthocast::geometry::ImportParams import;
+  import.unit_scale_to_mm = config.unit_scale_to_mm();
+  import.keep_largest_component = largest_component;
+  const auto imported = orthocast::geometry::import_scan(scan, import);
+  const auto result = orthocast::optimize::optimize_design(imported, config, [&](const std::string& line) {
+    if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+  });
+  orthocast::optimize::write_optimization_outputs(outdir, scan, config, result);
+  const auto& o = result.optimum_full;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "%s: d %.2f mm, %d holes/row, t %.2f mm -> %.1f g, SF %.2f, max displacement %.3f mm (full mesh); "
+                 "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, history.csv, best/\n",
+                 result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest", o.variables.hole_diameter_mm,
+                 o.variables.holes_per_row, o.variables.thickness_mm, o.mass_g, o.min_safety_factor, o.max_displacement_mm,
+                 result.start_full.mass_g, result.start_full.min_safety_factor, result.evaluations,
+                 result.stop_reason.c_str(), result.wall_s, outdir.c_str());
+  }
+  if (!result.found_feasible) {
+    std::fprintf(stderr, "orthocast: no design in the ranges is feasible (binding: %s); see %s/report.md\n",
+                 o.binding.c_str(), outdir.c_str());
+    return 5;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,6 +169,15 @@ int main(int argc, char** argv) {
   analyze->add_flag("--export-ccx", export_ccx, "also write model.inp, a CalculiX deck of the same analysis");
   analyze->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
+  std::string opt_scan, opt_config, opt_out;
+  bool opt_largest = false;
+  CLI::App* optimize = app.add_subcommand("optimize", "the lightest safe cast: NLopt over hole diameter, holes per row, thickness, with FEA");
+  optimize->add_option("scan", opt_scan, "limb scan: STL, OBJ or PLY")->required();
+  optimize->add_option("--config,-c", opt_config, "JSON config with a marker and an \"optimize\" section")->required();
+  optimize->add_option("-o,--output", opt_out, "output folder (created if missing)")->required();
+  optimize->add_flag("--quiet,-q", quiet, "no progress on stderr");
+  optimize->add_flag("--largest-component", opt_largest, "keep only the largest piece of a multi-piece scan");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -146,6 +187,7 @@ int main(int argc, char** argv) {
     if (*design)
       return run_design_command(scan, config, outdir, keep_stages, quiet, largest, design_analyze, design_ccx);
     if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
+    if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet, opt_largest);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';
     return 2;
