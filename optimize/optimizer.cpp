@@ -88,10 +88,20 @@ DesignConfig DesignEvaluator::config_for(const DesignVariables& v, bool full_mes
   return c;
 }
 
+namespace {
+std::tuple<bool, long, int, long> cache_key(const DesignVariables& v, bool full_mesh) {
+  return std::make_tuple(full_mesh, std::lround(v.hole_diameter_mm * 1000), v.holes_per_row, std::lround(v.thickness_mm * 1000));
+}
+}  // namespace
+
+const DesignEvaluation* DesignEvaluator::cached(const DesignVariables& v, bool full_mesh) const {
+  auto it = cache_.find(cache_key(v, full_mesh));
+  return it == cache_.end() ? nullptr : &it->second;
+}
+
 DesignEvaluation DesignEvaluator::evaluate(const DesignVariables& v, bool full_mesh, DesignResult* keep_design,
                                            fem::AnalysisResult* keep_fea) {
-  const auto key = std::make_tuple(full_mesh, std::lround(v.hole_diameter_mm * 1000), v.holes_per_row,
-                                   std::lround(v.thickness_mm * 1000));
+  const auto key = cache_key(v, full_mesh);
   if (!keep_design && !keep_fea) {
     auto it = cache_.find(key);
     if (it != cache_.end()) {
@@ -255,6 +265,8 @@ OptimizationResult optimize_design(const geometry::ImportedScan& scan, const Des
     if (e.feasible) candidates.push_back(e);
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
   for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
+    if (const DesignEvaluation* known = evaluator.cached(candidates[i].variables, true); known && !known->feasible)
+      continue;  // already found unsafe at the full mesh (the start, typically)
     say("re-analysing candidate " + std::to_string(i + 1) + " (" + fmt(candidates[i].mass_g, 4) + " g coarse) at the full mesh size");
     DesignResult design;
     fem::AnalysisResult fea;

@@ -51,6 +51,8 @@ class DesignEvaluator {
   /// The config with the variables applied (mesh size as for the coarse or full evaluation).
   DesignConfig config_for(const DesignVariables& v, bool full_mesh) const;
   std::size_t cache_hits() const { return hits_; }
+  /// The cached evaluation of v, if there is one.
+  const DesignEvaluation* cached(const DesignVariables& v, bool full_mesh) const;
 
  private:
   const geometry::ImportedScan& scan_;

@@ -28,6 +28,7 @@ orthocast_test(geometry_tests
 orthocast_test(optimize_tests
   optimize/config_test.cpp
   optimize/design_test.cpp
+  optimize/optimizer_test.cpp
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
 add_dependencies(tools_tests orthocast)

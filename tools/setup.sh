@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs the Debian packages orthocast needs, builds it
-# (Release, ccache), then either designs the bundled sample scan (demo) or runs the whole test suite (test).
-#   tools/setup.sh demo   ->  out/demo/cast.stl, out/demo/design.json
+# (Release, ccache), then either optimizes the bundled sample scan (demo) or runs the whole test suite (test).
+#   tools/setup.sh demo   ->  out/demo/report.html (optimization of the bundled scan), out/demo/best/cast.stl
 #   tools/setup.sh test   ->  ctest over every unit test
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,6 +10,7 @@ mode="${1:-test}"
 packages=(build-essential cmake ccache pkg-config
           libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtet1.5-dev libnlopt-cxx-dev
           libgtest-dev nlohmann-json3-dev libcli11-dev libsuitesparse-dev libopenblas-dev)
+[ "$mode" = demo ] && packages+=(f3d xvfb xauth)  # the report's stress pictures
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if ((${#missing[@]})); then
@@ -25,9 +26,9 @@ cmake --build build -j"$jobs"
 
 case "$mode" in
   demo)
-    ./build/tools/orthocast design tools/examples/forearm_hand_scan.stl --config tools/examples/forearm.json \
-      -o out/demo --keep-stages
-    echo "demo: cast in out/demo/cast.stl, report in out/demo/design.json (all lengths mm, mass g)"
+    ./build/tools/orthocast optimize tools/examples/forearm_hand_scan.stl --config tools/examples/forearm_optimize.json \
+      -o out/demo
+    echo "demo: report in out/demo/report.html, lightest safe cast in out/demo/best/cast.stl (lengths mm, mass g)"
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs"
