@@ -1,6 +1,7 @@
 #include "geometry/centerline.hpp"
 
 #include "geometry/cgal_types.hpp"
+#include "geometry/shortest_path.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -14,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 
 namespace orthocast::geometry {
@@ -190,37 +190,21 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   };
   const int source = nearest_node(cap_centres[0]);
   const int target = nearest_node(cap_centres[1]);
-  std::vector<double> cost(nodes, std::numeric_limits<double>::infinity());
-  std::vector<int> previous(nodes, -1);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
-  cost[source] = 0;
-  queue.push({0.0, source});
-  while (!queue.empty()) {
-    const auto [d, n] = queue.top();
-    queue.pop();
-    if (d > cost[n]) continue;
-    if (n == target) break;
+  const std::vector<int> nodes_on_path = shortest_path(nodes, source, target, [&](int n, const auto& visit) {
     const int ci = cell_of_node[n];
     for (int k = 0; k < 4; ++k) {
       const int m = cells[ci]->neighbor(k)->info();
       if (m < 0) continue;
       const int cm = cell_of_node[m];
-      const double w = (centre[ci] - centre[cm]).norm() * 0.5 * (1.0 / radius[ci] + 1.0 / radius[cm]);
-      if (d + w < cost[m]) {
-        cost[m] = d + w;
-        previous[m] = n;
-        queue.push({cost[m], m});
-      }
+      visit(m, (centre[ci] - centre[cm]).norm() * 0.5 * (1.0 / radius[ci] + 1.0 / radius[cm]));  // ∫ 1/R ds
     }
-  }
-  if (previous[target] < 0 && target != source)
+  });
+  if (nodes_on_path.empty())
     throw std::invalid_argument("no interior path joins the two open ends of the clipped scan; the clip planes may "
                                 "cut two different limbs");
-  std::vector<Vec3> path{cap_centres[1]};
-  for (int n = target; n >= 0; n = previous[n]) path.push_back(centre[cell_of_node[n]]);
-  path.push_back(cap_centres[0]);
-  std::reverse(path.begin(), path.end());
+  std::vector<Vec3> path{cap_centres[0]};
+  for (int n : nodes_on_path) path.push_back(centre[cell_of_node[n]]);
+  path.push_back(cap_centres[1]);
   report(0.85);
 
   // 5. Smooth the zigzag Voronoi path and resample it at uniform spacing.

@@ -2,6 +2,7 @@
 
 #include "geometry/cgal_types.hpp"
 #include "geometry/level_set_cut.hpp"
+#include "geometry/shortest_path.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -11,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <sstream>
 #include <stdexcept>
 
@@ -91,33 +91,6 @@ int nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
     if (d < best_d) best_d = d, best = static_cast<int>(v);
   }
   return best;
-}
-
-// Dijkstra on the mesh graph (edge length weights): the vertex path from a to b.
-std::vector<int> graph_geodesic(const SurfaceMesh& m, const std::vector<std::vector<int>>& adj, int a, int b) {
-  std::vector<double> dist(m.vertices.size(), std::numeric_limits<double>::infinity());
-  std::vector<int> prev(m.vertices.size(), -1);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
-  dist[a] = 0;
-  queue.push({0, a});
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (v == b) break;
-    if (d > dist[v]) continue;
-    for (int w : adj[v]) {
-      const double nd = d + (m.vertices[v] - m.vertices[w]).norm();
-      if (nd < dist[w]) dist[w] = nd, prev[w] = v, queue.push({nd, w});
-    }
-  }
-  std::vector<int> path;
-  for (int v = b; v >= 0; v = prev[v]) {
-    path.push_back(v);
-    if (v == a) break;
-  }
-  std::reverse(path.begin(), path.end());
-  return path;
 }
 
 }  // namespace
@@ -254,7 +227,10 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
   raw.push_back(surface.vertices[previous]);
   for (std::size_t i = 1; i < gap.control_points.size(); ++i) {
     const int next = nearest_vertex(surface, gap.control_points[i]);
-    const std::vector<int> piece = graph_geodesic(surface, adj, previous, next);
+    const std::vector<int> piece = shortest_path(static_cast<int>(surface.vertices.size()), previous, next,
+                                                 [&](int v, const auto& visit) {
+                                                   for (int w : adj[v]) visit(w, (surface.vertices[v] - surface.vertices[w]).norm());
+                                                 });
     for (std::size_t k = 1; k < piece.size(); ++k) raw.push_back(surface.vertices[piece[k]]);
     previous = next;
   }

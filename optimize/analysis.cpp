@@ -104,16 +104,7 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
   root.string("units", units);
   if (units != "mm") throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
   fem::AnalysisSpec spec;
-  if (root.has("material")) {
-    const JsonReader r = root.child("material");
-    r.allow_only({"name", "density_g_cm3", "E_mpa", "nu", "yield_mpa"});
-    r.string("name", spec.material.name);
-    r.number("density_g_cm3", spec.material.density_g_cm3, 0.0, 30.0, true);
-    r.number("E_mpa", spec.material.E_mpa, 0.0, 1e6, true);
-    r.number("nu", spec.material.nu, -0.999, 0.499);
-    r.number("yield_mpa", spec.material.yield_mpa, 0.0, 1e5, true);
-  }
-  fem::validate(spec.material);
+  if (root.has("material")) read_material(root.child("material"), spec.material);
   if (root.has("mesh")) {
     const JsonReader r = root.child("mesh");
     r.allow_only({"max_edge_mm", "radius_edge", "element"});
@@ -190,8 +181,7 @@ std::string analysis_spec_json(const fem::AnalysisSpec& spec) {
   };
   nlohmann::json j;
   j["units"] = "mm";
-  j["material"] = {{"name", spec.material.name}, {"density_g_cm3", spec.material.density_g_cm3},
-                   {"E_mpa", spec.material.E_mpa}, {"nu", spec.material.nu}, {"yield_mpa", spec.material.yield_mpa}};
+  j["material"] = to_json(spec.material);
   j["mesh"] = {{"max_edge_mm", spec.mesh.max_edge_mm}, {"radius_edge", spec.mesh.radius_edge},
                {"element", spec.element_nodes == 10 ? "quadratic" : "linear"}};
   for (const char* key : {"fixed", "roller"}) {

@@ -230,17 +230,23 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
     r.number("step_mm", c.solid.step_mm, 0.0, 30.0, true);
     r.integer("smoothing_iterations", c.solid.smoothing_iterations, 0, 100);
   }
-  if (root.has("material")) {
-    const JsonReader r = root.child("material");
-    r.allow_only({"name", "density_g_cm3", "E_mpa", "nu", "yield_mpa"});
-    r.string("name", c.material.name);
-    r.number("density_g_cm3", c.material.density_g_cm3, 0.0, 30.0, true);
-    r.number("E_mpa", c.material.E_mpa, 0.0, 1e6, true);
-    r.number("nu", c.material.nu, -0.999, 0.499);
-    r.number("yield_mpa", c.material.yield_mpa, 0.0, 1e5, true);
-  }
+  if (root.has("material")) read_material(root.child("material"), c.material);
   fem::validate(c.material);
   return c;
+}
+
+void read_material(const JsonReader& r, fem::Material& m) {
+  r.allow_only({"name", "density_g_cm3", "E_mpa", "nu", "yield_mpa"});
+  r.string("name", m.name);
+  r.number("density_g_cm3", m.density_g_cm3, 0.0, 30.0, true);
+  r.number("E_mpa", m.E_mpa, 0.0, 1e6, true);
+  r.number("nu", m.nu, -0.999, 0.499);
+  r.number("yield_mpa", m.yield_mpa, 0.0, 1e5, true);
+  fem::validate(m);
+}
+
+nlohmann::json to_json(const fem::Material& m) {
+  return {{"name", m.name}, {"density_g_cm3", m.density_g_cm3}, {"E_mpa", m.E_mpa}, {"nu", m.nu}, {"yield_mpa", m.yield_mpa}};
 }
 
 nlohmann::json to_json(const geometry::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
@@ -289,11 +295,7 @@ nlohmann::json to_json(const DesignConfig& c) {
   j["solid"] = {{"thickness_mm", c.solid.thickness_mm},
                 {"step_mm", c.solid.step_mm},
                 {"smoothing_iterations", c.solid.smoothing_iterations}};
-  j["material"] = {{"name", c.material.name},
-                   {"density_g_cm3", c.material.density_g_cm3},
-                   {"E_mpa", c.material.E_mpa},
-                   {"nu", c.material.nu},
-                   {"yield_mpa", c.material.yield_mpa}};
+  j["material"] = to_json(c.material);
   return j;
 }
 

@@ -36,6 +36,9 @@ class JsonReader {
 };
 
 DesignConfig design_config_from_json(const nlohmann::json& j);
+/// Reads a "material" object (name, density_g_cm3, E_mpa, nu, yield_mpa) over the defaults in `m`, and checks it.
+void read_material(const JsonReader& r, fem::Material& m);
+nlohmann::json to_json(const fem::Material& m);
 nlohmann::json to_json(const DesignConfig& config);
 nlohmann::json to_json(const geometry::Vec3& v);
 nlohmann::json to_json(const geometry::Plane& p);

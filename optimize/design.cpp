@@ -211,8 +211,7 @@ DesignResult run_design(const std::filesystem::path& scan_path, const DesignConf
 std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) {
   nlohmann::json j;
   j["units"] = "mm";
-  j["material"] = {{"name", config.material.name}, {"density_g_cm3", config.material.density_g_cm3},
-                   {"E_mpa", config.material.E_mpa}, {"nu", config.material.nu}, {"yield_mpa", config.material.yield_mpa}};
+  j["material"] = to_json(config.material);
   j["mesh"] = {{"max_edge_mm", config.fea_max_edge_mm}};
   j["fixed"] = nlohmann::json::array({{{"triangles", r.load.fixed_triangles}}});
   j["pressure"] = nlohmann::json::array({{{"mpa", config.load.pressure_mpa}, {"faces", {{"triangles", r.load.pressure_triangles}}}}});

@@ -4,6 +4,7 @@
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
   fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
   fea_studies.py convergence [--holes 1]                  max displacement / stress at three mesh sizes, observed order
+  fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
 
 Each study designs the bundled forearm (tools/examples) with the example config, varying only what it names, runs
 `orthocast analyze` on fea_model.stl with the generated loads.json, and prints a table. Run from the repository root
@@ -130,15 +131,26 @@ def study_convergence(a):
             print(f'observed order ({name}): not monotone ({f1:.4g}, {f2:.4g}, {f3:.4g}): the peak moves with the mesh')
 
 
+def study_compare(a):
+    fea = json.load(open(os.path.join(a.outdir, 'fea.json')))['results']
+    ccx_u, ccx_vm = read_ccx_dat(os.path.join(a.outdir, 'model.dat'))
+    ours_u, ours_vm = fea['max_displacement_mm'], fea['max_von_mises_gauss_mpa']
+    print(f'{"quantity":34s} {"orthocast":>12s} {"CalculiX":>12s} {"rel. diff":>10s}')
+    print(f'{"max displacement (mm)":34s} {ours_u:12.6f} {ccx_u:12.6f} {abs(ours_u - ccx_u) / ccx_u:10.2e}')
+    print(f'{"max von Mises, Gauss points (MPa)":34s} {ours_vm:12.4f} {ccx_vm:12.4f} {abs(ours_vm - ccx_vm) / ccx_vm:10.2e}')
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('study', choices=['calculix', 'table1', 'convergence'])
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'compare'])
+    ap.add_argument('outdir', nargs='?', default='.')
     ap.add_argument('--remesh', type=float, default=1.5)
     ap.add_argument('--holes', default='1')
     a = ap.parse_args()
-    if not os.path.exists(CLI):
+    if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')
-    {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence}[a.study](a)
+    {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence,
+     'compare': study_compare}[a.study](a)
 
 
 if __name__ == '__main__':
