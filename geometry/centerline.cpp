@@ -222,21 +222,4 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   return result;
 }
 
-EndPlanes end_planes(const Centerline& centerline, int tangent_count) {
-  const std::size_t n = centerline.points.size();
-  if (n < 2) throw std::invalid_argument("a centerline needs at least two points to define end planes");
-  if (tangent_count < 1) throw std::invalid_argument("tangent_count must be at least 1");
-  const std::vector<Vec3> t = centerline.tangents();
-  const std::size_t k = std::min<std::size_t>(tangent_count, n);
-  Vec3 first = Vec3::Zero(), last = Vec3::Zero();
-  for (std::size_t i = 0; i < k; ++i) {
-    first += t[i];
-    last += t[n - 1 - i];
-  }
-  EndPlanes planes;
-  planes.first = {centerline.points.front(), first.normalized()};
-  planes.second = {centerline.points.back(), -last.normalized()};
-  return planes;
-}
-
 }  // namespace orthocast::geometry

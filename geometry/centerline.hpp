@@ -42,13 +42,12 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
 /// keeping both end points.
 std::vector<Vec3> resample_polyline(const std::vector<Vec3>& points, double spacing_mm);
 
-/// The two fine-clip planes (paper, "Computing geometric reference" ii): each is perpendicular to the mean
-/// of the tangents at the `tangent_count` centerline points nearest its end (the paper uses 5) and passes
-/// through that end point; normals point into the tube.
+/// The two fine-clip planes (paper, "Computing geometric reference" ii), normals into the tube;
+/// fine_clip() places them.
 struct EndPlanes {
   Plane first;
   Plane second;
 };
-EndPlanes end_planes(const Centerline& centerline, int tangent_count = 5);
+
 
 }  // namespace orthocast::geometry

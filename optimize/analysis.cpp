@@ -149,15 +149,7 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
 }
 
 fem::AnalysisSpec load_analysis_spec(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("load-case file '" + path.string() + "' cannot be read; check the path");
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    return parse_analysis_spec(text.str());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("load case '" + path.filename().string() + "': " + e.what());
-  }
+  return load_json_file<fem::AnalysisSpec>(path, "load case", parse_analysis_spec);
 }
 
 std::string analysis_spec_json(const fem::AnalysisSpec& spec) {

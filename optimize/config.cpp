@@ -27,15 +27,7 @@ DesignConfig parse_design_config(const std::string& json_text) {
 }
 
 DesignConfig load_design_config(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("config file '" + path.string() + "' cannot be read; check the path");
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    return parse_design_config(text.str());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("config '" + path.filename().string() + "': " + e.what());
-  }
+  return load_json_file<DesignConfig>(path, "config", parse_design_config);
 }
 
 std::string design_config_json(const DesignConfig& config, int indent) { return to_json(config).dump(indent); }

@@ -1,6 +1,7 @@
 #include "optimize/config_json.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -247,6 +248,14 @@ void read_material(const JsonReader& r, fem::Material& m) {
 
 nlohmann::json to_json(const fem::Material& m) {
   return {{"name", m.name}, {"density_g_cm3", m.density_g_cm3}, {"E_mpa", m.E_mpa}, {"nu", m.nu}, {"yield_mpa", m.yield_mpa}};
+}
+
+std::string read_text_file(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(std::string(what) + " file '" + path.string() + "' cannot be read; check the path");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 nlohmann::json to_json(const geometry::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }

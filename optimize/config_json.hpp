@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <initializer_list>
 #include <string>
 
@@ -36,11 +37,27 @@ class JsonReader {
 };
 
 DesignConfig design_config_from_json(const nlohmann::json& j);
+/// Reads a JSON file and parses it with `parse`, prefixing errors with "<what> '<file name>': ".
+/// @throws std::invalid_argument for an unreadable file or what `parse` throws.
+template <class T, class Parse>
+T load_json_file(const std::filesystem::path& path, const char* what, Parse parse);
 /// Reads a "material" object (name, density_g_cm3, E_mpa, nu, yield_mpa) over the defaults in `m`, and checks it.
 void read_material(const JsonReader& r, fem::Material& m);
 nlohmann::json to_json(const fem::Material& m);
 nlohmann::json to_json(const DesignConfig& config);
 nlohmann::json to_json(const geometry::Vec3& v);
 nlohmann::json to_json(const geometry::Plane& p);
+
+std::string read_text_file(const std::filesystem::path& path, const char* what);
+
+template <class T, class Parse>
+T load_json_file(const std::filesystem::path& path, const char* what, Parse parse) {
+  const std::string text = read_text_file(path, what);
+  try {
+    return parse(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(what) + " '" + path.filename().string() + "': " + e.what());
+  }
+}
 
 }  // namespace orthocast::optimize

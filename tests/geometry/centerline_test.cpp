@@ -71,13 +71,6 @@ TEST(Centerline, ClosedSurfaceIsAnError) {
   EXPECT_THROW(compute_centerline(test::box(50, 50, 50), {}), std::invalid_argument);
 }
 
-TEST(Centerline, EndPlanesAreSquareToTheAxis) {
-  const Centerline c = compute_centerline(test::open_cylinder(15, 120, 48, 40), {});
-  const EndPlanes e = end_planes(c, 5);
-  EXPECT_GT(e.first.normal.dot(Vec3::UnitZ()), 0.999);
-  EXPECT_GT(e.second.normal.dot(-Vec3::UnitZ()), 0.999);
-}
-
 TEST(Centerline, ResampleKeepsEndsAndSpacing) {
   const std::vector<Vec3> line = {Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(10, 10, 0)};
   const auto r = resample_polyline(line, 0.5);
