@@ -151,6 +151,22 @@ TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   EXPECT_NE(open.err.find("not a closed solid"), std::string::npos) << open.err;
 }
 
+TEST_F(Cli, OptimizeSaysPlainlyWhenNoDesignIsFeasible) {
+  orthocast::geometry::write_stl(dir_ / "tube.stl", orthocast::test::open_cylinder(20, 80, 60, 40, 1e-3));
+  const fs::path config = write("opt.json", R"({
+    "clip": [{"point": [0, 0, 5], "normal": [0, 0, 1]}, {"point": [0, 0, 75], "normal": [0, 0, -1]}],
+    "marker": [20, 0, 40], "margin_mm": [12, 12],
+    "ventilation": {"hole_diameter_mm": 4, "holes_per_row": 6, "row_spacing_mm": 10},
+    "remesh": {"target_edge_mm": 2.5, "iterations": 2}, "load": {"holes": 2}, "fea": {"max_edge_mm": 2.5},
+    "optimize": {"min_safety_factor": 1000, "max_evaluations": 1, "coarse_max_edge_mm": 2.5,
+                 "variables": {"hole_diameter_mm": [3, 6], "holes_per_row": [4, 8], "thickness_mm": [1.5, 3]}}})");
+  const fs::path out = dir_ / "opt";
+  const CliRun r = run("optimize " + (dir_ / "tube.stl").string() + " --config " + config.string() + " -o " + out.string());
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_NE(r.err.find("no design in the ranges is feasible (binding: min_safety_factor)"), std::string::npos) << r.err;
+  for (const char* f : {"optimum.json", "history.csv", "report.md", "report.html"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
 TEST_F(Cli, UsageErrorWithoutArguments) { EXPECT_NE(run("").exit_code, 0); }
 
 }  // namespace
