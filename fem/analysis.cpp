@@ -127,6 +127,22 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   r.meshing = tetrahedralize(points, triangles, spec.mesh);
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
+  // Each input triangle is covered by one or (after uniform refinement) 4^k boundary triangles.
+  std::vector<std::vector<std::array<int, 3>>> pieces(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) pieces[t] = {triangles[t]};
+  for (int level = 0; level < spec.mesh.refine_levels; ++level) {
+    RefinedTets refined = refine_uniformly(r.meshing.nodes, r.meshing.tets);
+    for (auto& list : pieces) {
+      std::vector<std::array<int, 3>> next;
+      for (const auto& [a, b, c] : list) {
+        const int ab = refined.midpoint(a, b), bc = refined.midpoint(b, c), ca = refined.midpoint(c, a);
+        next.insert(next.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
+      }
+      list.swap(next);
+    }
+    r.meshing.nodes = std::move(refined.nodes);
+    r.meshing.tets = std::move(refined.tets);
+  }
   r.mesh = spec.element_nodes == 10 ? make_quadratic(r.meshing.nodes, r.meshing.tets)
                                     : make_linear(r.meshing.nodes, r.meshing.tets);
   r.meshing.nodes = {};
@@ -140,18 +156,17 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     std::sort(key.begin(), key.end());
     face_of_corners.emplace(key, static_cast<int>(f));
   }
-  std::vector<int> face_of_triangle(triangles.size(), -1);
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    std::array<int, 3> key = triangles[t];
-    std::sort(key.begin(), key.end());
-    auto it = face_of_corners.find(key);
-    if (it != face_of_corners.end()) face_of_triangle[t] = it->second;
-  }
-  auto face = [&](int t) -> const BoundaryFace& {
-    if (face_of_triangle[t] < 0)
-      throw std::runtime_error("TetGen did not keep surface triangle " + std::to_string(t) +
-                               " (the -Y switch failed); remesh the surface");
-    return r.surface[face_of_triangle[t]];
+  auto faces_of = [&](int t) {
+    std::vector<const BoundaryFace*> out;
+    for (std::array<int, 3> key : pieces[t]) {
+      std::sort(key.begin(), key.end());
+      auto it = face_of_corners.find(key);
+      if (it == face_of_corners.end())
+        throw std::runtime_error("TetGen did not keep surface triangle " + std::to_string(t) +
+                                 " (the -Y switch failed); remesh the surface");
+      out.push_back(&r.surface[it->second]);
+    }
+    return out;
   };
 
   LoadCase lc;
@@ -159,7 +174,8 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   std::vector<char> fixed_node(r.mesh.nodes.size(), 0);
   for (const auto& sel : fixed_sel)
     for (int t : sel) {
-      for (int k = 0; k < corner_and_mid; ++k) fixed_node[face(t).nodes[k]] = 1;
+      for (const BoundaryFace* f : faces_of(t))
+        for (int k = 0; k < corner_and_mid; ++k) fixed_node[f->nodes[k]] = 1;
       r.fixed_area_mm2 += triangle_area(points, triangles[t]);
     }
   for (std::size_t v = 0; v < fixed_node.size(); ++v)
@@ -172,8 +188,9 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
       const Vec3 n = (points[triangles[t][1]] - points[triangles[t][0]])
                          .cross(points[triangles[t][2]] - points[triangles[t][0]])
                          .normalized();
+      for (const BoundaryFace* f : faces_of(t))
       for (int k = 0; k < corner_and_mid; ++k) {
-        std::vector<Vec3>& clusters = roller_normals[face(t).nodes[k]];
+        std::vector<Vec3>& clusters = roller_normals[f->nodes[k]];
         auto same = std::find_if(clusters.begin(), clusters.end(),
                                  [&](const Vec3& c) { return std::abs(c.normalized().dot(n)) > 0.985; });  // < 10 deg
         if (same == clusters.end())
@@ -187,7 +204,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
       for (const Vec3& n : clusters) lc.roller_nodes.push_back({v, n.normalized()});
   for (std::size_t i = 0; i < pressure_sel.size(); ++i)
     for (int t : pressure_sel[i]) {
-      lc.pressure.push_back({face(t), spec.pressure[i].mpa});
+      for (const BoundaryFace* f : faces_of(t)) lc.pressure.push_back({*f, spec.pressure[i].mpa});
       r.loaded_area_mm2 += triangle_area(points, triangles[t]);
     }
 

@@ -63,6 +63,37 @@ TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::ar
   return m;
 }
 
+int RefinedTets::midpoint(int a, int b) const {
+  if (a > b) std::swap(a, b);
+  return edge_midpoint.at((std::uint64_t(a) << 32) | std::uint32_t(b));
+}
+
+RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets) {
+  RefinedTets r;
+  r.nodes = nodes;
+  r.tets.reserve(tets.size() * 8);
+  auto mid = [&](int a, int b) {
+    if (a > b) std::swap(a, b);
+    auto [it, inserted] = r.edge_midpoint.emplace((std::uint64_t(a) << 32) | std::uint32_t(b), static_cast<int>(r.nodes.size()));
+    if (inserted) r.nodes.push_back(0.5 * (r.nodes[a] + r.nodes[b]));
+    return it->second;
+  };
+  for (const auto& t : tets) {
+    const int a = t[0], b = t[1], c = t[2], d = t[3];
+    const int ab = mid(a, b), ac = mid(a, c), ad = mid(a, d), bc = mid(b, c), bd = mid(b, d), cd = mid(c, d);
+    r.tets.push_back({a, ab, ac, ad});
+    r.tets.push_back({ab, b, bc, bd});
+    r.tets.push_back({ac, bc, c, cd});
+    r.tets.push_back({ad, bd, cd, d});
+    // The octahedron around the diagonal ac-bd: one tet per edge of the cycle ab-ad-cd-bc.
+    r.tets.push_back({ac, bd, ab, ad});
+    r.tets.push_back({ac, bd, ad, cd});
+    r.tets.push_back({ac, bd, cd, bc});
+    r.tets.push_back({ac, bd, bc, ab});
+  }
+  return r;
+}
+
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh) {
   std::map<std::array<int, 3>, std::pair<int, int>> seen;  // sorted corners -> (element, local face), count via erase
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {

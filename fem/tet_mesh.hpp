@@ -4,6 +4,8 @@
 #include <Eigen/Dense>
 
 #include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace orthocast::fem {
@@ -36,6 +38,18 @@ TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::ar
 
 /// The linear mesh itself (re-oriented to positive volume), for comparisons with linear elements.
 TetMesh make_linear(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets);
+
+/// Uniform ("red") refinement of a linear tet mesh: every tet into eight (four corner tets and the inner
+/// octahedron split along one diagonal), new nodes at edge midpoints. The geometry is unchanged, so a
+/// sequence of refinements is a clean convergence study. `midpoint(a, b)` of the result gives the node
+/// created on edge a-b (for splitting surface triangles alike).
+struct RefinedTets {
+  std::vector<Vec3> nodes;
+  std::vector<std::array<int, 4>> tets;
+  std::unordered_map<std::uint64_t, int> edge_midpoint;
+  int midpoint(int a, int b) const;
+};
+RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets);
 
 /// Faces that belong to exactly one element, outward-oriented.
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);

@@ -16,6 +16,7 @@ struct TetgenParams {
   double max_edge_mm = 1.5;
   double radius_edge = 1.414;   ///< TetGen -q quality bound (radius-edge ratio)
   bool keep_surface = true;     ///< -Y: no Steiner points on the surface, so surface triangles stay exact
+  int refine_levels = 0;        ///< uniform refinements after TetGen (each: 8x the tets), for convergence studies
 };
 
 enum class TetgenStatus { ok, failed, crashed };

@@ -107,7 +107,8 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
   if (root.has("material")) read_material(root.child("material"), spec.material);
   if (root.has("mesh")) {
     const JsonReader r = root.child("mesh");
-    r.allow_only({"max_edge_mm", "radius_edge", "element"});
+    r.allow_only({"max_edge_mm", "radius_edge", "element", "refine"});
+    r.integer("refine", spec.mesh.refine_levels, 0, 3);
     r.number("max_edge_mm", spec.mesh.max_edge_mm, 0.01, 100.0);
     r.number("radius_edge", spec.mesh.radius_edge, 1.05, 10.0);
     std::string element = "quadratic";
@@ -175,7 +176,7 @@ std::string analysis_spec_json(const fem::AnalysisSpec& spec) {
   j["units"] = "mm";
   j["material"] = to_json(spec.material);
   j["mesh"] = {{"max_edge_mm", spec.mesh.max_edge_mm}, {"radius_edge", spec.mesh.radius_edge},
-               {"element", spec.element_nodes == 10 ? "quadratic" : "linear"}};
+               {"element", spec.element_nodes == 10 ? "quadratic" : "linear"}, {"refine", spec.mesh.refine_levels}};
   for (const char* key : {"fixed", "roller"}) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : std::string(key) == "fixed" ? spec.fixed : spec.roller) list.push_back(sel(s));

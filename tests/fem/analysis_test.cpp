@@ -101,6 +101,33 @@ TEST(Analysis, CompressedBlockGivesTheUniaxialAnswer) {
   EXPECT_LT(r.solution.equilibrium_error, 1e-10);
 }
 
+TEST(Analysis, UniformRefinementKeepsTheGeometryAndTheLoad) {
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  box_surface(10, 4, 2, pts, tris);
+  const TetgenResult coarse = tetrahedralize(pts, tris, {1.0, 1.414, true});
+  ASSERT_EQ(coarse.status, TetgenStatus::ok);
+  const RefinedTets fine = refine_uniformly(coarse.nodes, coarse.tets);
+  EXPECT_EQ(fine.tets.size(), 8 * coarse.tets.size());
+  EXPECT_NEAR(mesh_volume(make_linear(fine.nodes, fine.tets)), 80.0, 1e-9);
+  EXPECT_EQ(boundary_faces(make_linear(fine.nodes, fine.tets)).size(), 4 * tris.size());
+
+  AnalysisSpec spec;
+  Selector fixed, end;
+  fixed.kind = end.kind = Selector::Kind::plane;
+  fixed.direction = Vec3::UnitX();
+  end.point = Vec3(10, 0, 0), end.direction = Vec3::UnitX();
+  spec.fixed = {fixed};
+  spec.pressure = {{1.0, end}};
+  const AnalysisResult r0 = analyze_surface(pts, tris, spec);
+  spec.mesh.refine_levels = 1;
+  const AnalysisResult r1 = analyze_surface(pts, tris, spec);
+  EXPECT_NEAR(r1.loaded_area_mm2, r0.loaded_area_mm2, 1e-12);
+  EXPECT_NEAR(r1.solution.applied_force.x(), r0.solution.applied_force.x(), 1e-9);
+  EXPECT_GT(r1.solution.dofs, 4 * r0.solution.dofs);
+  EXPECT_GE(r1.max_displacement_mm, r0.max_displacement_mm * (1 - 1e-9));  // a finer mesh is not stiffer
+}
+
 TEST(Analysis, ASelectorThatSelectsNothingIsNamed) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
