@@ -4,6 +4,7 @@
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
   fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
   fea_studies.py convergence [--holes 1]                  max displacement / stress at three mesh sizes, observed order
+  fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
 
 Each study designs the bundled forearm (tools/examples) with the example config, varying only what it names, runs
@@ -29,8 +30,9 @@ def peak_rss_mib(cmd, cwd=None):
     return wall, (int(m.group(1)) / 1024 if m else float('nan'))
 
 
-def design(out, remesh=None, holes=None, ring=None):
+def design(out, remesh=None, holes=None, ring=None, gap=True):
     cfg = json.load(open(CONFIG))
+    cfg['gap']['enabled'] = gap  # the analysis uses fea_model.stl, where the gap is bonded anyway
     if remesh: cfg['remesh']['target_edge_mm'] = remesh
     if holes: cfg['load']['holes'] = holes if holes == 'all' else int(holes)
     if ring: cfg['load']['ring_mm'] = ring
@@ -108,6 +110,36 @@ def study_table1(a):
               f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} |')
 
 
+def study_refinement(a):
+    """Frozen geometry and load: one design, the TetGen mesh refined uniformly (each level: 8x the tets)."""
+    out = tempfile.mkdtemp(prefix='orthocast_ref_')
+    design(out, remesh=a.remesh, holes=a.holes, gap=False)
+    loads = json.load(open(os.path.join(out, 'loads.json')))
+    print(f'# frozen-geometry refinement on the bundled cast (surface remesh {a.remesh} mm), load: {a.holes} hole ring(s) at 3 MPa')
+    print('| refine level | dofs | max displacement (mm) | max von Mises Gauss (MPa) | max von Mises nodal (MPa) | seconds | peak MiB |')
+    print('|---|---|---|---|---|---|---|')
+    rows = []
+    for level in range(a.levels):
+        loads['mesh']['refine'] = level
+        path = os.path.join(out, f'loads{level}.json')
+        json.dump(loads, open(path, 'w'))
+        sub = os.path.join(out, f'level{level}')
+        wall, rss = peak_rss_mib([CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', path, '-o', sub, '-q'])
+        fea = json.load(open(os.path.join(sub, 'fea.json')))
+        r = fea['results']
+        rows.append((r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
+        print(f'| {level} | {fea["mesh"]["dofs"]} | {r["max_displacement_mm"]:.6f} | {r["max_von_mises_gauss_mpa"]:.3f} | '
+              f'{r["max_von_mises_nodal_mpa"]:.3f} | {wall:.0f} | {rss:.0f} |')
+    if len(rows) >= 3:
+        for k, name in ((0, 'displacement'), (1, 'stress')):
+            f1, f2, f3 = rows[-3][k], rows[-2][k], rows[-1][k]
+            if (f1 - f2) * (f2 - f3) > 0:
+                print(f'observed order ({name}): {math.log(abs(f1 - f2) / abs(f2 - f3)) / math.log(2):.2f}')
+    elif len(rows) == 2:
+        for k, name in ((0, 'displacement'), (1, 'stress')):
+            print(f'change {name} from level 0 to 1: {100 * (rows[1][k] - rows[0][k]) / rows[1][k]:+.2f} %')
+
+
 def study_convergence(a):
     print(f'# mesh convergence on the bundled cast, load: {a.holes} hole ring(s) at 3 MPa')
     print('| remesh edge (mm) | dofs | max displacement (mm) | max von Mises Gauss (MPa) | max von Mises nodal (MPa) |')
@@ -142,14 +174,15 @@ def study_compare(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'compare'])
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'compare'])
+    ap.add_argument('--levels', type=int, default=2)
     ap.add_argument('outdir', nargs='?', default='.')
     ap.add_argument('--remesh', type=float, default=1.5)
     ap.add_argument('--holes', default='1')
     a = ap.parse_args()
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')
-    {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence,
+    {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence, 'refinement': study_refinement,
      'compare': study_compare}[a.study](a)
 
 
