@@ -40,33 +40,54 @@ std::string f(double v, int digits = 2) {
   return s.str();
 }
 
-// Renders best/fea.vtu coloured by von Mises from two sides with f3d (headless under xvfb-run).
-// Returns the image file names made; empty when f3d or xvfb-run is missing.
-std::vector<std::string> render_stress(const std::filesystem::path& best, const DesignResult& design) {
+// Renders dir/fea.vtu coloured by von Mises from two sides (along +side and -side, `up` up) with f3d,
+// headless under xvfb-run. Returns the image file names made; empty when f3d or xvfb-run is missing.
+std::vector<std::string> render_stress(const std::filesystem::path& dir, const geometry::Vec3& focus,
+                                       const geometry::Vec3& up, const geometry::Vec3& side, double distance) {
   if (std::system("command -v f3d >/dev/null 2>&1 && command -v xvfb-run >/dev/null 2>&1") != 0) return {};
+  std::vector<std::string> made;
+  const std::pair<const char*, double> views[] = {{"stress_side_a.png", 1.0}, {"stress_side_b.png", -1.0}};
+  for (const auto& [name, sign] : views) {
+    const geometry::Vec3 eye = focus + sign * distance * side;
+    std::ostringstream cmd;
+    cmd << "xvfb-run -a f3d --output=" << (dir / name).string() << " --resolution=900,560 --scalars=von_mises_mpa --bar"
+        << " --camera-position=" << eye.x() << "," << eye.y() << "," << eye.z() << " --camera-focal-point=" << focus.x()
+        << "," << focus.y() << "," << focus.z() << " --camera-view-up=" << up.x() << "," << up.y() << "," << up.z()
+        << " " << (dir / "fea.vtu").string() << " >/dev/null 2>&1";
+    if (std::system(cmd.str().c_str()) == 0 && std::filesystem::exists(dir / name)) made.push_back(name);
+  }
+  return made;
+}
+
+// The cast seen from the gap's side and the opposite one, along the centerline.
+std::vector<std::string> render_design_stress(const std::filesystem::path& dir, const DesignResult& design) {
   const auto& cl = design.fine_clip.centerline;
   const geometry::Vec3 focus = cl.points[cl.points.size() / 2];
   const geometry::Vec3 axis = (cl.points.back() - cl.points.front()).normalized();
   geometry::Vec3 side = axis.unitOrthogonal();
-  if (design.pattern) {
-    const geometry::Vec3 m = design.pattern->layout.marker_foot;
-    geometry::Vec3 r = design.pattern->gap.path[design.pattern->gap.path.size() / 2] - m;
+  if (design.pattern && !design.pattern->gap.path.empty()) {
+    geometry::Vec3 r = design.pattern->gap.path[design.pattern->gap.path.size() / 2] - design.pattern->layout.marker_foot;
     r -= r.dot(axis) * axis;
     if (r.norm() > 0) side = r.normalized();
   }
-  const double distance = 2.2 * (cl.points.back() - cl.points.front()).norm();
-  std::vector<std::string> made;
-  const std::pair<const char*, double> views[] = {{"stress_gap_side.png", 1.0}, {"stress_far_side.png", -1.0}};
-  for (const auto& [name, sign] : views) {
-    const geometry::Vec3 eye = focus + sign * distance * side;
-    std::ostringstream cmd;
-    cmd << "xvfb-run -a f3d --output=" << (best / name).string() << " --resolution=900,560 --scalars=von_mises_mpa --bar"
-        << " --camera-position=" << eye.x() << "," << eye.y() << "," << eye.z() << " --camera-focal-point=" << focus.x()
-        << "," << focus.y() << "," << focus.z() << " --camera-view-up=" << axis.x() << "," << axis.y() << "," << axis.z()
-        << " " << (best / "fea.vtu").string() << " >/dev/null 2>&1";
-    if (std::system(cmd.str().c_str()) == 0 && std::filesystem::exists(best / name)) made.push_back(name);
-  }
-  return made;
+  return render_stress(dir, focus, axis, side, 2.2 * (cl.points.back() - cl.points.front()).norm());
+}
+
+// Any solid: its long principal axis up, looking at the peak stress (first view) and from the opposite side.
+std::vector<std::string> render_solid_stress(const std::filesystem::path& dir, const fem::TetMesh& mesh,
+                                             const geometry::Vec3& peak) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : mesh.nodes) c += x;
+  c /= static_cast<double>(mesh.nodes.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& x : mesh.nodes) cov += (x - c) * (x - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const double extent = 4.0 * std::sqrt(eig.eigenvalues()(2) / static_cast<double>(mesh.nodes.size()));
+  const geometry::Vec3 up = eig.eigenvectors().col(2);
+  geometry::Vec3 side = peak - c;
+  side -= side.dot(up) * up;
+  if (side.norm() < 1e-9) side = eig.eigenvectors().col(1);
+  return render_stress(dir, c, up, side.normalized(), 2.2 * std::max(extent, 1.0));
 }
 
 std::string base64(const std::string& bytes) {
@@ -259,7 +280,7 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   geometry::write_file_atomic(outdir / "optimum.json", [&](std::ostream& o) { o << opt << '\n'; });
   geometry::write_file_atomic(outdir / "history.csv", [&](std::ostream& o) { o << csv; });
   geometry::write_file_atomic(outdir / "history.svg", [&](std::ostream& o) { o << svg; });
-  const std::vector<std::string> pictures = have_design ? render_stress(best, r.best_design) : std::vector<std::string>{};
+  const std::vector<std::string> pictures = have_design ? render_design_stress(best, r.best_design) : std::vector<std::string>{};
 
   // ---- the report ----
   const DesignEvaluation& s0 = r.start_full;
@@ -335,6 +356,49 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
      << f(r.start_coarse.max_von_mises_mpa) << " MPa coarse vs " << f(s0.max_von_mises_mpa)
      << " MPa full); coarse-feasible designs are therefore re-checked at the full mesh, lightest first\n\n";
   md << "![mass and safety factor over the evaluations](history.svg)\n";
+  const std::string report = md.str();
+  geometry::write_file_atomic(outdir / "report.md", [&](std::ostream& o) { o << report; });
+  const std::string html = markdown_to_html(report, outdir);
+  geometry::write_file_atomic(outdir / "report.html", [&](std::ostream& o) { o << html; });
+}
+
+void write_analysis_report(const std::filesystem::path& outdir, const std::filesystem::path& solid,
+                           const fem::AnalysisSpec& spec, const SolidAnalysis& a) {
+  const fem::AnalysisResult& r = a.fea;
+  const fem::ElasticSolution& sol = r.solution;
+  const std::vector<std::string> pictures = render_solid_stress(outdir, r.mesh, r.max_von_mises_gauss_at);
+  double total_force = 0;
+  for (const fem::PressureFace& pf : r.load.pressure) {
+    const auto& x = r.mesh.nodes;
+    const auto& v = pf.face.nodes;
+    total_force += std::abs(pf.pressure_mpa) * 0.5 * (x[v[1]] - x[v[0]]).cross(x[v[2]] - x[v[0]]).norm();
+  }
+  std::ostringstream md;
+  md << "# orthocast stress and safety report\n\n";
+  md << "All lengths mm, stresses MPa, forces N, masses g. Analysis of `" << solid.filename().string()
+     << "` by orthocast 0.1.0.\n\n";
+  md << "## Result\n\n";
+  md << "| quantity | value |\n|---|---|\n";
+  md << "| max von Mises, Gauss points (MPa) | " << f(r.max_von_mises_gauss_mpa) << " at (" << f(r.max_von_mises_gauss_at.x(), 1)
+     << ", " << f(r.max_von_mises_gauss_at.y(), 1) << ", " << f(r.max_von_mises_gauss_at.z(), 1) << ") |\n";
+  md << "| max von Mises, nodal average (MPa) | " << f(r.max_von_mises_nodal_mpa) << " |\n";
+  md << "| max displacement (mm) | " << f(r.max_displacement_mm, 3) << " at (" << f(r.max_displacement_at.x(), 1) << ", "
+     << f(r.max_displacement_at.y(), 1) << ", " << f(r.max_displacement_at.z(), 1) << ") |\n";
+  md << "| min safety factor (yield / max von Mises at the Gauss points) | " << f(r.min_safety_factor) << " |\n";
+  md << "| mass (g) | " << f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) << " (about 1000 g for a plaster cast) |\n\n";
+  md << "## Load case\n\n";
+  md << "- loaded area " << f(r.loaded_area_mm2, 1) << " mm2, total force (pressure x area) " << f(total_force, 1)
+     << " N, net applied force " << f(sol.applied_force.norm(), 1) << " N; fixed area " << f(r.fixed_area_mm2, 1) << " mm2\n";
+  md << "- material " << spec.material.name << ": E " << f(spec.material.E_mpa, 0) << " MPa, nu " << f(spec.material.nu)
+     << ", yield " << f(spec.material.yield_mpa, 1) << " MPa\n\n";
+  for (const std::string& p : pictures) md << "![von Mises stress](" << p << ")\n\n";
+  if (pictures.empty()) md << "(No stress pictures: f3d and xvfb-run are not installed; fea.vtu opens in ParaView.)\n\n";
+  md << "## Mesh\n\n";
+  md << "- " << r.mesh.nodes.size() << " nodes, " << r.mesh.element_count() << " "
+     << (r.mesh.nodes_per_element == 10 ? "quadratic (C3D10)" : "linear (C3D4)") << " tetrahedra, " << sol.dofs
+     << " dofs; TetGen `" << r.meshing.switches << "`, refine " << spec.mesh.refine_levels << "\n";
+  md << "- solver " << sol.solver << ", relative residual " << std::scientific << std::setprecision(1) << sol.relative_residual
+     << ", equilibrium error " << sol.equilibrium_error << std::defaultfloat << "\n";
   const std::string report = md.str();
   geometry::write_file_atomic(outdir / "report.md", [&](std::ostream& o) { o << report; });
   const std::string html = markdown_to_html(report, outdir);

@@ -2,6 +2,7 @@
 // (report.md and a self-contained report.html) an engineer hands on.
 #pragma once
 
+#include "optimize/analysis.hpp"
 #include "optimize/config.hpp"
 #include "optimize/optimizer.hpp"
 
@@ -21,5 +22,9 @@ std::string history_svg(const OptimizationResult& result, double min_safety_fact
 /// fea.vtu), history.svg, best/stress_*.png (when f3d and xvfb-run are installed) and report.md / report.html.
 void write_optimization_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                                 const DesignConfig& config, const OptimizationResult& result);
+
+/// report.md / report.html for a single `orthocast analyze` run (stress pictures when f3d is installed).
+void write_analysis_report(const std::filesystem::path& outdir, const std::filesystem::path& solid,
+                           const fem::AnalysisSpec& spec, const SolidAnalysis& analysis);
 
 }  // namespace orthocast::optimize

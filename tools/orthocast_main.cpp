@@ -95,12 +95,13 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
   if (!quiet) std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
   const auto a = orthocast::optimize::analyze_solid_file(solid, spec);
   orthocast::optimize::write_analysis_outputs(outdir, solid, spec, a, export_ccx);
+  orthocast::optimize::write_analysis_report(outdir, solid, spec, a);
   if (!quiet) {
     const auto& r = a.fea;
     std::fprintf(stderr,
                  "mesh: %zu nodes, %zu elements (%s), %zu dofs; loaded area %.1f mm2, applied force %.1f N\n"
                  "max displacement %.4f mm; max von Mises %.2f MPa (Gauss points), %.2f MPa (nodal); min safety factor "
-                 "%.2f (yield %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu%s\n",
+                 "%.2f (yield %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu, report.md, report.html%s\n",
                  r.mesh.nodes.size(), r.mesh.element_count(), r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4",
                  r.solution.dofs, r.loaded_area_mm2, r.solution.applied_force.norm(), r.max_displacement_mm,
                  r.max_von_mises_gauss_mpa, r.max_von_mises_nodal_mpa, r.min_safety_factor, spec.material.yield_mpa,
