@@ -11,10 +11,6 @@
 namespace orthocast::geometry {
 namespace {
 
-std::uint64_t edge_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
 // Directed edges grouped by their start vertex (compressed rows): every edge query the topology checks
 // need is a scan of one vertex's few outgoing edges, with no hash map over all edges.
 class OutgoingEdges {

@@ -191,8 +191,9 @@ TEST(TetMesh, BoundaryFacesAreOutwardAndCloseTheVolume) {
     for (const BoundaryFace& f : boundary_faces(m)) {
       const Vec3 &a = m.nodes[f.nodes[0]], &b = m.nodes[f.nodes[1]], &c = m.nodes[f.nodes[2]];
       flux += ((a + b + c) / 3.0).dot(0.5 * (b - a).cross(c - a)) / 3.0;
-      if (order == 10)
+      if (order == 10) {
         EXPECT_LT((m.nodes[f.nodes[3]] - 0.5 * (a + b)).norm(), 1e-12);
+      }
     }
     EXPECT_NEAR(flux, 6.0, 1e-12);
   }
