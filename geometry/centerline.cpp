@@ -88,6 +88,19 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& input, double spaci
   return out;
 }
 
+std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what) {
+  std::vector<std::vector<int>> loops = boundary_loops(tube);
+  if (loops.size() < 2) throw std::invalid_argument(std::string(what) + " needs a tube with two open ends");
+  auto centroid = [&](const std::vector<int>& loop) {
+    Vec3 c = Vec3::Zero();
+    for (int v : loop) c += tube.vertices[v];
+    return Vec3(c / static_cast<double>(loop.size()));
+  };
+  const Vec3& start = centerline.points.front();
+  if ((centroid(loops[0]) - start).norm() > (centroid(loops[1]) - start).norm()) std::swap(loops[0], loops[1]);
+  return {std::move(loops[0]), std::move(loops[1])};
+}
+
 std::vector<Vec3> Centerline::tangents() const {
   std::vector<Vec3> t(points.size(), Vec3::UnitZ());
   const std::size_t n = points.size();

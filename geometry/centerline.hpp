@@ -5,6 +5,7 @@
 
 #include "geometry/mesh.hpp"
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -37,6 +38,11 @@ struct Centerline {
 ///         connects the ends.
 Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& params,
                               const std::function<void(double)>& progress = {});
+
+/// The tube's two longest boundary loops (its end rims), ordered so that the first surrounds the
+/// centerline's first point (matched by loop centroid).
+/// @throws std::invalid_argument if the tube has fewer than two boundary loops (`what` names the caller).
+std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what);
 
 /// Resamples a polyline at uniform arc length `spacing_mm` (Catmull-Rom through the input points),
 /// keeping both end points.

@@ -74,18 +74,7 @@ FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerlin
   if (params.tangent_points < 1) throw std::invalid_argument("fine_clip.tangent_points must be at least 1");
   const std::size_t n = centerline.points.size();
   if (n < 3) throw std::invalid_argument("the centerline is too short for a fine clip (fewer than 3 points)");
-  std::vector<std::vector<int>> loops = boundary_loops(raw.mesh);
-  if (loops.size() < 2) throw std::invalid_argument("the raw clip has fewer than two open ends");
-  loops.resize(2);
-
-  // Match each raw rim to the centerline end it surrounds.
-  auto centroid = [&](const std::vector<int>& loop) {
-    Vec3 c = Vec3::Zero();
-    for (int v : loop) c += raw.mesh.vertices[v];
-    return Vec3(c / static_cast<double>(loop.size()));
-  };
-  if ((centroid(loops[0]) - centerline.points.front()).norm() > (centroid(loops[1]) - centerline.points.front()).norm())
-    std::swap(loops[0], loops[1]);
+  const std::array<std::vector<int>, 2> loops = end_rims(raw.mesh, centerline, "the fine clip");  // raw rims
 
   const Arc arc(centerline);
   const double margin = 0.25 * mean_edge_length(raw.mesh);  // keeps the fine rim off the raw rim: no slivers

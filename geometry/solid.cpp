@@ -24,7 +24,6 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
                                    const std::vector<std::vector<int>>& loops) {
   SurfaceMesh shell = surface;
   const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
-  const std::vector<char>& on_rim = boundary;
   const double h = thickness / steps;
   for (int s = 0; s < steps; ++s) {
     std::vector<Vec3> n = vertex_normals(shell);
@@ -65,7 +64,7 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
       std::vector<Vec3> next = shell.vertices;
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(n.size()); ++v) {
-        if (on_rim[v] || neighbours[v].empty()) continue;
+        if (boundary[v] || neighbours[v].empty()) continue;
         Vec3 mean = Vec3::Zero();
         for (int w : neighbours[v]) mean += shell.vertices[w];
         Vec3 d = mean / static_cast<double>(neighbours[v].size()) - shell.vertices[v];

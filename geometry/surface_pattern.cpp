@@ -191,23 +191,13 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
   if (alpha_points.empty()) throw std::invalid_argument("the opening gap needs at least one alpha point");
   GapPath gap;
   // End points: the rim points nearest the first and last alpha points (paper, Fig. 5).
-  const std::vector<std::vector<int>> loops = boundary_loops(surface);
-  if (loops.size() < 2) throw std::invalid_argument("the opening gap needs a tube with two open ends");
+  const auto [rim_first, rim_last] = end_rims(surface, centerline, "the opening gap");
   auto nearest_on = [&](const std::vector<int>& loop, const Vec3& p) {
     int best = loop.front();
     for (int v : loop)
       if ((surface.vertices[v] - p).squaredNorm() < (surface.vertices[best] - p).squaredNorm()) best = v;
     return best;
   };
-  // The rim at the centerline's first end is the loop whose centroid is nearest its first point.
-  auto centroid = [&](const std::vector<int>& loop) {
-    Vec3 c = Vec3::Zero();
-    for (int v : loop) c += surface.vertices[v];
-    return Vec3(c / static_cast<double>(loop.size()));
-  };
-  const bool swap = (centroid(loops[0]) - centerline.points.front()).norm() > (centroid(loops[1]) - centerline.points.front()).norm();
-  const std::vector<int>& rim_first = swap ? loops[1] : loops[0];
-  const std::vector<int>& rim_last = swap ? loops[0] : loops[1];
   auto rim_point = [&](const std::vector<int>& rim) {
     std::vector<Vec3> pts;
     for (int v : rim) pts.push_back(surface.vertices[v]);

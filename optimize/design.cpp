@@ -156,16 +156,16 @@ nlohmann::json to_json(const geometry::SolidReport& s) {
 
 void require_valid_solid(const DesignResult& r) {
   for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {
-  const geometry::SolidReport& s = solid->report;
-  if (!s.closed || !s.manifold)
-    throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
-  if (s.self_intersections > 0) {
-    std::ostringstream msg;
-    msg << "the cast solid self-intersects (" << s.self_intersections
-        << " triangle pairs): the offset folds in a concave region; try a smaller solid.step_mm, more "
-           "solid.smoothing_iterations or a larger remesh.target_edge_mm";
-    throw std::runtime_error(msg.str());
-  }
+    const geometry::SolidReport& s = solid->report;
+    if (!s.closed || !s.manifold)
+      throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
+    if (s.self_intersections > 0) {
+      std::ostringstream msg;
+      msg << "the cast solid self-intersects (" << s.self_intersections
+          << " triangle pairs): the offset folds in a concave region; try a smaller solid.step_mm, more "
+             "solid.smoothing_iterations or a larger remesh.target_edge_mm";
+      throw std::runtime_error(msg.str());
+    }
   }
 }
 
@@ -178,8 +178,7 @@ DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConf
   return r;
 }
 
-DesignResult complete_design(const DesignResult& prepared, const DesignConfig& config, const DesignObserver& observer) {
-  DesignResult r = prepared;
+DesignResult complete_design(DesignResult r, const DesignConfig& config, const DesignObserver& observer) {
   StageClock clock(r, observer, stage_count(config));
   clock.skip_to(6);
   design_pattern_and_solids(config, r, clock);
@@ -187,11 +186,7 @@ DesignResult complete_design(const DesignResult& prepared, const DesignConfig& c
 }
 
 DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
-  DesignResult r = prepare_design(scan, config, observer);
-  StageClock clock(r, observer, stage_count(config));
-  clock.skip_to(6);
-  design_pattern_and_solids(config, r, clock);
-  return r;
+  return complete_design(prepare_design(scan, config, observer), config, observer);
 }
 
 DesignResult run_design(const std::filesystem::path& scan_path, const DesignConfig& config,

@@ -71,7 +71,7 @@ DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& c
 /// optimizer computes once. complete_design adds the pattern, the solids and the load case.
 DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                             const DesignObserver& observer = {});
-DesignResult complete_design(const DesignResult& prepared, const DesignConfig& config,
+DesignResult complete_design(DesignResult prepared, const DesignConfig& config,
                              const DesignObserver& observer = {});
 
 /// Runs the stages after import on an already imported scan (mm). `timings` starts empty.
