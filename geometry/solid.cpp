@@ -93,9 +93,9 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
   return shell.vertices;
 }
 
-}  // namespace
-
-CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims_in) {
+// Offset and stitch (eq. 3), without the thickness measurement and the checks.
+CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims_in,
+                         std::vector<Vec3>& outer_out) {
   if (!(params.thickness_mm > 0) || !std::isfinite(params.thickness_mm))
     throw std::invalid_argument("solid.thickness_mm must be > 0");
   if (!(params.step_mm > 0) || !std::isfinite(params.step_mm)) throw std::invalid_argument("solid.step_mm must be > 0");
@@ -153,6 +153,15 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, con
         result.wall_loop.push_back(static_cast<int>(l));
       }
     }
+  outer_out = outer;
+  return result;
+}
+
+}  // namespace
+
+CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims) {
+  std::vector<Vec3> outer;
+  CastSolid result = stitched_solid(surface, params, flat_rims, outer);
   const CgalMesh inner = to_cgal(surface);
 
   // Achieved thickness: distance of each outer vertex to the inner shell.
@@ -170,6 +179,11 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, con
   result.thickness_mean_mm = outer.empty() ? 0 : sum / outer.size();
   result.report = inspect_solid(result.mesh);
   return result;
+}
+
+double solid_volume(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims) {
+  std::vector<Vec3> outer;
+  return signed_volume(stitched_solid(surface, params, flat_rims, outer).mesh);
 }
 
 }  // namespace orthocast::geometry

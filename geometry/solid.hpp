@@ -40,4 +40,8 @@ struct CastSolid {
 ///         solid is closed and free of self-intersections (the caller decides whether that is fatal).
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims = {});
 
+/// The volume (mm³) of the solid build_solid would make, without measuring or checking it (a reference
+/// volume: the cast without its pattern, to report what the holes remove).
+double solid_volume(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims = {});
+
 }  // namespace orthocast::geometry

@@ -12,8 +12,8 @@
 namespace orthocast::optimize {
 namespace {
 
-// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model]
-int stage_count(const DesignConfig& c) { return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 9 : 7; }
+// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model, reference solid]
+int stage_count(const DesignConfig& c) { return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 10 : 7; }
 
 class StageClock {
  public:
@@ -131,7 +131,8 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
   r.mass_g = r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
   if (r.pattern) {
     // The same cast without holes or gap: the reference for the volume the pattern removes.
-    r.unpatterned_volume_mm3 = geometry::build_solid(r.remeshed, config.solid, rims).report.volume_mm3;
+    r.unpatterned_volume_mm3 =
+        clock.run("reference solid", [&] { return geometry::solid_volume(r.remeshed, config.solid, rims); });
     r.load = paper_load_case(r, config);
   } else {
     r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
