@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace orthocast::fem {
 namespace {
@@ -107,6 +109,74 @@ std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::ve
   return out;
 }
 
+const char* safety_basis_name(SafetyBasis basis) {
+  return basis == SafetyBasis::gauss_peak ? "gauss_peak" : "ball_average";
+}
+
+std::string safety_basis_description(SafetyBasis basis, double radius_mm) {
+  if (basis == SafetyBasis::gauss_peak) return "yield / max von Mises at the Gauss points";
+  std::ostringstream s;
+  s << "yield / max von Mises averaged over a " << radius_mm << " mm ball";
+  return s.str();
+}
+
+std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, double* value_mpa) {
+  const std::size_t n = s.gauss_points.size();
+  // Gauss points sorted by the cell of a uniform grid of size `radius`: every point within `radius` of a
+  // point lies in one of the 27 cells around its own.
+  auto cell_of = [&](const Vec3& x) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / radius)), static_cast<int>(std::floor(x.y() / radius)),
+                           static_cast<int>(std::floor(x.z() / radius)));
+  };
+  auto key_of = [](const Eigen::Vector3i& c) {
+    constexpr std::uint64_t bias = 1u << 20;  // cells within +-2^20 x radius of the origin
+    return ((static_cast<std::uint64_t>(c.x() + bias) & 0x1fffff) << 42) |
+           ((static_cast<std::uint64_t>(c.y() + bias) & 0x1fffff) << 21) | (static_cast<std::uint64_t>(c.z() + bias) & 0x1fffff);
+  };
+  std::vector<std::pair<std::uint64_t, int>> sorted(n);
+  for (std::size_t q = 0; q < n; ++q) sorted[q] = {key_of(cell_of(s.gauss_points[q])), static_cast<int>(q)};
+  std::sort(sorted.begin(), sorted.end());
+  std::unordered_map<std::uint64_t, std::pair<int, int>> range;  // cell -> [begin, end) in sorted
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j < n && sorted[j].first == sorted[i].first) ++j;
+    range.emplace(sorted[i].first, std::pair<int, int>(static_cast<int>(i), static_cast<int>(j)));
+    i = j;
+  }
+  double best = -1;
+  std::size_t best_q = 0;
+  const double r2 = radius * radius;
+#pragma omp parallel
+  {
+    double local_best = -1;
+    std::size_t local_q = 0;
+#pragma omp for schedule(dynamic, 4096)
+    for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(n); ++q) {
+      const Vec3& x = s.gauss_points[q];
+      const Eigen::Vector3i c = cell_of(x);
+      double sum = 0, volume = 0;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            auto it = range.find(key_of(c + Eigen::Vector3i(dx, dy, dz)));
+            if (it == range.end()) continue;
+            for (int i = it->second.first; i < it->second.second; ++i) {
+              const int p = sorted[i].second;
+              if ((s.gauss_points[p] - x).squaredNorm() > r2) continue;
+              sum += s.von_mises_gauss[p] * s.gauss_volumes[p];
+              volume += s.gauss_volumes[p];
+            }
+          }
+      const double mean = volume > 0 ? sum / volume : s.von_mises_gauss[q];
+      if (mean > local_best) local_best = mean, local_q = static_cast<std::size_t>(q);
+    }
+#pragma omp critical
+    if (local_best > best || (local_best == best && local_q < best_q)) best = local_best, best_q = local_q;
+  }
+  if (value_mpa) *value_mpa = best;
+  return best_q;
+}
+
 AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                                const AnalysisSpec& spec) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -123,13 +193,38 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   for (const PressureLoad& p : spec.pressure)
     pressure_sel.push_back(select_nonempty(points, triangles, p.faces, "pressure"));
 
+  // Refining the surface, TetGen meets a sizing field on average, where a bare volume bound (-a) gives
+  // edges of about half its regular-tet edge: the field makes max_edge_mm mean what it says.
+  TetgenParams mesh_params = spec.mesh;
+  if (!spec.local_size.empty() && spec.mesh.keep_surface)
+    throw std::invalid_argument("local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
+  if (!spec.mesh.keep_surface) {
+    mesh_params.point_edge_mm.assign(points.size(), spec.mesh.max_edge_mm);
+    for (const LocalSize& local : spec.local_size) {
+      if (!(local.max_edge_mm > 0)) throw std::invalid_argument("a local mesh size must be > 0 mm");
+      for (int t : select_nonempty(points, triangles, local.faces, "local mesh size"))
+        for (int v : triangles[t]) mesh_params.point_edge_mm[v] = std::min(mesh_params.point_edge_mm[v], local.max_edge_mm);
+    }
+  }
+
   AnalysisResult r;
-  r.meshing = tetrahedralize(points, triangles, spec.mesh);
+  r.meshing = tetrahedralize(points, triangles, mesh_params);
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
-  // Each input triangle is covered by one or (after uniform refinement) 4^k boundary triangles.
+  // Each input triangle is covered by the boundary triangles TetGen marked with it: itself with -Y, its
+  // in-plane subdivision without; uniform refinement then splits each of those into four.
   std::vector<std::vector<std::array<int, 3>>> pieces(triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t) pieces[t] = {triangles[t]};
+  for (std::size_t f = 0; f < r.meshing.surface.size(); ++f) {
+    const int t = r.meshing.surface_source[f];
+    if (t < 0 || static_cast<std::size_t>(t) >= triangles.size())
+      throw std::runtime_error("TetGen returned a boundary face without its source triangle; check the surface");
+    pieces[t].push_back(r.meshing.surface[f]);
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (pieces[t].empty())
+      throw std::runtime_error("TetGen lost surface triangle " + std::to_string(t) + "; remesh the surface");
+  r.meshing.surface = {};
+  r.meshing.surface_source = {};
   for (int level = 0; level < spec.mesh.refine_levels; ++level) {
     RefinedTets refined = refine_uniformly(r.meshing.nodes, r.meshing.tets);
     for (auto& list : pieces) {
@@ -149,7 +244,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   r.meshing.tets = {};
   r.surface = boundary_faces(r.mesh);
 
-  // Map each input triangle to the boundary face of the tet mesh on it (TetGen -Y keeps the triangles).
+  // Map the pieces of each input triangle to the boundary faces of the tet mesh.
   std::map<std::array<int, 3>, int> face_of_corners;
   for (std::size_t f = 0; f < r.surface.size(); ++f) {
     std::array<int, 3> key{r.surface[f].nodes[0], r.surface[f].nodes[1], r.surface[f].nodes[2]};
@@ -162,8 +257,8 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
       std::sort(key.begin(), key.end());
       auto it = face_of_corners.find(key);
       if (it == face_of_corners.end())
-        throw std::runtime_error("TetGen did not keep surface triangle " + std::to_string(t) +
-                                 " (the -Y switch failed); remesh the surface");
+        throw std::runtime_error("a boundary triangle of TetGen's output on surface triangle " + std::to_string(t) +
+                                 " is not a face of the tet mesh; remesh the surface");
       out.push_back(&r.surface[it->second]);
     }
     return out;
@@ -220,8 +315,14 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q)
     if (s.von_mises_gauss[q] > r.max_von_mises_gauss_mpa)
       r.max_von_mises_gauss_mpa = s.von_mises_gauss[q], r.max_von_mises_gauss_at = s.gauss_points[q];
-  r.min_safety_factor = r.max_von_mises_gauss_mpa > 0 ? spec.material.yield_mpa / r.max_von_mises_gauss_mpa
-                                                      : std::numeric_limits<double>::infinity();
+  if (!(spec.stress_average_radius_mm > 0)) throw std::invalid_argument("the stress averaging radius must be > 0 mm");
+  if (!s.gauss_points.empty()) {
+    const std::size_t q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
+    r.max_von_mises_averaged_at = s.gauss_points[q];
+  }
+  const double basis_mpa = spec.safety_factor_basis == SafetyBasis::gauss_peak ? r.max_von_mises_gauss_mpa
+                                                                               : r.max_von_mises_averaged_mpa;
+  r.min_safety_factor = basis_mpa > 0 ? spec.material.yield_mpa / basis_mpa : std::numeric_limits<double>::infinity();
   for (const Vec3& p : spec.probes) r.probes.push_back(probe(r.mesh, spec.material, s, p));
   r.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;

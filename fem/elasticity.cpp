@@ -331,6 +331,7 @@ ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, 
   sol.displacement = Eigen::VectorXd::Zero(dofs);
   for (std::size_t i = 0; i < dofs; ++i)
     if (free_index[i] >= 0) sol.displacement[i] = u_free[free_index[i]];
+  sol.compliance_nmm = f.dot(sol.displacement);
   sol.solve_s = seconds_since(t0);
 
   // ---- recover stresses (Gauss points, nodal averages) and internal forces for the reactions ----
@@ -340,6 +341,7 @@ ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, 
   const std::size_t ne = mesh.element_count();
   sol.von_mises_gauss.assign(ne * qp.size(), 0.0);
   sol.gauss_points.assign(ne * qp.size(), Vec3::Zero());
+  sol.gauss_volumes.assign(ne * qp.size(), 0.0);
   std::vector<double> nodal_sum(nodes, 0.0);
   std::vector<int> nodal_count(nodes, 0);
   Eigen::VectorXd internal = Eigen::VectorXd::Zero(dofs);
@@ -358,6 +360,7 @@ ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, 
         const Eigen::MatrixXd B = strain_displacement(shape_gradients(mesh, el, qp[q].natural, &det));
         const Vec6 sigma = D * (B * ue);
         sol.von_mises_gauss[e * qp.size() + q] = von_mises(sigma);
+        sol.gauss_volumes[e * qp.size() + q] = det * qp[q].weight;
         const Eigen::VectorXd fe = B.transpose() * sigma * (det * qp[q].weight);  // ∫ Bᵀ σ dV
         for (int a = 0; a < n; ++a) local_internal.segment<3>(3 * el[a]) += fe.segment<3>(3 * a);
       }

@@ -40,13 +40,18 @@ bool read_all(int fd, void* data, std::size_t bytes) {
 }
 
 [[noreturn]] void run_child(int fd, const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                            const std::string& switches) {
+                            const std::vector<double>& point_edge_mm, const std::string& switches) {
   tetgenio in, out;
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(points.size());
   in.pointlist = new REAL[3 * points.size()];
   for (std::size_t i = 0; i < points.size(); ++i)
     for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = points[i][k];
+  if (!point_edge_mm.empty()) {
+    in.numberofpointmtrs = 1;
+    in.pointmtrlist = new REAL[points.size()];
+    for (std::size_t i = 0; i < points.size(); ++i) in.pointmtrlist[i] = point_edge_mm[i];
+  }
   in.numberoffacets = static_cast<int>(triangles.size());
   in.facetlist = new tetgenio::facet[triangles.size()];
   in.facetmarkerlist = new int[triangles.size()];
@@ -106,11 +111,23 @@ TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<s
     result.message = "mesh.max_edge_mm must be > 0 and the radius-edge bound >= 1";
     return result;
   }
+  if (!params.point_edge_mm.empty()) {
+    if (params.point_edge_mm.size() != points.size()) {
+      result.message = "the point sizing field must have one edge length per input point";
+      return result;
+    }
+    for (double h : params.point_edge_mm)
+      if (!(h > 0)) {
+        result.message = "the point sizing field must be > 0 everywhere";
+        return result;
+      }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   // Volume of a regular tetrahedron of edge e: e^3 / (6 sqrt 2).
   const double max_volume = std::pow(params.max_edge_mm, 3) / (6.0 * std::sqrt(2.0));
   std::ostringstream sw;
-  sw << "pq" << params.radius_edge << "a" << max_volume << (params.keep_surface ? "Y" : "") << "Q";
+  sw << "pq" << params.radius_edge << "a" << max_volume << (params.point_edge_mm.empty() ? "" : "m")
+     << (params.keep_surface ? "Y" : "") << "Q";
   result.switches = sw.str();
 
   int fds[2];
@@ -128,7 +145,7 @@ TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<s
   }
   if (pid == 0) {
     ::close(fds[0]);
-    run_child(fds[1], points, triangles, result.switches);
+    run_child(fds[1], points, triangles, params.point_edge_mm, result.switches);
   }
   ::close(fds[1]);
   std::int32_t status = -1;

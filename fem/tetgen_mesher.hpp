@@ -15,7 +15,14 @@ struct TetgenParams {
   /// surface much coarser than max_edge_mm stays coarse (remesh the surface to refine the mesh).
   double max_edge_mm = 1.5;
   double radius_edge = 1.414;   ///< TetGen -q quality bound (radius-edge ratio)
-  bool keep_surface = true;     ///< -Y: no Steiner points on the surface, so surface triangles stay exact
+  /// -Y: no Steiner points on the surface, so the surface triangles are the mesh's boundary faces. Without it
+  /// TetGen splits surface triangles in their own plane (the geometry stays exactly the same polyhedron), so
+  /// max_edge_mm and point_edge_mm control the FE size at the surface too.
+  bool keep_surface = true;
+  /// Optional target edge length at each input point (TetGen -m, interpolated in between); empty: none.
+  /// Lets the mesh be finer where stresses concentrate (hole edges); needs keep_surface = false to act on
+  /// the surface.
+  std::vector<double> point_edge_mm;
   int refine_levels = 0;        ///< uniform refinements after TetGen (each: 8x the tets), for convergence studies
 };
 

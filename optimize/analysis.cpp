@@ -99,7 +99,7 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
     throw std::invalid_argument(std::string("load case is not valid JSON: ") + e.what());
   }
   const JsonReader root(j, "");
-  root.allow_only({"units", "material", "mesh", "fixed", "roller", "pressure", "probes"});
+  root.allow_only({"units", "material", "mesh", "stress", "fixed", "roller", "pressure", "probes"});
   std::string units = "mm";
   root.string("units", units);
   if (units != "mm") throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
@@ -107,15 +107,47 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
   if (root.has("material")) read_material(root.child("material"), spec.material);
   if (root.has("mesh")) {
     const JsonReader r = root.child("mesh");
-    r.allow_only({"max_edge_mm", "radius_edge", "element", "refine"});
+    r.allow_only({"max_edge_mm", "radius_edge", "element", "refine", "surface", "local"});
     r.integer("refine", spec.mesh.refine_levels, 0, 3);
     r.number("max_edge_mm", spec.mesh.max_edge_mm, 0.01, 100.0);
     r.number("radius_edge", spec.mesh.radius_edge, 1.05, 10.0);
+    std::string surface = "keep";
+    r.string("surface", surface);
+    if (surface != "keep" && surface != "refine")
+      throw std::invalid_argument("'mesh.surface' must be \"keep\" (the solid's triangles are the FE boundary faces) or "
+                                  "\"refine\" (TetGen splits them in their planes to reach max_edge_mm)");
+    spec.mesh.keep_surface = surface == "keep";
+    if (r.has("local")) {
+      const auto& list = r.at("local");
+      if (!list.is_array()) throw std::invalid_argument("'mesh.local' must be an array of {\"faces\": SELECTOR, \"max_edge_mm\": h}");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "mesh.local[" + std::to_string(i) + "]";
+        const JsonReader l(list[i], path);
+        l.allow_only({"faces", "max_edge_mm"});
+        if (!l.has("faces") || !l.has("max_edge_mm"))
+          throw std::invalid_argument("'" + path + "' needs \"faces\" and \"max_edge_mm\"");
+        fem::LocalSize local;
+        l.number("max_edge_mm", local.max_edge_mm, 0.01, 100.0);
+        local.faces = parse_selector(l.at("faces"), path + ".faces");
+        spec.local_size.push_back(local);
+      }
+      if (!spec.local_size.empty() && spec.mesh.keep_surface)
+        throw std::invalid_argument("'mesh.local' needs \"surface\": \"refine\" (with \"keep\" the surface triangles "
+                                    "cannot get finer)");
+    }
     std::string element = "quadratic";
     r.string("element", element);
     if (element != "quadratic" && element != "linear")
       throw std::invalid_argument("'mesh.element' must be \"quadratic\" (10-node tets) or \"linear\" (4-node)");
     spec.element_nodes = element == "quadratic" ? 10 : 4;
+  }
+  if (root.has("stress")) {
+    const JsonReader r = root.child("stress");
+    r.allow_only({"average_radius_mm", "safety_factor_basis"});
+    r.number("average_radius_mm", spec.stress_average_radius_mm, 0.01, 100.0);
+    std::string basis = fem::safety_basis_name(spec.safety_factor_basis);
+    r.string("safety_factor_basis", basis);
+    spec.safety_factor_basis = parse_safety_basis(basis, "stress.safety_factor_basis");
   }
   spec.fixed = parse_selectors(root, "fixed");
   spec.roller = parse_selectors(root, "roller");
@@ -176,7 +208,12 @@ std::string analysis_spec_json(const fem::AnalysisSpec& spec) {
   j["units"] = "mm";
   j["material"] = to_json(spec.material);
   j["mesh"] = {{"max_edge_mm", spec.mesh.max_edge_mm}, {"radius_edge", spec.mesh.radius_edge},
-               {"element", spec.element_nodes == 10 ? "quadratic" : "linear"}, {"refine", spec.mesh.refine_levels}};
+               {"element", spec.element_nodes == 10 ? "quadratic" : "linear"}, {"refine", spec.mesh.refine_levels},
+               {"surface", spec.mesh.keep_surface ? "keep" : "refine"}};
+  j["mesh"]["local"] = nlohmann::json::array();
+  for (const auto& l : spec.local_size) j["mesh"]["local"].push_back({{"faces", sel(l.faces)}, {"max_edge_mm", l.max_edge_mm}});
+  j["stress"] = {{"average_radius_mm", spec.stress_average_radius_mm},
+                 {"safety_factor_basis", fem::safety_basis_name(spec.safety_factor_basis)}};
   for (const char* key : {"fixed", "roller"}) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : std::string(key) == "fixed" ? spec.fixed : spec.roller) list.push_back(sel(s));
@@ -232,8 +269,12 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
       {"max_von_mises_gauss_at", vec(r.max_von_mises_gauss_at)},
       {"max_von_mises_nodal_mpa", r.max_von_mises_nodal_mpa},
       {"max_von_mises_nodal_at", vec(r.max_von_mises_nodal_at)},
+      {"max_von_mises_averaged_mpa", r.max_von_mises_averaged_mpa},
+      {"max_von_mises_averaged_at", vec(r.max_von_mises_averaged_at)},
+      {"averaged_basis", "von Mises volume-averaged over the solid within stress.average_radius_mm of a Gauss point"},
       {"min_safety_factor", r.min_safety_factor},
-      {"safety_factor_basis", "yield_mpa / max von Mises at the Gauss points"},
+      {"safety_factor_basis", fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm)},
+      {"compliance_nmm", s.compliance_nmm},
       {"applied_force_n", vec(s.applied_force)},
       {"applied_force_magnitude_n", s.applied_force.norm()},
       {"reaction_force_n", vec(s.reaction_force)},

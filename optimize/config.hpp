@@ -2,6 +2,7 @@
 // checks, and written back (defaults filled in) into every output so each result can be reproduced.
 #pragma once
 
+#include "fem/analysis.hpp"
 #include "fem/material.hpp"
 #include "geometry/centerline.hpp"
 #include "geometry/fine_clip.hpp"
@@ -39,6 +40,20 @@ struct OptimizeSettings {
   double coarse_max_edge_mm = 3.0;          ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
 };
 
+/// How the paper's load case is meshed (loads.json's "mesh").
+struct FeaMeshSettings {
+  double max_edge_mm = 1.5;   ///< target tet edge
+  /// false: the fea model's triangles are the FE boundary faces (the surface remesh sets the FE size
+  /// at the surface); true: TetGen splits them in their planes (same geometry) to reach max_edge_mm.
+  bool refine_surface = false;
+  /// > 0: target edge on and near the loaded holes' edges, where the peak stress sits (needs
+  /// refine_surface); 0: no local refinement.
+  double hole_edge_mm = 0;
+  /// The stress the safety factor uses, and the averaging ball's radius (see fem::SafetyBasis).
+  fem::SafetyBasis safety_factor_basis = fem::SafetyBasis::gauss_peak;
+  double stress_average_radius_mm = 0.5;
+};
+
 struct DesignConfig {
   std::string units = "mm";                  ///< unit of the scan file and of the clip points: mm, cm, m or in
   std::array<geometry::Plane, 2> clip;       ///< required: raw clip planes, normals into the kept part (scan units)
@@ -53,7 +68,7 @@ struct DesignConfig {
   geometry::SolidParams solid;
   fem::Material material;
   LoadParams load;
-  double fea_max_edge_mm = 1.5;            ///< "fea": {"max_edge_mm"} written into loads.json
+  FeaMeshSettings fea;                     ///< "fea": the FE mesh written into loads.json
   OptimizeSettings optimize;
 
   /// Factor from `units` to mm.

@@ -187,8 +187,22 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
   }
   if (root.has("fea")) {
     const JsonReader r = root.child("fea");
-    r.allow_only({"max_edge_mm"});
-    r.number("max_edge_mm", c.fea_max_edge_mm, 0.05, 50.0);
+    r.allow_only({"max_edge_mm", "surface", "hole_edge_mm", "safety_factor_basis", "stress_average_radius_mm"});
+    std::string basis = fem::safety_basis_name(c.fea.safety_factor_basis);
+    r.string("safety_factor_basis", basis);
+    c.fea.safety_factor_basis = parse_safety_basis(basis, "fea.safety_factor_basis");
+    r.number("stress_average_radius_mm", c.fea.stress_average_radius_mm, 0.01, 100.0);
+    r.number("max_edge_mm", c.fea.max_edge_mm, 0.05, 50.0);
+    std::string surface = c.fea.refine_surface ? "refine" : "keep";
+    r.string("surface", surface);
+    if (surface != "keep" && surface != "refine")
+      throw std::invalid_argument("'fea.surface' must be \"keep\" (the fea model's triangles are the FE faces) or "
+                                  "\"refine\" (TetGen splits them to reach max_edge_mm)");
+    c.fea.refine_surface = surface == "refine";
+    r.number("hole_edge_mm", c.fea.hole_edge_mm, 0.0, 50.0);
+    if (c.fea.hole_edge_mm > 0 && !c.fea.refine_surface)
+      throw std::invalid_argument("'fea.hole_edge_mm' needs \"surface\": \"refine\" (kept surface triangles cannot get "
+                                  "finer at the holes)");
   }
   if (root.has("optimize")) {
     const JsonReader r = root.child("optimize");
@@ -246,6 +260,13 @@ void read_material(const JsonReader& r, fem::Material& m) {
   fem::validate(m);
 }
 
+fem::SafetyBasis parse_safety_basis(const std::string& name, const std::string& key) {
+  if (name == "gauss_peak") return fem::SafetyBasis::gauss_peak;
+  if (name == "ball_average") return fem::SafetyBasis::ball_average;
+  throw std::invalid_argument("'" + key + "' must be \"gauss_peak\" (max von Mises at the Gauss points, the paper's) or "
+                              "\"ball_average\" (von Mises averaged over a small ball: mesh-independent)");
+}
+
 nlohmann::json to_json(const fem::Material& m) {
   return {{"name", m.name}, {"density_g_cm3", m.density_g_cm3}, {"E_mpa", m.E_mpa}, {"nu", m.nu}, {"yield_mpa", m.yield_mpa}};
 }
@@ -290,7 +311,9 @@ nlohmann::json to_json(const DesignConfig& c) {
   else
     j["load"]["holes"] = c.load.holes;
   if (c.load.center) j["load"]["center"] = to_json(*c.load.center);
-  j["fea"] = {{"max_edge_mm", c.fea_max_edge_mm}};
+  j["fea"] = {{"max_edge_mm", c.fea.max_edge_mm}, {"surface", c.fea.refine_surface ? "refine" : "keep"},
+              {"hole_edge_mm", c.fea.hole_edge_mm}, {"safety_factor_basis", fem::safety_basis_name(c.fea.safety_factor_basis)},
+              {"stress_average_radius_mm", c.fea.stress_average_radius_mm}};
   const auto& o = c.optimize;
   j["optimize"] = {{"variables",
                     {{"hole_diameter_mm", {o.hole_diameter_mm[0], o.hole_diameter_mm[1]}},

@@ -44,6 +44,8 @@ T load_json_file(const std::filesystem::path& path, const char* what, Parse pars
 /// Reads a "material" object (name, density_g_cm3, E_mpa, nu, yield_mpa) over the defaults in `m`, and checks it.
 void read_material(const JsonReader& r, fem::Material& m);
 nlohmann::json to_json(const fem::Material& m);
+/// "gauss_peak" or "ball_average"; anything else is an error naming `key`.
+fem::SafetyBasis parse_safety_basis(const std::string& name, const std::string& key);
 nlohmann::json to_json(const DesignConfig& config);
 nlohmann::json to_json(const geometry::Vec3& v);
 nlohmann::json to_json(const geometry::Plane& p);

@@ -3,6 +3,7 @@
 #include "geometry/flare.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/remesh.hpp"
+#include "optimize/analysis.hpp"
 #include "optimize/config_json.hpp"
 
 #include <chrono>
@@ -204,14 +205,42 @@ DesignResult run_design(const std::filesystem::path& scan_path, const DesignConf
   return r;
 }
 
+fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const DesignResult& design) {
+  fem::AnalysisSpec spec;
+  spec.material = config.material;
+  spec.mesh.max_edge_mm = config.fea.max_edge_mm;
+  spec.mesh.keep_surface = !config.fea.refine_surface;
+  spec.safety_factor_basis = config.fea.safety_factor_basis;
+  spec.stress_average_radius_mm = config.fea.stress_average_radius_mm;
+  fem::Selector fixed;
+  fixed.kind = fem::Selector::Kind::triangles;
+  fixed.triangles = design.load.fixed_triangles;
+  fixed.label = "fixed rims";
+  spec.fixed = {fixed};
+  fem::Selector loaded;
+  loaded.kind = fem::Selector::Kind::triangles;
+  loaded.triangles = design.load.pressure_triangles;
+  loaded.label = "hole rings";
+  spec.pressure = {{config.load.pressure_mpa, loaded}};
+  if (config.fea.hole_edge_mm > 0 && design.pattern) {
+    // A ball around each loaded hole reaching past its ring: the peak stress sits at the hole's edge.
+    fem::Selector near_holes;
+    near_holes.kind = fem::Selector::Kind::any;
+    near_holes.label = "loaded hole edges";
+    for (int h : design.load.loaded_holes) {
+      fem::Selector ball;
+      ball.kind = fem::Selector::Kind::sphere;
+      ball.point = design.pattern->holes[h].centre;
+      ball.radius_mm = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm + 1.0;
+      near_holes.any.push_back(ball);
+    }
+    if (!near_holes.any.empty()) spec.local_size = {{near_holes, config.fea.hole_edge_mm}};
+  }
+  return spec;
+}
+
 std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) {
-  nlohmann::json j;
-  j["units"] = "mm";
-  j["material"] = to_json(config.material);
-  j["mesh"] = {{"max_edge_mm", config.fea_max_edge_mm}};
-  j["fixed"] = nlohmann::json::array({{{"triangles", r.load.fixed_triangles}}});
-  j["pressure"] = nlohmann::json::array({{{"mpa", config.load.pressure_mpa}, {"faces", {{"triangles", r.load.pressure_triangles}}}}});
-  return j.dump();
+  return analysis_spec_json(paper_analysis_spec(config, r));
 }
 
 std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& r) {

@@ -8,6 +8,7 @@
 #include "geometry/scan_import.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/surface_pattern.hpp"
+#include "fem/analysis.hpp"
 #include "optimize/config.hpp"
 
 #include <filesystem>
@@ -89,6 +90,10 @@ void write_design_outputs(const std::filesystem::path& outdir, const std::filesy
 
 /// loads.json's content: the paper's load case on fea_model.stl in `orthocast analyze` format.
 std::string paper_loads_json(const DesignConfig& config, const DesignResult& result);
+
+/// The paper's load case on a design's fea model (what loads.json holds): end-rim walls fixed, pressure
+/// on the hole rings, meshed as config.fea says (finer at the loaded holes' edges if hole_edge_mm > 0).
+fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const DesignResult& design);
 
 /// design.json's content.
 std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,

@@ -56,23 +56,6 @@ constexpr double kInvalidPenalty = 10.0;
 
 }  // namespace
 
-fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const DesignResult& design, double max_edge_mm) {
-  fem::AnalysisSpec spec;
-  spec.material = config.material;
-  spec.mesh.max_edge_mm = max_edge_mm;
-  fem::Selector fixed;
-  fixed.kind = fem::Selector::Kind::triangles;
-  fixed.triangles = design.load.fixed_triangles;
-  fixed.label = "fixed rims";
-  spec.fixed = {fixed};
-  fem::Selector loaded;
-  loaded.kind = fem::Selector::Kind::triangles;
-  loaded.triangles = design.load.pressure_triangles;
-  loaded.label = "hole rings";
-  spec.pressure = {{config.load.pressure_mpa, loaded}};
-  return spec;
-}
-
 DesignEvaluator::DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config)
     : scan_(scan), base_(config) {}
 
@@ -83,7 +66,7 @@ DesignConfig DesignEvaluator::config_for(const DesignVariables& v, bool full_mes
   c.solid.thickness_mm = v.thickness_mm;
   if (!full_mesh) {
     c.remesh.target_edge_mm = base_.optimize.coarse_max_edge_mm;
-    c.fea_max_edge_mm = base_.optimize.coarse_max_edge_mm;
+    c.fea.max_edge_mm = base_.optimize.coarse_max_edge_mm;
   }
   return c;
 }
@@ -131,12 +114,13 @@ DesignEvaluation DesignEvaluator::evaluate(const DesignVariables& v, bool full_m
       throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
     e.valid_geometry = true;
     e.mass_g = design.mass_g;
-    const fem::AnalysisSpec spec = paper_analysis_spec(config, design, config.fea_max_edge_mm);
+    const fem::AnalysisSpec spec = paper_analysis_spec(config, design);
     std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(), design.fea_model.mesh.triangles.end());
     fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
     e.min_safety_factor = fea.min_safety_factor;
     e.max_displacement_mm = fea.max_displacement_mm;
     e.max_von_mises_mpa = fea.max_von_mises_gauss_mpa;
+    e.max_von_mises_averaged_mpa = fea.max_von_mises_averaged_mpa;
     e.dofs = fea.solution.dofs;
     const double g_sf = 1.0 - e.min_safety_factor / o.min_safety_factor;      // <= 0 when safe
     const double g_u = e.max_displacement_mm / o.max_displacement_mm - 1.0;   // <= 0 when stiff enough

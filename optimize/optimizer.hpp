@@ -31,7 +31,8 @@ struct DesignEvaluation {
   double mass_g = 0;
   double min_safety_factor = 0;
   double max_displacement_mm = 0;
-  double max_von_mises_mpa = 0;
+  double max_von_mises_mpa = 0;           ///< at the Gauss points
+  double max_von_mises_averaged_mpa = 0;  ///< averaged over the fea.stress_average_radius_mm ball
   bool feasible = false;           ///< valid, SF >= min, displacement <= max
   std::string binding;             ///< the constraint that fails (or is closest to failing)
   double violation = 0;            ///< largest relative constraint violation (0 when feasible)
@@ -79,7 +80,5 @@ struct OptimizationResult {
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                                    const std::function<void(const std::string&)>& progress = {});
 
-/// The analysis spec of the paper's load case on a design's fea model (what loads.json holds).
-fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const DesignResult& design, double max_edge_mm);
 
 }  // namespace orthocast::optimize

@@ -25,6 +25,7 @@ nlohmann::json evaluation_json(const DesignEvaluation& e) {
                       {"min_safety_factor", e.min_safety_factor},
                       {"max_displacement_mm", e.max_displacement_mm},
                       {"max_von_mises_mpa", e.max_von_mises_mpa},
+                      {"max_von_mises_averaged_mpa", e.max_von_mises_averaged_mpa},
                       {"feasible", e.feasible},
                       {"valid_geometry", e.valid_geometry},
                       {"binding_constraint", e.binding},
@@ -202,13 +203,13 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
 std::string history_csv(const OptimizationResult& r) {
   std::ostringstream s;
   s << "evaluation,hole_diameter_mm,holes_per_row,thickness_mm,mass_g,min_safety_factor,max_displacement_mm,"
-       "max_von_mises_mpa,feasible,valid_geometry,seconds\n";
+       "max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,valid_geometry,seconds\n";
   s.precision(8);
   for (std::size_t i = 0; i < r.history.size(); ++i) {
     const DesignEvaluation& e = r.history[i];
     s << i + 1 << ',' << e.variables.hole_diameter_mm << ',' << e.variables.holes_per_row << ',' << e.variables.thickness_mm
       << ',' << e.mass_g << ',' << e.min_safety_factor << ',' << e.max_displacement_mm << ',' << e.max_von_mises_mpa << ','
-      << (e.feasible ? 1 : 0) << ',' << (e.valid_geometry ? 1 : 0) << ',' << e.seconds << '\n';
+      << e.max_von_mises_averaged_mpa << ',' << (e.feasible ? 1 : 0) << ',' << (e.valid_geometry ? 1 : 0) << ',' << e.seconds << '\n';
   }
   return s.str();
 }
@@ -272,7 +273,7 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
     a.fea = r.best_fea;
     a.surface_triangles = r.best_design.fea_model.mesh.triangles.size();
     a.solid_volume_mm3 = r.best_design.fea_model.report.volume_mm3;
-    write_analysis_outputs(best, best / "fea_model.stl", paper_analysis_spec(best_config, r.best_design, best_config.fea_max_edge_mm),
+    write_analysis_outputs(best, best / "fea_model.stl", paper_analysis_spec(best_config, r.best_design),
                            a, false);
   }
   const std::string opt = optimum_json(config, r), csv = history_csv(r),
@@ -305,14 +306,17 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
     md << "**No design within the variable ranges meets the constraints at the full mesh size.** The closest design "
        << "is reported below; it is not safe to use. Binding constraint: " << s1.binding << ".\n\n";
   md << "| | start | " << (r.found_feasible ? "optimum" : "closest design") << " |\n|---|---|---|\n";
-  auto row = [&](const char* name, const std::string& a, const std::string& b) { md << "| " << name << " | " << a << " | " << b << " |\n"; };
+  auto row = [&](const std::string& name, const std::string& a, const std::string& b) { md << "| " << name << " | " << a << " | " << b << " |\n"; };
   row("hole diameter (mm)", f(s0.variables.hole_diameter_mm), f(s1.variables.hole_diameter_mm));
   row("holes per row", std::to_string(s0.variables.holes_per_row), std::to_string(s1.variables.holes_per_row));
   row("wall thickness (mm)", f(s0.variables.thickness_mm), f(s1.variables.thickness_mm));
   row("mass (g)", f(s0.mass_g, 1), f(s1.mass_g, 1));
   row("max von Mises, Gauss points (MPa)", f(s0.max_von_mises_mpa), f(s1.max_von_mises_mpa));
+  row("max von Mises, " + f(config.fea.stress_average_radius_mm) + " mm ball average (MPa)", f(s0.max_von_mises_averaged_mpa),
+      f(s1.max_von_mises_averaged_mpa));
   row("max displacement (mm)", f(s0.max_displacement_mm, 3), f(s1.max_displacement_mm, 3));
-  row("min safety factor (yield / max von Mises)", f(s0.min_safety_factor), f(s1.min_safety_factor));
+  row("min safety factor (" + fem::safety_basis_description(config.fea.safety_factor_basis, config.fea.stress_average_radius_mm) + ")",
+      f(s0.min_safety_factor), f(s1.min_safety_factor));
   row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
   md << "\nConstraints: safety factor >= " << f(config.optimize.min_safety_factor) << ", max displacement <= "
      << f(config.optimize.max_displacement_mm) << " mm (the paper's allowable), ligaments >= "
@@ -329,9 +333,14 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
      << ", yield " << f(config.material.yield_mpa, 1) << " MPa, density " << f(config.material.density_g_cm3) << " g/cm3\n\n";
   if (have_design) {
     md << "## Where the stress is highest\n\n";
-    md << "- max von Mises " << f(fea.max_von_mises_gauss_mpa) << " MPa at the Gauss points (the safety-factor basis) at ("
+    md << "- max von Mises " << f(fea.max_von_mises_gauss_mpa) << " MPa at the Gauss points"
+       << (config.fea.safety_factor_basis == fem::SafetyBasis::gauss_peak ? " (the safety-factor basis)" : "") << " at ("
        << f(fea.max_von_mises_gauss_at.x(), 1) << ", " << f(fea.max_von_mises_gauss_at.y(), 1) << ", "
-       << f(fea.max_von_mises_gauss_at.z(), 1) << "); " << f(fea.max_von_mises_nodal_mpa) << " MPa averaged at the nodes\n";
+       << f(fea.max_von_mises_gauss_at.z(), 1) << "); " << f(fea.max_von_mises_nodal_mpa) << " MPa averaged at the nodes; "
+       << f(fea.max_von_mises_averaged_mpa) << " MPa averaged over a " << f(config.fea.stress_average_radius_mm) << " mm ball"
+       << (config.fea.safety_factor_basis == fem::SafetyBasis::ball_average ? " (the safety-factor basis)" : "")
+       << " (converges under mesh refinement, the "
+       << "pointwise peak does not: validation/README.md)\n";
     md << "- max displacement " << f(fea.max_displacement_mm, 3) << " mm at (" << f(fea.max_displacement_at.x(), 1) << ", "
        << f(fea.max_displacement_at.y(), 1) << ", " << f(fea.max_displacement_at.z(), 1) << ")\n\n";
     for (const std::string& p : pictures) md << "![von Mises stress](best/" << p << ")\n\n";
@@ -382,9 +391,14 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   md << "| max von Mises, Gauss points (MPa) | " << f(r.max_von_mises_gauss_mpa) << " at (" << f(r.max_von_mises_gauss_at.x(), 1)
      << ", " << f(r.max_von_mises_gauss_at.y(), 1) << ", " << f(r.max_von_mises_gauss_at.z(), 1) << ") |\n";
   md << "| max von Mises, nodal average (MPa) | " << f(r.max_von_mises_nodal_mpa) << " |\n";
+  md << "| max von Mises, averaged over a " << f(spec.stress_average_radius_mm) << " mm ball (MPa) | "
+     << f(r.max_von_mises_averaged_mpa) << " at (" << f(r.max_von_mises_averaged_at.x(), 1) << ", "
+     << f(r.max_von_mises_averaged_at.y(), 1) << ", " << f(r.max_von_mises_averaged_at.z(), 1)
+     << ") (mesh-independent; the pointwise peak grows as the mesh is refined at a sharp edge) |\n";
   md << "| max displacement (mm) | " << f(r.max_displacement_mm, 3) << " at (" << f(r.max_displacement_at.x(), 1) << ", "
      << f(r.max_displacement_at.y(), 1) << ", " << f(r.max_displacement_at.z(), 1) << ") |\n";
-  md << "| min safety factor (yield / max von Mises at the Gauss points) | " << f(r.min_safety_factor) << " |\n";
+  md << "| min safety factor (" << fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm)
+     << ") | " << f(r.min_safety_factor) << " |\n";
   md << "| mass (g) | " << f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) << " (about 1000 g for a plaster cast) |\n\n";
   md << "## Load case\n\n";
   md << "- loaded area " << f(r.loaded_area_mm2, 1) << " mm2, total force (pressure x area) " << f(total_force, 1)

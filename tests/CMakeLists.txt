@@ -31,6 +31,7 @@ orthocast_test(optimize_tests
   optimize/optimizer_test.cpp
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
+target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(tools_tests orthocast)
 
 # fem/ is tested alone: no geometry, no CGAL.

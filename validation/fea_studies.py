@@ -3,7 +3,9 @@
 
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
   fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
-  fea_studies.py convergence [--holes 1]                  max displacement / stress at three mesh sizes, observed order
+  fea_studies.py convergence [--remesh 2.5] [--levels 3] [--kind both] [--ratio 1.26]
+                                                          frozen geometry and load, TetGen refining globally / at the
+                                                          loaded hole: max displacement, compliance, stresses, orders
   fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
 
@@ -11,10 +13,10 @@ Each study designs the bundled forearm (tools/examples) with the example config,
 `orthocast analyze` on fea_model.stl with the generated loads.json, and prints a table. Run from the repository root
 after building (build/tools/orthocast); the calculix study needs `ccx` (Debian: calculix-ccx).
 """
-import argparse, json, math, os, re, subprocess, sys, tempfile, time
+import argparse, json, math, os, re, struct, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CLI = os.path.join(ROOT, 'build', 'tools', 'orthocast')
+CLI = os.environ.get('ORTHOCAST', os.path.join(ROOT, 'build', 'tools', 'orthocast'))
 SCAN = os.path.join(ROOT, 'tools', 'examples', 'forearm_hand_scan.stl')
 CONFIG = os.path.join(ROOT, 'tools', 'examples', 'forearm.json')
 
@@ -140,27 +142,88 @@ def study_refinement(a):
             print(f'change {name} from level 0 to 1: {100 * (rows[1][k] - rows[0][k]) / rows[1][k]:+.2f} %')
 
 
-def study_convergence(a):
-    print(f'# mesh convergence on the bundled cast, load: {a.holes} hole ring(s) at 3 MPa')
-    print('| remesh edge (mm) | dofs | max displacement (mm) | max von Mises Gauss (MPa) | max von Mises nodal (MPa) |')
-    print('|---|---|---|---|---|')
+def read_stl_triangles(path):
+    """Triangles of a binary STL as a list of three (x, y, z) tuples."""
+    data = open(path, 'rb').read()
+    n = struct.unpack_from('<I', data, 80)[0]
+    return [struct.unpack_from('<9f', data, 84 + 50 * i + 12) for i in range(n)]
+
+
+def observed_order(values, ratio):
+    """Observed order p of the last three values at a constant refinement ratio, and the Richardson
+    extrapolation f3 + (f3 - f2) / (r^p - 1); None when the differences do not shrink monotonically."""
+    f1, f2, f3 = values[-3:]
+    if (f1 - f2) * (f2 - f3) <= 0 or abs(f2 - f3) >= abs(f1 - f2):
+        return None
+    p = math.log(abs(f1 - f2) / abs(f2 - f3)) / math.log(ratio)
+    return p, f3 + (f3 - f2) / (ratio ** p - 1)
+
+
+QUANTITIES = (('max_displacement_mm', 'max displacement (mm)'), ('compliance_nmm', 'compliance f.u (N mm)'),
+              ('max_von_mises_averaged_mpa', 'max von Mises, 0.5 mm ball average (MPa)'),
+              ('max_von_mises_gauss_mpa', 'max von Mises, Gauss points (MPa)'),
+              ('max_von_mises_nodal_mpa', 'max von Mises, nodal (MPa)'))
+
+
+def run_sequence(out, loads, meshes, label):
+    """Analyzes fea_model.stl in `out` once per mesh dict; prints a table; returns the result rows."""
+    print(f'| {label} | dofs | ' + ' | '.join(q[1] for q in QUANTITIES) + ' | s | peak MiB |')
+    print('|---' * (len(QUANTITIES) + 4) + '|')
     rows = []
-    for h in (2.0, 1.4, 1.0):
-        out = tempfile.mkdtemp(prefix='orthocast_conv_')
-        design(out, remesh=h, holes=a.holes)
-        fea, _, _ = analyze(out)
+    for key, mesh in meshes:
+        loads['mesh'] = mesh
+        path = os.path.join(out, f'loads_{key}.json')
+        json.dump(loads, open(path, 'w'))
+        sub = os.path.join(out, key)
+        wall, rss = peak_rss_mib([CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', path, '-o', sub, '-q'])
+        fea = json.load(open(os.path.join(sub, 'fea.json')))
         r = fea['results']
-        rows.append((h, r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
-        print(f'| {h} | {fea["mesh"]["dofs"]} | {r["max_displacement_mm"]:.5f} | {r["max_von_mises_gauss_mpa"]:.3f} | '
-              f'{r["max_von_mises_nodal_mpa"]:.3f} |')
-    for k, name in ((1, 'displacement'), (2, 'stress')):
-        f1, f2, f3 = rows[0][k], rows[1][k], rows[2][k]
-        ratio = rows[0][0] / rows[1][0]
-        if (f1 - f2) * (f2 - f3) > 0:
-            p = math.log(abs(f1 - f2) / abs(f2 - f3)) / math.log(ratio)
-            print(f'observed order ({name}): {p:.2f}')
+        rows.append(r)
+        print(f'| {key} | {fea["mesh"]["dofs"]} | ' + ' | '.join(f'{r[q[0]]:.5g}' for q in QUANTITIES) +
+              f' | {wall:.0f} | {rss:.0f} |', flush=True)
+    return rows
+
+
+def print_orders(rows, ratio):
+    for key, name in QUANTITIES:
+        o = observed_order([r[key] for r in rows], ratio)
+        if o:
+            print(f'- {name}: observed order {o[0]:.2f}, Richardson extrapolation {o[1]:.5g} '
+                  f'(finest is {100 * (rows[-1][key] - o[1]) / o[1]:+.1f} % from it)')
         else:
-            print(f'observed order ({name}): not monotone ({f1:.4g}, {f2:.4g}, {f3:.4g}): the peak moves with the mesh')
+            v = ', '.join(f'{r[key]:.4g}' for r in rows[-3:])
+            print(f'- {name}: no observed order - the differences do not shrink ({v}): not converging at these sizes')
+
+
+def study_convergence(a):
+    """Frozen geometry and load: one fea_model.stl, the FE mesh refined by TetGen within the same polyhedron."""
+    out = tempfile.mkdtemp(prefix='orthocast_conv_')
+    d = design(out, remesh=a.remesh, holes=a.holes, gap=False)
+    loads = json.load(open(os.path.join(out, 'loads.json')))
+    tris = read_stl_triangles(os.path.join(out, 'fea_model.stl'))
+    loaded = loads['pressure'][0]['faces']['triangles']
+    centre = [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
+    print(f'# mesh convergence on the bundled cast, frozen geometry (surface remesh {a.remesh} mm, '
+          f'{len(tris)} triangles) and load ({d["load"]["holes_loaded"]} hole ring(s), '
+          f'{d["load"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa); TetGen refines within the same polyhedron\n')
+    h = a.remesh
+    if a.kind in ('global', 'both'):
+        r = a.ratio
+        print(f'## global: target edge {h} mm / {r:.4g}^k everywhere')
+        rows = run_sequence(out, loads, [(f'h{h / r ** k:.3g}', {'max_edge_mm': h / r ** k, 'surface': 'refine'})
+                                         for k in range(a.levels)], 'edge (mm)')
+        if len(rows) >= 3: print_orders(rows, r)
+        print()
+    if a.kind in ('local', 'both'):
+        radius = d['config']['ventilation']['hole_diameter_mm'] / 2 + d['config']['load']['ring_mm'] + 2.0
+        print(f'## local: {h} mm everywhere, target edge {h} / 2^k mm on the faces within {radius:.1f} mm of the loaded '
+              f'ring\'s centre {[round(c, 2) for c in centre]}')
+        sphere = {'sphere': {'center': centre, 'radius_mm': radius}}
+        rows = run_sequence(out, loads, [(f'local{h / 2 ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
+                                           'local': [{'faces': sphere, 'max_edge_mm': h / 2 ** k}]})
+                                          for k in range(1, a.levels + 1)], 'local edge (mm)')
+        if len(rows) >= 3: print_orders(rows, 2.0)
+    print(f'\nfiles in {out}')
 
 
 def study_compare(a):
@@ -179,6 +242,8 @@ def main():
     ap.add_argument('outdir', nargs='?', default='.')
     ap.add_argument('--remesh', type=float, default=1.5)
     ap.add_argument('--holes', default='1')
+    ap.add_argument('--kind', choices=['global', 'local', 'both'], default='both', help='convergence: which refinement')
+    ap.add_argument('--ratio', type=float, default=2 ** (1 / 3), help='convergence: global refinement ratio')
     a = ap.parse_args()
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')

@@ -74,6 +74,18 @@ TEST(Config, OutOfRangeValuesAreRejected) {
   expect_error(with(R"("solid": {"thickness_mm": "2"})"), "must be a number");
 }
 
+TEST(Config, FeaMeshSettings) {
+  const DesignConfig c = parse_design_config(with(R"("fea": {"max_edge_mm": 2, "surface": "refine", "hole_edge_mm": 0.5})"));
+  EXPECT_DOUBLE_EQ(c.fea.max_edge_mm, 2.0);
+  EXPECT_TRUE(c.fea.refine_surface);
+  EXPECT_DOUBLE_EQ(c.fea.hole_edge_mm, 0.5);
+  EXPECT_EQ(design_config_json(parse_design_config(design_config_json(c))), design_config_json(c));
+  EXPECT_FALSE(parse_design_config(with("")).fea.refine_surface);  // default: the surface is the FE boundary
+  expect_error(with(R"("fea": {"surface": "fine"})"), "fea.surface");
+  expect_error(with(R"("fea": {"hole_edge_mm": 0.5})"), "needs \"surface\": \"refine\"");
+  expect_error(with(R"("fea": {"surface": "refine", "hole_edge_mm": -1})"), "fea.hole_edge_mm");
+}
+
 TEST(Config, BadJsonAndMissingFile) {
   expect_error("{\"clip\": ", "not valid JSON");
   EXPECT_THROW(load_design_config("/nonexistent/config.json"), std::invalid_argument);

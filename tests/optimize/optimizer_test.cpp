@@ -1,6 +1,7 @@
 // The optimizer on a tiny problem: a clipped cylinder, a coarse mesh, a few evaluations.
 #include "optimize/optimizer.hpp"
 
+#include "optimize/design.hpp"
 #include "optimize/report.hpp"
 #include "test_meshes.hpp"
 
@@ -55,6 +56,41 @@ TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
   const std::string json = optimum_json(config, r);
   EXPECT_NE(json.find("\"evaluations\": " + std::to_string(r.evaluations)), std::string::npos);
   EXPECT_NE(json.find("\"is_feasible_optimum\": true"), std::string::npos);
+}
+
+TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
+  DesignConfig config = tiny_config(0.5);
+  const DesignResult design = run_design(cylinder_scan(), config);
+  ASSERT_TRUE(design.pattern);
+  const std::vector<std::array<int, 3>> tris(design.fea_model.mesh.triangles.begin(), design.fea_model.mesh.triangles.end());
+  config.fea.refine_surface = true;
+  fem::AnalysisSpec uniform = paper_analysis_spec(config, design);
+  uniform.element_nodes = 4;  // the mesh is what is tested: linear elements keep the test fast
+  EXPECT_FALSE(uniform.mesh.keep_surface);
+  EXPECT_TRUE(uniform.local_size.empty());
+  config.fea.hole_edge_mm = 0.8;
+  fem::AnalysisSpec local = paper_analysis_spec(config, design);
+  local.element_nodes = 4;
+  ASSERT_EQ(local.local_size.size(), 1u);
+  ASSERT_EQ(local.local_size[0].faces.any.size(), design.load.loaded_holes.size());
+  const fem::AnalysisResult a = fem::analyze_surface(design.fea_model.mesh.vertices, tris, uniform);
+  const fem::AnalysisResult b = fem::analyze_surface(design.fea_model.mesh.vertices, tris, local);
+  EXPECT_NEAR(b.loaded_area_mm2, a.loaded_area_mm2, 1e-9);  // same load, finer mesh
+  EXPECT_GT(b.solution.dofs, a.solution.dofs);
+  // Nodes within the refinement balls: many more; the loaded holes are where the peak stress is.
+  auto nodes_near_loaded_holes = [&](const fem::AnalysisResult& r) {
+    std::size_t n = 0;
+    for (const fem::Vec3& x : r.mesh.nodes)
+      for (const fem::Selector& ball : local.local_size[0].faces.any)
+        if ((x - ball.point).norm() < ball.radius_mm) { ++n; break; }
+    return n;
+  };
+  EXPECT_GT(nodes_near_loaded_holes(b), 3 * nodes_near_loaded_holes(a));
+  EXPECT_LT(b.solution.dofs, 3 * a.solution.dofs);  // the rest stays about as coarse
+  // loads.json carries the same spec: it round-trips through the analyze format.
+  const std::string text = paper_loads_json(config, design);
+  EXPECT_NE(text.find("\"surface\": \"refine\""), std::string::npos);
+  EXPECT_NE(text.find("\"local\""), std::string::npos);
 }
 
 TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {

@@ -4,6 +4,7 @@
 #include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
@@ -126,6 +127,21 @@ TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   for (const char* key : {"max_von_mises_gauss_mpa", "min_safety_factor", "equilibrium_error", "loaded_area_mm2"})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
+  // Refined surface, finer at the loaded end, safety factor from the ball-averaged stress.
+  const fs::path local = write("local.json", R"({"fixed": [)" + fixed + R"(], "pressure": [{"mpa": 1.0, "faces":
+      {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}], "mesh": {"max_edge_mm": 2, "surface": "refine",
+      "local": [{"faces": {"box": {"min": [9, -1, -1], "max": [11, 5, 3]}}, "max_edge_mm": 0.5}]},
+      "stress": {"safety_factor_basis": "ball_average", "average_radius_mm": 0.4}})");
+  r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + local.string() + " -o " + (dir_ / "fea_local").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(std::ifstream(dir_ / "fea_local" / "fea.json"));
+  const nlohmann::json b = nlohmann::json::parse(std::ifstream(out / "fea.json"));
+  EXPECT_GT(a["mesh"]["nodes"].get<int>(), b["mesh"]["nodes"].get<int>());
+  EXPECT_EQ(a["load_case"]["stress"]["safety_factor_basis"], "ball_average");
+  EXPECT_NEAR(a["results"]["min_safety_factor"].get<double>(), 35.0 / a["results"]["max_von_mises_averaged_mpa"].get<double>(), 1e-9);
+  EXPECT_NEAR(b["results"]["min_safety_factor"].get<double>(), 35.0 / b["results"]["max_von_mises_gauss_mpa"].get<double>(), 1e-9);
+  EXPECT_NEAR(a["loads"]["loaded_area_mm2"].get<double>(), 8.0, 1e-9);
+
   struct Bad {
     std::string json, fragment;
   };
@@ -134,6 +150,10 @@ TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
       {R"({"fixed": [{"sphere": {"center": [99, 99, 99], "radius_mm": 1}}]})", "selects no triangle"},
       {R"({"fixed": [)" + fixed + R"(], "mesh": {"max_edge": 2}})", "unknown key 'mesh.max_edge'"},
       {R"({"fixed": [{"cone": {}}]})", "must be one of"},
+      {R"({"fixed": [)" + fixed + R"(], "mesh": {"surface": "fine"}})", "'mesh.surface' must be"},
+      {R"({"fixed": [)" + fixed + R"(], "mesh": {"local": [{"faces": )" + fixed + R"(, "max_edge_mm": 0.5}]}})",
+       "needs \"surface\": \"refine\""},
+      {R"({"fixed": [)" + fixed + R"(], "stress": {"safety_factor_basis": "peak"}})", "'stress.safety_factor_basis' must be"},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const fs::path loads = write("bad" + std::to_string(i) + ".json", bad[i].json);
