@@ -3,10 +3,11 @@
 
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
   fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
-  fea_studies.py convergence [--remesh 2.5] [--levels 3] [--kind both] [--ratio 1.26]
+  fea_studies.py convergence [--remesh 2.5] [--edge H] [--levels 3] [--kind both] [--ratio 1.26] [--local-ratio 2]
                                                           frozen geometry and load, TetGen refining globally / at the
                                                           loaded hole: max displacement, compliance, stresses, orders
   fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
+  fea_studies.py calibration [--remesh 2] [--coarse 2.5]   the optimizer's coarse vs full mesh at one design
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
 
 Each study designs the bundled forearm (tools/examples) with the example config, varying only what it names, runs
@@ -206,7 +207,7 @@ def study_convergence(a):
     print(f'# mesh convergence on the bundled cast, frozen geometry (surface remesh {a.remesh} mm, '
           f'{len(tris)} triangles) and load ({d["load"]["holes_loaded"]} hole ring(s), '
           f'{d["load"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa); TetGen refines within the same polyhedron\n')
-    h = a.remesh
+    h = a.edge or a.remesh
     if a.kind in ('global', 'both'):
         r = a.ratio
         print(f'## global: target edge {h} mm / {r:.4g}^k everywhere')
@@ -216,14 +217,49 @@ def study_convergence(a):
         print()
     if a.kind in ('local', 'both'):
         radius = d['config']['ventilation']['hole_diameter_mm'] / 2 + d['config']['load']['ring_mm'] + 2.0
-        print(f'## local: {h} mm everywhere, target edge {h} / 2^k mm on the faces within {radius:.1f} mm of the loaded '
-              f'ring\'s centre {[round(c, 2) for c in centre]}')
+        q = a.local_ratio
+        print(f'## local: {h} mm everywhere, target edge {h / 2} / {q:.4g}^k mm on the faces within {radius:.1f} mm of '
+              f'the loaded ring\'s centre {[round(c, 2) for c in centre]}')
         sphere = {'sphere': {'center': centre, 'radius_mm': radius}}
-        rows = run_sequence(out, loads, [(f'local{h / 2 ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
-                                           'local': [{'faces': sphere, 'max_edge_mm': h / 2 ** k}]})
-                                          for k in range(1, a.levels + 1)], 'local edge (mm)')
-        if len(rows) >= 3: print_orders(rows, 2.0)
+        rows = run_sequence(out, loads, [(f'local{h / 2 / q ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
+                                           'local': [{'faces': sphere, 'max_edge_mm': h / 2 / q ** k}]})
+                                          for k in range(a.levels)], 'local edge (mm)')
+        if len(rows) >= 3: print_orders(rows, q)
     print(f'\nfiles in {out}')
+
+
+def study_calibration(a):
+    """The optimizer's question: does the coarse search mesh rank designs as the full mesh does? One design (the
+    optimize demo's start), analysed at the coarse and full surface remesh, with the FE mesh as the optimizer uses it
+    today and with the surface refined by TetGen and finer at the loaded hole."""
+    base = json.load(open(os.path.join(ROOT, 'tools', 'examples', 'forearm_optimize.json')))
+    base.pop('optimize')
+    coarse, full = a.coarse, a.remesh
+    settings = [('kept surface', lambda h: {'max_edge_mm': h if h == coarse else 1.5}),
+                (f'refined, holes {a.hole_edge} mm', lambda h: {'max_edge_mm': h, 'surface': 'refine', 'hole_edge_mm': a.hole_edge})]
+    print(f'# coarse ({coarse} mm) vs full ({full} mm) surface remesh, one design (d {base["ventilation"]["hole_diameter_mm"]} mm,'
+          f' m {base["ventilation"]["holes_per_row"]}, t {base["solid"]["thickness_mm"]} mm), 1 hole ring at 3 MPa')
+    print('| FE mesh | remesh (mm) | dofs | max displacement (mm) | max von Mises Gauss (MPa) | 0.5 mm ball average (MPa) | s |')
+    print('|---|---|---|---|---|---|---|')
+    for name, fea in settings:
+        vals = []
+        for h in (coarse, full):
+            out = tempfile.mkdtemp(prefix='orthocast_cal_')
+            cfg = json.loads(json.dumps(base))
+            cfg['remesh']['target_edge_mm'] = h
+            cfg['fea'] = fea(h)
+            path = os.path.join(out, 'config.json')
+            json.dump(cfg, open(path, 'w'))
+            t0 = time.time()
+            subprocess.run([CLI, 'design', SCAN, '-c', path, '-o', out, '-q', '--analyze'], check=True)
+            fea_json = json.load(open(os.path.join(out, 'fea.json')))
+            r = fea_json['results']
+            vals.append(r)
+            print(f'| {name} | {h} | {fea_json["mesh"]["dofs"]} | {r["max_displacement_mm"]:.4f} | '
+                  f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_von_mises_averaged_mpa"]:.2f} | {time.time() - t0:.0f} |', flush=True)
+        print(f'| {name}: coarse / full | | | {vals[0]["max_displacement_mm"] / vals[1]["max_displacement_mm"]:.3f} | '
+              f'{vals[0]["max_von_mises_gauss_mpa"] / vals[1]["max_von_mises_gauss_mpa"]:.3f} | '
+              f'{vals[0]["max_von_mises_averaged_mpa"] / vals[1]["max_von_mises_averaged_mpa"]:.3f} | |', flush=True)
 
 
 def study_compare(a):
@@ -237,18 +273,22 @@ def study_compare(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'compare'])
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'calibration', 'compare'])
+    ap.add_argument('--coarse', type=float, default=2.5, help='calibration: coarse surface remesh (mm)')
+    ap.add_argument('--hole-edge', type=float, default=0.5, help='calibration: FE edge at the loaded hole (mm)')
     ap.add_argument('--levels', type=int, default=2)
     ap.add_argument('outdir', nargs='?', default='.')
     ap.add_argument('--remesh', type=float, default=1.5)
     ap.add_argument('--holes', default='1')
     ap.add_argument('--kind', choices=['global', 'local', 'both'], default='both', help='convergence: which refinement')
     ap.add_argument('--ratio', type=float, default=2 ** (1 / 3), help='convergence: global refinement ratio')
+    ap.add_argument('--edge', type=float, default=None, help='convergence: coarsest FE edge (default: --remesh)')
+    ap.add_argument('--local-ratio', type=float, default=2.0, help='convergence: local refinement ratio')
     a = ap.parse_args()
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')
     {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence, 'refinement': study_refinement,
-     'compare': study_compare}[a.study](a)
+     'calibration': study_calibration, 'compare': study_compare}[a.study](a)
 
 
 if __name__ == '__main__':

@@ -143,12 +143,16 @@ TEST(Tetgen, AnOpenSurfaceFailsWithoutCrashingTheCaller) {
   EXPECT_FALSE(r.message.empty());
 }
 
-TEST(Analysis, CompressedBlockGivesTheUniaxialAnswer) {
+// Rollers on three faces, pressure on the fourth: uniform uniaxial stress, exact for any mesh. With the
+// surface kept (-Y) and with TetGen splitting it (the load then sits on the pieces of the selected triangles).
+class CompressedBlock : public ::testing::TestWithParam<bool> {};
+
+TEST_P(CompressedBlock, GivesTheUniaxialAnswer) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
   box_surface(10, 4, 2, pts, tris);
   AnalysisSpec spec;
-  spec.mesh.max_edge_mm = 1.0;
+  spec.mesh = tetgen_params(GetParam() ? 1.0 : 0.7, GetParam());
   Selector x0, y0, z0, xa;
   x0.kind = y0.kind = z0.kind = xa.kind = Selector::Kind::plane;
   x0.direction = Vec3::UnitX(), y0.direction = Vec3::UnitY(), z0.direction = Vec3::UnitZ();
@@ -159,6 +163,7 @@ TEST(Analysis, CompressedBlockGivesTheUniaxialAnswer) {
   const AnalysisResult r = analyze_surface(pts, tris, spec);
   EXPECT_NEAR(r.loaded_area_mm2, 8.0, 1e-9);
   EXPECT_NEAR(r.solution.applied_force.x(), -16.0, 1e-9);
+  if (!GetParam()) EXPECT_GT(r.load.pressure.size(), 8u);  // the 8 loaded triangles were split
   EXPECT_NEAR(r.max_von_mises_gauss_mpa, 2.0, 1e-8);
   EXPECT_NEAR(r.min_safety_factor, spec.material.yield_mpa / 2.0, 1e-6);
   const double E = spec.material.E_mpa, nu = spec.material.nu;
@@ -174,28 +179,18 @@ TEST(Analysis, CompressedBlockGivesTheUniaxialAnswer) {
   EXPECT_NEAR(r.solution.compliance_nmm, 16.0 * 2.0 * 10 / E, 1e-9);
 }
 
-TEST(Analysis, RefinedSurfaceGivesTheSameLoadsAndTheExactUniaxialAnswer) {
+INSTANTIATE_TEST_SUITE_P(KeptAndRefinedSurface, CompressedBlock, ::testing::Bool());
+
+TEST(Analysis, LocalSizesNeedARefinedSurface) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
   box_surface(10, 4, 2, pts, tris);
   AnalysisSpec spec;
-  spec.mesh = tetgen_params(0.7, false);
-  Selector x0, y0, z0, xa;
-  x0.kind = y0.kind = z0.kind = xa.kind = Selector::Kind::plane;
-  x0.direction = Vec3::UnitX(), y0.direction = Vec3::UnitY(), z0.direction = Vec3::UnitZ();
-  xa.point = Vec3(10, 0, 0), xa.direction = Vec3::UnitX();
-  spec.roller = {x0, y0, z0};
-  spec.pressure = {{2.0, xa}};
-  const AnalysisResult r = analyze_surface(pts, tris, spec);
-  EXPECT_NEAR(r.loaded_area_mm2, 8.0, 1e-9);
-  EXPECT_NEAR(r.solution.applied_force.x(), -16.0, 1e-9);  // the pieces carry exactly the selected area
-  EXPECT_GT(r.load.pressure.size(), 8u);
-  EXPECT_NEAR(r.max_von_mises_gauss_mpa, 2.0, 1e-8);
-  EXPECT_NEAR(r.max_displacement_mm, std::hypot(2.0 * 10 / spec.material.E_mpa, spec.material.nu * 2.0 * 4 / spec.material.E_mpa,
-                                               spec.material.nu * 2.0 * 2 / spec.material.E_mpa), 1e-9);
-  spec.mesh.keep_surface = true;
-  spec.local_size = {{xa, 0.3}};
-  EXPECT_THROW(analyze_surface(pts, tris, spec), std::invalid_argument);  // local sizes need "refine"
+  Selector x0;
+  x0.kind = Selector::Kind::plane, x0.direction = Vec3::UnitX();
+  spec.fixed = {x0};
+  spec.local_size = {{x0, 0.3}};
+  EXPECT_THROW(analyze_surface(pts, tris, spec), std::invalid_argument);
 }
 
 TEST(Analysis, AveragedStressLiesBetweenTheMeanAndThePeak) {
