@@ -208,7 +208,19 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   }
 
   AnalysisResult r;
-  r.meshing = tetrahedralize(points, triangles, mesh_params);
+  // Refining, the surface is split to the sizing field first (TetGen would not split its segments), and each
+  // boundary face TetGen returns is traced back through the split to the input triangle it lies in.
+  SplitSurface split;
+  if (!spec.mesh.keep_surface) {
+    split = split_surface_to_size(points, triangles, mesh_params.point_edge_mm);
+    mesh_params.point_edge_mm = split.point_edge_mm;
+    r.meshing = tetrahedralize(split.points, split.triangles, mesh_params);
+    for (int& s : r.meshing.surface_source)
+      if (s >= 0 && static_cast<std::size_t>(s) < split.source.size()) s = split.source[s];
+    split = {};
+  } else {
+    r.meshing = tetrahedralize(points, triangles, mesh_params);
+  }
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
   // Each input triangle is covered by the boundary triangles TetGen marked with it: itself with -Y, its

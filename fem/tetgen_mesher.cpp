@@ -6,11 +6,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 
 namespace orthocast::fem {
@@ -103,6 +106,65 @@ std::string describe_code(int code) {
 }
 
 }  // namespace
+
+SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                                   const std::vector<double>& point_edge_mm) {
+  SplitSurface s{points, triangles, {}, point_edge_mm};
+  s.source.resize(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) s.source[t] = static_cast<int>(t);
+  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
+  for (int round = 0; round < 30; ++round) {
+    std::unordered_map<std::uint64_t, int> midpoint;  // edges to split -> their new point
+    for (const auto& t : s.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        const double target = std::min(s.point_edge_mm[a], s.point_edge_mm[b]);
+        if ((s.points[a] - s.points[b]).norm() > 1.1 * target && !midpoint.count(key(a, b))) {
+          midpoint.emplace(key(a, b), static_cast<int>(s.points.size()));
+          s.points.push_back(0.5 * (s.points[a] + s.points[b]));
+          s.point_edge_mm.push_back(0.5 * (s.point_edge_mm[a] + s.point_edge_mm[b]));
+        }
+      }
+    if (midpoint.empty()) break;
+    std::vector<std::array<int, 3>> next;
+    std::vector<int> next_source;
+    auto emit = [&](int a, int b, int c, int src) { next.push_back({a, b, c}), next_source.push_back(src); };
+    for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+      const auto& t = s.triangles[i];
+      int m[3];  // midpoint of edge k (t[k], t[k+1]) or -1
+      int split = 0;
+      for (int k = 0; k < 3; ++k) {
+        auto it = midpoint.find(key(t[k], t[(k + 1) % 3]));
+        m[k] = it == midpoint.end() ? -1 : it->second;
+        split += m[k] >= 0;
+      }
+      const int src = s.source[i];
+      if (split == 0) {
+        emit(t[0], t[1], t[2], src);
+      } else if (split == 3) {
+        emit(t[0], m[0], m[2], src), emit(m[0], t[1], m[1], src), emit(m[2], m[1], t[2], src), emit(m[0], m[1], m[2], src);
+      } else {
+        // Rotate so that edge 0 (a-b) is split; with two, edge 1 (b-c) is the other one.
+        int r = 0;
+        while (m[r] < 0 || (split == 2 && m[(r + 1) % 3] < 0)) ++r;
+        const int a = t[r], b = t[(r + 1) % 3], c = t[(r + 2) % 3], mab = m[r], mbc = m[(r + 1) % 3];
+        if (split == 1) {
+          emit(a, mab, c, src), emit(mab, b, c, src);
+        } else {
+          emit(mab, b, mbc, src);
+          // The quad a, mab, mbc, c along its shorter diagonal.
+          if ((s.points[a] - s.points[mbc]).norm() < (s.points[mab] - s.points[c]).norm())
+            emit(a, mab, mbc, src), emit(a, mbc, c, src);
+          else
+            emit(a, mab, c, src), emit(mab, mbc, c, src);
+        }
+      }
+    }
+    s.triangles.swap(next);
+    s.source.swap(next_source);
+  }
+  return s;
+}
 
 TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                             const TetgenParams& params) {

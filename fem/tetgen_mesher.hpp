@@ -39,6 +39,22 @@ struct TetgenResult {
   double seconds = 0;
 };
 
+/// A closed surface split in its own planes (the same polyhedron), each triangle knowing its source.
+struct SplitSurface {
+  std::vector<Vec3> points;                  ///< the input points first (same indices), then edge midpoints
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> source;                   ///< input triangle each triangle lies in
+  std::vector<double> point_edge_mm;         ///< target edge at each point (midpoints: mean of the edge's ends)
+};
+
+/// Splits edges at their midpoints until no edge is longer than 1.1 x the smaller target at its ends,
+/// splitting each triangle by how many of its edges are split (2, 3 or 4 pieces), so the result stays
+/// conforming. Why not leave it to TetGen: its sizing field (-m) refines tets and facets, but does not
+/// split the input's segments (here every triangle edge), so the sharp edges of a hole - where the stress
+/// peaks - would keep the surface's edge length however small the target.
+SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                                   const std::vector<double>& point_edge_mm);
+
 /// Tetrahedralizes the closed surface (points, triangles). TetGen runs in a child process: Debian's
 /// TetGen keeps its asserts and can abort on a surface with slivers or self-intersections; the child's
 /// death is reported as status `crashed`, never taking the caller down.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 namespace orthocast::fem {
 namespace {
@@ -131,6 +132,47 @@ TEST(Tetgen, ASizingFieldSetsTheEdgeLengthAndRefinesWhereAsked) {
   TetgenParams bad = local;
   bad.point_edge_mm.pop_back();
   EXPECT_EQ(tetrahedralize(pts, tris, bad).status, TetgenStatus::failed);
+}
+
+TEST(Tetgen, SplitSurfaceMeetsTheSizesConformingAndInPlane) {
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  box_surface(10, 4, 2, pts, tris);
+  std::vector<double> size(pts.size(), 10.0);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (pts[i].x() > 9.99) size[i] = 0.4;  // fine at x = 10 only
+  const SplitSurface s = split_surface_to_size(pts, tris, size);
+  ASSERT_EQ(s.triangles.size(), s.source.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(s.points[i], pts[i]);
+  // Conforming and closed: every edge is shared by exactly two triangles, in opposite directions.
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  for (const auto& [e, n] : directed) {
+    EXPECT_EQ(n, 1);
+    EXPECT_EQ(directed.count({e.second, e.first}), 1u) << "open edge";
+  }
+  // Each piece lies in its source triangle's plane and the pieces tile it; the sizes are met.
+  std::vector<double> covered(tris.size(), 0.0);
+  double longest_at_end = 0;
+  for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+    const auto& src = tris[s.source[i]];
+    const Vec3 n = (pts[src[1]] - pts[src[0]]).cross(pts[src[2]] - pts[src[0]]).normalized();
+    for (int v : s.triangles[i]) EXPECT_NEAR(n.dot(s.points[v] - pts[src[0]]), 0.0, 1e-12);
+    covered[s.source[i]] += area(s.points, s.triangles[i]);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 &a = s.points[s.triangles[i][k]], &b = s.points[s.triangles[i][(k + 1) % 3]];
+      if (a.x() > 9.99 && b.x() > 9.99) longest_at_end = std::max(longest_at_end, (a - b).norm());
+    }
+  }
+  for (std::size_t t = 0; t < tris.size(); ++t) EXPECT_NEAR(covered[t], area(pts, tris[t]), 1e-9);
+  EXPECT_LE(longest_at_end, 1.1 * 0.4 + 1e-12);
+  EXPECT_GT(s.triangles.size(), 4 * tris.size());
+  // Far from the fine end nothing needed splitting: the x = 0 face keeps its 8 triangles.
+  int at_x0 = 0;
+  for (const auto& t : s.triangles)
+    if (s.points[t[0]].x() < 1e-9 && s.points[t[1]].x() < 1e-9 && s.points[t[2]].x() < 1e-9) ++at_x0;
+  EXPECT_EQ(at_x0, 8);
 }
 
 TEST(Tetgen, AnOpenSurfaceFailsWithoutCrashingTheCaller) {
