@@ -247,6 +247,7 @@ def study_calibration(a):
             out = tempfile.mkdtemp(prefix='orthocast_cal_')
             cfg = json.loads(json.dumps(base))
             cfg['remesh']['target_edge_mm'] = h
+            cfg['gap']['enabled'] = False  # the fea model bonds the gap anyway; at 2.5 mm the cast folds there
             cfg['fea'] = fea(h)
             path = os.path.join(out, 'config.json')
             json.dump(cfg, open(path, 'w'))
