@@ -84,6 +84,10 @@ TEST(Config, FeaMeshSettings) {
   expect_error(with(R"("fea": {"surface": "fine"})"), "fea.surface");
   expect_error(with(R"("fea": {"hole_edge_mm": 0.5})"), "needs \"surface\": \"refine\"");
   expect_error(with(R"("fea": {"surface": "refine", "hole_edge_mm": -1})"), "fea.hole_edge_mm");
+  expect_error(with(R"("fea": {"safety_factor_basis": "average"})"), "fea.safety_factor_basis");
+  const DesignConfig b = parse_design_config(with(R"("fea": {"safety_factor_basis": "ball_average", "stress_average_radius_mm": 0.8})"));
+  EXPECT_EQ(b.fea.safety_factor_basis, fem::SafetyBasis::ball_average);
+  EXPECT_DOUBLE_EQ(b.fea.stress_average_radius_mm, 0.8);
 }
 
 TEST(Config, BadJsonAndMissingFile) {

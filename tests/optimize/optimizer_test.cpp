@@ -69,7 +69,9 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   EXPECT_FALSE(uniform.mesh.keep_surface);
   EXPECT_TRUE(uniform.local_size.empty());
   config.fea.hole_edge_mm = 0.8;
+  config.fea.safety_factor_basis = fem::SafetyBasis::ball_average;
   fem::AnalysisSpec local = paper_analysis_spec(config, design);
+  EXPECT_EQ(local.safety_factor_basis, fem::SafetyBasis::ball_average);
   local.element_nodes = 4;
   ASSERT_EQ(local.local_size.size(), 1u);
   ASSERT_EQ(local.local_size[0].faces.any.size(), design.load.loaded_holes.size());
@@ -91,6 +93,8 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   const std::string text = paper_loads_json(config, design);
   EXPECT_NE(text.find("\"surface\": \"refine\""), std::string::npos);
   EXPECT_NE(text.find("\"local\""), std::string::npos);
+  EXPECT_NE(text.find("\"ball_average\""), std::string::npos);
+  EXPECT_NEAR(b.min_safety_factor, config.material.yield_mpa / b.max_von_mises_averaged_mpa, 1e-9);
 }
 
 TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {
