@@ -320,7 +320,15 @@ ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, 
   // ---- solve: sparse Cholesky (CHOLMOD, supernodal, on the optimized BLAS) ----
   t0 = std::chrono::steady_clock::now();
   Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> cholesky;
-  cholesky.compute(K);
+  cholesky.cholmod().print = 0;  // its errors are reported below, in one line
+  cholesky.analyzePattern(K);
+  // CHOLMOD's int interface refuses factors with more than 2^31 entries ("problem too large") and leaves no
+  // factor, which Eigen's factorize() would then dereference: stop here with the reason instead.
+  if (cholesky.cholmod().status != CHOLMOD_OK)
+    throw std::runtime_error("the system (" + std::to_string(nfree) + " free dofs) is too large for the direct solver " +
+                             (cholesky.cholmod().status == CHOLMOD_OUT_OF_MEMORY ? "(out of memory)" : "(factor too large)") +
+                             "; use a larger mesh.max_edge_mm or coarser mesh.local sizes");
+  cholesky.factorize(K);
   if (cholesky.info() != Eigen::Success)
     throw std::invalid_argument("too few constraints or a disconnected mesh: the stiffness matrix is not positive "
                                 "definite; fix every separate piece of the solid");
