@@ -101,16 +101,18 @@ def study_calculix(a):
 def study_table1(a):
     print('# Table 1 (paper) and orthocast on the bundled forearm cast: 2 mm PP, 3 mm holes, 3 MPa, rim walls fixed')
     print(f'remesh {a.remesh} mm; "loaded" = rings of width ring_mm around the named holes\' edges on the outer surface\n')
-    print('| case | loaded area (mm2) | total force p*A (N) | max von Mises (MPa) | max displacement (mm) | min safety factor |')
-    print('|---|---|---|---|---|---|')
-    print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | 0.15 | 3.44 |')
+    print('| case | loaded area (mm2) | total force p*A (N) | max von Mises (MPa) | max displacement (mm) | min safety factor |'
+          ' 0.5 mm ball average (MPa) | safety factor on it |')
+    print('|---|---|---|---|---|---|---|---|')
+    print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | 0.15 | 3.44 | | |')
     for holes, ring in [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]:
         out = tempfile.mkdtemp(prefix='orthocast_t1_')
         d = design(out, remesh=a.remesh, holes=holes, ring=ring)
         fea, _, _ = analyze(out)
         r = fea['results']
         print(f'| {holes} hole(s), ring {ring} mm | {d["load"]["loaded_area_mm2"]:.1f} | {d["load"]["total_force_n"]:.0f} | '
-              f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} |')
+              f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} | '
+              f'{r["max_von_mises_averaged_mpa"]:.2f} | {fea["load_case"]["material"]["yield_mpa"] / r["max_von_mises_averaged_mpa"]:.2f} |', flush=True)
 
 
 def study_refinement(a):
