@@ -185,6 +185,9 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     throw std::invalid_argument("element order must be quadratic (10 nodes) or linear (4 nodes)");
   if (spec.fixed.empty() && spec.roller.empty())
     throw std::invalid_argument("too few constraints: the load case has no \"fixed\" or \"roller\" selector");
+  if (!(spec.stress_average_radius_mm > 0)) throw std::invalid_argument("the stress averaging radius must be > 0 mm");
+  if (!spec.local_size.empty() && spec.mesh.keep_surface)
+    throw std::invalid_argument("local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
 
   // Select on the input surface first: a selector that misses fails before the expensive meshing.
   std::vector<std::vector<int>> fixed_sel, roller_sel, pressure_sel;
@@ -193,33 +196,26 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   for (const PressureLoad& p : spec.pressure)
     pressure_sel.push_back(select_nonempty(points, triangles, p.faces, "pressure"));
 
-  // Refining the surface, TetGen meets a sizing field on average, where a bare volume bound (-a) gives
-  // edges of about half its regular-tet edge: the field makes max_edge_mm mean what it says.
-  TetgenParams mesh_params = spec.mesh;
-  if (!spec.local_size.empty() && spec.mesh.keep_surface)
-    throw std::invalid_argument("local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
-  if (!spec.mesh.keep_surface) {
-    mesh_params.point_edge_mm.assign(points.size(), spec.mesh.max_edge_mm);
+  AnalysisResult r;
+  if (spec.mesh.keep_surface) {
+    r.meshing = tetrahedralize(points, triangles, spec.mesh);
+  } else {
+    // A sizing field, met by TetGen on average (a bare volume bound -a gives edges of about half its
+    // regular-tet edge): max_edge_mm everywhere, the local sizes on their faces' vertices.
+    std::vector<double> point_edge_mm(points.size(), spec.mesh.max_edge_mm);
     for (const LocalSize& local : spec.local_size) {
       if (!(local.max_edge_mm > 0)) throw std::invalid_argument("a local mesh size must be > 0 mm");
       for (int t : select_nonempty(points, triangles, local.faces, "local mesh size"))
-        for (int v : triangles[t]) mesh_params.point_edge_mm[v] = std::min(mesh_params.point_edge_mm[v], local.max_edge_mm);
+        for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
     }
-  }
-
-  AnalysisResult r;
-  // Refining, the surface is split to the sizing field first (TetGen would not split its segments), and each
-  // boundary face TetGen returns is traced back through the split to the input triangle it lies in.
-  SplitSurface split;
-  if (!spec.mesh.keep_surface) {
-    split = split_surface_to_size(points, triangles, mesh_params.point_edge_mm);
+    // The surface is split to that field first (TetGen would not split its segments); each boundary face
+    // TetGen returns is traced back through the split to the input triangle it lies in.
+    const SplitSurface split = split_surface_to_size(points, triangles, point_edge_mm);
+    TetgenParams mesh_params = spec.mesh;
     mesh_params.point_edge_mm = split.point_edge_mm;
     r.meshing = tetrahedralize(split.points, split.triangles, mesh_params);
     for (int& s : r.meshing.surface_source)
       if (s >= 0 && static_cast<std::size_t>(s) < split.source.size()) s = split.source[s];
-    split = {};
-  } else {
-    r.meshing = tetrahedralize(points, triangles, mesh_params);
   }
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
@@ -327,7 +323,6 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q)
     if (s.von_mises_gauss[q] > r.max_von_mises_gauss_mpa)
       r.max_von_mises_gauss_mpa = s.von_mises_gauss[q], r.max_von_mises_gauss_at = s.gauss_points[q];
-  if (!(spec.stress_average_radius_mm > 0)) throw std::invalid_argument("the stress averaging radius must be > 0 mm");
   if (!s.gauss_points.empty()) {
     const std::size_t q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
     r.max_von_mises_averaged_at = s.gauss_points[q];

@@ -95,13 +95,13 @@ struct AnalysisResult {
   double mesh_s = 0, total_s = 0;
 };
 
-/// Meshes the closed surface with TetGen, applies the load case and solves.
-/// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,
-///         bad parameters; std::runtime_error if TetGen fails or crashes (its message).
 /// Max over the Gauss points of the volume-weighted mean von Mises stress within `radius` of each one
 /// (a uniform hash grid of cell `radius`); returns the index of the Gauss point where it is largest.
 std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);
 
+/// Meshes the closed surface with TetGen, applies the load case and solves.
+/// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,
+///         bad parameters; std::runtime_error if TetGen fails or crashes (its message).
 AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                                const AnalysisSpec& spec);
 

@@ -111,12 +111,9 @@ fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
     r.integer("refine", spec.mesh.refine_levels, 0, 3);
     r.number("max_edge_mm", spec.mesh.max_edge_mm, 0.01, 100.0);
     r.number("radius_edge", spec.mesh.radius_edge, 1.05, 10.0);
-    std::string surface = "keep";
+    std::string surface = spec.mesh.keep_surface ? "keep" : "refine";
     r.string("surface", surface);
-    if (surface != "keep" && surface != "refine")
-      throw std::invalid_argument("'mesh.surface' must be \"keep\" (the solid's triangles are the FE boundary faces) or "
-                                  "\"refine\" (TetGen splits them in their planes to reach max_edge_mm)");
-    spec.mesh.keep_surface = surface == "keep";
+    spec.mesh.keep_surface = !parse_refine_surface(surface, "mesh.surface");
     if (r.has("local")) {
       const auto& list = r.at("local");
       if (!list.is_array()) throw std::invalid_argument("'mesh.local' must be an array of {\"faces\": SELECTOR, \"max_edge_mm\": h}");

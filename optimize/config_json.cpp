@@ -195,10 +195,7 @@ DesignConfig design_config_from_json(const nlohmann::json& j) {
     r.number("max_edge_mm", c.fea.max_edge_mm, 0.05, 50.0);
     std::string surface = c.fea.refine_surface ? "refine" : "keep";
     r.string("surface", surface);
-    if (surface != "keep" && surface != "refine")
-      throw std::invalid_argument("'fea.surface' must be \"keep\" (the fea model's triangles are the FE faces) or "
-                                  "\"refine\" (TetGen splits them to reach max_edge_mm)");
-    c.fea.refine_surface = surface == "refine";
+    c.fea.refine_surface = parse_refine_surface(surface, "fea.surface");
     r.number("hole_edge_mm", c.fea.hole_edge_mm, 0.0, 50.0);
     if (c.fea.hole_edge_mm > 0 && !c.fea.refine_surface)
       throw std::invalid_argument("'fea.hole_edge_mm' needs \"surface\": \"refine\" (kept surface triangles cannot get "
@@ -258,6 +255,13 @@ void read_material(const JsonReader& r, fem::Material& m) {
   r.number("nu", m.nu, -0.999, 0.499);
   r.number("yield_mpa", m.yield_mpa, 0.0, 1e5, true);
   fem::validate(m);
+}
+
+bool parse_refine_surface(const std::string& name, const std::string& key) {
+  if (name == "keep") return false;
+  if (name == "refine") return true;
+  throw std::invalid_argument("'" + key + "' must be \"keep\" (the solid's triangles are the FE boundary faces) or "
+                              "\"refine\" (TetGen splits them in their planes to reach max_edge_mm)");
 }
 
 fem::SafetyBasis parse_safety_basis(const std::string& name, const std::string& key) {

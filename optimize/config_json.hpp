@@ -44,6 +44,9 @@ T load_json_file(const std::filesystem::path& path, const char* what, Parse pars
 /// Reads a "material" object (name, density_g_cm3, E_mpa, nu, yield_mpa) over the defaults in `m`, and checks it.
 void read_material(const JsonReader& r, fem::Material& m);
 nlohmann::json to_json(const fem::Material& m);
+/// "keep" (false) or "refine" (true): whether TetGen may split the solid's triangles; anything else is an
+/// error naming `key`.
+bool parse_refine_surface(const std::string& name, const std::string& key);
 /// "gauss_peak" or "ball_average"; anything else is an error naming `key`.
 fem::SafetyBasis parse_safety_basis(const std::string& name, const std::string& key);
 nlohmann::json to_json(const DesignConfig& config);

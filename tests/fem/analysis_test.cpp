@@ -205,7 +205,9 @@ TEST_P(CompressedBlock, GivesTheUniaxialAnswer) {
   const AnalysisResult r = analyze_surface(pts, tris, spec);
   EXPECT_NEAR(r.loaded_area_mm2, 8.0, 1e-9);
   EXPECT_NEAR(r.solution.applied_force.x(), -16.0, 1e-9);
-  if (!GetParam()) EXPECT_GT(r.load.pressure.size(), 8u);  // the 8 loaded triangles were split
+  if (!GetParam()) {
+    EXPECT_GT(r.load.pressure.size(), 8u);  // the 8 loaded triangles were split
+  }
   EXPECT_NEAR(r.max_von_mises_gauss_mpa, 2.0, 1e-8);
   EXPECT_NEAR(r.min_safety_factor, spec.material.yield_mpa / 2.0, 1e-6);
   const double E = spec.material.E_mpa, nu = spec.material.nu;
