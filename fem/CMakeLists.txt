@@ -5,7 +5,12 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 add_library(orthocast_fem
   material.cpp
   tet_mesh.cpp
+  tet_element.cpp
+  linear_solver.cpp
+  cholmod_solver.cpp
   elasticity.cpp
+  selectors.cpp
+  stress_measures.cpp
   tetgen_mesher.cpp
   analysis.cpp
   results_io.cpp

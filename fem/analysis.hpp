@@ -1,9 +1,12 @@
-// One call from a closed surface and a load case to the FEA results: TetGen mesh, elasticity solve,
-// maxima, safety factor and probes (the paper's "Engineering analysis", Table 1).
+// One call from a closed surface and a load case to the FEA results: select the loaded and supported
+// faces, mesh (TetGen, optionally split to a sizing field and refined), map the load case onto the mesh,
+// solve, and read off maxima, the safety factor and probes (the paper's "Engineering analysis", Table 1).
 #pragma once
 
 #include "fem/elasticity.hpp"
 #include "fem/material.hpp"
+#include "fem/selectors.hpp"
+#include "fem/stress_measures.hpp"
 #include "fem/tet_mesh.hpp"
 #include "fem/tetgen_mesher.hpp"
 
@@ -12,25 +15,6 @@
 #include <vector>
 
 namespace orthocast::fem {
-
-/// Picks triangles of the input surface. Geometric selectors test vertices (plane, cylinder: all three
-/// within tolerance) or centroids (sphere, box).
-struct Selector {
-  enum class Kind { plane, cylinder, sphere, box, triangles, any };
-  Kind kind = Kind::plane;
-  Vec3 point = Vec3::Zero();    ///< plane point, cylinder axis point, sphere centre
-  Vec3 direction = Vec3::UnitZ();  ///< plane normal, cylinder axis
-  double radius_mm = 0;         ///< cylinder / sphere radius
-  double tolerance_mm = 0.01;   ///< plane / cylinder distance tolerance
-  Vec3 box_min = Vec3::Zero(), box_max = Vec3::Zero();
-  std::vector<int> triangles;   ///< explicit triangle indices
-  std::vector<Selector> any;    ///< union of these
-  std::string label;            ///< how the config names it, for error messages
-};
-
-/// Indices of the triangles a selector picks (sorted, unique).
-std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                                  const Selector& selector);
 
 struct PressureLoad {
   double mpa = 0;  ///< positive pushes into the solid
@@ -43,16 +27,6 @@ struct LocalSize {
   Selector faces;
   double max_edge_mm = 0.5;
 };
-
-/// Which stress the safety factor divides the yield stress by.
-enum class SafetyBasis {
-  gauss_peak,    ///< max von Mises at the Gauss points: the paper's measure; grows without bound under
-                 ///< refinement at a sharp re-entrant edge (a polygonal hole's corners)
-  ball_average,  ///< max of the von Mises stress averaged over a ball of stress_average_radius_mm: converges
-};
-/// "gauss_peak" / "ball_average", and a sentence for reports.
-const char* safety_basis_name(SafetyBasis basis);
-std::string safety_basis_description(SafetyBasis basis, double radius_mm);
 
 struct AnalysisSpec {
   Material material;
@@ -68,13 +42,6 @@ struct AnalysisSpec {
   std::vector<Vec3> probes;
 };
 
-struct ProbeResult {
-  Vec3 point;
-  bool inside = false;
-  Vec3 displacement_mm = Vec3::Zero();
-  double von_mises_mpa = 0;
-};
-
 struct AnalysisResult {
   TetgenResult meshing;  ///< (nodes, tets copied into `mesh`; arrays cleared to save memory)
   TetMesh mesh;
@@ -82,6 +49,7 @@ struct AnalysisResult {
   LoadCase load;                      ///< the load case on `mesh` (for the CalculiX export)
   ElasticSolution solution;
   double loaded_area_mm2 = 0, fixed_area_mm2 = 0;
+  double pressure_force_n = 0;        ///< Σ |p| x area over the loaded faces (not the net force)
   double max_displacement_mm = 0;
   Vec3 max_displacement_at = Vec3::Zero();
   double max_von_mises_gauss_mpa = 0, max_von_mises_nodal_mpa = 0;
@@ -94,10 +62,6 @@ struct AnalysisResult {
   std::vector<ProbeResult> probes;
   double mesh_s = 0, total_s = 0;
 };
-
-/// Max over the Gauss points of the volume-weighted mean von Mises stress within `radius` of each one
-/// (a uniform hash grid of cell `radius`); returns the index of the Gauss point where it is largest.
-std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);
 
 /// Meshes the closed surface with TetGen, applies the load case and solves.
 /// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,

@@ -5,7 +5,9 @@
 // discretised with 10-node (quadratic) or 4-node (linear) tetrahedra, full Gauss integration.
 #pragma once
 
+#include "fem/linear_solver.hpp"
 #include "fem/material.hpp"
+#include "fem/tet_element.hpp"
 #include "fem/tet_mesh.hpp"
 
 #include <Eigen/Dense>
@@ -51,20 +53,13 @@ struct ElasticSolution {
   double assemble_s = 0, solve_s = 0, recover_s = 0;
 };
 
-/// Solves the load case. Steps as in deal.II step-8: setup (dof numbering, sparsity), assemble,
-/// apply_constraints (elimination), solve (sparse Cholesky), recover_stresses, reactions.
+/// Solves the load case. The steps are deal.II step-8's: setup (constraints, dof numbering, rigid-body
+/// check), assemble (pressure loads, sparsity, stiffness), constraints (elimination; penalty springs for
+/// oblique rollers), solve (`solver`, default: the direct solver), recover (stresses, reactions).
 /// @throws std::invalid_argument if the constraints leave a rigid-body mode (name: "too few constraints"),
-///         the material is invalid, or an element is inverted/degenerate.
-ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, const LoadCase& load);
-
-/// Von Mises equivalent stress of a stress vector (Voigt order xx, yy, zz, xy, yz, zx), MPa.
-double von_mises(const Eigen::Matrix<double, 6, 1>& s);
-
-/// Element stiffness matrix (for tests of symmetry and rigid-body modes): 3n x 3n, n = nodes_per_element.
-Eigen::MatrixXd element_stiffness(const TetMesh& mesh, std::size_t element, const Material& material);
-
-/// Stress (Voigt, MPa) at natural coordinates (xi, eta, zeta) of an element for a displacement field.
-Eigen::Matrix<double, 6, 1> element_stress(const TetMesh& mesh, std::size_t element, const Material& material,
-                                           const Eigen::VectorXd& displacement, const Vec3& natural);
+///         the material is invalid, or an element is inverted/degenerate; std::runtime_error if the system
+///         does not fit the solver.
+ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, const LoadCase& load,
+                                 LinearSolver* solver = nullptr);
 
 }  // namespace orthocast::fem

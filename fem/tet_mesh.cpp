@@ -52,10 +52,8 @@ TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::ar
     const std::array<int, 4> t = oriented(nodes, t_in);
     for (int v : t) m.connectivity.push_back(v);
     for (const auto& e : kEdges) {
-      int a = t[e[0]], b = t[e[1]];
-      if (a > b) std::swap(a, b);
-      const std::uint64_t key = (std::uint64_t(a) << 32) | std::uint32_t(b);
-      auto [it, inserted] = mid.emplace(key, static_cast<int>(m.nodes.size()));
+      const int a = t[e[0]], b = t[e[1]];
+      auto [it, inserted] = mid.emplace(edge_key(a, b), static_cast<int>(m.nodes.size()));
       if (inserted) m.nodes.push_back(0.5 * (nodes[a] + nodes[b]));
       m.connectivity.push_back(it->second);
     }
@@ -64,8 +62,7 @@ TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::ar
 }
 
 int RefinedTets::midpoint(int a, int b) const {
-  if (a > b) std::swap(a, b);
-  return edge_midpoint.at((std::uint64_t(a) << 32) | std::uint32_t(b));
+  return edge_midpoint.at(edge_key(a, b));
 }
 
 RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets) {
@@ -73,8 +70,7 @@ RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<s
   r.nodes = nodes;
   r.tets.reserve(tets.size() * 8);
   auto mid = [&](int a, int b) {
-    if (a > b) std::swap(a, b);
-    auto [it, inserted] = r.edge_midpoint.emplace((std::uint64_t(a) << 32) | std::uint32_t(b), static_cast<int>(r.nodes.size()));
+    auto [it, inserted] = r.edge_midpoint.emplace(edge_key(a, b), static_cast<int>(r.nodes.size()));
     if (inserted) r.nodes.push_back(0.5 * (r.nodes[a] + r.nodes[b]));
     return it->second;
   };

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace orthocast::fem {
@@ -53,6 +54,15 @@ RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<s
 
 /// Faces that belong to exactly one element, outward-oriented.
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
+
+/// Area of the triangle (a, b, c), mm².
+inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+
+/// Key of the undirected edge {a, b}: the same for (a, b) and (b, a).
+inline std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
 
 /// Sum of element volumes, mm³.
 double mesh_volume(const TetMesh& mesh);

@@ -112,15 +112,14 @@ SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::v
   SplitSurface s{points, triangles, {}, point_edge_mm};
   s.source.resize(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) s.source[t] = static_cast<int>(t);
-  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
   for (int round = 0; round < 30; ++round) {
     std::unordered_map<std::uint64_t, int> midpoint;  // edges to split -> their new point
     for (const auto& t : s.triangles)
       for (int k = 0; k < 3; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];
         const double target = std::min(s.point_edge_mm[a], s.point_edge_mm[b]);
-        if ((s.points[a] - s.points[b]).norm() > 1.1 * target && !midpoint.count(key(a, b))) {
-          midpoint.emplace(key(a, b), static_cast<int>(s.points.size()));
+        if ((s.points[a] - s.points[b]).norm() > 1.1 * target && !midpoint.count(edge_key(a, b))) {
+          midpoint.emplace(edge_key(a, b), static_cast<int>(s.points.size()));
           s.points.push_back(0.5 * (s.points[a] + s.points[b]));
           s.point_edge_mm.push_back(0.5 * (s.point_edge_mm[a] + s.point_edge_mm[b]));
         }
@@ -134,7 +133,7 @@ SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::v
       int m[3];  // midpoint of edge k (t[k], t[k+1]) or -1
       int split = 0;
       for (int k = 0; k < 3; ++k) {
-        auto it = midpoint.find(key(t[k], t[(k + 1) % 3]));
+        auto it = midpoint.find(edge_key(t[k], t[(k + 1) % 3]));
         m[k] = it == midpoint.end() ? -1 : it->second;
         split += m[k] >= 0;
       }

@@ -35,7 +35,17 @@ target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(tools_tests orthocast)
 
 # fem/ is tested alone: no geometry, no CGAL.
-add_executable(fem_tests fem/elasticity_test.cpp fem/analysis_test.cpp)
+add_executable(fem_tests
+  fem/tet_mesh_test.cpp
+  fem/tet_element_test.cpp
+  fem/linear_solver_test.cpp
+  fem/elasticity_test.cpp
+  fem/selectors_test.cpp
+  fem/stress_measures_test.cpp
+  fem/tetgen_mesher_test.cpp
+  fem/analysis_test.cpp
+  fem/results_io_test.cpp
+)
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)

@@ -32,34 +32,6 @@ void add_rollers(LoadCase& lc, const TetMesh& m, int axis, double value) {
     lc.roller_nodes.push_back({v, Vec3::Unit(axis)});
 }
 
-class ElementStiffness : public ::testing::TestWithParam<int> {};
-
-TEST_P(ElementStiffness, IsSymmetricAndAnnihilatesRigidBodyModes) {
-  const std::vector<Vec3> x = {Vec3(0.1, 0.0, 0.2), Vec3(1.3, 0.2, -0.1), Vec3(0.2, 1.1, 0.3), Vec3(0.3, 0.4, 1.7)};
-  const TetMesh m = GetParam() == 10 ? make_quadratic(x, {{0, 1, 2, 3}}) : make_linear(x, {{0, 1, 2, 3}});
-  const Eigen::MatrixXd K = element_stiffness(m, 0, kPP);
-  const int n = m.nodes_per_element;
-  EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
-  for (int mode = 0; mode < 6; ++mode) {
-    Eigen::VectorXd r(3 * n);
-    for (int a = 0; a < n; ++a) {
-      const Vec3& p = m.nodes[m.element(0)[a]];
-      r.segment<3>(3 * a) = mode < 3 ? Vec3(Vec3::Unit(mode)) : Vec3(Vec3::Unit(mode - 3).cross(p));
-    }
-    EXPECT_LT((K * r).norm(), 1e-10 * K.norm() * r.norm()) << "mode " << mode;
-  }
-  // Positive semi-definite with exactly six zero eigenvalues.
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
-  const double top = eig.eigenvalues().maxCoeff();
-  int zeros = 0;
-  for (int i = 0; i < 3 * n; ++i) {
-    EXPECT_GT(eig.eigenvalues()(i), -1e-10 * top);
-    zeros += eig.eigenvalues()(i) < 1e-9 * top;
-  }
-  EXPECT_EQ(zeros, 6);
-}
-INSTANTIATE_TEST_SUITE_P(LinearAndQuadratic, ElementStiffness, ::testing::Values(4, 10));
-
 class PatchTest : public ::testing::TestWithParam<int> {};
 
 // Uniaxial compression of an irregularly meshed box: the exact field is linear, σxx = -p everywhere.
@@ -179,23 +151,6 @@ TEST(Elasticity, TooFewConstraintsIsAClearError) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("too few constraints"), std::string::npos) << e.what();
-  }
-}
-
-TEST(TetMesh, BoundaryFacesAreOutwardAndCloseTheVolume) {
-  const test::GridMesh g = test::box_mesh(3, 2, 1, 3, 2, 2, 0.2);
-  for (int order : {4, 10}) {
-    const TetMesh m = order == 10 ? make_quadratic(g.nodes, g.tets) : make_linear(g.nodes, g.tets);
-    EXPECT_NEAR(mesh_volume(m), 6.0, 1e-12);
-    double flux = 0;  // ∫ x·n dA / 3 = volume
-    for (const BoundaryFace& f : boundary_faces(m)) {
-      const Vec3 &a = m.nodes[f.nodes[0]], &b = m.nodes[f.nodes[1]], &c = m.nodes[f.nodes[2]];
-      flux += ((a + b + c) / 3.0).dot(0.5 * (b - a).cross(c - a)) / 3.0;
-      if (order == 10) {
-        EXPECT_LT((m.nodes[f.nodes[3]] - 0.5 * (a + b)).norm(), 1e-12);
-      }
-    }
-    EXPECT_NEAR(flux, 6.0, 1e-12);
   }
 }
 

@@ -47,4 +47,42 @@ inline GridMesh box_mesh(double a, double b, double c, int nx, int ny, int nz, d
   return g;
 }
 
+// A closed, outward box surface [0,a]x[0,b]x[0,c] with each face split into 2 x 2 quads.
+inline void box_surface(double a, double b, double c, std::vector<fem::Vec3>& pts, std::vector<std::array<int, 3>>& tris) {
+  pts.clear();
+  tris.clear();
+  const int n = 2;
+  auto grid = [&](const fem::Vec3& o, const fem::Vec3& u, const fem::Vec3& v) {
+    const int base = static_cast<int>(pts.size());
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) pts.push_back(o + u * (double(i) / n) + v * (double(j) / n));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int p = base + j * (n + 1) + i;
+        tris.push_back({p, p + 1, p + n + 2});
+        tris.push_back({p, p + n + 2, p + n + 1});
+      }
+  };
+  const fem::Vec3 X(a, 0, 0), Y(0, b, 0), Z(0, 0, c), O = fem::Vec3::Zero();
+  grid(O, Y, X);      // z = 0, normal -z
+  grid(Z, X, Y);      // z = c, normal +z
+  grid(O, X, Z);      // y = 0, normal -y
+  grid(Y, Z, X);      // y = b, normal +y
+  grid(O, Z, Y);      // x = 0, normal -x
+  grid(X, Y, Z);      // x = a, normal +x
+  // Merge the duplicated edge points so that the surface is closed.
+  std::vector<int> remap(pts.size());
+  std::vector<fem::Vec3> unique;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    int found = -1;
+    for (std::size_t k = 0; k < unique.size() && found < 0; ++k)
+      if ((unique[k] - pts[i]).norm() < 1e-12) found = static_cast<int>(k);
+    if (found < 0) found = static_cast<int>(unique.size()), unique.push_back(pts[i]);
+    remap[i] = found;
+  }
+  for (auto& t : tris)
+    for (int& v : t) v = remap[v];
+  pts = unique;
+}
+
 }  // namespace orthocast::test

@@ -1,0 +1,34 @@
+#include "fem/linear_solver.hpp"
+
+#include <Eigen/Sparse>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace orthocast::fem {
+
+std::size_t SymmetricSparseMatrix::slot(int row, int col) const {
+  const auto begin = row_index.begin() + column_start[col], end = row_index.begin() + column_start[col + 1];
+  return static_cast<std::size_t>(std::lower_bound(begin, end, row) - row_index.begin());
+}
+
+Eigen::VectorXd SymmetricSparseMatrix::multiply(const Eigen::VectorXd& x) const {
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, int>> K(
+      size, size, static_cast<int>(value.size()), column_start.data(), row_index.data(), value.data());
+  return K.selfadjointView<Eigen::Lower>() * x;
+}
+
+double SymmetricSparseMatrix::max_diagonal() const {
+  double d = 0;
+  for (int c = 0; c < size; ++c) d = std::max(d, value[column_start[c]]);
+  return d;
+}
+
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::direct: return make_cholmod_solver();
+  }
+  throw std::invalid_argument("unknown linear solver");
+}
+
+}  // namespace orthocast::fem

@@ -1,0 +1,36 @@
+// What an engineer reads off a solution: peak stresses on several bases, the safety factor's basis, and
+// values at probe points.
+#pragma once
+
+#include "fem/elasticity.hpp"
+
+#include <string>
+
+namespace orthocast::fem {
+
+/// Which stress the safety factor divides the yield stress by.
+enum class SafetyBasis {
+  gauss_peak,    ///< max von Mises at the Gauss points: the paper's measure; grows without bound under
+                 ///< refinement at a sharp re-entrant edge (a polygonal hole's corners)
+  ball_average,  ///< max of the von Mises stress averaged over a ball of stress_average_radius_mm: converges
+};
+/// "gauss_peak" / "ball_average", and a sentence for reports.
+const char* safety_basis_name(SafetyBasis basis);
+std::string safety_basis_description(SafetyBasis basis, double radius_mm);
+
+/// Max over the Gauss points of the volume-weighted mean von Mises stress within `radius` of each one
+/// (a uniform hash grid of cell `radius`); returns the index of the Gauss point where it is largest.
+std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);
+
+struct ProbeResult {
+  Vec3 point;
+  bool inside = false;
+  Vec3 displacement_mm = Vec3::Zero();
+  double von_mises_mpa = 0;
+};
+
+/// Displacement and von Mises stress interpolated at a point, in the element that contains it (or the
+/// nearest one, `inside` false).
+ProbeResult probe(const TetMesh& mesh, const Material& material, const ElasticSolution& solution, const Vec3& point);
+
+}  // namespace orthocast::fem
