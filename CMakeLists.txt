@@ -24,6 +24,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(fmt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -9,10 +9,12 @@ add_library(orthocast_geometry
   centerline.cpp
   flare.cpp
   remesh.cpp
+  polyline.cpp
+  cut_feature.cpp
   solid.cpp
   mesh_checks.cpp
   level_set_cut.cpp
   surface_pattern.cpp
 )
 target_include_directories(orthocast_geometry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(orthocast_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+target_link_libraries(orthocast_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX fmt::fmt)

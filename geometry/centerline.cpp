@@ -1,5 +1,7 @@
 #include "geometry/centerline.hpp"
 
+#include "geometry/polyline.hpp"
+
 #include "geometry/cgal_types.hpp"
 #include "geometry/shortest_path.hpp"
 
@@ -25,12 +27,6 @@ using Tds = CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 using AabbPrimitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
 using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
-
-double polyline_length(const std::vector<Vec3>& pts) {
-  double len = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i) len += (pts[i] - pts[i - 1]).norm();
-  return len;
-}
 
 // Surface samples for the Delaunay triangulation: (a uniform subset of) the wall's vertices. The caps are
 // not sampled: a capped end has a medial cone, not an axis, near it, and the minimal path would detour
@@ -58,36 +54,6 @@ std::vector<Vec3> smooth_polyline(std::vector<Vec3> pts, int iterations, double 
 
 }  // namespace
 
-std::vector<Vec3> resample_polyline(const std::vector<Vec3>& input, double spacing_mm) {
-  // Drop repeated points, which would give zero-length parameter intervals.
-  std::vector<Vec3> pts;
-  for (const Vec3& p : input)
-    if (pts.empty() || (p - pts.back()).norm() > 1e-9) pts.push_back(p);
-  if (pts.size() < 2) return pts;
-  std::vector<double> s(pts.size(), 0.0);
-  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
-  const double total = s.back();
-  const int n = std::max(1, static_cast<int>(std::round(total / spacing_mm)));
-  std::vector<Vec3> out;
-  out.reserve(n + 1);
-  std::size_t seg = 0;
-  for (int k = 0; k <= n; ++k) {
-    const double target = total * k / n;
-    while (seg + 2 < pts.size() && s[seg + 1] < target) ++seg;
-    const double u = std::clamp((target - s[seg]) / (s[seg + 1] - s[seg]), 0.0, 1.0);
-    // Catmull-Rom segment between pts[seg] and pts[seg+1] (end tangents mirrored).
-    const Vec3& p1 = pts[seg];
-    const Vec3& p2 = pts[seg + 1];
-    const Vec3 p0 = seg > 0 ? pts[seg - 1] : 2 * p1 - p2;
-    const Vec3 p3 = seg + 2 < pts.size() ? pts[seg + 2] : 2 * p2 - p1;
-    const double u2 = u * u, u3 = u2 * u;
-    out.push_back(0.5 * ((2 * p1) + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u2 + (-p0 + 3 * p1 - 3 * p2 + p3) * u3));
-  }
-  out.front() = pts.front();
-  out.back() = pts.back();
-  return out;
-}
-
 std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what) {
   std::vector<std::vector<int>> loops = boundary_loops(tube);
   if (loops.size() < 2) throw std::invalid_argument(std::string(what) + " needs a tube with two open ends");
@@ -113,23 +79,13 @@ std::vector<Vec3> Centerline::tangents() const {
 }
 
 Vec3 Centerline::closest_point(const Vec3& p, double* arc_length_mm) const {
-  Vec3 best = points.empty() ? Vec3::Zero() : points.front();
-  double best_d2 = std::numeric_limits<double>::infinity(), best_s = 0, s = 0;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const Vec3 d = points[i + 1] - points[i];
-    const double len2 = d.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((p - points[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const Vec3 q = points[i] + u * d;
-    const double d2 = (p - q).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = q;
-      best_s = s + u * std::sqrt(len2);
-    }
-    s += std::sqrt(len2);
+  if (points.empty()) {
+    if (arc_length_mm) *arc_length_mm = 0;
+    return Vec3::Zero();
   }
-  if (arc_length_mm) *arc_length_mm = best_s;
-  return best;
+  const PolylineFoot foot = closest_on_polyline(points, p);
+  if (arc_length_mm) *arc_length_mm = foot.arc_mm;
+  return foot.point;
 }
 
 Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& params,

@@ -44,9 +44,6 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
 /// @throws std::invalid_argument if the tube has fewer than two boundary loops (`what` names the caller).
 std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what);
 
-/// Resamples a polyline at uniform arc length `spacing_mm` (Catmull-Rom through the input points),
-/// keeping both end points.
-std::vector<Vec3> resample_polyline(const std::vector<Vec3>& points, double spacing_mm);
 
 /// The two fine-clip planes (paper, "Computing geometric reference" ii), normals into the tube;
 /// fine_clip() places them.

@@ -1,5 +1,7 @@
 #include "geometry/fine_clip.hpp"
 
+#include "geometry/polyline.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -8,23 +10,18 @@
 namespace orthocast::geometry {
 namespace {
 
-// Arc-length access to a centerline: positions, tangents and radii anywhere along it, so that the end
-// planes can be placed continuously rather than snapped to the 1 mm sample points (a snap would make the
-// cast's length, and its volume, jump with the scan's pose).
+// The centerline by arc length, with its tangents and radii, so that the end planes can be placed
+// continuously rather than snapped to the 1 mm sample points (a snap would make the cast's length, and
+// its volume, jump with the scan's pose).
 class Arc {
  public:
-  explicit Arc(const Centerline& c) : c_(c), s_(c.points.size(), 0.0), t_(c.tangents()) {
-    for (std::size_t i = 1; i < s_.size(); ++i) s_[i] = s_[i - 1] + (c.points[i] - c.points[i - 1]).norm();
-  }
-  double length() const { return s_.back(); }
-  double spacing() const { return length() / static_cast<double>(s_.size() - 1); }
-  double arc(std::size_t i) const { return s_[i]; }
-  Vec3 point(double s) const { return lerp(c_.points, s); }
-  Vec3 tangent(double s) const { return lerp(t_, s).normalized(); }
-  double radius(double s) const {
-    const auto [i, u] = locate(s);
-    return (1 - u) * c_.radius_mm[i] + u * c_.radius_mm[i + 1];
-  }
+  explicit Arc(const Centerline& c) : c_(c), arc_(c.points), t_(c.tangents()) {}
+  double length() const { return arc_.length(); }
+  double spacing() const { return length() / static_cast<double>(c_.points.size() - 1); }
+  double arc(std::size_t i) const { return arc_.at(i); }
+  Vec3 point(double s) const { return arc_.interpolate(c_.points, s); }
+  Vec3 tangent(double s) const { return arc_.interpolate(t_, s).normalized(); }
+  double radius(double s) const { return arc_.interpolate(c_.radius_mm, s); }
   // The plane at arc length s; its normal is the mean of `count` tangents one spacing apart, walking
   // into the tube (direction dir = +1 from the first end, -1 from the second): the paper's 5 tangents.
   Plane plane(double s, int dir, int count) const {
@@ -34,19 +31,8 @@ class Arc {
   }
 
  private:
-  std::pair<std::size_t, double> locate(double s) const {
-    s = std::clamp(s, 0.0, length());
-    const std::size_t i = std::min<std::size_t>(
-        s_.size() - 2, static_cast<std::size_t>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin()) - 1);
-    const double len = s_[i + 1] - s_[i];
-    return {i, len > 0 ? (s - s_[i]) / len : 0.0};
-  }
-  Vec3 lerp(const std::vector<Vec3>& v, double s) const {
-    const auto [i, u] = locate(s);
-    return (1 - u) * v[i] + u * v[i + 1];
-  }
   const Centerline& c_;
-  std::vector<double> s_;
+  ArcLength arc_;
   std::vector<Vec3> t_;
 };
 
@@ -105,8 +91,7 @@ FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerlin
   for (std::size_t i = 0; i < n; ++i)
     if (arc.arc(i) > s_first + 1e-9 && arc.arc(i) < s_last - 1e-9) add(arc.arc(i));
   add(s_last);
-  for (std::size_t i = 1; i < trimmed.points.size(); ++i)
-    trimmed.length_mm += (trimmed.points[i] - trimmed.points[i - 1]).norm();
+  trimmed.length_mm = polyline_length(trimmed.points);
   result.trimmed_mm[0] = s_first;
   result.trimmed_mm[1] = arc.length() - s_last;
   const Vec3 middle = result.centerline.points[result.centerline.points.size() / 2];

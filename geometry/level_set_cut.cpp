@@ -19,8 +19,7 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<doub
   // One new vertex per crossed edge, shared by the two triangles of that edge.
   std::unordered_map<std::uint64_t, int> edge_point;
   auto crossing = [&](int a, int b) {
-    const std::uint64_t key = a < b ? (std::uint64_t(a) << 32 | std::uint32_t(b)) : (std::uint64_t(b) << 32 | std::uint32_t(a));
-    auto [it, inserted] = edge_point.emplace(key, static_cast<int>(out.vertices.size()));
+    auto [it, inserted] = edge_point.emplace(edge_key(a, b), static_cast<int>(out.vertices.size()));
     if (inserted) {
       const double t = value[a] / (value[a] - value[b]);
       out.vertices.push_back(mesh.vertices[a] + t * (mesh.vertices[b] - mesh.vertices[a]));

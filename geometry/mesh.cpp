@@ -179,7 +179,7 @@ std::vector<std::vector<int>> vertex_neighbours(const SurfaceMesh& mesh) {
 double surface_area(const SurfaceMesh& mesh) {
   double area = 0;
   for (const Triangle& t : mesh.triangles)
-    area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+    area += triangle_area(mesh, t);
   return area;
 }
 
@@ -229,7 +229,7 @@ std::vector<Vec3> cap_boundary_loops(SurfaceMesh& mesh) {
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const Vec3& p = mesh.vertices[loop[i]];
       const Vec3& q = mesh.vertices[loop[(i + 1) % loop.size()]];
-      const double a = 0.5 * (p - apex).cross(q - apex).norm();
+      const double a = triangle_area(apex, p, q);
       c += a * (apex + p + q) / 3.0;
       area += a;
     }

@@ -5,6 +5,8 @@
 #include <Eigen/Dense>  // Geometry module: cross products
 
 #include <array>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace orthocast::geometry {
@@ -63,6 +65,18 @@ std::vector<Vec3> vertex_normals(const SurfaceMesh& mesh);
 
 /// Vertex-to-vertex adjacency lists (each neighbour once).
 std::vector<std::vector<int>> vertex_neighbours(const SurfaceMesh& mesh);
+
+/// Area of the triangle (a, b, c), mm².
+inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+inline double triangle_area(const SurfaceMesh& mesh, const Triangle& t) {
+  return triangle_area(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+}
+
+/// Key of the undirected edge {a, b}: the same for (a, b) and (b, a).
+inline std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
 
 /// Sum of triangle areas, mm².
 double surface_area(const SurfaceMesh& mesh);

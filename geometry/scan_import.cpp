@@ -3,22 +3,16 @@
 #include "geometry/cgal_types.hpp"
 
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
 namespace orthocast::geometry {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -100,11 +94,13 @@ ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
   stats.bbox = bounding_box(mesh);
   const double extent = stats.bbox.extent().maxCoeff();
   if (extent < params.min_extent_mm)
-    throw std::invalid_argument("the scan spans only " + fmt(extent) + " mm, but a limb spans 100-2000 mm: it is " +
-                                "not in mm (metres? inches?); set \"units\" in the config to the scan's unit");
+    throw std::invalid_argument(fmt::format("the scan spans only {:.4g} mm, but a limb spans 100-2000 mm: it is not in mm "
+                                            "(metres? inches?); set \"units\" in the config to the scan's unit",
+                                            extent));
   if (extent > params.max_extent_mm)
-    throw std::invalid_argument("the scan spans " + fmt(extent) + " mm, more than a limb; it is not in mm (micrometres?) "
-                                "- set \"units\" in the config to the scan's unit");
+    throw std::invalid_argument(fmt::format("the scan spans {:.4g} mm, more than a limb; it is not in mm (micrometres?) - "
+                                            "set \"units\" in the config to the scan's unit",
+                                            extent));
 
   // Orient outward: close the open ends with fans and make the enclosed volume positive.
   {

@@ -1,7 +1,8 @@
 #include "geometry/surface_pattern.hpp"
 
 #include "geometry/cgal_types.hpp"
-#include "geometry/level_set_cut.hpp"
+#include "geometry/cut_feature.hpp"
+#include "geometry/polyline.hpp"
 #include "geometry/shortest_path.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -9,10 +10,11 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_slicer.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace orthocast::geometry {
@@ -24,27 +26,6 @@ using Slicer = CGAL::Polygon_mesh_slicer<CgalMesh, Kernel>;
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
-
-// Arc-length parametrisation of the centerline.
-struct ArcTable {
-  explicit ArcTable(const Centerline& c) : c(c), s(c.points.size(), 0.0) {
-    for (std::size_t i = 1; i < s.size(); ++i) s[i] = s[i - 1] + (c.points[i] - c.points[i - 1]).norm();
-  }
-  Vec3 at(double x) const {
-    x = std::clamp(x, 0.0, s.back());
-    const std::size_t i = std::min<std::size_t>(s.size() - 2, std::upper_bound(s.begin(), s.end(), x) - s.begin() - 1);
-    const double len = s[i + 1] - s[i];
-    return c.points[i] + (len > 0 ? (x - s[i]) / len : 0.0) * (c.points[i + 1] - c.points[i]);
-  }
-  const Centerline& c;
-  std::vector<double> s;
-};
 
 // First hit of the ray origin + t d (t > 0, d in the loop's plane) with the closed polyline; falls back
 // to the loop point nearest the ray when the ray misses (a loop that does not surround the origin).
@@ -72,17 +53,6 @@ Vec3 ray_hit(const std::vector<Vec3>& loop, const Vec3& origin, const Vec3& d, c
   return best;
 }
 
-double distance_to_polyline(const Vec3& x, const std::vector<Vec3>& line) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const Vec3 d = line[i + 1] - line[i];
-    const double len2 = d.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((x - line[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (x - line[i] - u * d).squaredNorm());
-  }
-  return std::sqrt(best);
-}
-
 int nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
   int best = 0;
   double best_d = std::numeric_limits<double>::infinity();
@@ -103,9 +73,9 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   if (!(vp.hole_diameter_mm > 0)) throw std::invalid_argument("ventilation.hole_diameter_mm must be > 0");
   if (!(vp.row_spacing_mm > 0)) throw std::invalid_argument("ventilation.row_spacing_mm must be > 0");
   if (vp.row_spacing_mm < vp.hole_diameter_mm + vp.min_ligament_mm)
-    throw std::invalid_argument("ventilation: rows " + num(vp.row_spacing_mm) + " mm apart leave no ligament between " +
-                                num(vp.hole_diameter_mm) + " mm holes (need row_spacing_mm >= hole_diameter_mm + " +
-                                "min_ligament_mm = " + num(vp.hole_diameter_mm + vp.min_ligament_mm) + " mm)");
+    throw std::invalid_argument(fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
+                                            "(need row_spacing_mm >= hole_diameter_mm + min_ligament_mm = {:.3g} mm)",
+                                            vp.row_spacing_mm, vp.hole_diameter_mm, vp.hole_diameter_mm + vp.min_ligament_mm));
   if (centerline.points.size() < 2) throw std::invalid_argument("the surface pattern needs a centerline");
 
   const CgalMesh mesh = to_cgal(surface);
@@ -113,8 +83,9 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   tree.accelerate_distance_queries();
   const double marker_distance = std::sqrt(tree.squared_distance(to_point(params.marker)));
   if (marker_distance > 10.0)
-    throw std::invalid_argument("the marker lies " + num(marker_distance) + " mm off the cast surface; place it on the "
-                                "limb where the opening gap should run (within 10 mm of the skin)");
+    throw std::invalid_argument(fmt::format("the marker lies {:.3g} mm off the cast surface; place it on the limb where "
+                                            "the opening gap should run (within 10 mm of the skin)",
+                                            marker_distance));
 
   HoleLayout layout;
   Vec3 mean = Vec3::Zero();
@@ -123,12 +94,13 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   layout.beta_deg = (360.0 - 2.0 * vp.blank_angle_deg) / (vp.holes_per_row - 1);  // eq. (2)
   layout.marker_foot = centerline.closest_point(params.marker);
 
-  const ArcTable arc(centerline);
-  const double total = arc.s.back();
+  const ArcLength arc(centerline.points);
+  const double total = arc.length();
   layout.effective_length_mm = total - params.margin_mm[0] - params.margin_mm[1];
   if (layout.effective_length_mm < 0)
-    throw std::invalid_argument("the margins (" + num(params.margin_mm[0]) + " + " + num(params.margin_mm[1]) +
-                                " mm) are longer than the centerline (" + num(total) + " mm); reduce margin_mm");
+    throw std::invalid_argument(fmt::format("the margins ({:.3g} + {:.3g} mm) are longer than the centerline ({:.3g} mm); "
+                                            "reduce margin_mm",
+                                            params.margin_mm[0], params.margin_mm[1], total));
   const int rows = static_cast<int>(std::floor(layout.effective_length_mm / vp.row_spacing_mm + 1e-9)) + 1;
   const double first = params.margin_mm[0] + 0.5 * (layout.effective_length_mm - (rows - 1) * vp.row_spacing_mm);
 
@@ -137,7 +109,7 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   for (int k = 0; k < rows; ++k) {
     HoleRow row;
     row.arc_mm = first + k * vp.row_spacing_mm;
-    const Vec3 c = arc.at(row.arc_mm);
+    const Vec3 c = arc.point(row.arc_mm);
     row.plane = {c, layout.axis};
     std::vector<std::vector<Point3>> polylines;
     slicer(Kernel::Plane_3(to_point(c), Vector3(layout.axis.x(), layout.axis.y(), layout.axis.z())),
@@ -175,10 +147,9 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
     for (std::size_t j = 0; j + 1 < row.hole_centres.size(); ++j) {
       const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
       if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
-        throw std::invalid_argument("ventilation: " + std::to_string(vp.holes_per_row) + " holes of " +
-                                    num(vp.hole_diameter_mm) + " mm per row are only " + num(gap) +
-                                    " mm apart on the narrowest loop, which leaves no " + num(vp.min_ligament_mm) +
-                                    " mm ligament; use fewer or smaller holes");
+        throw std::invalid_argument(fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
+                                                "narrowest loop, which leaves no {:.3g} mm ligament; use fewer or smaller holes",
+                                                vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
     }
     layout.rows.push_back(std::move(row));
   }
@@ -238,63 +209,75 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
     for (std::size_t i = 1; i + 1 < path.size(); ++i) path[i] = to_vec(tree.closest_point(to_point(path[i])));
   }
   gap.path = resample_polyline(path, 0.5);
-  for (std::size_t i = 1; i < gap.path.size(); ++i) gap.length_mm += (gap.path[i] - gap.path[i - 1]).norm();
+  gap.length_mm = polyline_length(gap.path);
   return gap;
 }
+
+namespace {
+
+// The gap path extended past both rims, so that the tube cuts cleanly through the rim edges.
+std::vector<Vec3> extended_past_rims(std::vector<Vec3> path, double width_mm) {
+  if (path.size() < 2) return path;
+  const double reach = 2.0 * width_mm + 2.0;
+  const Vec3 t0 = (path[0] - path[1]).normalized(), t1 = (path.back() - path[path.size() - 2]).normalized();
+  path.insert(path.begin(), path.front() + reach * t0);
+  path.push_back(path.back() + reach * t1);
+  return path;
+}
+
+// Keeps the planned hole centres that leave min_ligament_mm of material to both rims and to every feature
+// already kept (the gap, earlier holes); counts the others as dropped.
+void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, const VentilationParams& vp,
+                 const std::vector<const CutFeature*>& keep_clear_of, SurfacePattern& pattern,
+                 CutFeatures& hole_features) {
+  const double r = 0.5 * vp.hole_diameter_mm, clearance = r + vp.min_ligament_mm;
+  const std::vector<Vec3> normals = vertex_normals(surface);
+  std::vector<const CutFeature*> kept = keep_clear_of;
+  for (std::size_t k = 0; k < pattern.layout.rows.size(); ++k)
+    for (const Vec3& c : pattern.layout.rows[k].hole_centres) {
+      bool ok = true;
+      for (const Plane& end : ends) ok &= std::abs(end.signed_distance(c)) >= clearance;
+      ok &= union_signed_distance(kept, c) >= clearance;
+      if (!ok) {
+        ++pattern.holes_dropped;
+        continue;
+      }
+      pattern.holes.push_back({c, normals[nearest_vertex(surface, c)], static_cast<int>(k)});
+      hole_features.push_back(std::make_unique<SphereHole>(c, r));
+      kept.push_back(hole_features.back().get());
+    }
+}
+
+}  // namespace
 
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params) {
   SurfacePattern pattern;
-  const VentilationParams& vp = params.ventilation;
-  const bool holes = vp.enabled, gap = params.gap.enabled;
+  const bool holes = params.ventilation.enabled, gap = params.gap.enabled;
   if (gap && !(params.gap.width_mm > 0)) throw std::invalid_argument("gap.width_mm must be > 0");
   pattern.layout = plan_ventilation(surface, centerline, params);
+  CutFeatures gap_feature, hole_features;
   if (gap) {
     std::vector<Vec3> alphas;
     for (const HoleRow& row : pattern.layout.rows) alphas.push_back(row.alpha);
     Vec3 reference = params.marker - pattern.layout.marker_foot;
     reference -= reference.dot(pattern.layout.axis) * pattern.layout.axis;
     pattern.gap = plan_gap(surface, alphas, centerline, reference.normalized());
+    gap_feature.push_back(
+        std::make_unique<SweptTube>(extended_past_rims(pattern.gap.path, params.gap.width_mm), 0.5 * params.gap.width_mm));
   }
-  const double r = 0.5 * vp.hole_diameter_mm;
-  if (holes) {
-    const std::vector<Vec3> normals = vertex_normals(surface);
-    for (std::size_t k = 0; k < pattern.layout.rows.size(); ++k)
-      for (const Vec3& c : pattern.layout.rows[k].hole_centres) {
-        bool ok = true;
-        for (const Plane& end : ends) ok &= std::abs(end.signed_distance(c)) >= r + vp.min_ligament_mm;
-        if (gap) ok &= distance_to_polyline(c, pattern.gap.path) >= r + 0.5 * params.gap.width_mm + vp.min_ligament_mm;
-        for (const Hole& h : pattern.holes) ok &= (h.centre - c).norm() >= 2 * r + vp.min_ligament_mm;
-        if (!ok) {
-          ++pattern.holes_dropped;
-          continue;
-        }
-        pattern.holes.push_back({c, normals[nearest_vertex(surface, c)], static_cast<int>(k)});
-      }
-  }
-  // Level-set booleans: f_holes = min_i |x - c_i| - r (spheres), f_gap = dist(x, path) - w/2 (swept tube).
-  // The gap's curve is extended past both rims so that the tube cuts cleanly through the rim edges.
-  std::vector<Vec3> extended = pattern.gap.path;
-  if (gap && extended.size() >= 2) {
-    const double reach = 2.0 * params.gap.width_mm + 2.0;
-    const Vec3 t0 = (extended[0] - extended[1]).normalized(), t1 = (extended.back() - extended[extended.size() - 2]).normalized();
-    extended.insert(extended.begin(), extended.front() + reach * t0);
-    extended.push_back(extended.back() + reach * t1);
-  }
-  auto f_holes = [&](const Vec3& x) {
-    double f = std::numeric_limits<double>::infinity();
-    for (const Hole& h : pattern.holes) f = std::min(f, (x - h.centre).norm() - r);
-    return f;
-  };
-  auto f_gap = [&](const Vec3& x) { return distance_to_polyline(x, extended) - 0.5 * params.gap.width_mm; };
+  std::vector<const CutFeature*> cuts;
+  for (const auto& f : gap_feature) cuts.push_back(f.get());
+  if (holes) place_holes(surface, ends, params.ventilation, cuts, pattern, hole_features);
+  std::vector<const CutFeature*> hole_cuts;
+  for (const auto& f : hole_features) hole_cuts.push_back(f.get());
+  cuts.insert(cuts.end(), hole_cuts.begin(), hole_cuts.end());
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
   // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
   // care of the slivers the exact cut leaves.
   const double snap = 1e-9 * mean_edge_length(surface);
-  pattern.with_holes = pattern.holes.empty() ? surface : cut_where_negative(surface, f_holes, snap);
-  pattern.with_holes_and_gap =
-      gap ? cut_where_negative(surface, [&](const Vec3& x) { return std::min(f_holes(x), f_gap(x)); }, snap)
-          : pattern.with_holes;
+  pattern.with_holes = cut_features(surface, hole_cuts, snap);
+  pattern.with_holes_and_gap = gap ? cut_features(surface, cuts, snap) : pattern.with_holes;
   return pattern;
 }
 

@@ -16,14 +16,18 @@ endfunction()
 
 orthocast_test(geometry_tests
   geometry/mesh_test.cpp
+  geometry/mesh_checks_test.cpp
+  geometry/polyline_test.cpp
   geometry/scan_import_test.cpp
   geometry/clip_test.cpp
   geometry/centerline_test.cpp
   geometry/fine_clip_test.cpp
   geometry/flare_test.cpp
+  geometry/remesh_test.cpp
   geometry/solid_test.cpp
   geometry/surface_pattern_test.cpp
   geometry/level_set_cut_test.cpp
+  geometry/cut_feature_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config_test.cpp

@@ -71,13 +71,5 @@ TEST(Centerline, ClosedSurfaceIsAnError) {
   EXPECT_THROW(compute_centerline(test::box(50, 50, 50), {}), std::invalid_argument);
 }
 
-TEST(Centerline, ResampleKeepsEndsAndSpacing) {
-  const std::vector<Vec3> line = {Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(10, 10, 0)};
-  const auto r = resample_polyline(line, 0.5);
-  EXPECT_EQ(r.front(), line.front());
-  EXPECT_EQ(r.back(), line.back());
-  EXPECT_EQ(r.size(), 41u);
-}
-
 }  // namespace
 }  // namespace orthocast::geometry
