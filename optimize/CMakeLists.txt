@@ -1,12 +1,29 @@
-# orthocast_optimize: the config, the design pipeline that chains the geometry stages, and (later) the
-# FEA-driven optimizer. Sits above geometry/ and fem/.
+# orthocast_optimize: everything above geometry/ and fem/, one room per responsibility:
+#   config/     the design config, one schema table per section (parse, range checks, echo)
+#   pipeline/   the design pipeline (stages + clock) and the analysis of a solid file, with their outputs
+#   load_case/  the paper's load case and the load-case file format of `orthocast analyze`
+#   search/     the design-variable table, the evaluator and the optimizer (NLopt)
+#   report/     optimum.json, history, the Markdown/HTML report and its stress pictures
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
+
 add_library(orthocast_optimize
-  config.cpp
-  config_json.cpp
-  design.cpp
-  analysis.cpp
-  optimizer.cpp
-  report.cpp
+  config/json_schema.cpp
+  config/config.cpp
+  pipeline/design.cpp
+  pipeline/design_outputs.cpp
+  pipeline/solid_analysis.cpp
+  load_case/paper_load_case.cpp
+  load_case/analysis_spec.cpp
+  search/design_variables.cpp
+  search/evaluator.cpp
+  search/optimizer.cpp
+  report/optimization_files.cpp
+  report/markdown_html.cpp
+  report/stress_pictures.cpp
+  report/report.cpp
 )
 target_include_directories(orthocast_optimize PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(orthocast_optimize PUBLIC orthocast_geometry orthocast_fem PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt)
+target_compile_definitions(orthocast_optimize PRIVATE ORTHOCAST_VERSION="${PROJECT_VERSION}")
+target_link_libraries(orthocast_optimize PUBLIC orthocast_geometry orthocast_fem
+                      PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt fmt::fmt PkgConfig::MD4C_HTML)

@@ -30,9 +30,14 @@ orthocast_test(geometry_tests
   geometry/cut_feature_test.cpp
 )
 orthocast_test(optimize_tests
-  optimize/config_test.cpp
-  optimize/design_test.cpp
-  optimize/optimizer_test.cpp
+  optimize/config/config_test.cpp
+  optimize/pipeline/design_test.cpp
+  optimize/pipeline/bundled_design_test.cpp
+  optimize/load_case/paper_load_case_test.cpp
+  optimize/load_case/analysis_spec_test.cpp
+  optimize/search/design_variables_test.cpp
+  optimize/search/optimizer_test.cpp
+  optimize/report/report_test.cpp
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)

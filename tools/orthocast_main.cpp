@@ -2,11 +2,14 @@
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
 // produce a valid result, 4 internal error, 5 optimize found no feasible design.
-#include "optimize/analysis.hpp"
-#include "optimize/config.hpp"
-#include "optimize/design.hpp"
-#include "optimize/optimizer.hpp"
-#include "optimize/report.hpp"
+#include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/pipeline/solid_analysis.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/search/optimizer.hpp"
+#include "optimize/report/report.hpp"
+#include "optimize/version.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -128,10 +131,10 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
   const auto& o = result.optimum_full;
   if (!quiet) {
     std::fprintf(stderr,
-                 "%s: d %.2f mm, %d holes/row, t %.2f mm -> %.1f g, SF %.2f, max displacement %.3f mm (full mesh); "
+                 "%s: %s -> %.1f g, SF %.2f, max displacement %.3f mm (full mesh); "
                  "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, history.csv, best/\n",
-                 result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest", o.variables.hole_diameter_mm,
-                 o.variables.holes_per_row, o.variables.thickness_mm, o.mass_g, o.min_safety_factor, o.max_displacement_mm,
+                 result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest",
+                 orthocast::optimize::describe(o.variables).c_str(), o.mass_g, o.min_safety_factor, o.max_displacement_mm,
                  result.start_full.mass_g, result.start_full.min_safety_factor, result.evaluations,
                  result.stop_reason.c_str(), result.wall_s, outdir.c_str());
   }
@@ -148,7 +151,7 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
 int main(int argc, char** argv) {
   CLI::App app{"orthocast: patient-specific, ventilated 3D-printed orthopedic casts from limb scans (units: mm, MPa, N, g)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "orthocast 0.1.0");
+  app.set_version_flag("--version", std::string("orthocast ") + orthocast::optimize::orthocast_version());
 
   std::string scan, config, outdir;
   bool keep_stages = false, quiet = false, largest = false;

@@ -3,8 +3,9 @@
 //   design_benchmark SCAN CONFIG.json [--repeat N] [--dump DIR]
 // --dump writes every stage mesh (even when the solid is invalid) for inspection.
 #include "geometry/mesh_io.hpp"
-#include "optimize/config.hpp"
-#include "optimize/design.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,6 +1,7 @@
 // The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
 // output files; good input writes cast.stl and design.json.
 #include "geometry/mesh_io.hpp"
+#include "shared_data.hpp"
 #include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
@@ -81,7 +82,7 @@ TEST_F(Cli, EmptyAndTruncatedScan) {
 TEST_F(Cli, UnknownFormat) { expect_bad_input(write("scan.3mf", "x").string(), config_, "unknown mesh format"); }
 
 TEST_F(Cli, BadConfig) {
-  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
   expect_bad_input(kCoarse, write("bad.json", R"({"clip": [], "flare": {}})"), "exactly two planes");
   expect_bad_input(kCoarse, write("typo.json", R"({"clip": [{"point": [0,0,0], "normal": [0,0,1]},
     {"point": [0,0,9], "normal": [0,0,-1]}], "solid": {"thicknes_mm": 2}})"), "unknown key 'solid.thicknes_mm'");
@@ -96,13 +97,13 @@ TEST_F(Cli, ScanInMetresWhenUnitsSayMm) {
 }
 
 TEST_F(Cli, ClipPlaneMissingTheScan) {
-  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
   expect_bad_input(kCoarse, write("miss.json", R"({"clip": [{"point": [3000, 0, 0], "normal": [1, 0, 0]},
     {"point": [4000, 0, 0], "normal": [-1, 0, 0]}]})"), "misses the scan");
 }
 
 TEST_F(Cli, DesignsTheCoarseForearm) {
-  if (!fs::exists(kCoarse)) GTEST_SKIP();
+  ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
   const fs::path out = dir_ / "cast";
   const CliRun r = run("design " + kCoarse + " --config " + config_.string() + " -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;

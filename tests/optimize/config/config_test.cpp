@@ -1,5 +1,5 @@
 // The config: defaults, range checks, unknown keys, and the round trip through design.json.
-#include "optimize/config.hpp"
+#include "optimize/config/config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-// Output files of `orthocast optimize`: optimum.json, history.csv, best/, and the stress/safety report
-// (report.md and a self-contained report.html) an engineer hands on.
+// Output files of `orthocast optimize` (optimum.json, history.csv/svg, best/) and the stress/safety
+// report (report.md and a self-contained report.html) an engineer hands on, for `optimize` and `analyze`.
 #pragma once
 
-#include "optimize/analysis.hpp"
-#include "optimize/config.hpp"
-#include "optimize/optimizer.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/solid_analysis.hpp"
+#include "optimize/search/optimizer.hpp"
 
 #include <filesystem>
 #include <string>
@@ -13,13 +13,13 @@ namespace orthocast::optimize {
 
 /// optimum.json's content.
 std::string optimum_json(const DesignConfig& config, const OptimizationResult& result);
-/// history.csv's content: one row per coarse evaluation.
+/// history.csv's content: one row per coarse evaluation, a column per design variable.
 std::string history_csv(const OptimizationResult& result);
 /// An SVG plot of mass and safety factor over the evaluations.
 std::string history_svg(const OptimizationResult& result, double min_safety_factor);
 
-/// Writes optimum.json, history.csv, best/ (cast.stl, fea_model.stl, loads.json, design.json, fea.json,
-/// fea.vtu), history.svg, best/stress_*.png (when f3d and xvfb-run are installed) and report.md / report.html.
+/// Writes optimum.json, history.csv, history.svg, best/ (cast.stl, fea_model.stl, loads.json, design.json,
+/// fea.json, fea.vtu, stress pictures when f3d and xvfb-run are installed) and report.md / report.html.
 void write_optimization_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                                 const DesignConfig& config, const OptimizationResult& result);
 

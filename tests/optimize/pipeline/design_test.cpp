@@ -1,7 +1,9 @@
 // The whole design pipeline on a small real limb mesh (the coarse MakeHuman forearm, 3.7k triangles).
-#include "optimize/design.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
 
 #include "geometry/mesh_io.hpp"
+#include "shared_data.hpp"
 #include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
@@ -35,9 +37,7 @@ class Design : public ::testing::Test {
     delete scan_;
     delete result_;
   }
-  void SetUp() override {
-    if (!scan_) GTEST_SKIP() << "shared data missing: " << kCoarseForearm;
-  }
+  void SetUp() override { ORTHOCAST_REQUIRE_SHARED_DATA(kCoarseForearm); }
   static geometry::ImportedScan* scan_;
   static DesignResult* result_;
 };

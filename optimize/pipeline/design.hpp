@@ -1,5 +1,6 @@
-// The design pipeline (paper, "Methods"): scan -> raw clip -> centerline -> fine clip -> flare ->
-// remesh -> solid. Each stage is a geometry/ function; this file runs them in order and times them.
+// The design pipeline (paper, "Methods"): scan -> raw clip -> centerline -> fine clip -> flare -> remesh
+// -> surface pattern -> solids -> the paper's load case. Each stage is a geometry/ function; this file
+// runs them in order and times them.
 #pragma once
 
 #include "geometry/centerline.hpp"
@@ -8,8 +9,8 @@
 #include "geometry/scan_import.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/surface_pattern.hpp"
-#include "fem/analysis.hpp"
-#include "optimize/config.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/load_case/paper_load_case.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -29,16 +30,6 @@ struct DesignObserver {
 struct StageTiming {
   std::string stage;
   double seconds = 0;
-};
-
-/// The paper's load case on fea_model.stl: both end rims fixed, pressure on the outer surface in rings
-/// around the holes.
-struct PaperLoadCase {
-  std::vector<int> fixed_triangles;     ///< the end-rim walls of fea_model.stl
-  std::vector<int> pressure_triangles;  ///< outer-shell triangles within ring_mm of a loaded hole's edge
-  std::vector<int> loaded_holes;        ///< indices into pattern->holes
-  double loaded_area_mm2 = 0;
-  double total_force_n = 0;             ///< pressure x loaded area
 };
 
 struct DesignResult {
@@ -81,22 +72,5 @@ DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& 
 
 /// @throws std::runtime_error unless the solid is a closed, outward, self-intersection-free 2-manifold.
 void require_valid_solid(const DesignResult& result);
-
-/// Writes cast.stl and design.json (and with keep_stages every stage mesh and centerline.vtk) into
-/// `outdir`, creating it; each file is written atomically. Calls require_valid_solid first, so an invalid
-/// design writes nothing.
-void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
-                          const DesignConfig& config, const DesignResult& result, bool keep_stages);
-
-/// loads.json's content: the paper's load case on fea_model.stl in `orthocast analyze` format.
-std::string paper_loads_json(const DesignConfig& config, const DesignResult& result);
-
-/// The paper's load case on a design's fea model (what loads.json holds): end-rim walls fixed, pressure
-/// on the hole rings, meshed as config.fea says (finer at the loaded holes' edges if hole_edge_mm > 0).
-fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const DesignResult& design);
-
-/// design.json's content.
-std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,
-                               const DesignResult& result);
 
 }  // namespace orthocast::optimize

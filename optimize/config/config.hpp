@@ -2,7 +2,7 @@
 // checks, and written back (defaults filled in) into every output so each result can be reproduced.
 #pragma once
 
-#include "fem/analysis.hpp"
+#include "fem/stress_measures.hpp"
 #include "fem/material.hpp"
 #include "geometry/centerline.hpp"
 #include "geometry/fine_clip.hpp"
@@ -11,9 +11,11 @@
 #include "geometry/remesh.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/surface_pattern.hpp"
+#include "optimize/search/design_variables.hpp"
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -30,9 +32,8 @@ struct LoadParams {
 
 /// `orthocast optimize`: minimum cast mass subject to the safety factor and displacement limits.
 struct OptimizeSettings {
-  std::array<double, 2> hole_diameter_mm{1.5, 6.0};
-  std::array<int, 2> holes_per_row{4, 20};  ///< integer: relaxed to a real variable and rounded (README)
-  std::array<double, 2> thickness_mm{1.5, 4.0};
+  /// Search range of each design variable, by its name in design_variables() (optimize.variables).
+  std::map<std::string, std::array<double, 2>> ranges = default_variable_ranges();
   double min_safety_factor = 3.0;           ///< yield / max von Mises (Gauss points) at least this
   double max_displacement_mm = 4.9;         ///< the paper's allowable deformation
   int max_evaluations = 60;

@@ -1,0 +1,252 @@
+// The design config's schema: one table per section (key, type, range, echo), and the checks that span
+// fields. The README's config table lists the same keys and ranges.
+#include "optimize/config/config.hpp"
+
+#include "optimize/config/json_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace orthocast::optimize {
+
+double DesignConfig::unit_scale_to_mm() const {
+  if (units == "mm") return 1.0;
+  if (units == "cm") return 10.0;
+  if (units == "m") return 1000.0;
+  if (units == "in") return 25.4;
+  throw std::invalid_argument("units must be one of mm, cm, m, in (got '" + units + "')");
+}
+
+namespace {
+
+using nlohmann::json;
+using C = DesignConfig;
+
+Schema<geometry::CenterlineParams> centerline_schema() {
+  using S = geometry::CenterlineParams;
+  return {{integer<S>("max_surface_points", &S::max_surface_points, 1000, 2000000),
+           number<S>("spacing_mm", &S::spacing_mm, 0.05, 20.0),
+           integer<S>("smoothing_iterations", &S::smoothing_iterations, 0, 100000),
+           number<S>("smoothing_factor", &S::smoothing_factor, 0.0, 1.0, true)}};
+}
+
+Schema<geometry::FineClipParams> fine_clip_schema() {
+  using S = geometry::FineClipParams;
+  return {{integer<S>("tangent_points", &S::tangent_points, 1, 100)}};
+}
+
+Schema<geometry::FlareParams> flare_schema() {
+  using S = geometry::FlareParams;
+  return {{number<S>("band_mm", &S::band_mm, 0.0, 100.0, true), number<S>("max_coefficient", &S::max_coefficient, 1.0, 2.0)}};
+}
+
+Schema<geometry::RemeshParams> remesh_schema() {
+  using S = geometry::RemeshParams;
+  return {{number<S>("target_edge_mm", &S::target_edge_mm, 0.05, 20.0), integer<S>("iterations", &S::iterations, 1, 50)}};
+}
+
+Schema<geometry::VentilationParams> ventilation_schema() {
+  using S = geometry::VentilationParams;
+  return {{boolean<S>("enabled", &S::enabled), number<S>("hole_diameter_mm", &S::hole_diameter_mm, 0.0, 50.0, true),
+           integer<S>("holes_per_row", &S::holes_per_row, 2, 200),
+           number<S>("row_spacing_mm", &S::row_spacing_mm, 0.0, 500.0, true),
+           number<S>("blank_angle_deg", &S::blank_angle_deg, 0.0, 179.999),
+           number<S>("min_ligament_mm", &S::min_ligament_mm, 0.0, 50.0)}};
+}
+
+Schema<geometry::GapParams> gap_schema() {
+  using S = geometry::GapParams;
+  return {{boolean<S>("enabled", &S::enabled), number<S>("width_mm", &S::width_mm, 0.0, 50.0, true)}};
+}
+
+Schema<geometry::SolidParams> solid_schema() {
+  using S = geometry::SolidParams;
+  return {{number<S>("thickness_mm", &S::thickness_mm, 0.0, 30.0, true), number<S>("step_mm", &S::step_mm, 0.0, 30.0, true),
+           integer<S>("smoothing_iterations", &S::smoothing_iterations, 0, 100)}};
+}
+
+Schema<LoadParams> load_schema() {
+  using S = LoadParams;
+  return {{number<S>("pressure_mpa", &S::pressure_mpa, -1e4, 1e4), number<S>("ring_mm", &S::ring_mm, 0.0, 100.0, true),
+           custom<S>(
+               "holes",
+               [](const JsonReader& r, S& s) {
+                 if (!r.has("holes")) return;
+                 const json& h = r.at("holes");
+                 if (h.is_string() && h.get<std::string>() == "all")
+                   s.holes = -1;
+                 else if (h.is_number_integer() && h.get<int>() >= 1)
+                   s.holes = h.get<int>();
+                 else
+                   throw std::invalid_argument("'load.holes' must be \"all\" or a whole number >= 1");
+               },
+               [](const S& s, json& j) { j["holes"] = s.holes < 0 ? json("all") : json(s.holes); }),
+           custom<S>(
+               "center",
+               [](const JsonReader& r, S& s) {
+                 if (!r.has("center")) return;
+                 geometry::Vec3 p;
+                 r.vec3("center", p);
+                 s.center = p;
+               },
+               [](const S& s, json& j) {
+                 if (s.center) j["center"] = to_json(*s.center);
+               })}};
+}
+
+Schema<FeaMeshSettings> fea_schema() {
+  using S = FeaMeshSettings;
+  return {{number<S>("max_edge_mm", &S::max_edge_mm, 0.05, 50.0),
+           choice<S, bool>("surface", &S::refine_surface, {{"keep", false}, {"refine", true}}, refine_surface_explanation()),
+           number<S>("hole_edge_mm", &S::hole_edge_mm, 0.0, 50.0),
+           choice<S, fem::SafetyBasis>("safety_factor_basis", &S::safety_factor_basis, safety_basis_names(),
+                                       safety_basis_explanation()),
+           number<S>("stress_average_radius_mm", &S::stress_average_radius_mm, 0.01, 100.0)},
+          [](const S& s, const JsonReader&) {
+            if (s.hole_edge_mm > 0 && !s.refine_surface)
+              throw std::invalid_argument("'fea.hole_edge_mm' needs \"surface\": \"refine\" (kept surface triangles cannot "
+                                          "get finer at the holes)");
+          }};
+}
+
+// optimize.variables: a [min, max] range per row of design_variables(), within the row's limits.
+void read_variable_ranges(const JsonReader& r, OptimizeSettings& o) {
+  if (!r.has("variables")) return;
+  const JsonReader v = r.child("variables");
+  std::vector<std::string> names;
+  for (const DesignVariable& var : design_variables()) names.push_back(var.name);
+  v.allow_only(names);
+  for (const DesignVariable& var : design_variables()) {
+    if (!v.has(var.name)) continue;
+    const std::string key = v.key_path(var.name);
+    const json& a = v.at(var.name);
+    if (!a.is_array() || a.size() != 2 || !a[0].is_number() || !a[1].is_number() ||
+        (var.integer && (!a[0].is_number_integer() || !a[1].is_number_integer())))
+      throw std::invalid_argument("'" + key + "' must be a range [min, max]" + (var.integer ? " of whole numbers" : ""));
+    const double lo = a[0].get<double>(), hi = a[1].get<double>();
+    if (!(lo < hi)) throw std::invalid_argument("'" + key + "' is an empty range: min must be below max");
+    if (lo < var.limits[0] || hi > var.limits[1])
+      throw std::invalid_argument(fmt::format("'{}' must lie within [{:g}, {:g}]", key, var.limits[0], var.limits[1]));
+    o.ranges[var.name] = {lo, hi};
+  }
+}
+
+json write_variable_ranges(const OptimizeSettings& o) {
+  json j = json::object();
+  for (const DesignVariable& var : design_variables()) {
+    const auto& range = o.ranges.at(var.name);
+    j[var.name] = var.integer ? json::array({static_cast<int>(range[0]), static_cast<int>(range[1])})
+                              : json::array({range[0], range[1]});
+  }
+  return j;
+}
+
+Schema<OptimizeSettings> optimize_schema() {
+  using S = OptimizeSettings;
+  return {{custom<S>("variables", read_variable_ranges, [](const S& s, json& j) { j["variables"] = write_variable_ranges(s); }),
+           number<S>("min_safety_factor", &S::min_safety_factor, 0.0, 1e3, true),
+           number<S>("max_displacement_mm", &S::max_displacement_mm, 0.0, 1e3, true),
+           integer<S>("max_evaluations", &S::max_evaluations, 1, 100000),
+           number<S>("time_limit_s", &S::time_limit_s, 0.0, 1e7, true),
+           number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0)}};
+}
+
+// The two raw clip planes, normals into the kept part, facing each other.
+void read_clip(const JsonReader& root, C& c) {
+  if (!root.has("clip"))
+    throw std::invalid_argument("'clip' is required: two planes [{\"point\": [x,y,z], \"normal\": [x,y,z]}, {...}] "
+                                "with normals pointing into the part to keep");
+  const json& clip = root.at("clip");
+  if (!clip.is_array() || clip.size() != 2)
+    throw std::invalid_argument("'clip' must be an array of exactly two planes {\"point\": [...], \"normal\": [...]}");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const JsonReader plane(clip[i], "clip[" + std::to_string(i) + "]");
+    plane.allow_only({"point", "normal"});
+    if (!plane.has("point") || !plane.has("normal"))
+      throw std::invalid_argument("'clip[" + std::to_string(i) + "]' needs both \"point\" and \"normal\"");
+    plane.vec3("point", c.clip[i].point);
+    plane.vec3("normal", c.clip[i].normal, true);
+    c.clip[i].normal.normalize();
+  }
+  if (c.clip[0].normal.dot(c.clip[1].normal) > -0.2 || c.clip[0].signed_distance(c.clip[1].point) <= 0 ||
+      c.clip[1].signed_distance(c.clip[0].point) <= 0)
+    throw std::invalid_argument("the two clip planes must face each other: each normal points from its plane "
+                                "towards the other plane's point");
+}
+
+void read_margins(const JsonReader& root, C& c) {
+  if (!root.has("margin_mm")) return;
+  const json& m = root.at("margin_mm");
+  if (!m.is_array() || m.size() != 2 || !m[0].is_number() || !m[1].is_number() || m[0].get<double>() < 0 ||
+      m[1].get<double>() < 0)
+    throw std::invalid_argument("'margin_mm' must be two lengths >= 0 [first end, second end], mm");
+  c.margin_mm = {m[0].get<double>(), m[1].get<double>()};
+}
+
+const Schema<C>& design_config_schema() {
+  static const Schema<C> schema = {
+      {text<C>("units", &C::units),
+       custom<C>("clip", read_clip, [](const C& c, json& j) { j["clip"] = json::array({to_json(c.clip[0]), to_json(c.clip[1])}); }),
+       section<C>("centerline", &C::centerline, centerline_schema()),
+       section<C>("fine_clip", &C::fine_clip, fine_clip_schema()),
+       section<C>("flare", &C::flare, flare_schema()),
+       section<C>("remesh", &C::remesh, remesh_schema()),
+       custom<C>(
+           "marker",
+           [](const JsonReader& r, C& c) {
+             if (!r.has("marker")) return;
+             geometry::Vec3 m;
+             r.vec3("marker", m);
+             c.marker = m;
+           },
+           [](const C& c, json& j) {
+             if (c.marker) j["marker"] = to_json(*c.marker);
+           }),
+       custom<C>("margin_mm", read_margins, [](const C& c, json& j) { j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]}; }),
+       section<C>("ventilation", &C::ventilation, ventilation_schema()),
+       section<C>("gap", &C::gap, gap_schema()),
+       section<C>("solid", &C::solid, solid_schema()),
+       section<C>("material", &C::material, material_schema()),
+       section<C>("load", &C::load, load_schema()),
+       section<C>("fea", &C::fea, fea_schema()),
+       section<C>("optimize", &C::optimize, optimize_schema())},
+      [](const C& c, const JsonReader&) {
+        c.unit_scale_to_mm();  // validates the unit name
+        fem::validate(c.material);
+      }};
+  return schema;
+}
+
+}  // namespace
+
+std::string refine_surface_explanation() {
+  return "\"keep\" (the solid's triangles are the FE boundary faces) or \"refine\" (TetGen splits them in their planes "
+         "to reach max_edge_mm)";
+}
+
+std::vector<std::pair<std::string, fem::SafetyBasis>> safety_basis_names() {
+  return {{fem::safety_basis_name(fem::SafetyBasis::gauss_peak), fem::SafetyBasis::gauss_peak},
+          {fem::safety_basis_name(fem::SafetyBasis::ball_average), fem::SafetyBasis::ball_average}};
+}
+
+std::string safety_basis_explanation() {
+  return "\"gauss_peak\" (max von Mises at the Gauss points, the paper's) or \"ball_average\" (von Mises averaged over "
+         "a small ball: mesh-independent)";
+}
+
+DesignConfig parse_design_config(const std::string& json_text) {
+  DesignConfig c;
+  read_section(JsonReader(parse_json_text(json_text, "config"), ""), design_config_schema(), c);
+  return c;
+}
+
+DesignConfig load_design_config(const std::filesystem::path& path) {
+  return load_json_file<DesignConfig>(path, "config", parse_design_config);
+}
+
+nlohmann::json design_config_to_json(const DesignConfig& config) { return write_section(design_config_schema(), config); }
+
+std::string design_config_json(const DesignConfig& config, int indent) { return design_config_to_json(config).dump(indent); }
+
+}  // namespace orthocast::optimize

@@ -1,0 +1,197 @@
+// Reading and echoing JSON configs through one table per section: each field names its key, how it is
+// read (type, range) and how it is written back, so the allow-list of keys, the parser and the echo in
+// every output cannot drift apart. Private to optimize/*.cpp (nlohmann in the interface).
+#pragma once
+
+#include "fem/material.hpp"
+#include "fem/stress_measures.hpp"
+#include "geometry/mesh.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace orthocast::optimize {
+
+/// Reads config fields from one JSON object, checking names, types and ranges, with the dotted key path in
+/// every error ("'flare.band_mm' = 0 is out of range ...").
+class JsonReader {
+ public:
+  /// @throws std::invalid_argument unless `object` is a JSON object.
+  JsonReader(const nlohmann::json& object, std::string path);
+
+  /// Rejects any key not in `allowed`, naming it and listing the allowed ones.
+  void allow_only(const std::vector<std::string>& allowed) const;
+  bool has(const char* key) const { return object_.contains(key); }
+  const nlohmann::json& at(const char* key) const { return object_.at(key); }
+  JsonReader child(const char* key) const { return JsonReader(object_.at(key), key_path(key)); }
+  std::string key_path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& path() const { return path_; }
+
+  /// Each reads `key` into `value` if present, else leaves it; ranges are inclusive unless `open_lo`.
+  void number(const char* key, double& value, double lo, double hi, bool open_lo = false) const;
+  void integer(const char* key, int& value, int lo, int hi) const;
+  void boolean(const char* key, bool& value) const;
+  void string(const char* key, std::string& value) const;
+  void vec3(const char* key, geometry::Vec3& value, bool nonzero = false) const;
+
+ private:
+  const nlohmann::json& object_;
+  std::string path_;
+};
+
+nlohmann::json to_json(const geometry::Vec3& v);
+nlohmann::json to_json(const geometry::Plane& p);
+
+/// One key of a config section of type S: how it is read into S and written back from it.
+template <class S>
+struct Field {
+  std::string key;
+  std::function<void(const JsonReader&, S&)> read;
+  std::function<void(const S&, nlohmann::json&)> write;
+};
+
+/// A section's fields, in the order they are read, and a check of the whole section after reading.
+template <class S>
+struct Schema {
+  std::vector<Field<S>> fields;
+  std::function<void(const S&, const JsonReader&)> check;
+};
+
+/// Reads the keys present in r into `value` (unknown keys rejected), then runs the section's check.
+template <class S>
+void read_section(const JsonReader& r, const Schema<S>& schema, S& value) {
+  std::vector<std::string> keys;
+  for (const Field<S>& f : schema.fields) keys.push_back(f.key);
+  r.allow_only(keys);
+  for (const Field<S>& f : schema.fields) f.read(r, value);
+  if (schema.check) schema.check(value, r);
+}
+
+/// Every field of `value` as JSON (the echo: defaults filled in; round-trips through read_section).
+template <class S>
+nlohmann::json write_section(const Schema<S>& schema, const S& value) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const Field<S>& f : schema.fields) f.write(value, j);
+  return j;
+}
+
+// ---- field builders. `at` is a callable S& -> T& that also takes a const S& (a generic lambda), or a
+// pointer to a member of S. ----
+
+template <class S, class M>
+auto accessor(M S::*member) {
+  return [member](auto& s) -> auto& { return s.*member; };
+}
+template <class S, class F>
+F accessor(F at) {
+  return at;
+}
+
+template <class S, class At>
+Field<S> number(const char* key, At at_, double lo, double hi, bool open_lo = false) {
+  auto at = accessor<S>(at_);
+  return {key, [=](const JsonReader& r, S& s) { r.number(key, at(s), lo, hi, open_lo); },
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+}
+
+template <class S, class At>
+Field<S> integer(const char* key, At at_, int lo, int hi) {
+  auto at = accessor<S>(at_);
+  return {key, [=](const JsonReader& r, S& s) { r.integer(key, at(s), lo, hi); },
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+}
+
+template <class S, class At>
+Field<S> boolean(const char* key, At at_) {
+  auto at = accessor<S>(at_);
+  return {key, [=](const JsonReader& r, S& s) { r.boolean(key, at(s)); },
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+}
+
+template <class S, class At>
+Field<S> text(const char* key, At at_) {
+  auto at = accessor<S>(at_);
+  return {key, [=](const JsonReader& r, S& s) { r.string(key, at(s)); },
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+}
+
+/// A value named by one of a few strings; anything else is the error "'<path>' must be <explanation>".
+template <class S, class V, class At>
+Field<S> choice(const char* key, At at_, std::vector<std::pair<std::string, V>> names, std::string explanation) {
+  auto at = accessor<S>(at_);
+  return {key,
+          [=](const JsonReader& r, S& s) {
+            if (!r.has(key)) return;
+            std::string name;
+            r.string(key, name);
+            for (const auto& [n, v] : names)
+              if (n == name) {
+                at(s) = v;
+                return;
+              }
+            throw std::invalid_argument("'" + r.key_path(key) + "' must be " + explanation);
+          },
+          [=](const S& s, nlohmann::json& j) {
+            for (const auto& [n, v] : names)
+              if (v == at(s)) j[key] = n;
+          }};
+}
+
+/// A nested section: the object under `key` read with its own schema into the sub-struct `at` selects.
+template <class S, class T, class At>
+Field<S> section(const char* key, At at_, Schema<T> schema) {
+  auto at = accessor<S>(at_);
+  return {key,
+          [=](const JsonReader& r, S& s) {
+            if (r.has(key)) read_section(r.child(key), schema, at(s));
+          },
+          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, at(s)); }};
+}
+
+/// Anything else: a reader that is called whether or not the key is present (it checks), and a writer.
+template <class S>
+Field<S> custom(const char* key, std::function<void(const JsonReader&, S&)> read,
+                std::function<void(const S&, nlohmann::json&)> write) {
+  return {key, std::move(read), std::move(write)};
+}
+
+/// The material section, shared by the design config and load-case files.
+Schema<fem::Material> material_schema();
+
+/// Shared by the config's "fea" and the load case's "mesh"/"stress" sections: the names of the surface
+/// modes and safety-factor bases, and what the error says they mean.
+std::string refine_surface_explanation();
+std::vector<std::pair<std::string, fem::SafetyBasis>> safety_basis_names();
+std::string safety_basis_explanation();
+
+struct DesignConfig;
+/// The config as applied, every default filled in (design.json's and optimum.json's "config").
+nlohmann::json design_config_to_json(const DesignConfig& config);
+
+/// Parses JSON text; `what` names the file kind in the error ("config", "load case").
+/// @throws std::invalid_argument for invalid JSON.
+nlohmann::json parse_json_text(const std::string& text, const char* what);
+std::string read_text_file(const std::filesystem::path& path, const char* what);
+
+/// Reads a JSON file and parses it with `parse`, prefixing errors with "<what> '<file name>': ".
+/// @throws std::invalid_argument for an unreadable file or what `parse` throws.
+template <class T, class Parse>
+T load_json_file(const std::filesystem::path& path, const char* what, Parse parse) {
+  const std::string text = read_text_file(path, what);
+  try {
+    return parse(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(what) + " '" + path.filename().string() + "': " + e.what());
+  }
+}
+
+/// {"version", "output"}: the header of every JSON output.
+nlohmann::json output_header(const char* output);
+
+}  // namespace orthocast::optimize

@@ -1,0 +1,201 @@
+#include "optimize/load_case/analysis_spec.hpp"
+
+#include "optimize/config/json_schema.hpp"
+
+#include <functional>
+#include <stdexcept>
+
+namespace orthocast::optimize {
+namespace {
+
+using nlohmann::json;
+using Spec = fem::AnalysisSpec;
+
+fem::Selector parse_selector(const json& j, const std::string& path) {
+  const JsonReader r(j, path);
+  fem::Selector s;
+  s.label = path;
+  r.number("tolerance_mm", s.tolerance_mm, 0.0, 1e3);
+  if (r.has("plane")) {
+    r.allow_only({"plane", "tolerance_mm"});
+    const JsonReader p = r.child("plane");
+    p.allow_only({"point", "normal"});
+    s.kind = fem::Selector::Kind::plane;
+    p.vec3("point", s.point);
+    p.vec3("normal", s.direction, true);
+  } else if (r.has("cylinder")) {
+    r.allow_only({"cylinder", "tolerance_mm"});
+    const JsonReader c = r.child("cylinder");
+    c.allow_only({"point", "axis", "radius_mm"});
+    s.kind = fem::Selector::Kind::cylinder;
+    c.vec3("point", s.point);
+    c.vec3("axis", s.direction, true);
+    c.number("radius_mm", s.radius_mm, 0.0, 1e5, true);
+  } else if (r.has("sphere")) {
+    r.allow_only({"sphere"});
+    const JsonReader c = r.child("sphere");
+    c.allow_only({"center", "radius_mm"});
+    s.kind = fem::Selector::Kind::sphere;
+    c.vec3("center", s.point);
+    c.number("radius_mm", s.radius_mm, 0.0, 1e5, true);
+  } else if (r.has("box")) {
+    r.allow_only({"box"});
+    const JsonReader b = r.child("box");
+    b.allow_only({"min", "max"});
+    s.kind = fem::Selector::Kind::box;
+    b.vec3("min", s.box_min);
+    b.vec3("max", s.box_max);
+  } else if (r.has("triangles")) {
+    r.allow_only({"triangles"});
+    s.kind = fem::Selector::Kind::triangles;
+    for (const auto& t : r.at("triangles")) {
+      if (!t.is_number_integer()) throw std::invalid_argument("'" + path + ".triangles' must hold triangle indices");
+      s.triangles.push_back(t.get<int>());
+    }
+  } else if (r.has("any")) {
+    r.allow_only({"any"});
+    s.kind = fem::Selector::Kind::any;
+    const auto& list = r.at("any");
+    if (!list.is_array()) throw std::invalid_argument("'" + path + ".any' must be an array of selectors");
+    for (std::size_t i = 0; i < list.size(); ++i)
+      s.any.push_back(parse_selector(list[i], path + ".any[" + std::to_string(i) + "]"));
+  } else {
+    throw std::invalid_argument("'" + path + "' must be one of {\"plane\"}, {\"cylinder\"}, {\"sphere\"}, {\"box\"}, "
+                                "{\"triangles\"}, {\"any\"}");
+  }
+  return s;
+}
+
+json selector_json(const fem::Selector& s) {
+  using K = fem::Selector::Kind;
+  switch (s.kind) {
+    case K::plane:
+      return {{"plane", {{"point", to_json(s.point)}, {"normal", to_json(s.direction)}}}, {"tolerance_mm", s.tolerance_mm}};
+    case K::cylinder:
+      return {{"cylinder", {{"point", to_json(s.point)}, {"axis", to_json(s.direction)}, {"radius_mm", s.radius_mm}}},
+              {"tolerance_mm", s.tolerance_mm}};
+    case K::sphere: return {{"sphere", {{"center", to_json(s.point)}, {"radius_mm", s.radius_mm}}}};
+    case K::box: return {{"box", {{"min", to_json(s.box_min)}, {"max", to_json(s.box_max)}}}};
+    case K::triangles: return {{"triangles", s.triangles}};
+    case K::any: {
+      json list = json::array();
+      for (const auto& sub : s.any) list.push_back(selector_json(sub));
+      return {{"any", list}};
+    }
+  }
+  return nullptr;
+}
+
+// A list under `key`: each item read by `item(json, path)` and written by `write(item)`.
+template <class T>
+Field<Spec> list(const char* key, std::vector<T> Spec::*member, const char* shape,
+                 std::function<T(const json&, const std::string&)> item, std::function<json(const T&)> write) {
+  return custom<Spec>(
+      key,
+      [=](const JsonReader& r, Spec& spec) {
+        if (!r.has(key)) return;
+        const json& items = r.at(key);
+        if (!items.is_array()) throw std::invalid_argument("'" + r.key_path(key) + "' must be an array of " + shape);
+        for (std::size_t i = 0; i < items.size(); ++i)
+          (spec.*member).push_back(item(items[i], r.key_path(key) + "[" + std::to_string(i) + "]"));
+      },
+      [=](const Spec& spec, json& j) {
+        j[key] = json::array();
+        for (const T& t : spec.*member) j[key].push_back(write(t));
+      });
+}
+
+fem::LocalSize parse_local_size(const json& j, const std::string& path) {
+  const JsonReader l(j, path);
+  l.allow_only({"faces", "max_edge_mm"});
+  if (!l.has("faces") || !l.has("max_edge_mm")) throw std::invalid_argument("'" + path + "' needs \"faces\" and \"max_edge_mm\"");
+  fem::LocalSize local;
+  l.number("max_edge_mm", local.max_edge_mm, 0.01, 100.0);
+  local.faces = parse_selector(l.at("faces"), path + ".faces");
+  return local;
+}
+
+fem::PressureLoad parse_pressure(const json& j, const std::string& path) {
+  const JsonReader r(j, path);
+  r.allow_only({"mpa", "faces"});
+  if (!r.has("mpa") || !r.has("faces")) throw std::invalid_argument("'" + path + "' needs \"mpa\" and \"faces\"");
+  fem::PressureLoad load;
+  r.number("mpa", load.mpa, -1e4, 1e4);
+  load.faces = parse_selector(r.at("faces"), path + ".faces");
+  return load;
+}
+
+fem::Vec3 parse_point(const json& j, const std::string& path) {
+  const json holder = {{"p", j}};
+  fem::Vec3 p;
+  JsonReader(holder, path).vec3("p", p);
+  return p;
+}
+
+const auto itself = [](auto& spec) -> auto& { return spec; };
+
+Schema<Spec> mesh_schema() {
+  return {{integer<Spec>("refine", [](auto& s) -> auto& { return s.mesh.refine_levels; }, 0, 3),
+           number<Spec>("max_edge_mm", [](auto& s) -> auto& { return s.mesh.max_edge_mm; }, 0.01, 100.0),
+           number<Spec>("radius_edge", [](auto& s) -> auto& { return s.mesh.radius_edge; }, 1.05, 10.0),
+           choice<Spec, bool>("surface", [](auto& s) -> auto& { return s.mesh.keep_surface; },
+                              {{"keep", true}, {"refine", false}}, refine_surface_explanation()),
+           list<fem::LocalSize>("local", &Spec::local_size, "{\"faces\": SELECTOR, \"max_edge_mm\": h}", parse_local_size,
+                                [](const fem::LocalSize& l) {
+                                  return json{{"faces", selector_json(l.faces)}, {"max_edge_mm", l.max_edge_mm}};
+                                }),
+           choice<Spec, int>("element", &Spec::element_nodes, {{"quadratic", 10}, {"linear", 4}},
+                             "\"quadratic\" (10-node tets) or \"linear\" (4-node)")},
+          [](const Spec& s, const JsonReader&) {
+            if (!s.local_size.empty() && s.mesh.keep_surface)
+              throw std::invalid_argument("'mesh.local' needs \"surface\": \"refine\" (with \"keep\" the surface triangles "
+                                          "cannot get finer)");
+          }};
+}
+
+Schema<Spec> stress_schema() {
+  return {{number<Spec>("average_radius_mm", &Spec::stress_average_radius_mm, 0.01, 100.0),
+           choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis, safety_basis_names(),
+                                          safety_basis_explanation())}};
+}
+
+const Schema<Spec>& analysis_spec_schema() {
+  static const Schema<Spec> schema = {
+      {custom<Spec>(
+           "units",
+           [](const JsonReader& r, Spec&) {
+             std::string units = "mm";
+             r.string("units", units);
+             if (units != "mm") throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
+           },
+           [](const Spec&, json& j) { j["units"] = "mm"; }),
+       section<Spec>("material", &Spec::material, material_schema()),
+       section<Spec>("mesh", itself, mesh_schema()),
+       section<Spec>("stress", itself, stress_schema()),
+       list<fem::Selector>("fixed", &Spec::fixed, "selectors", parse_selector, selector_json),
+       list<fem::Selector>("roller", &Spec::roller, "selectors", parse_selector, selector_json),
+       list<fem::PressureLoad>("pressure", &Spec::pressure, "{\"mpa\": p, \"faces\": SELECTOR}", parse_pressure,
+                               [](const fem::PressureLoad& p) { return json{{"mpa", p.mpa}, {"faces", selector_json(p.faces)}}; }),
+       list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point, [](const fem::Vec3& p) { return to_json(p); })},
+      [](const Spec& spec, const JsonReader&) {
+        if (spec.fixed.empty() && spec.roller.empty())
+          throw std::invalid_argument("the load case needs at least one \"fixed\" (or \"roller\") selector");
+      }};
+  return schema;
+}
+
+}  // namespace
+
+fem::AnalysisSpec parse_analysis_spec(const std::string& json_text) {
+  fem::AnalysisSpec spec;
+  read_section(JsonReader(parse_json_text(json_text, "load case"), ""), analysis_spec_schema(), spec);
+  return spec;
+}
+
+fem::AnalysisSpec load_analysis_spec(const std::filesystem::path& path) {
+  return load_json_file<fem::AnalysisSpec>(path, "load case", parse_analysis_spec);
+}
+
+std::string analysis_spec_json(const fem::AnalysisSpec& spec) { return write_section(analysis_spec_schema(), spec).dump(2); }
+
+}  // namespace orthocast::optimize

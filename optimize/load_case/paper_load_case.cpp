@@ -1,0 +1,80 @@
+#include "optimize/load_case/paper_load_case.hpp"
+
+#include <algorithm>
+
+namespace orthocast::optimize {
+
+PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<geometry::Hole>& holes,
+                              const geometry::Centerline& cl, const DesignConfig& config) {
+  PaperLoadCase lc;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f)
+    if (fea.face_kind[f] == geometry::SolidFace::wall && fea.loop_is_rim[fea.wall_loop[f]])
+      lc.fixed_triangles.push_back(static_cast<int>(f));
+  std::vector<int> order(holes.size());
+  for (std::size_t i = 0; i < holes.size(); ++i) order[i] = static_cast<int>(i);
+  if (config.load.holes > 0) {
+    const geometry::Vec3 centre = config.load.center ? geometry::Vec3(*config.load.center * config.unit_scale_to_mm())
+                                                     : cl.points[cl.points.size() / 2];
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return (holes[a].centre - centre).norm() < (holes[b].centre - centre).norm();
+    });
+    order.resize(std::min<std::size_t>(order.size(), config.load.holes));
+  }
+  lc.loaded_holes = order;
+  const double reach = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm;
+  const double depth = config.solid.thickness_mm + 1.0;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    if (fea.face_kind[f] != geometry::SolidFace::outer) continue;
+    const auto& t = fea.mesh.triangles[f];
+    const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    for (int h : order) {
+      const geometry::Vec3 d = c - holes[h].centre;
+      const double along = d.dot(holes[h].normal);
+      if (along < -0.5 || along > depth) continue;
+      if ((d - along * holes[h].normal).norm() <= reach) {
+        lc.pressure_triangles.push_back(static_cast<int>(f));
+        lc.loaded_area_mm2 += geometry::triangle_area(fea.mesh, t);
+        break;
+      }
+    }
+  }
+  lc.total_force_n = config.load.pressure_mpa * lc.loaded_area_mm2;
+  return lc;
+}
+
+fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoadCase& load,
+                                      const std::vector<geometry::Hole>& holes) {
+  fem::AnalysisSpec spec;
+  spec.material = config.material;
+  spec.mesh.max_edge_mm = config.fea.max_edge_mm;
+  spec.mesh.keep_surface = !config.fea.refine_surface;
+  spec.safety_factor_basis = config.fea.safety_factor_basis;
+  spec.stress_average_radius_mm = config.fea.stress_average_radius_mm;
+  fem::Selector fixed;
+  fixed.kind = fem::Selector::Kind::triangles;
+  fixed.triangles = load.fixed_triangles;
+  fixed.label = "fixed rims";
+  spec.fixed = {fixed};
+  fem::Selector loaded;
+  loaded.kind = fem::Selector::Kind::triangles;
+  loaded.triangles = load.pressure_triangles;
+  loaded.label = "hole rings";
+  spec.pressure = {{config.load.pressure_mpa, loaded}};
+  if (config.fea.hole_edge_mm > 0) {
+    // A ball around each loaded hole reaching past its ring: the peak stress sits at the hole's edge.
+    fem::Selector near_holes;
+    near_holes.kind = fem::Selector::Kind::any;
+    near_holes.label = "loaded hole edges";
+    for (int h : load.loaded_holes) {
+      fem::Selector ball;
+      ball.kind = fem::Selector::Kind::sphere;
+      ball.point = holes[h].centre;
+      ball.radius_mm = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm + 1.0;
+      near_holes.any.push_back(ball);
+    }
+    if (!near_holes.any.empty()) spec.local_size = {{near_holes, config.fea.hole_edge_mm}};
+  }
+  return spec;
+}
+
+}  // namespace orthocast::optimize

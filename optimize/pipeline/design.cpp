@@ -1,0 +1,147 @@
+#include "optimize/pipeline/design.hpp"
+
+#include "geometry/flare.hpp"
+#include "geometry/remesh.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <stdexcept>
+
+namespace orthocast::optimize {
+namespace {
+
+// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model, reference solid]
+int stage_count(const DesignConfig& c) { return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 10 : 7; }
+
+class StageClock {
+ public:
+  StageClock(DesignResult& result, const DesignObserver& observer, int count)
+      : result_(result), observer_(observer), count_(count) {}
+  template <class F>
+  auto run(const char* name, F&& body) {
+    if (observer_.on_stage) observer_.on_stage(name, ++index_, count_);
+    const auto start = std::chrono::steady_clock::now();
+    auto value = body();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result_.timings.push_back({name, s});
+    result_.total_seconds += s;
+    return value;
+  }
+  void skip_to(int index) { index_ = index; }
+
+ private:
+  DesignResult& result_;
+  const DesignObserver& observer_;
+  int count_;
+  int index_ = 0;
+};
+
+geometry::Plane scaled(const geometry::Plane& p, double scale) { return {p.point * scale, p.normal}; }
+
+void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& config, const DesignObserver& observer,
+                         DesignResult& r, StageClock& clock) {
+  const double scale = config.unit_scale_to_mm();
+  r.raw_clip = clock.run("raw clip", [&] {
+    return geometry::clip_tube(scan, scaled(config.clip[0], scale), scaled(config.clip[1], scale));
+  });
+  r.centerline = clock.run("centerline", [&] {
+    return geometry::compute_centerline(r.raw_clip.mesh, config.centerline, observer.on_progress);
+  });
+  r.fine_clip = clock.run("fine clip", [&] {
+    return geometry::fine_clip(scan, r.raw_clip, r.centerline, config.fine_clip);
+  });
+  r.flared = clock.run("flare", [&] {
+    return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends, config.flare);
+  });
+  r.remeshed = clock.run("remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
+}
+
+// The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
+void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
+  const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
+  if (config.marker && (config.ventilation.enabled || config.gap.enabled)) {
+    r.pattern = clock.run("surface pattern", [&] {
+      geometry::PatternParams p;
+      p.marker = *config.marker * config.unit_scale_to_mm();
+      p.margin_mm = config.margin_mm;
+      p.ventilation = config.ventilation;
+      p.gap = config.gap;
+      geometry::SurfacePattern pattern =
+          geometry::make_surface_pattern(r.remeshed, r.fine_clip.centerline, {rims[0], rims[1]}, p);
+      // The booleans leave small triangles where the cut passes close to vertices; a short remesh evens
+      // them out (hole and gap edges stay on their cut curves), so the offset does not fold there.
+      geometry::RemeshParams clean = config.remesh;
+      clean.iterations = 2;
+      pattern.with_holes = geometry::remesh_isotropic(pattern.with_holes, clean);
+      pattern.with_holes_and_gap = geometry::remesh_isotropic(pattern.with_holes_and_gap, clean);
+      return pattern;
+    });
+  }
+  r.solid = clock.run("solid", [&] {
+    return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims);
+  });
+  r.fea_model = r.pattern ? clock.run("fea model", [&] { return geometry::build_solid(r.pattern->with_holes, config.solid, rims); })
+                          : r.solid;
+  r.mass_g = r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
+  if (r.pattern) {
+    // The same cast without holes or gap: the reference for the volume the pattern removes.
+    r.unpatterned_volume_mm3 =
+        clock.run("reference solid", [&] { return geometry::solid_volume(r.remeshed, config.solid, rims); });
+    r.load = paper_load_case(r.fea_model, r.pattern->holes, r.fine_clip.centerline, config);
+  } else {
+    r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
+  }
+  r.solid_mass_g = r.unpatterned_volume_mm3 * config.material.density_g_cm3 / 1000.0;
+}
+
+}  // namespace
+
+void require_valid_solid(const DesignResult& r) {
+  for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {
+    const geometry::SolidReport& s = solid->report;
+    if (!s.closed || !s.manifold)
+      throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
+    if (s.self_intersections > 0)
+      throw std::runtime_error(fmt::format("the cast solid self-intersects ({} triangle pairs): the offset folds in a "
+                                           "concave region; try a smaller solid.step_mm, more solid.smoothing_iterations "
+                                           "or a larger remesh.target_edge_mm",
+                                           s.self_intersections));
+  }
+}
+
+DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+  DesignResult r;
+  r.input = scan.stats;
+  StageClock clock(r, observer, stage_count(config));
+  clock.skip_to(1);
+  design_after_import(scan.mesh, config, observer, r, clock);
+  return r;
+}
+
+DesignResult complete_design(DesignResult r, const DesignConfig& config, const DesignObserver& observer) {
+  StageClock clock(r, observer, stage_count(config));
+  clock.skip_to(6);
+  design_pattern_and_solids(config, r, clock);
+  return r;
+}
+
+DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+  return complete_design(prepare_design(scan, config, observer), config, observer);
+}
+
+DesignResult run_design(const std::filesystem::path& scan_path, const DesignConfig& config,
+                        const DesignOptions& options, const DesignObserver& observer) {
+  DesignResult r;
+  StageClock clock(r, observer, stage_count(config));
+  geometry::ImportParams import;
+  import.unit_scale_to_mm = config.unit_scale_to_mm();
+  import.keep_largest_component = options.keep_largest_component;
+  const geometry::ImportedScan scan = clock.run("import", [&] { return geometry::import_scan(scan_path, import); });
+  r.input = scan.stats;
+  design_after_import(scan.mesh, config, observer, r, clock);
+  design_pattern_and_solids(config, r, clock);
+  return r;
+}
+
+}  // namespace orthocast::optimize

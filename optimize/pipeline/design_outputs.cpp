@@ -1,0 +1,186 @@
+#include "optimize/pipeline/design_outputs.hpp"
+
+#include "geometry/mesh_io.hpp"
+#include "optimize/config/json_schema.hpp"
+#include "optimize/load_case/analysis_spec.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace orthocast::optimize {
+namespace {
+
+using nlohmann::json;
+
+json solid_report_json(const geometry::SolidReport& s) {
+  return {{"closed", s.closed},         {"manifold", s.manifold},
+          {"outward_oriented", s.outward}, {"self_intersections", s.self_intersections},
+          {"components", s.components}, {"genus", s.genus},
+          {"vertices", s.vertices},     {"triangles", s.triangles},
+          {"volume_mm3", s.volume_mm3}, {"surface_area_mm2", s.surface_area_mm2}};
+}
+
+json input_json(const std::filesystem::path& scan, const geometry::ImportStats& in) {
+  return {{"file", scan.string()},
+          {"format", in.format},
+          {"file_polygons", in.file_polygons},
+          {"triangles", in.triangles},
+          {"vertices", in.vertices},
+          {"components_found", in.components_found},
+          {"triangles_dropped_degenerate", in.triangles_dropped_degenerate},
+          {"triangles_dropped_components", in.triangles_dropped_components},
+          {"orientation_repaired", in.orientation_repaired},
+          {"orientation_flipped_outward", in.orientation_flipped_outward},
+          {"boundary_loops", in.boundary_loops},
+          {"mean_edge_mm", in.mean_edge_mm},
+          {"bbox_min_mm", to_json(in.bbox.min)},
+          {"bbox_max_mm", to_json(in.bbox.max)}};
+}
+
+json centerline_json(const DesignConfig& config, const DesignResult& r) {
+  const geometry::Centerline& cl = r.fine_clip.centerline;
+  json points = json::array();
+  for (std::size_t i = 0; i < cl.points.size(); ++i)
+    points.push_back({cl.points[i].x(), cl.points[i].y(), cl.points[i].z(), cl.radius_mm[i]});
+  return {{"length_mm", cl.length_mm},
+          {"raw_length_mm", r.centerline.length_mm},
+          {"trimmed_mm", {r.fine_clip.trimmed_mm[0], r.fine_clip.trimmed_mm[1]}},
+          {"spacing_mm", config.centerline.spacing_mm},
+          {"voronoi_vertices", cl.voronoi_vertices},
+          {"points_format", "[x, y, z, radius] mm"},
+          {"points", points}};
+}
+
+json solid_json(const DesignConfig& config, const DesignResult& r) {
+  json solid = solid_report_json(r.solid.report);
+  solid["thickness_mm"] = config.solid.thickness_mm;
+  solid["offset_steps"] = r.solid.steps;
+  solid["measured_thickness_mm"] = {{"min", r.solid.thickness_min_mm},
+                                    {"mean", r.solid.thickness_mean_mm},
+                                    {"max", r.solid.thickness_max_mm},
+                                    {"note", "distance from each outer-shell vertex to the inner shell"}};
+  solid["mass_g"] = r.mass_g;
+  solid["mass_without_pattern_g"] = r.solid_mass_g;
+  solid["material"] = config.material.name;
+  return solid;
+}
+
+// The holes against their nominal size: removed volume vs count x πd²/4 x t.
+json holes_json(const DesignConfig& config, const DesignResult& r) {
+  const geometry::SurfacePattern& p = *r.pattern;
+  const double d = config.ventilation.hole_diameter_mm;
+  json centres = json::array();
+  for (const auto& h : p.holes) centres.push_back(to_json(h.centre));
+  const double hole_area = static_cast<double>(p.holes.size()) * M_PI * d * d / 4.0;
+  return {{"count", p.holes.size()},
+          {"dropped", p.holes_dropped},
+          {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
+          {"diameter_mm", d},
+          {"rows", p.layout.rows.size()},
+          {"holes_per_row", config.ventilation.holes_per_row},
+          {"beta_deg", p.layout.beta_deg},
+          {"effective_length_mm", p.layout.effective_length_mm},
+          {"open_area_fraction", hole_area / geometry::surface_area(r.remeshed)},
+          {"removed_volume_mm3", r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3},
+          {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
+          {"centers", centres}};
+}
+
+json load_json(const DesignConfig& config, const PaperLoadCase& load) {
+  return {{"file", "loads.json"},
+          {"pressure_mpa", config.load.pressure_mpa},
+          {"ring_mm", config.load.ring_mm},
+          {"holes_loaded", load.loaded_holes.size()},
+          {"loaded_area_mm2", load.loaded_area_mm2},
+          {"total_force_n", load.total_force_n},
+          {"fixed_triangles", load.fixed_triangles.size()}};
+}
+
+void write_stage_meshes(const std::filesystem::path& outdir, const DesignResult& r) {
+  geometry::write_stl(outdir / "raw_clip.stl", r.raw_clip.mesh);
+  geometry::write_stl(outdir / "fine_clip.stl", r.fine_clip.tube.mesh);
+  geometry::write_stl(outdir / "flared.stl", r.flared);
+  geometry::write_stl(outdir / "remeshed.stl", r.remeshed);
+  geometry::write_polyline_vtk(outdir / "centerline.vtk", r.fine_clip.centerline.points, "radius_mm",
+                               r.fine_clip.centerline.radius_mm);
+  if (!r.pattern) return;
+  std::vector<std::vector<geometry::Vec3>> loops;
+  std::vector<geometry::Vec3> alphas, centres;
+  for (const auto& row : r.pattern->layout.rows) {
+    loops.push_back(row.loop);
+    if (!loops.back().empty()) loops.back().push_back(row.loop.front());
+    alphas.push_back(row.alpha);
+  }
+  for (const auto& h : r.pattern->holes) centres.push_back(h.centre);
+  geometry::write_polylines_vtk(outdir / "slice_loops.vtk", loops);
+  geometry::write_points_vtk(outdir / "alpha_points.vtk", alphas);
+  geometry::write_points_vtk(outdir / "hole_centres.vtk", centres);
+  geometry::write_polylines_vtk(outdir / "gap_path.vtk", {r.pattern->gap.path});
+  geometry::write_stl(outdir / "patterned_surface.stl", r.pattern->with_holes_and_gap);
+}
+
+}  // namespace
+
+std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& r) {
+  json j;
+  j["orthocast"] = output_header("design");
+  j["units"] = {{"length", "mm"}, {"area", "mm2"}, {"volume", "mm3"}, {"mass", "g"}, {"time", "s"},
+                {"density", "g/cm3"}, {"stress", "MPa"}};
+  j["config"] = design_config_to_json(config);
+  j["input"] = input_json(scan, r.input);
+  j["raw_clip"] = {{"triangles", r.raw_clip.mesh.triangles.size()},
+                   {"components_found", r.raw_clip.components_found},
+                   {"boundary_loops", r.raw_clip.boundary_loops}};
+  j["centerline"] = centerline_json(config, r);
+  j["ends"] = json::array({to_json(r.fine_clip.ends.first), to_json(r.fine_clip.ends.second)});
+  j["fine_clip"] = {{"triangles", r.fine_clip.tube.mesh.triangles.size()},
+                    {"components_found", r.fine_clip.tube.components_found},
+                    {"boundary_loops", r.fine_clip.tube.boundary_loops}};
+  j["remesh"] = {{"triangles", r.remeshed.triangles.size()}, {"mean_edge_mm", geometry::mean_edge_length(r.remeshed)}};
+  j["solid"] = solid_json(config, r);
+  j["fea_model"] = solid_report_json(r.fea_model.report);
+  if (r.pattern) {
+    j["holes"] = holes_json(config, r);
+    if (config.gap.enabled) {
+      json path = json::array();
+      for (const auto& q : r.pattern->gap.path) path.push_back(to_json(q));
+      j["gap"] = {{"width_mm", config.gap.width_mm}, {"length_mm", r.pattern->gap.length_mm}, {"path", path}};
+    }
+    j["load"] = load_json(config, r.load);
+  } else {
+    j["holes"] = {{"count", 0}, {"note", "no \"marker\" in the config: no ventilation holes or gap"}};
+  }
+  json timings;
+  for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
+  timings["total"] = r.total_seconds;
+  j["timings_s"] = timings;
+  return j.dump(2);
+}
+
+fem::AnalysisSpec design_analysis_spec(const DesignConfig& config, const DesignResult& r) {
+  static const std::vector<geometry::Hole> none;
+  return paper_analysis_spec(config, r.load, r.pattern ? r.pattern->holes : none);
+}
+
+std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) {
+  return analysis_spec_json(design_analysis_spec(config, r));
+}
+
+void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
+                          const DesignConfig& config, const DesignResult& r, bool keep_stages) {
+  require_valid_solid(r);
+  std::error_code ec;
+  std::filesystem::create_directories(outdir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder '" + outdir.string() + "': " + ec.message());
+  if (keep_stages) write_stage_meshes(outdir, r);
+  geometry::write_stl(outdir / "cast.stl", r.solid.mesh);
+  geometry::write_stl(outdir / "fea_model.stl", r.fea_model.mesh);
+  if (r.pattern) {
+    const std::string loads = paper_loads_json(config, r);
+    geometry::write_file_atomic(outdir / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
+  }
+  const std::string report = design_report_json(scan, config, r);
+  geometry::write_file_atomic(outdir / "design.json", [&](std::ostream& out) { out << report << '\n'; });
+}
+
+}  // namespace orthocast::optimize

@@ -1,0 +1,28 @@
+// What `orthocast design` writes: cast.stl, fea_model.stl, loads.json, design.json and, on request,
+// every stage's mesh.
+#pragma once
+
+#include "optimize/pipeline/design.hpp"
+
+#include <filesystem>
+#include <string>
+
+namespace orthocast::optimize {
+
+/// design.json's content: the config as applied, input statistics, every stage's facts, the solids'
+/// checks, holes, gap, load case and timings.
+std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& result);
+
+/// loads.json's content: the paper's load case on fea_model.stl in `orthocast analyze` format.
+std::string paper_loads_json(const DesignConfig& config, const DesignResult& result);
+
+/// The paper's load case of a design as `orthocast analyze` takes it (paper_analysis_spec on its holes).
+fem::AnalysisSpec design_analysis_spec(const DesignConfig& config, const DesignResult& result);
+
+/// Writes cast.stl, fea_model.stl, loads.json and design.json (and with keep_stages every stage mesh,
+/// centerline.vtk and the pattern's points and loops) into `outdir`, creating it; each file is written
+/// atomically. Calls require_valid_solid first, so an invalid design writes nothing.
+void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
+                          const DesignConfig& config, const DesignResult& result, bool keep_stages);
+
+}  // namespace orthocast::optimize

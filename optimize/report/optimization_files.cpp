@@ -1,0 +1,121 @@
+#include "optimize/report/report.hpp"
+
+#include "optimize/config/json_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <sstream>
+
+namespace orthocast::optimize {
+namespace {
+
+std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
+
+nlohmann::json variables_json(const DesignPoint& p) {
+  nlohmann::json j;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const DesignVariable& v = design_variables()[i];
+    j[v.name] = v.integer ? nlohmann::json(std::lround(p[i])) : nlohmann::json(p[i]);
+  }
+  return j;
+}
+
+nlohmann::json evaluation_json(const DesignEvaluation& e) {
+  nlohmann::json j = {{"mass_g", e.mass_g},
+                      {"min_safety_factor", e.min_safety_factor},
+                      {"max_displacement_mm", e.max_displacement_mm},
+                      {"max_von_mises_mpa", e.max_von_mises_mpa},
+                      {"max_von_mises_averaged_mpa", e.max_von_mises_averaged_mpa},
+                      {"feasible", e.feasible},
+                      {"valid_geometry", e.valid_geometry},
+                      {"binding_constraint", e.binding},
+                      {"dofs", e.dofs},
+                      {"seconds", e.seconds}};
+  if (!e.valid_geometry) j["invalid_reason"] = e.invalid_reason;
+  return j;
+}
+
+}  // namespace
+
+std::string optimum_json(const DesignConfig& config, const OptimizationResult& r) {
+  auto design = [](const DesignEvaluation& coarse, const DesignEvaluation& full) {
+    return nlohmann::json{
+        {"variables", variables_json(full.variables)}, {"coarse", evaluation_json(coarse)}, {"full", evaluation_json(full)}};
+  };
+  nlohmann::json j;
+  j["orthocast"] = output_header("optimize");
+  j["units"] = {{"length", "mm"}, {"mass", "g"}, {"stress", "MPa"}, {"time", "s"}};
+  j["start"] = design(r.start_coarse, r.start_full);
+  j["optimum"] = design(r.optimum_coarse, r.optimum_full);
+  j["optimum"]["is_feasible_optimum"] = r.found_feasible;
+  if (!r.found_feasible)
+    j["optimum"]["note"] = "no design in the ranges met the constraints at the full mesh: this is the closest design, "
+                           "not an optimum; binding constraint: " + r.optimum_full.binding;
+  j["evaluations"] = r.evaluations;
+  j["wall_s"] = r.wall_s;
+  j["algorithm"] = r.algorithm;
+  j["stop_reason"] = r.stop_reason;
+  j["constraints"] = {{"min_safety_factor", config.optimize.min_safety_factor},
+                      {"max_displacement_mm", config.optimize.max_displacement_mm}};
+  j["config"] = design_config_to_json(config);
+  return j.dump(2);
+}
+
+std::string history_csv(const OptimizationResult& r) {
+  std::ostringstream s;
+  s << "evaluation";
+  for (const DesignVariable& v : design_variables()) s << ',' << v.name;
+  s << ",mass_g,min_safety_factor,max_displacement_mm,max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,"
+       "valid_geometry,seconds\n";
+  s.precision(8);
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    const DesignEvaluation& e = r.history[i];
+    s << i + 1;
+    for (double v : e.variables) s << ',' << v;
+    s << ',' << e.mass_g << ',' << e.min_safety_factor << ',' << e.max_displacement_mm << ',' << e.max_von_mises_mpa << ','
+      << e.max_von_mises_averaged_mpa << ',' << (e.feasible ? 1 : 0) << ',' << (e.valid_geometry ? 1 : 0) << ','
+      << e.seconds << '\n';
+  }
+  return s.str();
+}
+
+std::string history_svg(const OptimizationResult& r, double min_sf) {
+  const double W = 760, H = 300, L = 60, R = 60, T = 30, B = 40;
+  double mmax = 1, smax = min_sf * 1.5;
+  for (const auto& e : r.history)
+    if (e.valid_geometry) mmax = std::max(mmax, e.mass_g), smax = std::max(smax, e.min_safety_factor);
+  const std::size_t n = std::max<std::size_t>(2, r.history.size());
+  auto x = [&](std::size_t i) { return L + (W - L - R) * i / double(n - 1); };
+  auto ym = [&](double m) { return H - B - (H - T - B) * m / (mmax * 1.1); };
+  auto ys = [&](double s) { return H - B - (H - T - B) * s / (smax * 1.1); };
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<line x1=\"" << L << "\" y1=\"" << H - B << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"black\"/>\n"
+    << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"#1f77b4\"/>\n"
+    << "<line x1=\"" << W - R << "\" y1=\"" << T << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"#d62728\"/>\n"
+    << "<text x=\"" << W / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">evaluation</text>\n"
+    << "<text x=\"12\" y=\"" << T - 10 << "\" fill=\"#1f77b4\">mass (g), 0-" << fixed(mmax * 1.1, 0) << "</text>\n"
+    << "<text x=\"" << W - 12 << "\" y=\"" << T - 10 << "\" fill=\"#d62728\" text-anchor=\"end\">safety factor, 0-" << fixed(smax * 1.1, 1)
+    << "</text>\n"
+    << "<line x1=\"" << L << "\" y1=\"" << ys(min_sf) << "\" x2=\"" << W - R << "\" y2=\"" << ys(min_sf)
+    << "\" stroke=\"#d62728\" stroke-dasharray=\"4 4\"/>\n"
+    << "<text x=\"" << W - R - 4 << "\" y=\"" << ys(min_sf) - 4 << "\" fill=\"#d62728\" text-anchor=\"end\">required SF " << fixed(min_sf, 2)
+    << "</text>\n";
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    const auto& e = r.history[i];
+    s << "<text x=\"" << x(i) << "\" y=\"" << H - B + 14 << "\" text-anchor=\"middle\" font-size=\"10\">" << i + 1 << "</text>\n";
+    if (!e.valid_geometry) {
+      s << "<text x=\"" << x(i) << "\" y=\"" << H - B - 4 << "\" text-anchor=\"middle\" fill=\"gray\">x</text>\n";
+      continue;
+    }
+    s << "<circle cx=\"" << x(i) << "\" cy=\"" << ym(e.mass_g) << "\" r=\"4\" fill=\"" << (e.feasible ? "#1f77b4" : "none")
+      << "\" stroke=\"#1f77b4\"/>\n"
+      << "<rect x=\"" << x(i) - 3 << "\" y=\"" << ys(e.min_safety_factor) - 3 << "\" width=\"6\" height=\"6\" fill=\"#d62728\"/>\n";
+  }
+  s << "<text x=\"" << L + 8 << "\" y=\"" << T + 12 << "\">filled circle: feasible, open: infeasible, x: invalid geometry</text>\n</svg>\n";
+  return s.str();
+}
+
+}  // namespace orthocast::optimize

@@ -1,0 +1,89 @@
+#include "optimize/report/stress_pictures.hpp"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+
+extern char** environ;
+
+namespace orthocast::optimize {
+namespace {
+
+// Runs a program found on PATH with these arguments (no shell), output discarded; true if it exited 0.
+bool run_quietly(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+std::string triple(const fem::Vec3& v) { return fmt::format("{:g},{:g},{:g}", v.x(), v.y(), v.z()); }
+
+// dir/fea.vtu coloured by von Mises from two sides (along +side and -side, `up` up).
+std::vector<std::string> render_stress(const std::filesystem::path& dir, const fem::Vec3& focus, const fem::Vec3& up,
+                                       const fem::Vec3& side, double distance) {
+  std::vector<std::string> made;
+  const std::pair<const char*, double> views[] = {{"stress_side_a.png", 1.0}, {"stress_side_b.png", -1.0}};
+  for (const auto& [name, sign] : views) {
+    const fem::Vec3 eye = focus + sign * distance * side;
+    const bool ok = run_quietly({"xvfb-run", "-a", "f3d", "--output=" + (dir / name).string(), "--resolution=900,560",
+                                 "--scalars=von_mises_mpa", "--bar", "--camera-position=" + triple(eye),
+                                 "--camera-focal-point=" + triple(focus), "--camera-view-up=" + triple(up),
+                                 (dir / "fea.vtu").string()});
+    if (!ok) break;  // not installed, or no display: the report says so
+    if (std::filesystem::exists(dir / name)) made.push_back(name);
+  }
+  return made;
+}
+
+}  // namespace
+
+std::vector<std::string> render_design_stress(const std::filesystem::path& dir, const DesignResult& design) {
+  const auto& cl = design.fine_clip.centerline;
+  const fem::Vec3 focus = cl.points[cl.points.size() / 2];
+  const fem::Vec3 axis = (cl.points.back() - cl.points.front()).normalized();
+  fem::Vec3 side = axis.unitOrthogonal();
+  if (design.pattern && !design.pattern->gap.path.empty()) {
+    fem::Vec3 r = design.pattern->gap.path[design.pattern->gap.path.size() / 2] - design.pattern->layout.marker_foot;
+    r -= r.dot(axis) * axis;
+    if (r.norm() > 0) side = r.normalized();
+  }
+  return render_stress(dir, focus, axis, side, 2.2 * (cl.points.back() - cl.points.front()).norm());
+}
+
+std::vector<std::string> render_solid_stress(const std::filesystem::path& dir, const fem::TetMesh& mesh,
+                                             const fem::Vec3& peak) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : mesh.nodes) c += x;
+  c /= static_cast<double>(mesh.nodes.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& x : mesh.nodes) cov += (x - c) * (x - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const double extent = 4.0 * std::sqrt(eig.eigenvalues()(2) / static_cast<double>(mesh.nodes.size()));
+  const fem::Vec3 up = eig.eigenvectors().col(2);
+  fem::Vec3 side = peak - c;
+  side -= side.dot(up) * up;
+  if (side.norm() < 1e-9) side = eig.eigenvectors().col(1);
+  return render_stress(dir, c, up, side.normalized(), 2.2 * std::max(extent, 1.0));
+}
+
+}  // namespace orthocast::optimize

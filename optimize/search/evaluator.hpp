@@ -1,0 +1,72 @@
+// One design of the search, evaluated: the pattern, the solids, TetGen and the FEM under the paper's load
+// case, at the search (coarse) or the check (full) mesh size; the pre-pattern stages once per mesh size,
+// and every evaluation cached by its rounded design point.
+#pragma once
+
+#include "fem/analysis.hpp"
+#include "geometry/scan_import.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/search/design_variables.hpp"
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace orthocast::optimize {
+
+/// What one analysis of a design says (a row of history.csv, a block of optimum.json).
+struct DesignEvaluation {
+  DesignPoint variables;           ///< one value per row of design_variables()
+  bool valid_geometry = false;     ///< the design pipeline produced valid solids with the ligaments kept
+  std::string invalid_reason;      ///< why not, one line
+  double mass_g = 0;
+  double min_safety_factor = 0;
+  double max_displacement_mm = 0;
+  double max_von_mises_mpa = 0;           ///< at the Gauss points
+  double max_von_mises_averaged_mpa = 0;  ///< averaged over the fea.stress_average_radius_mm ball
+  /// max(1 - SF / SF_min, u / u_max - 1): <= 0 when both limits hold (NLopt's inequality constraint).
+  double constraint = 0;
+  bool feasible = false;           ///< valid, SF >= min, displacement <= max
+  std::string binding;             ///< the constraint that fails (or is closest to failing)
+  double violation = 0;            ///< largest relative constraint violation (0 when feasible)
+  double seconds = 0;
+  std::size_t dofs = 0;
+};
+
+/// The objective and constraint value of a design whose geometry is invalid: worse than any real design
+/// (relative masses and constraints are O(1)), and finite, as COBYLA needs.
+constexpr double kInvalidDesignPenalty = 10.0;
+
+/// Evaluates designs of one scan; reuses the stages before the pattern (clip ... remesh) for every
+/// evaluation at the same mesh size, and caches evaluations by their rounded design points.
+class DesignEvaluator {
+ public:
+  DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config);
+
+  /// Coarse (search) or full (check) mesh. `keep_design` / `keep_fea` receive the design and analysis
+  /// when given (the evaluation is then computed even if cached).
+  DesignEvaluation evaluate(const DesignPoint& point, bool full_mesh, DesignResult* keep_design = nullptr,
+                            fem::AnalysisResult* keep_fea = nullptr);
+  /// The config with the point applied (mesh size as for the coarse or full evaluation).
+  DesignConfig config_for(const DesignPoint& point, bool full_mesh) const;
+  std::size_t cache_hits() const { return hits_; }
+  /// The cached evaluation of the point, if there is one.
+  const DesignEvaluation* cached(const DesignPoint& point, bool full_mesh) const;
+
+ private:
+  using CacheKey = std::pair<bool, std::vector<long>>;
+  static CacheKey cache_key(const DesignPoint& point, bool full_mesh);
+  // The constraints and the mass of a design that the pipeline built (throws for invalid geometry).
+  void analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e, DesignResult* keep_design,
+               fem::AnalysisResult* keep_fea);
+
+  const geometry::ImportedScan& scan_;
+  DesignConfig base_;
+  std::map<bool, DesignResult> prepared_;  // per mesh size
+  std::map<CacheKey, DesignEvaluation> cache_;
+  std::size_t hits_ = 0;
+};
+
+}  // namespace orthocast::optimize

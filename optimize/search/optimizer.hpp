@@ -1,0 +1,36 @@
+// `orthocast optimize`: the lightest cast that stays safe. NLopt (COBYLA, derivative-free, constrained)
+// tunes the design variables (design_variables(): hole diameter, holes per row, wall thickness) on the
+// search mesh; the start and the lightest search-feasible designs are re-analysed at the full mesh size
+// so that the coarse search cannot pass off an unsafe design.
+#pragma once
+
+#include "fem/analysis.hpp"
+#include "geometry/scan_import.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/search/evaluator.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace orthocast::optimize {
+
+struct OptimizationResult {
+  DesignEvaluation start_coarse, start_full, optimum_coarse, optimum_full;
+  bool found_feasible = false;            ///< a design feasible at the full mesh was found
+  std::vector<DesignEvaluation> history;  ///< every coarse evaluation in order (cache hits included once)
+  int evaluations = 0;
+  double wall_s = 0;
+  std::string algorithm = "NLopt LN_COBYLA";
+  std::string stop_reason;
+  DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design)
+  fem::AnalysisResult best_fea;
+};
+
+/// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA).
+/// @throws std::invalid_argument for bad settings (no marker, empty ranges) or an unusable start design.
+OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
+                                   const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace orthocast::optimize

@@ -1,0 +1,76 @@
+// The load-case file: every section read with defaults and ranges, unknown keys refused, and the echo
+// round-trips.
+#include "optimize/load_case/analysis_spec.hpp"
+
+#include <gtest/gtest.h>
+
+namespace orthocast::optimize {
+namespace {
+
+const char* kBlock = R"({
+  "material": {"E_mpa": 2000, "yield_mpa": 40},
+  "mesh": {"max_edge_mm": 0.8, "surface": "refine", "element": "linear", "refine": 1,
+           "local": [{"faces": {"sphere": {"center": [1, 2, 3], "radius_mm": 2}}, "max_edge_mm": 0.2}]},
+  "stress": {"average_radius_mm": 0.3, "safety_factor_basis": "ball_average"},
+  "fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}, "tolerance_mm": 0.05}],
+  "roller": [{"cylinder": {"point": [0, 0, 0], "axis": [0, 0, 1], "radius_mm": 5}}],
+  "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]}}],
+  "probes": [[1, 1, 1]]
+})";
+
+void expect_error(const std::string& json, const std::string& fragment) {
+  try {
+    parse_analysis_spec(json);
+    FAIL() << "accepted: " << json;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(AnalysisSpec, ReadsEverySection) {
+  const fem::AnalysisSpec s = parse_analysis_spec(kBlock);
+  EXPECT_DOUBLE_EQ(s.material.E_mpa, 2000);
+  EXPECT_DOUBLE_EQ(s.material.nu, 0.42);  // default kept
+  EXPECT_DOUBLE_EQ(s.mesh.max_edge_mm, 0.8);
+  EXPECT_FALSE(s.mesh.keep_surface);
+  EXPECT_EQ(s.element_nodes, 4);
+  EXPECT_EQ(s.mesh.refine_levels, 1);
+  ASSERT_EQ(s.local_size.size(), 1u);
+  EXPECT_EQ(s.local_size[0].faces.kind, fem::Selector::Kind::sphere);
+  EXPECT_EQ(s.safety_factor_basis, fem::SafetyBasis::ball_average);
+  EXPECT_DOUBLE_EQ(s.stress_average_radius_mm, 0.3);
+  ASSERT_EQ(s.fixed.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.fixed[0].tolerance_mm, 0.05);
+  EXPECT_EQ(s.fixed[0].label, "fixed[0]");
+  EXPECT_EQ(s.roller[0].kind, fem::Selector::Kind::cylinder);
+  ASSERT_EQ(s.pressure.size(), 1u);
+  EXPECT_EQ(s.pressure[0].faces.any.size(), 2u);
+  EXPECT_EQ(s.pressure[0].faces.any[1].triangles, (std::vector<int>{3, 4}));
+  ASSERT_EQ(s.probes.size(), 1u);
+}
+
+TEST(AnalysisSpec, EchoRoundTrips) {
+  const std::string echo = analysis_spec_json(parse_analysis_spec(kBlock));
+  EXPECT_EQ(analysis_spec_json(parse_analysis_spec(echo)), echo);
+  EXPECT_NE(echo.find("\"units\": \"mm\""), std::string::npos);
+}
+
+TEST(AnalysisSpec, BadInputIsNamed) {
+  const std::string fixed = R"("fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}}])";
+  expect_error("{}", "at least one \"fixed\"");
+  expect_error("{" + fixed + R"(, "units": "m"})", "must be \"mm\"");
+  expect_error("{" + fixed + R"(, "mesh": {"max_edgemm": 1}})", "unknown key 'mesh.max_edgemm'");
+  expect_error("{" + fixed + R"(, "mesh": {"surface": "split"}})", "'mesh.surface' must be \"keep\"");
+  expect_error("{" + fixed + R"(, "mesh": {"element": "cubic"}})", "'mesh.element' must be");
+  expect_error("{" + fixed + R"(, "mesh": {"local": [{"faces": {"triangles": [1]}, "max_edge_mm": 0.5}]}})",
+               "'mesh.local' needs \"surface\": \"refine\"");
+  expect_error("{" + fixed + R"(, "stress": {"safety_factor_basis": "peak"}})", "'stress.safety_factor_basis' must be");
+  expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1}]})", "'pressure[0]' needs \"mpa\" and \"faces\"");
+  expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1, "faces": {"cone": {}}}]})", "'pressure[0].faces' must be one of");
+  expect_error("{" + fixed + R"(, "probes": [[1, 2]]})", "'probes[0].p' must be an array of three numbers");
+  expect_error("{" + fixed + R"(, "material": {"nu": 0.6}})", "'material.nu' = 0.6 is out of range");
+  expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})", "'fixed[0].plane.normal' must not be the zero vector");
+}
+
+}  // namespace
+}  // namespace orthocast::optimize

@@ -1,0 +1,76 @@
+// The paper's load case on a design: fixed rims, pressure rings, and the FE mesh refined at the loaded holes.
+#include "optimize/load_case/paper_load_case.hpp"
+
+#include "optimize/optimize_fixtures.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+
+#include <gtest/gtest.h>
+
+namespace orthocast::optimize {
+namespace {
+
+using test::cylinder_scan;
+using test::tiny_config;
+
+TEST(PaperLoadCase, FixesTheRimWallsAndLoadsRingsAroundTheNearestHoles) {
+  const DesignConfig config = tiny_config(0.5);
+  const DesignResult design = run_design(cylinder_scan(), config);
+  ASSERT_TRUE(design.pattern);
+  const PaperLoadCase& load = design.load;
+  ASSERT_EQ(load.loaded_holes.size(), 2u);  // "holes": 2
+  const geometry::Vec3 middle = design.fine_clip.centerline.points[design.fine_clip.centerline.points.size() / 2];
+  double farthest_loaded = 0;
+  for (int h : load.loaded_holes) farthest_loaded = std::max(farthest_loaded, (design.pattern->holes[h].centre - middle).norm());
+  for (std::size_t h = 0; h < design.pattern->holes.size(); ++h)
+    if (std::find(load.loaded_holes.begin(), load.loaded_holes.end(), static_cast<int>(h)) == load.loaded_holes.end())
+      EXPECT_GE((design.pattern->holes[h].centre - middle).norm(), farthest_loaded - 1e-9);  // the nearest are loaded
+  for (int t : load.fixed_triangles) EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::wall);
+  // Each ring is at most the annulus between r and r + ring_mm, on the outer shell.
+  const double r = 0.5 * config.ventilation.hole_diameter_mm, R = r + config.load.ring_mm;
+  EXPECT_GT(load.loaded_area_mm2, 0.0);
+  EXPECT_LT(load.loaded_area_mm2, 2 * M_PI * (R * R - r * r) * 1.3);
+  EXPECT_NEAR(load.total_force_n, config.load.pressure_mpa * load.loaded_area_mm2, 1e-9);
+  for (int t : load.pressure_triangles) EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::outer);
+}
+
+TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
+  DesignConfig config = tiny_config(0.5);
+  const DesignResult design = run_design(cylinder_scan(), config);
+  ASSERT_TRUE(design.pattern);
+  const std::vector<std::array<int, 3>> tris(design.fea_model.mesh.triangles.begin(), design.fea_model.mesh.triangles.end());
+  config.fea.refine_surface = true;
+  fem::AnalysisSpec uniform = design_analysis_spec(config, design);
+  uniform.element_nodes = 4;  // the mesh is what is tested: linear elements keep the test fast
+  EXPECT_FALSE(uniform.mesh.keep_surface);
+  EXPECT_TRUE(uniform.local_size.empty());
+  config.fea.hole_edge_mm = 0.8;
+  config.fea.safety_factor_basis = fem::SafetyBasis::ball_average;
+  fem::AnalysisSpec local = design_analysis_spec(config, design);
+  EXPECT_EQ(local.safety_factor_basis, fem::SafetyBasis::ball_average);
+  local.element_nodes = 4;
+  ASSERT_EQ(local.local_size.size(), 1u);
+  ASSERT_EQ(local.local_size[0].faces.any.size(), design.load.loaded_holes.size());
+  const fem::AnalysisResult a = fem::analyze_surface(design.fea_model.mesh.vertices, tris, uniform);
+  const fem::AnalysisResult b = fem::analyze_surface(design.fea_model.mesh.vertices, tris, local);
+  EXPECT_NEAR(b.loaded_area_mm2, a.loaded_area_mm2, 1e-9);  // same load, finer mesh
+  EXPECT_GT(b.solution.dofs, a.solution.dofs);
+  // Nodes within the refinement balls: many more; the loaded holes are where the peak stress is.
+  auto nodes_near_loaded_holes = [&](const fem::AnalysisResult& r) {
+    std::size_t n = 0;
+    for (const fem::Vec3& x : r.mesh.nodes)
+      for (const fem::Selector& ball : local.local_size[0].faces.any)
+        if ((x - ball.point).norm() < ball.radius_mm) { ++n; break; }
+    return n;
+  };
+  EXPECT_GT(nodes_near_loaded_holes(b), 3 * nodes_near_loaded_holes(a));
+  EXPECT_LT(b.solution.dofs, 3 * a.solution.dofs);  // the rest stays about as coarse
+  // loads.json carries the same spec: it round-trips through the analyze format.
+  const std::string text = paper_loads_json(config, design);
+  EXPECT_NE(text.find("\"surface\": \"refine\""), std::string::npos);
+  EXPECT_NE(text.find("\"local\""), std::string::npos);
+  EXPECT_NE(text.find("\"ball_average\""), std::string::npos);
+  EXPECT_NEAR(b.min_safety_factor, config.material.yield_mpa / b.max_von_mises_averaged_mpa, 1e-9);
+}
+
+}  // namespace
+}  // namespace orthocast::optimize

@@ -1,0 +1,48 @@
+// Regression: the bundled sample scan through the whole pipeline and the paper's load case on a fixed
+// coarse mesh (surface remeshed at 2 mm, one loaded hole), pinned to the figures this code computes.
+// A change of any figure beyond its tolerance is a change of behaviour: explain it, then re-pin with
+// the figures this test prints on failure.
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+
+#include "geometry/scan_import.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace orthocast::optimize {
+namespace {
+
+const std::filesystem::path kScan = std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm_hand_scan.stl";
+
+TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
+  DesignConfig config = load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm.json");
+  config.remesh.target_edge_mm = 2.0;
+  config.load.holes = 1;
+  config.fea.max_edge_mm = 2.5;
+  const DesignResult design = run_design(kScan, config, {});
+  ASSERT_NO_THROW(require_valid_solid(design));
+  ASSERT_TRUE(design.pattern);
+  EXPECT_EQ(design.pattern->holes.size(), 190u);
+  EXPECT_EQ(design.solid.report.genus, 190);
+  EXPECT_EQ(design.fea_model.report.genus, 191);
+  EXPECT_NEAR(design.solid.report.volume_mm3, 65614.78, 1e-6 * 65614.78);  // mm³
+  EXPECT_NEAR(design.mass_g, 59.0533, 1e-6 * 59.0533);                       // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.load.loaded_area_mm2, 22.9597, 1e-5 * 22.9597);
+
+  const fem::AnalysisSpec spec = design_analysis_spec(config, design);
+  const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
+                                                  design.fea_model.mesh.triangles.end());
+  const fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
+  EXPECT_EQ(fea.solution.dofs, 410721u);
+  // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The CLI's
+  // `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by ~1e-4.)
+  EXPECT_NEAR(fea.max_displacement_mm, 0.823196, 1e-5 * 0.823196);
+  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 29.6145, 1e-5 * 29.6145);
+  EXPECT_NEAR(fea.min_safety_factor, 1.18185, 1e-5 * 1.18185);
+  EXPECT_LT(fea.solution.equilibrium_error, 1e-9);
+}
+
+}  // namespace
+}  // namespace orthocast::optimize

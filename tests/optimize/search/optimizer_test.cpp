@@ -1,0 +1,81 @@
+// The optimizer on a tiny problem: a clipped cylinder, a coarse mesh, a few evaluations.
+#include "optimize/search/optimizer.hpp"
+
+#include "optimize/optimize_fixtures.hpp"
+#include "optimize/report/report.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace orthocast::optimize {
+namespace {
+
+using test::cylinder_scan;
+using test::tiny_config;
+
+TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
+  const geometry::ImportedScan scan = cylinder_scan();
+  const DesignConfig config = tiny_config(0.5);
+  const OptimizationResult r = optimize_design(scan, config);
+  ASSERT_TRUE(r.found_feasible) << r.optimum_full.binding;
+  EXPECT_LE(r.evaluations, config.optimize.max_evaluations);
+  EXPECT_EQ(static_cast<int>(r.history.size()), r.evaluations);
+  EXPECT_GE(r.optimum_full.min_safety_factor, config.optimize.min_safety_factor);
+  EXPECT_LE(r.optimum_full.max_displacement_mm, config.optimize.max_displacement_mm);
+  EXPECT_LE(r.optimum_full.mass_g, r.start_full.mass_g + 1e-9);
+  for (const DesignEvaluation& e : r.history) {
+    if (!e.feasible) continue;
+    EXPECT_GE(e.min_safety_factor, config.optimize.min_safety_factor);
+    EXPECT_GE(e.variables[0], 3.0);  // hole_diameter_mm
+    EXPECT_LE(e.variables[0], 6.0);
+    EXPECT_GE(e.variables[1], 4);  // holes_per_row
+    EXPECT_LE(e.variables[1], 8);
+  }
+  // history.csv agrees with the run: a header and one row per evaluation.
+  const std::string csv = history_csv(r);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), r.evaluations + 1);
+  const std::string json = optimum_json(config, r);
+  EXPECT_NE(json.find("\"evaluations\": " + std::to_string(r.evaluations)), std::string::npos);
+  EXPECT_NE(json.find("\"is_feasible_optimum\": true"), std::string::npos);
+}
+
+TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {
+  const geometry::ImportedScan scan = cylinder_scan();
+  DesignConfig config = tiny_config(1000.0);
+  config.optimize.max_evaluations = 2;
+  const OptimizationResult r = optimize_design(scan, config);
+  EXPECT_FALSE(r.found_feasible);
+  EXPECT_FALSE(r.optimum_full.feasible);
+  EXPECT_EQ(r.optimum_full.binding, "min_safety_factor");
+  const std::string json = optimum_json(config, r);
+  EXPECT_NE(json.find("\"is_feasible_optimum\": false"), std::string::npos);
+  EXPECT_NE(json.find("not an optimum"), std::string::npos);
+}
+
+TEST(Optimizer, BadSettingsAreRefused) {
+  const std::string clip = R"("clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}])";
+  auto expect = [&](const std::string& opt, const char* fragment) {
+    try {
+      parse_design_config("{" + clip + ", \"optimize\": " + opt + "}");
+      FAIL() << opt;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect(R"({"variables": {"thickness_mm": [3, 3]}})", "empty range");
+  expect(R"({"variables": {"hole_diameter_mm": [6, 2]}})", "empty range");
+  expect(R"({"variables": {"holes_per_row": [4.5, 9]}})", "whole numbers");
+  expect(R"({"min_safety_factor": 0})", "min_safety_factor");
+  expect(R"({"min_safety_factor": -1})", "min_safety_factor");
+  expect(R"({"max_evaluations": 0})", "max_evaluations");
+  expect(R"({"varables": {}})", "unknown key 'optimize.varables'");
+  // No marker: nothing to optimize.
+  DesignConfig c = tiny_config(1.0);
+  c.marker.reset();
+  EXPECT_THROW(optimize_design(cylinder_scan(), c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orthocast::optimize
