@@ -165,31 +165,84 @@ SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::v
   return s;
 }
 
-TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                            const TetgenParams& params) {
-  TetgenResult result;
-  if (!(params.max_edge_mm > 0) || !(params.radius_edge >= 1.0)) {
-    result.message = "mesh.max_edge_mm must be > 0 and the radius-edge bound >= 1";
-    return result;
-  }
-  if (!params.point_edge_mm.empty()) {
-    if (params.point_edge_mm.size() != points.size()) {
-      result.message = "the point sizing field must have one edge length per input point";
-      return result;
-    }
-    for (double h : params.point_edge_mm)
-      if (!(h > 0)) {
-        result.message = "the point sizing field must be > 0 everywhere";
-        return result;
-      }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  // Volume of a regular tetrahedron of edge e: e^3 / (6 sqrt 2).
+namespace {
+
+// Why the parameters cannot be meshed, or empty.
+std::string parameter_problem(const std::vector<Vec3>& points, const TetgenParams& params) {
+  if (!(params.max_edge_mm > 0) || !(params.radius_edge >= 1.0))
+    return "mesh.max_edge_mm must be > 0 and the radius-edge bound >= 1";
+  if (params.point_edge_mm.empty()) return {};
+  if (params.point_edge_mm.size() != points.size()) return "the point sizing field must have one edge length per input point";
+  for (double h : params.point_edge_mm)
+    if (!(h > 0)) return "the point sizing field must be > 0 everywhere";
+  return {};
+}
+
+// The TetGen switches: PLC, quality bound, volume bound of a regular tet of max_edge (e³ / (6√2)), the
+// sizing field, -Y to keep the surface, quiet.
+std::string tetgen_switches(const TetgenParams& params) {
   const double max_volume = std::pow(params.max_edge_mm, 3) / (6.0 * std::sqrt(2.0));
   std::ostringstream sw;
   sw << "pq" << params.radius_edge << "a" << max_volume << (params.point_edge_mm.empty() ? "" : "m")
      << (params.keep_surface ? "Y" : "") << "Q";
-  result.switches = sw.str();
+  return sw.str();
+}
+
+// What the child sends back on success: nodes, tets, boundary faces with their markers. False if the
+// stream ends early.
+bool read_mesh(int fd, TetgenResult& result) {
+  std::int32_t np = 0, nt = 0, nf = 0;
+  std::vector<double> xyz;
+  bool ok = read_all(fd, &np, 4);
+  if (ok) {
+    xyz.resize(3 * static_cast<std::size_t>(np));
+    ok = read_all(fd, xyz.data(), sizeof(double) * xyz.size());
+  }
+  ok = ok && read_all(fd, &nt, 4);
+  if (ok) {
+    result.tets.resize(nt);
+    ok = read_all(fd, result.tets.data(), sizeof(int) * 4 * nt);
+  }
+  ok = ok && read_all(fd, &nf, 4);
+  if (ok) {
+    result.surface.resize(nf);
+    result.surface_source.resize(nf);
+    ok = read_all(fd, result.surface.data(), sizeof(int) * 3 * nf) && read_all(fd, result.surface_source.data(), sizeof(int) * nf);
+  }
+  if (!ok) return false;
+  result.nodes.resize(np);
+  for (int i = 0; i < np; ++i) result.nodes[i] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  for (int& s : result.surface_source) s -= 1;  // markers were index + 1
+  return true;
+}
+
+// The result's status and message from how the child ended and what it sent.
+void judge(int wstatus, bool ok, std::int32_t status, TetgenResult& result) {
+  if (WIFSIGNALED(wstatus)) {
+    result.status = TetgenStatus::crashed;
+    result.message = std::string("TetGen aborted (") + strsignal(WTERMSIG(wstatus)) +
+                     "): the surface probably has slivers or self-intersections; remesh and check it first";
+  } else if (!ok || status != 0) {
+    result.status = TetgenStatus::failed;
+    result.message = "TetGen failed: " + (ok ? describe_code(status) : std::string("no output")) +
+                     "; check that the surface is closed and free of self-intersections";
+  } else if (result.tets.empty()) {
+    result.status = TetgenStatus::failed;
+    result.message = "TetGen produced no tetrahedra; the surface may not enclose a volume";
+  } else {
+    result.status = TetgenStatus::ok;
+  }
+}
+
+}  // namespace
+
+TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                            const TetgenParams& params) {
+  TetgenResult result;
+  result.message = parameter_problem(points, params);
+  if (!result.message.empty()) return result;
+  const auto t0 = std::chrono::steady_clock::now();
+  result.switches = tetgen_switches(params);
 
   int fds[2];
   if (::pipe(fds) != 0) {
@@ -211,54 +264,12 @@ TetgenResult tetrahedralize(const std::vector<Vec3>& points, const std::vector<s
   ::close(fds[1]);
   std::int32_t status = -1;
   bool ok = read_all(fds[0], &status, 4);
-  if (ok && status == 0) {
-    std::int32_t np = 0, nt = 0, nf = 0;
-    std::vector<double> xyz;
-    ok = read_all(fds[0], &np, 4);
-    if (ok) {
-      xyz.resize(3 * static_cast<std::size_t>(np));
-      ok = read_all(fds[0], xyz.data(), sizeof(double) * xyz.size());
-    }
-    ok = ok && read_all(fds[0], &nt, 4);
-    if (ok) {
-      result.tets.resize(nt);
-      ok = read_all(fds[0], result.tets.data(), sizeof(int) * 4 * nt);
-    }
-    ok = ok && read_all(fds[0], &nf, 4);
-    if (ok) {
-      result.surface.resize(nf);
-      result.surface_source.resize(nf);
-      ok = read_all(fds[0], result.surface.data(), sizeof(int) * 3 * nf) &&
-           read_all(fds[0], result.surface_source.data(), sizeof(int) * nf);
-    }
-    if (ok) {
-      result.nodes.resize(np);
-      for (int i = 0; i < np; ++i) result.nodes[i] = Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-      for (int& s : result.surface_source) s -= 1;  // markers were index + 1
-    }
-  }
+  if (ok && status == 0) ok = read_mesh(fds[0], result);
   ::close(fds[0]);
   int wstatus = 0;
   ::waitpid(pid, &wstatus, 0);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (WIFSIGNALED(wstatus)) {
-    result.status = TetgenStatus::crashed;
-    result.message = std::string("TetGen aborted (") + strsignal(WTERMSIG(wstatus)) +
-                     "): the surface probably has slivers or self-intersections; remesh and check it first";
-    return result;
-  }
-  if (!ok || status != 0) {
-    result.status = TetgenStatus::failed;
-    result.message = "TetGen failed: " + (ok ? describe_code(status) : std::string("no output")) +
-                     "; check that the surface is closed and free of self-intersections";
-    return result;
-  }
-  if (result.tets.empty()) {
-    result.status = TetgenStatus::failed;
-    result.message = "TetGen produced no tetrahedra; the surface may not enclose a volume";
-    return result;
-  }
-  result.status = TetgenStatus::ok;
+  judge(wstatus, ok, status, result);
   return result;
 }
 

@@ -88,6 +88,78 @@ Vec3 Centerline::closest_point(const Vec3& p, double* arc_length_mm) const {
   return foot.point;
 }
 
+namespace {
+
+// The interior Voronoi vertices (circumcentres of the Delaunay cells of the surface samples that lie inside
+// the capped tube) with their maximal-inscribed-sphere radius, the circumradius: the empty Delaunay
+// sphere touches its four surface samples and contains none. Graph nodes are numbered 0..nodes-1; a cell's
+// info() is its node or -1.
+struct VoronoiGraph {
+  Delaunay dt;
+  std::vector<Delaunay::Cell_handle> cells;
+  std::vector<Vec3> centre;
+  std::vector<double> radius;
+  std::vector<int> cell_of_node;
+  int nodes = 0;
+};
+
+void build_interior_voronoi(const std::vector<Point3>& samples, const CgalMesh& capped, VoronoiGraph& g) {
+  g.dt.insert(samples.begin(), samples.end());
+  g.cells.reserve(g.dt.number_of_finite_cells());
+  for (auto c = g.dt.all_cells_begin(); c != g.dt.all_cells_end(); ++c) c->info() = -1;
+  for (auto c = g.dt.finite_cells_begin(); c != g.dt.finite_cells_end(); ++c) g.cells.push_back(c);
+  const CGAL::Side_of_triangle_mesh<CgalMesh, Kernel> inside(capped);
+  g.centre.resize(g.cells.size());
+  g.radius.assign(g.cells.size(), 0.0);
+  std::vector<char> interior(g.cells.size(), 0);
+  inside(Point3(0, 0, 0));  // builds the AABB tree once, before the parallel queries
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(g.cells.size()); ++i) {
+    const auto& c = g.cells[i];
+    const Point3 cc = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                                         c->vertex(3)->point());
+    g.centre[i] = to_vec(cc);
+    if (!g.centre[i].allFinite() || inside(cc) != CGAL::ON_BOUNDED_SIDE) continue;
+    g.radius[i] = std::sqrt(CGAL::squared_distance(cc, c->vertex(0)->point()));
+    interior[i] = g.radius[i] > 0;
+  }
+  for (std::size_t i = 0; i < g.cells.size(); ++i)
+    if (interior[i]) g.cells[i]->info() = g.nodes++;
+  g.cell_of_node.resize(g.nodes);
+  for (std::size_t i = 0; i < g.cells.size(); ++i)
+    if (interior[i]) g.cell_of_node[g.cells[i]->info()] = static_cast<int>(i);
+}
+
+// The minimal path on the interior Voronoi graph between the nodes nearest `from` and `to`, cost = ∫ 1/R ds
+// along the edges (VMTK's), from `from` to `to`; empty when no interior path joins them.
+std::vector<Vec3> minimal_voronoi_path(const VoronoiGraph& g, const Vec3& from, const Vec3& to) {
+  auto nearest_node = [&](const Vec3& p) {
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int n = 0; n < g.nodes; ++n) {
+      const double d = (g.centre[g.cell_of_node[n]] - p).squaredNorm();
+      if (d < best_d) best_d = d, best = n;
+    }
+    return best;
+  };
+  const std::vector<int> nodes_on_path = shortest_path(g.nodes, nearest_node(from), nearest_node(to), [&](int n, const auto& visit) {
+    const int ci = g.cell_of_node[n];
+    for (int k = 0; k < 4; ++k) {
+      const int m = g.cells[ci]->neighbor(k)->info();
+      if (m < 0) continue;
+      const int cm = g.cell_of_node[m];
+      visit(m, (g.centre[ci] - g.centre[cm]).norm() * 0.5 * (1.0 / g.radius[ci] + 1.0 / g.radius[cm]));  // ∫ 1/R ds
+    }
+  });
+  if (nodes_on_path.empty()) return {};
+  std::vector<Vec3> path{from};
+  for (int n : nodes_on_path) path.push_back(g.centre[g.cell_of_node[n]]);
+  path.push_back(to);
+  return path;
+}
+
+}  // namespace
+
 Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& params,
                               const std::function<void(double)>& progress) {
   auto report = [&](double f) {
@@ -106,85 +178,34 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   SurfaceMesh capped = tube;
   const std::vector<Vec3> cap_centres = cap_boundary_loops(capped);  // same order as `loops`
   const CgalMesh capped_cgal = to_cgal(capped);
-  const CGAL::Side_of_triangle_mesh<CgalMesh, Kernel> inside(capped_cgal);
   report(0.05);
 
-  // 2. Delaunay tetrahedralization of the surface samples; its cells' circumcentres are the Voronoi vertices.
-  const std::vector<Point3> samples = sample_points(tube, params.max_surface_points);
-  Delaunay dt(samples.begin(), samples.end());
-  report(0.35);
-
-  // 3. Interior Voronoi vertices with their maximal-inscribed-sphere radius, the circumradius (the empty
-  // Delaunay sphere touches its four surface samples and contains none).
-  std::vector<Delaunay::Cell_handle> cells;
-  cells.reserve(dt.number_of_finite_cells());
-  for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) c->info() = -1;
-  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) cells.push_back(c);
-  const CgalMesh tube_cgal = to_cgal(tube);
-  AabbTree wall(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
-  wall.accelerate_distance_queries();
-  std::vector<Vec3> centre(cells.size());
-  std::vector<double> radius(cells.size(), 0.0);
-  std::vector<char> interior(cells.size(), 0);
-  inside(Point3(0, 0, 0));  // builds the AABB tree once, before the parallel queries
-  wall.squared_distance(Point3(0, 0, 0));
-#pragma omp parallel for schedule(dynamic, 4096)
-  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(cells.size()); ++i) {
-    const auto& c = cells[i];
-    const Point3 cc = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
-                                         c->vertex(3)->point());
-    centre[i] = to_vec(cc);
-    if (!centre[i].allFinite() || inside(cc) != CGAL::ON_BOUNDED_SIDE) continue;
-    radius[i] = std::sqrt(CGAL::squared_distance(cc, c->vertex(0)->point()));
-    interior[i] = radius[i] > 0;
-  }
-  int nodes = 0;
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    if (interior[i]) cells[i]->info() = nodes++;
-  std::vector<int> cell_of_node(nodes);
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    if (interior[i]) cell_of_node[cells[i]->info()] = static_cast<int>(i);
+  // 2-3. Delaunay tetrahedralization of the surface samples; its interior cells' circumcentres are the
+  // Voronoi vertices, their circumradii the inscribed spheres.
+  VoronoiGraph graph;
+  build_interior_voronoi(sample_points(tube, params.max_surface_points), capped_cgal, graph);
   report(0.7);
-  if (nodes < 2) throw std::invalid_argument("the clipped scan encloses no volume; check the clip planes");
+  if (graph.nodes < 2) throw std::invalid_argument("the clipped scan encloses no volume; check the clip planes");
 
-  // 4. Minimal path on the interior Voronoi graph, cost = integral of 1/R along the edges.
-  auto nearest_node = [&](const Vec3& p) {
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int n = 0; n < nodes; ++n) {
-      const double d = (centre[cell_of_node[n]] - p).squaredNorm();
-      if (d < best_d) best_d = d, best = n;
-    }
-    return best;
-  };
-  const int source = nearest_node(cap_centres[0]);
-  const int target = nearest_node(cap_centres[1]);
-  const std::vector<int> nodes_on_path = shortest_path(nodes, source, target, [&](int n, const auto& visit) {
-    const int ci = cell_of_node[n];
-    for (int k = 0; k < 4; ++k) {
-      const int m = cells[ci]->neighbor(k)->info();
-      if (m < 0) continue;
-      const int cm = cell_of_node[m];
-      visit(m, (centre[ci] - centre[cm]).norm() * 0.5 * (1.0 / radius[ci] + 1.0 / radius[cm]));  // ∫ 1/R ds
-    }
-  });
-  if (nodes_on_path.empty())
+  // 4. Minimal path on the interior Voronoi graph between the end caps.
+  const std::vector<Vec3> path = minimal_voronoi_path(graph, cap_centres[0], cap_centres[1]);
+  if (path.empty())
     throw std::invalid_argument("no interior path joins the two open ends of the clipped scan; the clip planes may "
                                 "cut two different limbs");
-  std::vector<Vec3> path{cap_centres[0]};
-  for (int n : nodes_on_path) path.push_back(centre[cell_of_node[n]]);
-  path.push_back(cap_centres[1]);
   report(0.85);
 
   // 5. Smooth the zigzag Voronoi path and resample it at uniform spacing.
   Centerline result;
-  result.voronoi_vertices = static_cast<std::size_t>(nodes);
+  result.voronoi_vertices = static_cast<std::size_t>(graph.nodes);
   const std::vector<Vec3> uniform = resample_polyline(path, params.spacing_mm);
   result.points = resample_polyline(smooth_polyline(uniform, params.smoothing_iterations, params.smoothing_factor),
                                     params.spacing_mm);
   result.length_mm = polyline_length(result.points);
 
   // 6. Radius along it: distance to the wall, the maximal inscribed sphere there.
+  const CgalMesh tube_cgal = to_cgal(tube);
+  AabbTree wall(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
+  wall.accelerate_distance_queries();
   result.radius_mm.reserve(result.points.size());
   for (const Vec3& p : result.points) result.radius_mm.push_back(std::sqrt(wall.squared_distance(to_point(p))));
   report(1.0);

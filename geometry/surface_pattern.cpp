@@ -65,8 +65,9 @@ int nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
 
 }  // namespace
 
-HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params) {
-  const VentilationParams& vp = params.ventilation;
+namespace {
+
+void check_ventilation(const VentilationParams& vp) {
   if (vp.holes_per_row < 2) throw std::invalid_argument("ventilation.holes_per_row must be at least 2 (eq. 2 divides by m - 1)");
   if (!(vp.blank_angle_deg >= 0 && vp.blank_angle_deg < 180))
     throw std::invalid_argument("ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
@@ -76,8 +77,56 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
     throw std::invalid_argument(fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
                                             "(need row_spacing_mm >= hole_diameter_mm + min_ligament_mm = {:.3g} mm)",
                                             vp.row_spacing_mm, vp.hole_diameter_mm, vp.hole_diameter_mm + vp.min_ligament_mm));
-  if (centerline.points.size() < 2) throw std::invalid_argument("the surface pattern needs a centerline");
+}
 
+// The polyline loop the cutting plane through c cuts from the surface that surrounds c: of all the loops,
+// the one whose centroid is nearest c (a tube gives exactly one). Empty when the plane misses.
+std::vector<Vec3> slice_loop(const Slicer& slicer, const Vec3& c, const Vec3& axis) {
+  std::vector<std::vector<Point3>> polylines;
+  slicer(Kernel::Plane_3(to_point(c), Vector3(axis.x(), axis.y(), axis.z())), std::back_inserter(polylines));
+  std::vector<Vec3> loop;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& pl : polylines) {
+    if (pl.size() < 3) continue;
+    Vec3 centroid = Vec3::Zero();
+    for (const Point3& p : pl) centroid += to_vec(p);
+    centroid /= static_cast<double>(pl.size());
+    const double d = (centroid - c).norm();
+    if (d < best) {
+      best = d;
+      loop.clear();
+      for (const Point3& p : pl) loop.push_back(to_vec(p));
+      if (loop.size() > 1 && (loop.front() - loop.back()).norm() < 1e-12) loop.pop_back();
+    }
+  }
+  return loop;
+}
+
+// The bundle of vector lines of eq. (2) from the reference direction `ref`, θ to 360 - θ in steps of β;
+// each hole centre where its line meets the loop. Neighbouring holes must leave a ligament.
+void place_row_holes(const VentilationParams& vp, const HoleLayout& layout, const Vec3& c, const Vec3& ref, HoleRow& row) {
+  const Vec3 side = layout.axis.cross(ref);
+  for (int j = 0; j < vp.holes_per_row; ++j) {
+    const double phi = vp.blank_angle_deg + j * layout.beta_deg;  // from θ to 360 - θ
+    const Vec3 d = std::cos(phi * kDeg) * ref + std::sin(phi * kDeg) * side;
+    row.hole_centres.push_back(ray_hit(row.loop, c, d, layout.axis));
+    row.hole_angles_deg.push_back(phi);
+  }
+  for (std::size_t j = 0; j + 1 < row.hole_centres.size(); ++j) {
+    const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
+    if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
+      throw std::invalid_argument(fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
+                                              "narrowest loop, which leaves no {:.3g} mm ligament; use fewer or smaller holes",
+                                              vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
+  }
+}
+
+}  // namespace
+
+HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params) {
+  const VentilationParams& vp = params.ventilation;
+  check_ventilation(vp);
+  if (centerline.points.size() < 2) throw std::invalid_argument("the surface pattern needs a centerline");
   const CgalMesh mesh = to_cgal(surface);
   AabbTree tree(faces(mesh).first, faces(mesh).second, mesh);
   tree.accelerate_distance_queries();
@@ -87,13 +136,14 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
                                             "the opening gap should run (within 10 mm of the skin)",
                                             marker_distance));
 
+  // The cutting planes' normal (the mean tangent), β of eq. (2), C_u, and the rows centred in the
+  // effective length at exactly row_spacing_mm.
   HoleLayout layout;
   Vec3 mean = Vec3::Zero();
   for (const Vec3& t : centerline.tangents()) mean += t;
   layout.axis = mean.normalized();
   layout.beta_deg = (360.0 - 2.0 * vp.blank_angle_deg) / (vp.holes_per_row - 1);  // eq. (2)
   layout.marker_foot = centerline.closest_point(params.marker);
-
   const ArcLength arc(centerline.points);
   const double total = arc.length();
   layout.effective_length_mm = total - params.margin_mm[0] - params.margin_mm[1];
@@ -103,54 +153,22 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
                                             params.margin_mm[0], params.margin_mm[1], total));
   const int rows = static_cast<int>(std::floor(layout.effective_length_mm / vp.row_spacing_mm + 1e-9)) + 1;
   const double first = params.margin_mm[0] + 0.5 * (layout.effective_length_mm - (rows - 1) * vp.row_spacing_mm);
+  // Reference direction: C_u -> marker, carried to every C_ai (parallel), in the cutting plane.
+  Vec3 ref = params.marker - layout.marker_foot;
+  ref -= ref.dot(layout.axis) * layout.axis;
+  if (ref.norm() < 1e-9) throw std::invalid_argument("the marker lies on the centerline; place it on the limb's surface");
+  ref.normalize();
 
-  Slicer slicer(mesh);
-  const Vec3 reference_raw = params.marker - layout.marker_foot;
+  const Slicer slicer(mesh);
   for (int k = 0; k < rows; ++k) {
     HoleRow row;
     row.arc_mm = first + k * vp.row_spacing_mm;
     const Vec3 c = arc.point(row.arc_mm);
     row.plane = {c, layout.axis};
-    std::vector<std::vector<Point3>> polylines;
-    slicer(Kernel::Plane_3(to_point(c), Vector3(layout.axis.x(), layout.axis.y(), layout.axis.z())),
-           std::back_inserter(polylines));
-    // The loop that surrounds C_ai: the one with the most points near it (a tube gives exactly one).
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& pl : polylines) {
-      if (pl.size() < 3) continue;
-      Vec3 centroid = Vec3::Zero();
-      for (const Point3& p : pl) centroid += to_vec(p);
-      centroid /= static_cast<double>(pl.size());
-      const double d = (centroid - c).norm();
-      if (d < best) {
-        best = d;
-        row.loop.clear();
-        for (const Point3& p : pl) row.loop.push_back(to_vec(p));
-        if (row.loop.size() > 1 && (row.loop.front() - row.loop.back()).norm() < 1e-12) row.loop.pop_back();
-      }
-    }
+    row.loop = slice_loop(slicer, c, layout.axis);
     if (row.loop.empty()) continue;  // a plane that misses the surface (cannot happen inside the margins)
-    // Reference direction: C_u -> marker, carried to C_ai (parallel), in the cutting plane.
-    Vec3 ref = reference_raw - reference_raw.dot(layout.axis) * layout.axis;
-    if (ref.norm() < 1e-9)
-      throw std::invalid_argument("the marker lies on the centerline; place it on the limb's surface");
-    ref.normalize();
     row.alpha = ray_hit(row.loop, c, ref, layout.axis);
-    const Vec3 side = layout.axis.cross(ref);
-    for (int j = 0; j < vp.holes_per_row; ++j) {
-      const double phi = vp.blank_angle_deg + j * layout.beta_deg;  // from θ to 360 - θ
-      const Vec3 d = std::cos(phi * kDeg) * ref + std::sin(phi * kDeg) * side;
-      row.hole_centres.push_back(ray_hit(row.loop, c, d, layout.axis));
-      row.hole_angles_deg.push_back(phi);
-    }
-    // Neighbouring holes of a row must leave a ligament.
-    for (std::size_t j = 0; j + 1 < row.hole_centres.size(); ++j) {
-      const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
-      if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
-        throw std::invalid_argument(fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
-                                                "narrowest loop, which leaves no {:.3g} mm ligament; use fewer or smaller holes",
-                                                vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
-    }
+    place_row_holes(vp, layout, c, ref, row);
     layout.rows.push_back(std::move(row));
   }
   if (layout.rows.empty()) throw std::invalid_argument("no cutting plane crosses the cast surface; check the margins");
