@@ -82,17 +82,7 @@ Schema<LoadParams> load_schema() {
                    throw std::invalid_argument("'load.holes' must be \"all\" or a whole number >= 1");
                },
                [](const S& s, json& j) { j["holes"] = s.holes < 0 ? json("all") : json(s.holes); }),
-           custom<S>(
-               "center",
-               [](const JsonReader& r, S& s) {
-                 if (!r.has("center")) return;
-                 geometry::Vec3 p;
-                 r.vec3("center", p);
-                 s.center = p;
-               },
-               [](const S& s, json& j) {
-                 if (s.center) j["center"] = to_json(*s.center);
-               })}};
+           optional_point<S>("center", &S::center)}};
 }
 
 Schema<FeaMeshSettings> fea_schema() {
@@ -192,17 +182,7 @@ const Schema<C>& design_config_schema() {
        section<C>("fine_clip", &C::fine_clip, fine_clip_schema()),
        section<C>("flare", &C::flare, flare_schema()),
        section<C>("remesh", &C::remesh, remesh_schema()),
-       custom<C>(
-           "marker",
-           [](const JsonReader& r, C& c) {
-             if (!r.has("marker")) return;
-             geometry::Vec3 m;
-             r.vec3("marker", m);
-             c.marker = m;
-           },
-           [](const C& c, json& j) {
-             if (c.marker) j["marker"] = to_json(*c.marker);
-           }),
+       optional_point<C>("marker", &C::marker),
        custom<C>("margin_mm", read_margins, [](const C& c, json& j) { j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]}; }),
        section<C>("ventilation", &C::ventilation, ventilation_schema()),
        section<C>("gap", &C::gap, gap_schema()),

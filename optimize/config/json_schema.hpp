@@ -121,6 +121,22 @@ Field<S> text(const char* key, At at_) {
           [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
 }
 
+/// An optional point [x, y, z]: absent in the JSON, absent in S, and written only when present.
+template <class S, class At>
+Field<S> optional_point(const char* key, At at_) {
+  auto at = accessor<S>(at_);
+  return {key,
+          [=](const JsonReader& r, S& s) {
+            if (!r.has(key)) return;
+            geometry::Vec3 p;
+            r.vec3(key, p);
+            at(s) = p;
+          },
+          [=](const S& s, nlohmann::json& j) {
+            if (at(s)) j[key] = to_json(*at(s));
+          }};
+}
+
 /// A value named by one of a few strings; anything else is the error "'<path>' must be <explanation>".
 template <class S, class V, class At>
 Field<S> choice(const char* key, At at_, std::vector<std::pair<std::string, V>> names, std::string explanation) {
