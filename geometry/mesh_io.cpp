@@ -161,8 +161,14 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
   {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'; check that the folder is writable");
-    write(out);
-    out.flush();
+    try {
+      write(out);
+      out.flush();
+    } catch (...) {  // a writer that fails half-way leaves no temporary file behind
+      out.close();
+      std::filesystem::remove(tmp);
+      throw;
+    }
     if (!out) {
       std::filesystem::remove(tmp);
       throw std::runtime_error("writing '" + path.string() + "' failed (disk full?)");

@@ -16,6 +16,7 @@ endfunction()
 
 orthocast_test(geometry_tests
   geometry/mesh_test.cpp
+  geometry/mesh_io_test.cpp
   geometry/mesh_checks_test.cpp
   geometry/polyline_test.cpp
   geometry/scan_import_test.cpp
@@ -30,14 +31,20 @@ orthocast_test(geometry_tests
   geometry/cut_feature_test.cpp
 )
 orthocast_test(optimize_tests
+  optimize/config/json_schema_test.cpp
   optimize/config/config_test.cpp
   optimize/pipeline/design_test.cpp
+  optimize/pipeline/design_outputs_test.cpp
+  optimize/pipeline/solid_analysis_test.cpp
   optimize/pipeline/bundled_design_test.cpp
   optimize/load_case/paper_load_case_test.cpp
   optimize/load_case/analysis_spec_test.cpp
   optimize/search/design_variables_test.cpp
+  optimize/search/evaluator_test.cpp
   optimize/search/optimizer_test.cpp
-  optimize/report/report_test.cpp
+  optimize/report/optimization_files_test.cpp
+  optimize/report/markdown_html_test.cpp
+  optimize/report/stress_pictures_test.cpp
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
@@ -45,6 +52,7 @@ add_dependencies(tools_tests orthocast)
 
 # fem/ is tested alone: no geometry, no CGAL.
 add_executable(fem_tests
+  fem/material_test.cpp
   fem/tet_mesh_test.cpp
   fem/tet_element_test.cpp
   fem/linear_solver_test.cpp

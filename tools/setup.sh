@@ -22,6 +22,7 @@ if ((${#missing[@]})); then
 fi
 
 jobs="$(nproc 2>/dev/null || echo 2)"
+export CCACHE_BASEDIR="$PWD"  # paths relative to the checkout: a fresh clone elsewhere still hits the cache
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
 

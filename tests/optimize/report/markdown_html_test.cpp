@@ -1,6 +1,5 @@
-// The report's HTML (Markdown rendered by md4c, images embedded) and the optimization files.
+// The report's HTML: Markdown rendered by md4c, images embedded.
 #include "optimize/report/markdown_html.hpp"
-#include "optimize/report/report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -36,23 +35,6 @@ TEST(ReportHtml, EmbedsImagesAsDataUris) {
   EXPECT_NE(html.find("src=\"data:image/png;base64,iVBORw0K\""), std::string::npos) << html;  // 6 bytes: no padding
   EXPECT_NE(html.find("src=\"missing.png\""), std::string::npos);
   fs::remove_all(dir);
-}
-
-TEST(OptimizationFiles, HistoryHasAColumnPerDesignVariable) {
-  OptimizationResult r;
-  DesignEvaluation e;
-  e.variables = {3.1, 15, 3.75};
-  e.valid_geometry = e.feasible = true;
-  e.mass_g = 111.8;
-  r.history = {e, e};
-  const std::string csv = history_csv(r);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "evaluation,hole_diameter_mm,holes_per_row,thickness_mm,mass_g,min_safety_factor,max_displacement_mm,"
-            "max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,valid_geometry,seconds");
-  EXPECT_NE(csv.find("\n1,3.1,15,3.75,111.8,"), std::string::npos) << csv;
-  const std::string svg = history_svg(r, 3.0);
-  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
-  EXPECT_NE(svg.find("required SF 3.00"), std::string::npos);
 }
 
 }  // namespace
