@@ -10,8 +10,6 @@
 namespace orthocast::optimize {
 namespace {
 
-std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
-
 nlohmann::json variables_json(const DesignPoint& p) {
   nlohmann::json j;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -96,12 +94,12 @@ std::string history_svg(const OptimizationResult& r, double min_sf) {
     << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"#1f77b4\"/>\n"
     << "<line x1=\"" << W - R << "\" y1=\"" << T << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"#d62728\"/>\n"
     << "<text x=\"" << W / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">evaluation</text>\n"
-    << "<text x=\"12\" y=\"" << T - 10 << "\" fill=\"#1f77b4\">mass (g), 0-" << fixed(mmax * 1.1, 0) << "</text>\n"
-    << "<text x=\"" << W - 12 << "\" y=\"" << T - 10 << "\" fill=\"#d62728\" text-anchor=\"end\">safety factor, 0-" << fixed(smax * 1.1, 1)
+    << "<text x=\"12\" y=\"" << T - 10 << "\" fill=\"#1f77b4\">mass (g), 0-" << fmt::format("{:.0f}", mmax * 1.1) << "</text>\n"
+    << "<text x=\"" << W - 12 << "\" y=\"" << T - 10 << "\" fill=\"#d62728\" text-anchor=\"end\">safety factor, 0-" << fmt::format("{:.1f}", smax * 1.1)
     << "</text>\n"
     << "<line x1=\"" << L << "\" y1=\"" << ys(min_sf) << "\" x2=\"" << W - R << "\" y2=\"" << ys(min_sf)
     << "\" stroke=\"#d62728\" stroke-dasharray=\"4 4\"/>\n"
-    << "<text x=\"" << W - R - 4 << "\" y=\"" << ys(min_sf) - 4 << "\" fill=\"#d62728\" text-anchor=\"end\">required SF " << fixed(min_sf, 2)
+    << "<text x=\"" << W - R - 4 << "\" y=\"" << ys(min_sf) - 4 << "\" fill=\"#d62728\" text-anchor=\"end\">required SF " << fmt::format("{:.2f}", min_sf)
     << "</text>\n";
   for (std::size_t i = 0; i < r.history.size(); ++i) {
     const auto& e = r.history[i];

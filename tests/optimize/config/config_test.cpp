@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.hpp"
+
 #include <fstream>
 
 namespace orthocast::optimize {
@@ -14,12 +16,7 @@ const std::string kClip =
 std::string with(const std::string& extra) { return "{" + kClip + (extra.empty() ? "" : ", " + extra) + "}"; }
 
 void expect_error(const std::string& json, const std::string& fragment) {
-  try {
-    parse_design_config(json);
-    FAIL() << "accepted: " << json;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  test::expect_invalid([&] { parse_design_config(json); }, fragment);
 }
 
 TEST(Config, DefaultsAreThePapers) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
@@ -32,12 +34,7 @@ Toy read(const std::string& text) {
 }
 
 void expect_error(const std::string& text, const std::string& fragment) {
-  try {
-    read(text);
-    FAIL() << "accepted: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  test::expect_invalid([&] { read(text); }, fragment);
 }
 
 TEST(JsonSchema, ReadsPresentKeysAndKeepsDefaults) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
@@ -19,12 +21,7 @@ const char* kBlock = R"({
 })";
 
 void expect_error(const std::string& json, const std::string& fragment) {
-  try {
-    parse_analysis_spec(json);
-    FAIL() << "accepted: " << json;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  test::expect_invalid([&] { parse_analysis_spec(json); }, fragment);
 }
 
 TEST(AnalysisSpec, ReadsEverySection) {
