@@ -38,6 +38,7 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
         for (auto f : {pairs[i].first, pairs[i].second})
           for (auto v : vertices_around_face(cgal.halfedge(f), cgal)) c += to_vec(cgal.point(v)) / 6.0;
         r.self_intersection_sites.push_back(c);
+        r.self_intersection_pairs.push_back({static_cast<int>(pairs[i].first), static_cast<int>(pairs[i].second)});
       }
     }
   }

@@ -3,6 +3,7 @@
 
 #include "geometry/mesh.hpp"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct SolidReport {
   bool outward = false;              ///< the enclosed volume is positive
   std::size_t self_intersections = 0;  ///< pairs of intersecting triangles (CGAL PMP::self_intersections)
   std::vector<Vec3> self_intersection_sites;  ///< centroids of the first few intersecting pairs, mm
+  std::vector<std::array<int, 2>> self_intersection_pairs;  ///< their triangle indices
   int components = 0;
   int genus = -1;                    ///< from the Euler characteristic, for closed manifold meshes
   double volume_mm3 = 0;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_set>
 
 namespace orthocast::geometry {
 namespace {
@@ -16,79 +17,179 @@ namespace {
 using AabbPrimitive = CGAL::AABB_face_graph_triangle_primitive<CgalMesh>;
 using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
 
-// Offsets positions in `steps` equal steps along recomputed normals (eq. 3 applied repeatedly).
-// rim_axis[v] is the normal of the flat rim plane vertex v lies on (zero if none); boundary[v] marks every
-// boundary vertex (kept out of the smoothing, which would pull open edges inwards).
-std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing,
-                                   const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary,
-                                   const std::vector<std::vector<int>>& loops) {
-  SurfaceMesh shell = surface;
-  const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
-  const double h = thickness / steps;
-  for (int s = 0; s < steps; ++s) {
-    std::vector<Vec3> n = vertex_normals(shell);
-    // Boundary vertices offset square to their boundary curve: a normal tilted along the edge (a gap running
-    // down a steep flare) would shear the wall quads until neighbouring ones fold over each other.
-    for (const std::vector<int>& loop : loops)
-      for (std::size_t i = 0; i < loop.size(); ++i) {
-        const Vec3 t = shell.vertices[loop[(i + 1) % loop.size()]] - shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
-        if (t.norm() == 0) continue;
-        const Vec3 u = t.normalized();
-        Vec3& nv = n[loop[i]];
-        nv -= nv.dot(u) * u;
-        if (nv.norm() > 0) nv.normalize();
+// The offset directions of one step: area-weighted vertex normals of the current shell, boundary vertices
+// square to their boundary curve (a normal tilted along the edge - a gap running down a steep flare - would
+// shear the wall quads until neighbouring ones fold over each other) and rim vertices within their rim plane
+// (flat end faces).
+std::vector<Vec3> step_directions(const SurfaceMesh& shell, const std::vector<Vec3>& rim_axis,
+                                  const std::vector<std::vector<int>>& loops) {
+  std::vector<Vec3> n = vertex_normals(shell);
+  for (const std::vector<int>& loop : loops)
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Vec3 t = shell.vertices[loop[(i + 1) % loop.size()]] - shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
+      if (t.norm() == 0) continue;
+      const Vec3 u = t.normalized();
+      Vec3& nv = n[loop[i]];
+      nv -= nv.dot(u) * u;
+      if (nv.norm() > 0) nv.normalize();
+    }
+  for (std::size_t v = 0; v < n.size(); ++v)
+    if (rim_axis[v].squaredNorm() > 0) {
+      n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];
+      if (n[v].norm() > 0) n[v].normalize();
+    }
+  return n;
+}
+
+// One Jacobi pass of neighbour averaging of the directions of the vertices in `which` (all when empty);
+// boundary directions are held.
+void smooth_directions(std::vector<Vec3>& n, const std::vector<std::vector<int>>& neighbours,
+                       const std::vector<char>& boundary, const std::vector<char>& which) {
+  std::vector<Vec3> averaged = n;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(n.size()); ++v) {
+    if (boundary[v] || (!which.empty() && !which[v])) continue;
+    Vec3 sum = n[v];
+    for (int w : neighbours[v]) sum += n[w];
+    if (sum.norm() > 0) averaged[v] = sum.normalized();
+  }
+  n.swap(averaged);
+}
+
+// The vertices of every place where the offset of one step (height h) would fold locally:
+// - a triangle whose prism (the triangle swept along its vertices' directions) inverts or collapses on the
+//   way: the offset triangle's normal must keep pointing the way the original's does (checked at h/4, h/2,
+//   3h/4, h);
+// - a triangle on a boundary edge a-b whose third vertex crosses that edge's wall (the plane through a and b
+//   and their mean direction): the outer shell would fold back over the wall of a hole or the gap;
+// - a boundary loop corner a-b-c whose turn flips on the way up: the walls of its two edges would cross
+//   (small polygonal holes, the gap meeting a rim).
+// These are the local conditions for the offset not to fold: a place that fails them has directions
+// converging faster than its triangles are wide.
+// Only triangles with a vertex in `where` (and loop corners in it) are checked, all when it is empty.
+std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Vec3>& n, double h,
+                                  const std::vector<unsigned char>& boundary_edge_bits,
+                                  const std::vector<std::vector<int>>& loops, const std::vector<char>& where) {
+  const double heights[] = {0.25 * h, 0.5 * h, 0.75 * h, h};
+  auto at = [&](int v, double s) -> Vec3 { return shell.vertices[v] + s * n[v]; };
+  auto checked = [&](int v) { return where.empty() || where[v]; };
+  std::vector<int> bad;
+#pragma omp parallel
+  {
+    std::vector<int> local;
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(shell.triangles.size()); ++f) {
+      const Triangle& t = shell.triangles[f];
+      if (!checked(t[0]) && !checked(t[1]) && !checked(t[2])) continue;
+      const Vec3 n0 = (at(t[1], 0) - at(t[0], 0)).cross(at(t[2], 0) - at(t[0], 0));
+      bool folds = false;
+      for (double s : heights) {
+        const Vec3 ns = (at(t[1], s) - at(t[0], s)).cross(at(t[2], s) - at(t[0], s));
+        folds |= ns.dot(n0) <= 0.05 * n0.squaredNorm();
+        for (int k = 0; k < 3 && !folds; ++k) {
+          const int i = t[k], j = t[(k + 1) % 3], o = t[(k + 2) % 3];
+          if (!(boundary_edge_bits[f] & (1 << k))) continue;
+          const Vec3 up = n[i] + n[j];
+          const double side0 = (at(o, 0) - at(i, 0)).dot((at(j, 0) - at(i, 0)).cross(up));
+          const double side = (at(o, s) - at(i, s)).dot((at(j, s) - at(i, s)).cross(up));
+          folds |= side * side0 <= 0.05 * side0 * side0;
+        }
+        if (folds) break;
       }
+      if (folds) local.insert(local.end(), t.begin(), t.end());
+    }
+#pragma omp critical
+    bad.insert(bad.end(), local.begin(), local.end());
+  }
+  for (const std::vector<int>& loop : loops)
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[(i + loop.size() - 1) % loop.size()], b = loop[i], c = loop[(i + 1) % loop.size()];
+      if (!checked(b)) continue;
+      const double turn0 = (at(b, 0) - at(a, 0)).cross(at(c, 0) - at(b, 0)).dot(n[b]);
+      if (std::abs(turn0) < 1e-12) continue;
+      for (double s : heights)
+        if ((at(b, s) - at(a, s)).cross(at(c, s) - at(b, s)).dot(n[b]) * turn0 <= 0) {
+          bad.insert(bad.end(), {a, b, c});
+          break;
+        }
+    }
+  return bad;
+}
+
+// Local untangling: smooths the directions around folding triangles (their vertices and one ring more),
+// widening the region every few rounds, until no prism folds or the rounds run out. Boundary directions
+// (hole, gap and rim walls square to the skin) are held at first, so the interior next to them adapts;
+// a fold whose triangle lies on the boundary itself (a gap's wall meeting a rim at a corner) releases the
+// boundary vertices in the region too, rim vertices staying within their rim plane so the end faces stay flat.
+void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double h,
+                         const std::vector<std::vector<int>>& neighbours, const std::vector<char>& boundary,
+                         const std::vector<Vec3>& rim_axis, const std::vector<unsigned char>& boundary_edge_bits,
+                         const std::vector<std::vector<int>>& loops) {
+  std::vector<char> region(n.size(), 0);
+  const std::vector<char> none(n.size(), 0), all;
+  for (int round = 0; round < 60; ++round) {
+    // After the first full check only the region can change: its directions are the only ones smoothed.
+    const std::vector<int> bad = folding_vertices(shell, n, h, boundary_edge_bits, loops, round == 0 ? all : region);
+    if (bad.empty()) return;
+    for (int v : bad) {
+      region[v] = 1;
+      for (int w : neighbours[v]) region[w] = 1;
+    }
+    if (round % 10 == 9) {  // grow the region: a fold that persists needs a wider transition
+      std::vector<char> grown = region;
+      for (std::size_t v = 0; v < n.size(); ++v)
+        if (region[v])
+          for (int w : neighbours[v]) grown[w] = 1;
+      region.swap(grown);
+    }
+    smooth_directions(n, neighbours, round < 5 ? boundary : none, region);
     for (std::size_t v = 0; v < n.size(); ++v)
-      if (rim_axis[v].squaredNorm() > 0) {
+      if (region[v] && rim_axis[v].squaredNorm() > 0) {
         n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];
         if (n[v].norm() > 0) n[v].normalize();
       }
-    // Blend the corrected boundary directions into the interior: a few Jacobi passes of neighbour averaging
-    // on the interior normals (boundary ones held), so the offset direction field has no kink one ring in
-    // from a hole or gap edge on a steep flare.
-    for (int pass = 0; pass < 3; ++pass) {
-      std::vector<Vec3> averaged = n;
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(n.size()); ++v) {
-        if (boundary[v]) continue;
-        Vec3 sum = n[v];
-        for (int w : neighbours[v]) sum += n[w];
-        if (sum.norm() > 0) averaged[v] = sum.normalized();
+  }
+}
+
+// Keeps every step on the kept side of the end planes: near a flared rim the skin's normal leans past the
+// end, and a vertex moved along it would poke through the flat end face (or the gap's wall through it
+// where the gap meets the rim). The direction's component along the plane normal is raised just enough
+// that p + h n stays on the plane's side (rim vertices already move within their plane).
+void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, double h, const std::vector<Plane>& ends) {
+  for (std::size_t v = 0; v < n.size(); ++v)
+    for (const Plane& end : ends) {
+      const double least = -end.signed_distance(shell.vertices[v]) / h;  // n·N must be >= least
+      for (int it = 0; it < 2 && n[v].dot(end.normal) < least; ++it) {
+        n[v] += (least - n[v].dot(end.normal)) * end.normal;
+        n[v].normalize();
       }
-      n.swap(averaged);
     }
+}
+
+// Offsets positions in `steps` equal steps of height h along directions recomputed at each step (eq. 3
+// applied repeatedly): each step's direction field is smoothed `smoothing` times, then untangled wherever a
+// prism of that step would fold. boundary[v] marks every boundary vertex.
+std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing,
+                                   const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary,
+                                   const std::vector<std::vector<int>>& loops, const std::vector<Plane>& ends) {
+  SurfaceMesh shell = surface;
+  const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
+  // Bit k of a triangle: its edge t[k] - t[k+1] is a boundary edge.
+  std::unordered_set<std::uint64_t> boundary_edges;
+  for (const std::vector<int>& loop : loops)
+    for (std::size_t i = 0; i < loop.size(); ++i) boundary_edges.insert(edge_key(loop[i], loop[(i + 1) % loop.size()]));
+  std::vector<unsigned char> boundary_edge_bits(surface.triangles.size(), 0);
+  for (std::size_t f = 0; f < surface.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (boundary_edges.count(edge_key(surface.triangles[f][k], surface.triangles[f][(k + 1) % 3])))
+        boundary_edge_bits[f] |= static_cast<unsigned char>(1 << k);
+  const double h = thickness / steps;
+  for (int s = 0; s < steps; ++s) {
+    std::vector<Vec3> n = step_directions(shell, rim_axis, loops);
+    for (int pass = 0; pass < smoothing; ++pass) smooth_directions(n, neighbours, boundary, {});
+    keep_behind_end_planes(shell, n, h, ends);
+    untangle_directions(shell, n, h, neighbours, boundary, rim_axis, boundary_edge_bits, loops);
     for (std::size_t v = 0; v < n.size(); ++v) shell.vertices[v] += h * n[v];  // eq. (3), one step
-    // Tangential Laplacian smoothing: evens the vertex spacing where the offset converges (concave
-    // regions) without shrinking the shell, since the normal component of the update is removed.
-    for (int it = 0; it < smoothing; ++it) {
-      std::vector<Vec3> next = shell.vertices;
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t v = 0; v < static_cast<std::ptrdiff_t>(n.size()); ++v) {
-        if (boundary[v] || neighbours[v].empty()) continue;
-        Vec3 mean = Vec3::Zero();
-        for (int w : neighbours[v]) mean += shell.vertices[w];
-        Vec3 d = mean / static_cast<double>(neighbours[v].size()) - shell.vertices[v];
-        d -= d.dot(n[v]) * n[v];
-        next[v] = shell.vertices[v] + 0.5 * d;
-      }
-      // Hole and gap edges: the same smoothing along the edge curve (the two loop neighbours), so that an
-      // edge crossing a concave crease (the flare band's inner edge) does not fold into a swallowtail.
-      // Rim vertices stay, which keeps the end faces flat.
-      for (const std::vector<int>& loop : loops)
-        for (std::size_t i = 0; i < loop.size(); ++i) {
-          const int v = loop[i];
-          if (rim_axis[v].squaredNorm() > 0) continue;
-          const Vec3& prev = shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
-          const Vec3& succ = shell.vertices[loop[(i + 1) % loop.size()]];
-          const Vec3 t = succ - prev;
-          if (t.norm() == 0) continue;
-          const Vec3 u = t.normalized();
-          // Along the edge only: sliding the vertex along the curve evens the spacing without pulling the
-          // edge inwards (a hole would shrink).
-          next[v] = shell.vertices[v] + 0.5 * (0.5 * (prev + succ) - shell.vertices[v]).dot(u) * u;
-        }
-      shell.vertices.swap(next);
-    }
   }
   return shell.vertices;
 }
@@ -110,6 +211,12 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, 
       for (int v : loops[l]) pts.push_back(surface.vertices[v]);
       flat_rims.push_back(fit_plane(pts));
     }
+  // Normals into the tube (a fitted plane's sign is arbitrary): the offset keeps to that side of each rim.
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& v : surface.vertices) centroid += v;
+  centroid /= static_cast<double>(std::max<std::size_t>(1, surface.vertices.size()));
+  for (Plane& p : flat_rims)
+    if (p.signed_distance(centroid) < 0) p.normal = -p.normal;
   const double tol = 1e-6 * std::max(1.0, bounding_box(surface).extent().maxCoeff());
   std::vector<Vec3> rim_axis(surface.vertices.size(), Vec3::Zero());
   std::vector<char> boundary(surface.vertices.size(), 0);
@@ -126,7 +233,8 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, 
 
   result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
   const std::vector<Vec3> outer =
-      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary, loops);
+      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary, loops,
+                       flat_rims);
 
   // Stitch: inner shell = the surface reversed (its normals then point out of the solid, into the limb),
   // outer shell = the offset copy, and one wall quad per boundary edge a -> b: (a, b, b', a').

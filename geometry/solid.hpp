@@ -10,7 +10,7 @@ namespace orthocast::geometry {
 struct SolidParams {
   double thickness_mm = 2.0;     ///< total wall thickness t of eq. (3), mm
   double step_mm = 1.0;          ///< offset per step, mm; the paper suggests 1 mm steps to avoid folding
-  int smoothing_iterations = 3;  ///< tangential smoothing passes after each step (keeps concave regions unfolded)
+  int smoothing_iterations = 3;  ///< passes of neighbour averaging of each step's offset directions (before untangling)
 };
 
 /// Which part of the solid a triangle belongs to.
@@ -28,12 +28,13 @@ struct CastSolid {
   double thickness_max_mm = 0;
 };
 
-/// Offsets `surface` (outward-oriented open tube: skin side) along its vertex normals,
-/// p' = p + t n (eq. 3), in ceil(thickness/step) equal steps with normals recomputed and tangential
-/// smoothing in between. Boundary vertices on one of `flat_rims` move within that plane, so the end faces
-/// are flat annuli; other boundary vertices (hole and gap edges) move along the surface normal, so hole
-/// and gap walls are square to the skin. Every boundary loop is stitched with a wall of quads (each loop
-/// pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
+/// Offsets `surface` (outward-oriented open tube: skin side) along its vertex normals, p' = p + t n (eq. 3),
+/// in ceil(thickness/step) equal steps with the directions recomputed each step, averaged
+/// `smoothing_iterations` times with their neighbours and then untangled locally wherever the step would fold
+/// (ARCHITECTURE.md). Boundary vertices on one of `flat_rims` move within that plane, so the end faces are flat
+/// annuli, and no vertex crosses a rim plane; other boundary vertices (hole and gap edges) move square to
+/// their edge, so hole and gap walls are square to the skin. Every boundary loop is stitched with a wall of
+/// quads (each loop pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
 /// @param flat_rims planes of the flat end rims; empty = the best-fit planes of the two longest loops.
 /// @pre surface is an oriented 2-manifold with boundary, normals pointing out of the limb.
 /// @throws std::invalid_argument for thickness <= 0 or step <= 0; the returned report says whether the

@@ -116,7 +116,8 @@ void place_row_holes(const VentilationParams& vp, const HoleLayout& layout, cons
     const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
     if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
       throw std::invalid_argument(fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
-                                              "narrowest loop, which leaves no {:.3g} mm ligament; use fewer or smaller holes",
+                                              "narrowest loop, which leaves no {:.3g} mm ligament; lower "
+                                              "ventilation.holes_per_row or ventilation.hole_diameter_mm",
                                               vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
   }
 }
@@ -243,10 +244,10 @@ std::vector<Vec3> extended_past_rims(std::vector<Vec3> path, double width_mm) {
   return path;
 }
 
-// Keeps the planned hole centres that leave min_ligament_mm of material to both rims and to every feature
-// already kept (the gap, earlier holes); counts the others as dropped.
+// Keeps the planned hole centres that leave min_ligament_mm of material to every feature already kept (the
+// gap, earlier holes) and to both rims beyond their band (the flare's); counts the others as dropped.
 void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, const VentilationParams& vp,
-                 const std::vector<const CutFeature*>& keep_clear_of, SurfacePattern& pattern,
+                 double rim_band_mm, const std::vector<const CutFeature*>& keep_clear_of, SurfacePattern& pattern,
                  CutFeatures& hole_features) {
   const double r = 0.5 * vp.hole_diameter_mm, clearance = r + vp.min_ligament_mm;
   const std::vector<Vec3> normals = vertex_normals(surface);
@@ -254,7 +255,7 @@ void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, c
   for (std::size_t k = 0; k < pattern.layout.rows.size(); ++k)
     for (const Vec3& c : pattern.layout.rows[k].hole_centres) {
       bool ok = true;
-      for (const Plane& end : ends) ok &= std::abs(end.signed_distance(c)) >= clearance;
+      for (const Plane& end : ends) ok &= std::abs(end.signed_distance(c)) >= rim_band_mm + clearance;
       ok &= union_signed_distance(kept, c) >= clearance;
       if (!ok) {
         ++pattern.holes_dropped;
@@ -286,7 +287,7 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   }
   std::vector<const CutFeature*> cuts;
   for (const auto& f : gap_feature) cuts.push_back(f.get());
-  if (holes) place_holes(surface, ends, params.ventilation, cuts, pattern, hole_features);
+  if (holes) place_holes(surface, ends, params.ventilation, params.rim_band_mm, cuts, pattern, hole_features);
   std::vector<const CutFeature*> hole_cuts;
   for (const auto& f : hole_features) hole_cuts.push_back(f.get());
   cuts.insert(cuts.end(), hole_cuts.begin(), hole_cuts.end());

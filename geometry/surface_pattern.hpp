@@ -27,6 +27,9 @@ struct GapParams {
 struct PatternParams {
   Vec3 marker = Vec3::Zero();              ///< user-specified point: the blank strip's centre line
   std::array<double, 2> margin_mm{15, 15};  ///< centerline length without holes at the first / second end
+  /// Band next to each rim (the flare's) that no hole may reach into: its funnel is curved the other way,
+  /// and a hole's wall there converges with the crease.
+  double rim_band_mm = 0;
   VentilationParams ventilation;
   GapParams gap;
 };

@@ -1,2 +1,4 @@
 add_executable(design_benchmark design_benchmark.cpp)
 target_link_libraries(design_benchmark PRIVATE orthocast_optimize)
+add_executable(config_sweep config_sweep.cpp)
+target_link_libraries(config_sweep PRIVATE orthocast_optimize fmt::fmt)

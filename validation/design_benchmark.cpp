@@ -57,11 +57,27 @@ int main(int argc, char** argv) {
     const auto& s = last.solid.report;
     std::printf("solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f g\n",
                 s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
-    for (const auto& p : s.self_intersection_sites) std::printf("  cast self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
+    auto print_pairs = [&](const geometry::CastSolid& solid, const char* name) {
+      static const char* kinds[] = {"inner", "outer", "wall"};
+      auto face = [&](int f) {
+        std::string k = kinds[static_cast<int>(solid.face_kind[f])];
+        if (solid.face_kind[f] == geometry::SolidFace::wall)
+          k += solid.loop_is_rim[solid.wall_loop[f]] ? " (rim loop)" : " (hole/gap loop)";
+        return k;
+      };
+      const auto& rep = solid.report;
+      for (std::size_t i = 0; i < rep.self_intersection_sites.size(); ++i) {
+        const auto& p = rep.self_intersection_sites[i];
+        const auto& pair = rep.self_intersection_pairs[i];
+        std::printf("  %s self-intersection near (%.2f, %.2f, %.2f): %s x %s\n", name, p.x(), p.y(), p.z(),
+                    face(pair[0]).c_str(), face(pair[1]).c_str());
+      }
+    };
+    print_pairs(last.solid, "cast");
+    print_pairs(last.fea_model, "fea model");
     const auto& fm = last.fea_model.report;
     std::printf("fea model: %zu triangles, closed %d, self-intersections %zu, genus %d\n", fm.triangles, fm.closed,
                 fm.self_intersections, fm.genus);
-    for (const auto& p : fm.self_intersection_sites) std::printf("  fea-model self-intersection near (%.2f, %.2f, %.2f)\n", p.x(), p.y(), p.z());
     if (last.pattern)
       std::printf("holes: %zu kept, %d dropped; gap %.1f mm\n", last.pattern->holes.size(), last.pattern->holes_dropped,
                   last.pattern->gap.length_mm);

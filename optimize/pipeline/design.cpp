@@ -65,6 +65,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
       geometry::PatternParams p;
       p.marker = *config.marker * config.unit_scale_to_mm();
       p.margin_mm = config.margin_mm;
+      p.rim_band_mm = config.flare.band_mm;
       p.ventilation = config.ventilation;
       p.gap = config.gap;
       geometry::SurfacePattern pattern =
@@ -102,11 +103,21 @@ void require_valid_solid(const DesignResult& r) {
     const geometry::SolidReport& s = solid->report;
     if (!s.closed || !s.manifold)
       throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
-    if (s.self_intersections > 0)
-      throw std::runtime_error(fmt::format("the cast solid self-intersects ({} triangle pairs): the offset folds in a "
-                                           "concave region; try a smaller solid.step_mm, more solid.smoothing_iterations "
-                                           "or a larger remesh.target_edge_mm",
-                                           s.self_intersections));
+    if (s.self_intersections == 0) continue;
+    // Where: the offset cannot fold locally (solid.cpp untangles that), so what is left is a wall that meets
+    // itself - a flare whose funnel bends more sharply than the wall is thick, or holes too small for the
+    // surface's edges to make round.
+    const geometry::Vec3 at = s.self_intersection_sites.empty() ? geometry::Vec3::Zero() : s.self_intersection_sites.front();
+    const auto& ends = r.fine_clip.ends;
+    const double to_rim = std::min(std::abs(ends.first.signed_distance(at)), std::abs(ends.second.signed_distance(at)));
+    const std::string fix =
+        to_rim < 15.0 ? "widen flare.band_mm, lower flare.max_coefficient or thin solid.thickness_mm"
+                      : "raise ventilation.hole_diameter_mm or lower remesh.target_edge_mm (a hole needs several surface "
+                        "edges to be round), or thin solid.thickness_mm";
+    throw std::runtime_error(fmt::format("the {} self-intersects ({} triangle pairs) near ({:.1f}, {:.1f}, {:.1f}) mm, {:.0f} mm "
+                                         "from a rim, where the wall meets itself; {}",
+                                         solid == &r.solid ? "cast solid" : "fea model", s.self_intersections, at.x(), at.y(),
+                                         at.z(), to_rim, fix));
   }
 }
 
