@@ -17,9 +17,11 @@ void check_spec(const AnalysisSpec& spec) {
     throw std::invalid_argument("element order must be quadratic (10 nodes) or linear (4 nodes)");
   if (spec.fixed.empty() && spec.roller.empty())
     throw std::invalid_argument("too few constraints: the load case has no \"fixed\" or \"roller\" selector");
-  if (!(spec.stress_average_radius_mm > 0)) throw std::invalid_argument("the stress averaging radius must be > 0 mm");
+  if (!(spec.stress_average_radius_mm > 0))
+    throw std::invalid_argument("the stress averaging radius must be > 0 mm");
   if (!spec.local_size.empty() && spec.mesh.keep_surface)
-    throw std::invalid_argument("local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
+    throw std::invalid_argument(
+        "local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
   for (const LocalSize& local : spec.local_size)
     if (!(local.max_edge_mm > 0)) throw std::invalid_argument("a local mesh size must be > 0 mm");
 }
@@ -34,8 +36,10 @@ SurfaceSelections select_on_surface(const std::vector<Vec3>& points, const std::
                                     const AnalysisSpec& spec) {
   SurfaceSelections s;
   for (const Selector& sel : spec.fixed) s.fixed.push_back(select_required(points, triangles, sel, "fixed"));
-  for (const Selector& sel : spec.roller) s.roller.push_back(select_required(points, triangles, sel, "roller"));
-  for (const PressureLoad& p : spec.pressure) s.pressure.push_back(select_required(points, triangles, p.faces, "pressure"));
+  for (const Selector& sel : spec.roller)
+    s.roller.push_back(select_required(points, triangles, sel, "roller"));
+  for (const PressureLoad& p : spec.pressure)
+    s.pressure.push_back(select_required(points, triangles, p.faces, "pressure"));
   return s;
 }
 
@@ -66,11 +70,13 @@ std::vector<std::vector<Triangle>> pieces_by_source(TetgenResult& meshing, std::
   for (std::size_t f = 0; f < meshing.surface.size(); ++f) {
     const int t = meshing.surface_source[f];
     if (t < 0 || static_cast<std::size_t>(t) >= triangle_count)
-      throw std::runtime_error("TetGen returned a boundary face without its source triangle; check the surface");
+      throw std::runtime_error(
+          "TetGen returned a boundary face without its source triangle; check the surface");
     pieces[t].push_back(meshing.surface[f]);
   }
   for (std::size_t t = 0; t < triangle_count; ++t)
-    if (pieces[t].empty()) throw std::runtime_error("TetGen lost surface triangle " + std::to_string(t) + "; remesh the surface");
+    if (pieces[t].empty())
+      throw std::runtime_error("TetGen lost surface triangle " + std::to_string(t) + "; remesh the surface");
   meshing.surface = {};
   meshing.surface_source = {};
   return pieces;
@@ -98,15 +104,16 @@ class SourceFaces {
  public:
   SourceFaces(const std::vector<BoundaryFace>& surface, std::vector<std::vector<Triangle>> pieces)
       : surface_(surface), pieces_(std::move(pieces)) {
-    for (std::size_t f = 0; f < surface.size(); ++f) face_of_corners_.emplace(sorted(surface[f].nodes), static_cast<int>(f));
+    for (std::size_t f = 0; f < surface.size(); ++f)
+      face_of_corners_.emplace(sorted(surface[f].nodes), static_cast<int>(f));
   }
   std::vector<const BoundaryFace*> of(int t) const {
     std::vector<const BoundaryFace*> out;
     for (const Triangle& piece : pieces_[t]) {
       auto it = face_of_corners_.find(sorted(piece));
       if (it == face_of_corners_.end())
-        throw std::runtime_error("a boundary triangle of TetGen's output on surface triangle " + std::to_string(t) +
-                                 " is not a face of the tet mesh; remesh the surface");
+        throw std::runtime_error("a boundary triangle of TetGen's output on surface triangle " +
+                                 std::to_string(t) + " is not a face of the tet mesh; remesh the surface");
       out.push_back(&surface_[it->second]);
     }
     return out;
@@ -127,8 +134,9 @@ class SourceFaces {
 // Roller normals per node, clustered: a node on an edge where two roller planes meet gets one
 // constraint per plane, not one along their mean.
 std::vector<RollerNode> roller_nodes(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                     const std::vector<std::vector<int>>& selections, const SourceFaces& faces,
-                                     int face_nodes, const std::vector<char>& fixed_node) {
+                                     const std::vector<std::vector<int>>& selections,
+                                     const SourceFaces& faces, int face_nodes,
+                                     const std::vector<char>& fixed_node) {
   std::map<int, std::vector<Vec3>> normals;
   for (const auto& sel : selections)
     for (int t : sel) {
@@ -138,8 +146,9 @@ std::vector<RollerNode> roller_nodes(const std::vector<Vec3>& points, const std:
       for (const BoundaryFace* f : faces.of(t))
         for (int k = 0; k < face_nodes; ++k) {
           std::vector<Vec3>& clusters = normals[f->nodes[k]];
-          auto same = std::find_if(clusters.begin(), clusters.end(),
-                                   [&](const Vec3& c) { return std::abs(c.normalized().dot(n)) > 0.985; });  // < 10 deg
+          auto same = std::find_if(clusters.begin(), clusters.end(), [&](const Vec3& c) {
+            return std::abs(c.normalized().dot(n)) > 0.985;
+          });  // < 10 deg
           if (same == clusters.end())
             clusters.push_back(n);
           else
@@ -156,11 +165,13 @@ std::vector<RollerNode> roller_nodes(const std::vector<Vec3>& points, const std:
 // The selections carried onto the tet mesh: fixed nodes, roller nodes, pressure faces; the areas and the
 // pressure force summed over the input triangles.
 LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                         const AnalysisSpec& spec, const SurfaceSelections& selected, const SourceFaces& faces,
-                         AnalysisResult& r) {
+                         const AnalysisSpec& spec, const SurfaceSelections& selected,
+                         const SourceFaces& faces, AnalysisResult& r) {
   LoadCase lc;
   const int face_nodes = spec.element_nodes == 10 ? 6 : 3;  // corners and mid-sides
-  auto area = [&](int t) { return triangle_area(points[triangles[t][0]], points[triangles[t][1]], points[triangles[t][2]]); };
+  auto area = [&](int t) {
+    return triangle_area(points[triangles[t][0]], points[triangles[t][1]], points[triangles[t][2]]);
+  };
   std::vector<char> fixed_node(r.mesh.nodes.size(), 0);
   for (const auto& sel : selected.fixed)
     for (int t : sel) {
@@ -194,12 +205,14 @@ void summarize(const AnalysisSpec& spec, AnalysisResult& r) {
     if (s.von_mises_gauss[q] > r.max_von_mises_gauss_mpa)
       r.max_von_mises_gauss_mpa = s.von_mises_gauss[q], r.max_von_mises_gauss_at = s.gauss_points[q];
   if (!s.gauss_points.empty()) {
-    const std::size_t q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
+    const std::size_t q =
+        max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
     r.max_von_mises_averaged_at = s.gauss_points[q];
   }
   const double basis_mpa = spec.safety_factor_basis == SafetyBasis::gauss_peak ? r.max_von_mises_gauss_mpa
                                                                                : r.max_von_mises_averaged_mpa;
-  r.min_safety_factor = basis_mpa > 0 ? spec.material.yield_mpa / basis_mpa : std::numeric_limits<double>::infinity();
+  r.min_safety_factor =
+      basis_mpa > 0 ? spec.material.yield_mpa / basis_mpa : std::numeric_limits<double>::infinity();
   for (const Vec3& p : spec.probes) r.probes.push_back(probe(r.mesh, spec.material, s, p));
 }
 

@@ -3,16 +3,16 @@
 // solve, and read off maxima, the safety factor and probes (the paper's "Engineering analysis", Table 1).
 #pragma once
 
+#include <array>
+#include <string>
+#include <vector>
+
 #include "fem/elasticity.hpp"
 #include "fem/material.hpp"
 #include "fem/selectors.hpp"
 #include "fem/stress_measures.hpp"
 #include "fem/tet_mesh.hpp"
 #include "fem/tetgen_mesher.hpp"
-
-#include <array>
-#include <string>
-#include <vector>
 
 namespace orthocast::fem {
 
@@ -30,7 +30,7 @@ struct LocalSize {
 
 struct AnalysisSpec {
   Material material;
-  TetgenParams mesh;             ///< (point_edge_mm is filled from local_size)
+  TetgenParams mesh;                  ///< (point_edge_mm is filled from local_size)
   std::vector<LocalSize> local_size;  ///< needs mesh.keep_surface = false
   /// Radius of the sphere over which the von Mises stress is volume-averaged for the averaged peak: the
   /// pointwise peak at a sharp corner grows without bound under refinement, the average converges.
@@ -49,7 +49,7 @@ struct AnalysisResult {
   LoadCase load;                      ///< the load case on `mesh` (for the CalculiX export)
   ElasticSolution solution;
   double loaded_area_mm2 = 0, fixed_area_mm2 = 0;
-  double pressure_force_n = 0;        ///< Σ |p| x area over the loaded faces (not the net force)
+  double pressure_force_n = 0;  ///< Σ |p| x area over the loaded faces (not the net force)
   double max_displacement_mm = 0;
   Vec3 max_displacement_at = Vec3::Zero();
   double max_von_mises_gauss_mpa = 0, max_von_mises_nodal_mpa = 0;
@@ -66,7 +66,7 @@ struct AnalysisResult {
 /// Meshes the closed surface with TetGen, applies the load case and solves.
 /// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,
 ///         bad parameters; std::runtime_error if TetGen fails or crashes (its message).
-AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                               const AnalysisSpec& spec);
+AnalysisResult analyze_surface(const std::vector<Vec3>& points,
+                               const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 
 }  // namespace orthocast::fem

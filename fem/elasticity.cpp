@@ -1,11 +1,11 @@
 #include "fem/elasticity.hpp"
 
-#include "fem/tet_element.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+
+#include "fem/tet_element.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -16,8 +16,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Which dofs the supports constrain and how the free ones are numbered in the reduced system.
 struct DofMap {
-  std::vector<char> constrained;            // per dof (3 per node)
-  std::vector<int> free_index;              // per dof: its row in the reduced system, -1 if constrained
+  std::vector<char> constrained;  // per dof (3 per node)
+  std::vector<int> free_index;    // per dof: its row in the reduced system, -1 if constrained
   int free_count = 0;
   std::vector<RollerNode> penalty_rollers;  // rollers with oblique normals (a penalty spring each)
 };
@@ -26,8 +26,9 @@ struct DofMap {
 // the constrained directions d (rows [d, x × d]), must have full rank.
 void check_rigid_body_modes(const TetMesh& mesh, const std::vector<std::pair<int, Vec3>>& constrained) {
   if (constrained.empty())
-    throw std::invalid_argument("too few constraints: nothing is fixed, the solid can move freely; add a \"fixed\" "
-                                "selector");
+    throw std::invalid_argument(
+        "too few constraints: nothing is fixed, the solid can move freely; add a \"fixed\" "
+        "selector");
   Vec3 centre = Vec3::Zero();
   for (const auto& [node, d] : constrained) centre += mesh.nodes[node];
   centre /= static_cast<double>(constrained.size());
@@ -43,8 +44,9 @@ void check_rigid_body_modes(const TetMesh& mesh, const std::vector<std::pair<int
   Eigen::SelfAdjointEigenSolver<Mat6> eig(M);
   const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(5);
   if (!(lo > 1e-9 * hi))
-    throw std::invalid_argument("too few constraints: the fixed and roller supports leave a rigid-body mode (the solid "
-                                "could translate or rotate); fix more faces or faces that are not all on one line");
+    throw std::invalid_argument(
+        "too few constraints: the fixed and roller supports leave a rigid-body mode (the solid "
+        "could translate or rotate); fix more faces or faces that are not all on one line");
 }
 
 // Axis-aligned roller normals are eliminated exactly; this tells whether n is one.
@@ -61,14 +63,16 @@ DofMap setup_dofs(const TetMesh& mesh, const LoadCase& load) {
   map.constrained.assign(dofs, 0);
   std::vector<std::pair<int, Vec3>> directions;  // for the rigid-body check
   for (int v : load.fixed_nodes) {
-    if (v < 0 || static_cast<std::size_t>(v) >= nodes) throw std::invalid_argument("fixed node index out of range");
+    if (v < 0 || static_cast<std::size_t>(v) >= nodes)
+      throw std::invalid_argument("fixed node index out of range");
     for (int k = 0; k < 3; ++k) {
       map.constrained[3 * v + k] = 1;
       directions.emplace_back(v, Vec3::Unit(k));
     }
   }
   for (const RollerNode& r : load.roller_nodes) {
-    if (r.node < 0 || static_cast<std::size_t>(r.node) >= nodes) throw std::invalid_argument("roller node out of range");
+    if (r.node < 0 || static_cast<std::size_t>(r.node) >= nodes)
+      throw std::invalid_argument("roller node out of range");
     const Vec3 d = r.normal.normalized();
     directions.emplace_back(r.node, d);
     const int k = axis_of(d);
@@ -140,7 +144,8 @@ SymmetricSparseMatrix make_sparsity_pattern(const TetMesh& mesh, const DofMap& m
 
 // assemble: K = Σ_e Σ_q Bᵀ D B JxW into the reduced matrix (constrained dofs eliminated: their rows and
 // columns are dropped, the supports being homogeneous).
-void assemble_stiffness(const TetMesh& mesh, const Material& material, const DofMap& map, SymmetricSparseMatrix& K) {
+void assemble_stiffness(const TetMesh& mesh, const Material& material, const DofMap& map,
+                        SymmetricSparseMatrix& K) {
   const int n = mesh.nodes_per_element;
   std::string first_error;
 #pragma omp parallel for schedule(dynamic, 256)
@@ -186,8 +191,8 @@ void apply_penalty_rollers(const DofMap& map, SymmetricSparseMatrix& K) {
 }
 
 // solve: the reduced system, then the displacement of every dof (zero where constrained).
-void solve_reduced(const SymmetricSparseMatrix& K, const DofMap& map, const Eigen::VectorXd& f, LinearSolver& solver,
-                   ElasticSolution& sol) {
+void solve_reduced(const SymmetricSparseMatrix& K, const DofMap& map, const Eigen::VectorXd& f,
+                   LinearSolver& solver, ElasticSolution& sol) {
   Eigen::VectorXd f_free(map.free_count);
   for (std::size_t i = 0; i < map.free_index.size(); ++i)
     if (map.free_index[i] >= 0) f_free[map.free_index[i]] = f[i];
@@ -253,7 +258,8 @@ Eigen::VectorXd recover_stresses(const TetMesh& mesh, const Material& material, 
     }
   }
   sol.von_mises_nodal.resize(nodes);
-  for (std::size_t v = 0; v < nodes; ++v) sol.von_mises_nodal[v] = nodal_count[v] ? nodal_sum[v] / nodal_count[v] : 0;
+  for (std::size_t v = 0; v < nodes; ++v)
+    sol.von_mises_nodal[v] = nodal_count[v] ? nodal_sum[v] / nodal_count[v] : 0;
   return internal;
 }
 

@@ -5,15 +5,14 @@
 // discretised with 10-node (quadratic) or 4-node (linear) tetrahedra, full Gauss integration.
 #pragma once
 
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
 #include "fem/linear_solver.hpp"
 #include "fem/material.hpp"
 #include "fem/tet_element.hpp"
 #include "fem/tet_mesh.hpp"
-
-#include <Eigen/Dense>
-
-#include <string>
-#include <vector>
 
 namespace orthocast::fem {
 
@@ -30,26 +29,26 @@ struct RollerNode {
 };
 
 struct LoadCase {
-  std::vector<int> fixed_nodes;         ///< all three displacement components zero
+  std::vector<int> fixed_nodes;          ///< all three displacement components zero
   std::vector<RollerNode> roller_nodes;  ///< one component zero
   std::vector<PressureFace> pressure;
 };
 
 struct ElasticSolution {
-  Eigen::VectorXd displacement;           ///< 3 x #N, mm (node-major: ux0, uy0, uz0, ux1, ...)
-  std::vector<double> von_mises_gauss;    ///< #E x Gauss points, MPa
-  std::vector<Vec3> gauss_points;         ///< positions of those Gauss points, mm
-  std::vector<double> gauss_volumes;      ///< volume each Gauss point stands for (|det J| x weight), mm³
-  std::vector<double> von_mises_nodal;    ///< #N, element-averaged nodal values, MPa
-  Eigen::VectorXd reaction;               ///< 3 x #N, N (non-zero at constrained nodes only)
-  Vec3 applied_force = Vec3::Zero();      ///< sum of the consistent pressure loads, N
-  Vec3 reaction_force = Vec3::Zero();     ///< sum of the support reactions, N
-  double equilibrium_error = 0;           ///< |applied + reaction| / |applied|
-  double relative_residual = 0;           ///< ||K u - f|| / ||f|| of the solved system
-  double compliance_nmm = 0;              ///< external work f·u = 2 x strain energy, N·mm (converges under refinement)
+  Eigen::VectorXd displacement;         ///< 3 x #N, mm (node-major: ux0, uy0, uz0, ux1, ...)
+  std::vector<double> von_mises_gauss;  ///< #E x Gauss points, MPa
+  std::vector<Vec3> gauss_points;       ///< positions of those Gauss points, mm
+  std::vector<double> gauss_volumes;    ///< volume each Gauss point stands for (|det J| x weight), mm³
+  std::vector<double> von_mises_nodal;  ///< #N, element-averaged nodal values, MPa
+  Eigen::VectorXd reaction;             ///< 3 x #N, N (non-zero at constrained nodes only)
+  Vec3 applied_force = Vec3::Zero();    ///< sum of the consistent pressure loads, N
+  Vec3 reaction_force = Vec3::Zero();   ///< sum of the support reactions, N
+  double equilibrium_error = 0;         ///< |applied + reaction| / |applied|
+  double relative_residual = 0;         ///< ||K u - f|| / ||f|| of the solved system
+  double compliance_nmm = 0;  ///< external work f·u = 2 x strain energy, N·mm (converges under refinement)
   std::size_t dofs = 0, free_dofs = 0;
   int gauss_points_per_element = 0;
-  std::string solver;                     ///< e.g. "CHOLMOD supernodal LLT"
+  std::string solver;  ///< e.g. "CHOLMOD supernodal LLT"
   double assemble_s = 0, solve_s = 0, recover_s = 0;
 };
 

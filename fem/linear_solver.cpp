@@ -1,7 +1,6 @@
 #include "fem/linear_solver.hpp"
 
 #include <Eigen/Sparse>
-
 #include <algorithm>
 #include <stdexcept>
 
@@ -26,7 +25,8 @@ double SymmetricSparseMatrix::max_diagonal() const {
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
   switch (kind) {
-    case LinearSolverKind::direct: return make_cholmod_solver();
+    case LinearSolverKind::direct:
+      return make_cholmod_solver();
   }
   throw std::invalid_argument("unknown linear solver");
 }

@@ -8,9 +8,12 @@ namespace orthocast::fem {
 void validate(const Material& m) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(m.E_mpa)) throw std::invalid_argument("material.E_mpa must be > 0 (PP: 1300 MPa)");
-  if (!(m.nu > -1.0 && m.nu < 0.5)) throw std::invalid_argument("material.nu must lie in (-1, 0.5) (PP: 0.42)");
-  if (!positive(m.yield_mpa)) throw std::invalid_argument("material.yield_mpa must be > 0 (PP: about 35 MPa)");
-  if (!positive(m.density_g_cm3)) throw std::invalid_argument("material.density_g_cm3 must be > 0 (PP: 0.90 g/cm3)");
+  if (!(m.nu > -1.0 && m.nu < 0.5))
+    throw std::invalid_argument("material.nu must lie in (-1, 0.5) (PP: 0.42)");
+  if (!positive(m.yield_mpa))
+    throw std::invalid_argument("material.yield_mpa must be > 0 (PP: about 35 MPa)");
+  if (!positive(m.density_g_cm3))
+    throw std::invalid_argument("material.density_g_cm3 must be > 0 (PP: 0.90 g/cm3)");
 }
 
 }  // namespace orthocast::fem

@@ -17,7 +17,8 @@ struct Material {
   double mu_mpa() const { return E_mpa / (2 * (1 + nu)); }
 };
 
-/// @throws std::invalid_argument naming the out-of-range field (E > 0, -1 < nu < 0.5, yield > 0, density > 0).
+/// @throws std::invalid_argument naming the out-of-range field (E > 0, -1 < nu < 0.5, yield > 0, density >
+/// 0).
 void validate(const Material& material);
 
 }  // namespace orthocast::fem

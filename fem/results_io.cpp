@@ -11,12 +11,14 @@ void write_vtu(std::ostream& out, const TetMesh& mesh, const ElasticSolution& s,
   const int npe = mesh.nodes_per_element;
   out.precision(10);
   out << "<?xml version=\"1.0\"?>\n<!-- orthocast FEA result; units: mm, MPa -->\n"
-      << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
+      << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
       << "<Piece NumberOfPoints=\"" << nn << "\" NumberOfCells=\"" << ne << "\">\n";
   out << "<PointData Vectors=\"displacement_mm\" Scalars=\"von_mises_mpa\">\n";
   out << "<DataArray type=\"Float64\" Name=\"displacement_mm\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (std::size_t v = 0; v < nn; ++v)
-    out << s.displacement[3 * v] << ' ' << s.displacement[3 * v + 1] << ' ' << s.displacement[3 * v + 2] << '\n';
+    out << s.displacement[3 * v] << ' ' << s.displacement[3 * v + 1] << ' ' << s.displacement[3 * v + 2]
+        << '\n';
   out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"von_mises_mpa\" format=\"ascii\">\n";
   for (double vm : s.von_mises_nodal) out << vm << '\n';
   out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"safety_factor\" format=\"ascii\">\n";
@@ -25,10 +27,13 @@ void write_vtu(std::ostream& out, const TetMesh& mesh, const ElasticSolution& s,
       << "<DataArray type=\"Float64\" Name=\"von_mises_max_gauss_mpa\" format=\"ascii\">\n";
   const int gp = s.gauss_points_per_element;
   for (std::size_t e = 0; e < ne; ++e)
-    out << *std::max_element(s.von_mises_gauss.begin() + e * gp, s.von_mises_gauss.begin() + (e + 1) * gp) << '\n';
-  out << "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    out << *std::max_element(s.von_mises_gauss.begin() + e * gp, s.von_mises_gauss.begin() + (e + 1) * gp)
+        << '\n';
+  out << "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+         "format=\"ascii\">\n";
   for (const Vec3& x : mesh.nodes) out << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
-  out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   // VTK_QUADRATIC_TETRA uses the same node order as C3D10.
   for (std::size_t e = 0; e < ne; ++e) {
     for (int a = 0; a < npe; ++a) out << mesh.element(e)[a] << (a + 1 < npe ? ' ' : '\n');
@@ -40,11 +45,13 @@ void write_vtu(std::ostream& out, const TetMesh& mesh, const ElasticSolution& s,
   out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
 
-void write_calculix_deck(std::ostream& out, const TetMesh& mesh, const Material& material, const LoadCase& load) {
+void write_calculix_deck(std::ostream& out, const TetMesh& mesh, const Material& material,
+                         const LoadCase& load) {
   out.precision(12);
   out << "** orthocast export: units mm, N, MPa\n*HEADING\northocast model\n*NODE, NSET=NALL\n";
   for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
-    out << v + 1 << ", " << mesh.nodes[v].x() << ", " << mesh.nodes[v].y() << ", " << mesh.nodes[v].z() << '\n';
+    out << v + 1 << ", " << mesh.nodes[v].x() << ", " << mesh.nodes[v].y() << ", " << mesh.nodes[v].z()
+        << '\n';
   out << "*ELEMENT, TYPE=" << (mesh.nodes_per_element == 10 ? "C3D10" : "C3D4") << ", ELSET=EALL\n";
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     out << e + 1;
@@ -58,9 +65,11 @@ void write_calculix_deck(std::ostream& out, const TetMesh& mesh, const Material&
     for (std::size_t i = 0; i < load.fixed_nodes.size(); ++i)
       out << load.fixed_nodes[i] + 1 << ((i % 12 == 11 || i + 1 == load.fixed_nodes.size()) ? "\n" : ", ");
   }
-  out << "*MATERIAL, NAME=CAST\n*ELASTIC\n" << material.E_mpa << ", " << material.nu << '\n'
+  out << "*MATERIAL, NAME=CAST\n*ELASTIC\n"
+      << material.E_mpa << ", " << material.nu << '\n'
       << "*SOLID SECTION, ELSET=EALL, MATERIAL=CAST\n";
-  // Oblique rollers: n · u = 0 as a linear equation (the dominant component first, as CalculiX eliminates it).
+  // Oblique rollers: n · u = 0 as a linear equation (the dominant component first, as CalculiX eliminates
+  // it).
   for (const RollerNode& r : load.roller_nodes) {
     int k = 0;
     r.normal.cwiseAbs().maxCoeff(&k);
@@ -75,7 +84,8 @@ void write_calculix_deck(std::ostream& out, const TetMesh& mesh, const Material&
   for (const RollerNode& r : load.roller_nodes) {
     int k = 0;
     r.normal.cwiseAbs().maxCoeff(&k);
-    if (std::abs(std::abs(r.normal[k]) - 1.0) < 1e-9) out << r.node + 1 << ", " << k + 1 << ", " << k + 1 << ", 0.\n";
+    if (std::abs(std::abs(r.normal[k]) - 1.0) < 1e-9)
+      out << r.node + 1 << ", " << k + 1 << ", " << k + 1 << ", 0.\n";
   }
   if (!load.pressure.empty()) {
     out << "*DLOAD\n";

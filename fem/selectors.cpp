@@ -36,14 +36,14 @@ bool picks(const Selector& s, const Vec3& a, const Vec3& b, const Vec3& c) {
 
 }  // namespace
 
-std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                                  const Selector& s) {
+std::vector<int> select_triangles(const std::vector<Vec3>& points,
+                                  const std::vector<std::array<int, 3>>& triangles, const Selector& s) {
   std::vector<int> out;
   if (s.kind == Selector::Kind::triangles) {
     for (int t : s.triangles) {
       if (t < 0 || static_cast<std::size_t>(t) >= triangles.size())
-        throw std::invalid_argument("selector " + s.label + " names triangle " + std::to_string(t) + " but the solid has " +
-                                    std::to_string(triangles.size()));
+        throw std::invalid_argument("selector " + s.label + " names triangle " + std::to_string(t) +
+                                    " but the solid has " + std::to_string(triangles.size()));
       out.push_back(t);
     }
   } else if (s.kind == Selector::Kind::any) {
@@ -61,12 +61,14 @@ std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::ve
   return out;
 }
 
-std::vector<int> select_required(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                                 const Selector& s, const char* role) {
+std::vector<int> select_required(const std::vector<Vec3>& points,
+                                 const std::vector<std::array<int, 3>>& triangles, const Selector& s,
+                                 const char* role) {
   std::vector<int> picked = select_triangles(points, triangles, s);
   if (picked.empty())
-    throw std::invalid_argument(std::string("the ") + role + " selector " + (s.label.empty() ? "" : "'" + s.label + "' ") +
-                                "selects no triangle of the solid; check its position, size and tolerance_mm");
+    throw std::invalid_argument(
+        std::string("the ") + role + " selector " + (s.label.empty() ? "" : "'" + s.label + "' ") +
+        "selects no triangle of the solid; check its position, size and tolerance_mm");
   return picked;
 }
 

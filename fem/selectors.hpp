@@ -2,11 +2,11 @@
 // sphere, box, explicit indices, or a union of those.
 #pragma once
 
-#include "fem/tet_mesh.hpp"
-
 #include <array>
 #include <string>
 #include <vector>
+
+#include "fem/tet_mesh.hpp"
 
 namespace orthocast::fem {
 
@@ -20,19 +20,20 @@ struct Selector {
   double radius_mm = 0;            ///< cylinder / sphere radius
   double tolerance_mm = 0.01;      ///< plane / cylinder distance tolerance
   Vec3 box_min = Vec3::Zero(), box_max = Vec3::Zero();
-  std::vector<int> triangles;      ///< explicit triangle indices
-  std::vector<Selector> any;       ///< union of these
-  std::string label;               ///< how the config names it, for error messages
+  std::vector<int> triangles;  ///< explicit triangle indices
+  std::vector<Selector> any;   ///< union of these
+  std::string label;           ///< how the config names it, for error messages
 };
 
 /// Indices of the triangles a selector picks (sorted, unique).
 /// @throws std::invalid_argument for an explicit index out of range.
-std::vector<int> select_triangles(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                                  const Selector& selector);
+std::vector<int> select_triangles(const std::vector<Vec3>& points,
+                                  const std::vector<std::array<int, 3>>& triangles, const Selector& selector);
 
 /// select_triangles, refusing an empty selection.
 /// @throws std::invalid_argument naming the selector's `role` ("fixed", "pressure", ...) and label.
-std::vector<int> select_required(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                                 const Selector& selector, const char* role);
+std::vector<int> select_required(const std::vector<Vec3>& points,
+                                 const std::vector<std::array<int, 3>>& triangles, const Selector& selector,
+                                 const char* role);
 
 }  // namespace orthocast::fem

@@ -24,13 +24,15 @@ std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, doub
   // Gauss points sorted by the cell of a uniform grid of size `radius`: every point within `radius` of a
   // point lies in one of the 27 cells around its own.
   auto cell_of = [&](const Vec3& x) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / radius)), static_cast<int>(std::floor(x.y() / radius)),
+    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / radius)),
+                           static_cast<int>(std::floor(x.y() / radius)),
                            static_cast<int>(std::floor(x.z() / radius)));
   };
   auto key_of = [](const Eigen::Vector3i& c) {
     constexpr std::uint64_t bias = 1u << 20;  // cells within +-2^20 x radius of the origin
     return ((static_cast<std::uint64_t>(c.x() + bias) & 0x1fffff) << 42) |
-           ((static_cast<std::uint64_t>(c.y() + bias) & 0x1fffff) << 21) | (static_cast<std::uint64_t>(c.z() + bias) & 0x1fffff);
+           ((static_cast<std::uint64_t>(c.y() + bias) & 0x1fffff) << 21) |
+           (static_cast<std::uint64_t>(c.z() + bias) & 0x1fffff);
   };
   std::vector<std::pair<std::uint64_t, int>> sorted(n);
   for (std::size_t q = 0; q < n; ++q) sorted[q] = {key_of(cell_of(s.gauss_points[q])), static_cast<int>(q)};
@@ -93,10 +95,10 @@ ProbeResult probe(const TetMesh& m, const Material& mat, const ElasticSolution& 
   r.inside = best > -1e-6;
   const int* el = m.element(best_e);
   const Eigen::VectorXd N = shape_values(m.nodes_per_element, best_xi);
-  for (int a = 0; a < m.nodes_per_element; ++a) r.displacement_mm += N[a] * s.displacement.segment<3>(3 * el[a]);
+  for (int a = 0; a < m.nodes_per_element; ++a)
+    r.displacement_mm += N[a] * s.displacement.segment<3>(3 * el[a]);
   r.von_mises_mpa = von_mises(element_stress(m, best_e, mat, s.displacement, best_xi));
   return r;
 }
-
 
 }  // namespace orthocast::fem

@@ -2,9 +2,9 @@
 // values at probe points.
 #pragma once
 
-#include "fem/elasticity.hpp"
-
 #include <string>
+
+#include "fem/elasticity.hpp"
 
 namespace orthocast::fem {
 
@@ -31,6 +31,7 @@ struct ProbeResult {
 
 /// Displacement and von Mises stress interpolated at a point, in the element that contains it (or the
 /// nearest one, `inside` false).
-ProbeResult probe(const TetMesh& mesh, const Material& material, const ElasticSolution& solution, const Vec3& point);
+ProbeResult probe(const TetMesh& mesh, const Material& material, const ElasticSolution& solution,
+                  const Vec3& point);
 
 }  // namespace orthocast::fem

@@ -21,7 +21,7 @@ Eigen::MatrixXd shape_derivatives(int nodes_per_element, const Vec3& xi) {
   const std::array<double, 4> L = barycentric(xi);
   const Vec3 dL[4] = {Vec3(-1, -1, -1), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   for (int i = 0; i < 4; ++i) d.row(i) = (4 * L[i] - 1) * dL[i].transpose();  // N_i = L_i (2 L_i - 1)
-  for (int m = 0; m < 6; ++m) {                                                  // N = 4 L_i L_j
+  for (int m = 0; m < 6; ++m) {                                               // N = 4 L_i L_j
     const int i = kEdge[m][0], j = kEdge[m][1];
     d.row(4 + m) = 4 * (L[i] * dL[j] + L[j] * dL[i]).transpose();
   }
@@ -33,17 +33,19 @@ Eigen::MatrixXd shape_derivatives(int nodes_per_element, const Vec3& xi) {
 const std::vector<QuadraturePoint>& quadrature(int nodes_per_element) {
   static const std::vector<QuadraturePoint> four = [] {
     const double a = 0.5854101966249685, b = 0.1381966011250105;
-    return std::vector<QuadraturePoint>{{Vec3(b, b, b), 1.0 / 24}, {Vec3(a, b, b), 1.0 / 24},
-                                        {Vec3(b, a, b), 1.0 / 24}, {Vec3(b, b, a), 1.0 / 24}};
+    return std::vector<QuadraturePoint>{{Vec3(b, b, b), 1.0 / 24},
+                                        {Vec3(a, b, b), 1.0 / 24},
+                                        {Vec3(b, a, b), 1.0 / 24},
+                                        {Vec3(b, b, a), 1.0 / 24}};
   }();
   static const std::vector<QuadraturePoint> one = {{Vec3(0.25, 0.25, 0.25), 1.0 / 6}};
   return nodes_per_element == 10 ? four : one;
 }
 
 const std::array<Vec3, 10>& node_naturals() {
-  static const std::array<Vec3, 10> x = {Vec3(0, 0, 0),     Vec3(1, 0, 0),     Vec3(0, 1, 0),   Vec3(0, 0, 1),
-                                         Vec3(0.5, 0, 0),   Vec3(0.5, 0.5, 0), Vec3(0, 0.5, 0), Vec3(0, 0, 0.5),
-                                         Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+  static const std::array<Vec3, 10> x = {
+      Vec3(0, 0, 0),     Vec3(1, 0, 0),   Vec3(0, 1, 0),   Vec3(0, 0, 1),     Vec3(0.5, 0, 0),
+      Vec3(0.5, 0.5, 0), Vec3(0, 0.5, 0), Vec3(0, 0, 0.5), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
   return x;
 }
 
@@ -108,8 +110,9 @@ Vec3 natural_to_physical(const TetMesh& mesh, const int* el, const Vec3& xi) {
 }
 
 double von_mises(const Vec6& s) {
-  return std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
-                   3.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
+  return std::sqrt(
+      0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) + (s[2] - s[0]) * (s[2] - s[0])) +
+      3.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
 }
 
 Eigen::MatrixXd element_stiffness(const TetMesh& mesh, std::size_t e, const Material& material) {

@@ -2,13 +2,12 @@
 // isotropic elasticity matrix D, and the element matrices built from them (the weak form of elasticity.hpp).
 #pragma once
 
-#include "fem/material.hpp"
-#include "fem/tet_mesh.hpp"
-
 #include <Eigen/Dense>
-
 #include <array>
 #include <vector>
+
+#include "fem/material.hpp"
+#include "fem/tet_mesh.hpp"
 
 namespace orthocast::fem {
 
@@ -20,7 +19,8 @@ struct QuadraturePoint {
   double weight;  ///< on the reference tetrahedron (volume 1/6)
 };
 
-/// Degree-2 rule (4 points, exact for the quadratic BᵀDB of 10-node tets) or the 1-point rule for 4-node tets.
+/// Degree-2 rule (4 points, exact for the quadratic BᵀDB of 10-node tets) or the 1-point rule for 4-node
+/// tets.
 const std::vector<QuadraturePoint>& quadrature(int nodes_per_element);
 
 /// Natural coordinates of the 10 nodes (corners, then mid-edges in C3D10 order).
@@ -31,7 +31,8 @@ Eigen::VectorXd shape_values(int nodes_per_element, const Vec3& natural);
 
 /// Shape-function gradients in physical space (row a = ∇N_a) at a natural point, and det J.
 /// @throws std::invalid_argument for an inverted or degenerate element (det J <= 0).
-Eigen::MatrixXd shape_gradients(const TetMesh& mesh, const int* element_nodes, const Vec3& natural, double* det_j);
+Eigen::MatrixXd shape_gradients(const TetMesh& mesh, const int* element_nodes, const Vec3& natural,
+                                double* det_j);
 
 /// Strain-displacement matrix B (6 x 3n), engineering shear strains.
 Eigen::MatrixXd strain_displacement(const Eigen::MatrixXd& gradients);

@@ -61,9 +61,7 @@ TetMesh make_quadratic(const std::vector<Vec3>& nodes, const std::vector<std::ar
   return m;
 }
 
-int RefinedTets::midpoint(int a, int b) const {
-  return edge_midpoint.at(edge_key(a, b));
-}
+int RefinedTets::midpoint(int a, int b) const { return edge_midpoint.at(edge_key(a, b)); }
 
 RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 4>>& tets) {
   RefinedTets r;
@@ -91,7 +89,8 @@ RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<s
 }
 
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh) {
-  std::map<std::array<int, 3>, std::pair<int, int>> seen;  // sorted corners -> (element, local face), count via erase
+  std::map<std::array<int, 3>, std::pair<int, int>>
+      seen;  // sorted corners -> (element, local face), count via erase
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     const int* el = mesh.element(e);
     for (int f = 0; f < 4; ++f) {
@@ -114,11 +113,13 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh) {
     face.local_face = f + 1;
     for (int k = 0; k < 3; ++k) face.nodes[k] = el[kFaceCorners[f][k]];
     if (mesh.nodes_per_element == 10)
-      for (int k = 0; k < 3; ++k) face.nodes[3 + k] = el[mid_node(kFaceCorners[f][k], kFaceCorners[f][(k + 1) % 3])];
+      for (int k = 0; k < 3; ++k)
+        face.nodes[3 + k] = el[mid_node(kFaceCorners[f][k], kFaceCorners[f][(k + 1) % 3])];
     faces.push_back(face);
   }
-  std::sort(faces.begin(), faces.end(),
-            [](const BoundaryFace& a, const BoundaryFace& b) { return a.element != b.element ? a.element < b.element : a.local_face < b.local_face; });
+  std::sort(faces.begin(), faces.end(), [](const BoundaryFace& a, const BoundaryFace& b) {
+    return a.element != b.element ? a.element < b.element : a.local_face < b.local_face;
+  });
   return faces;
 }
 

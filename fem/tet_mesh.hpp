@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-
 #include <array>
 #include <cstdint>
 #include <unordered_map>
@@ -56,7 +55,9 @@ RefinedTets refine_uniformly(const std::vector<Vec3>& nodes, const std::vector<s
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
 
 /// Area of the triangle (a, b, c), mm².
-inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
 
 /// Key of the undirected edge {a, b}: the same for (a, b) and (b, a).
 inline std::uint64_t edge_key(int a, int b) {

@@ -1,20 +1,19 @@
 #include "fem/tetgen_mesher.hpp"
 
 #define TETLIBRARY
-#include <tetgen.h>
-
 #include <sys/wait.h>
+#include <tetgen.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <map>
-#include <unordered_map>
 #include <sstream>
+#include <unordered_map>
 
 namespace orthocast::fem {
 namespace {
@@ -42,7 +41,8 @@ bool read_all(int fd, void* data, std::size_t bytes) {
   return true;
 }
 
-[[noreturn]] void run_child(int fd, const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+[[noreturn]] void run_child(int fd, const std::vector<Vec3>& points,
+                            const std::vector<std::array<int, 3>>& triangles,
                             const std::vector<double>& point_edge_mm, const std::string& switches) {
   tetgenio in, out;
   in.firstnumber = 0;
@@ -84,7 +84,8 @@ bool read_all(int fd, void* data, std::size_t bytes) {
     write_all(fd, &np, 4);
     write_all(fd, out.pointlist, sizeof(REAL) * 3 * np);
     write_all(fd, &nt, 4);
-    for (int t = 0; t < nt; ++t) write_all(fd, out.tetrahedronlist + t * out.numberofcorners, 4 * sizeof(int));
+    for (int t = 0; t < nt; ++t)
+      write_all(fd, out.tetrahedronlist + t * out.numberofcorners, 4 * sizeof(int));
     write_all(fd, &nf, 4);
     write_all(fd, out.trifacelist, sizeof(int) * 3 * nf);
     write_all(fd, out.trifacemarkerlist, sizeof(int) * nf);
@@ -95,19 +96,27 @@ bool read_all(int fd, void* data, std::size_t bytes) {
 
 std::string describe_code(int code) {
   switch (code) {
-    case 1: return "out of memory";
-    case 2: return "internal error";
-    case 3: return "the surface self-intersects";
-    case 4: return "a very small input feature (sliver or near-duplicate point)";
-    case 5: return "two very close input facets";
-    case 10: return "an input error";
-    default: return "error code " + std::to_string(code);
+    case 1:
+      return "out of memory";
+    case 2:
+      return "internal error";
+    case 3:
+      return "the surface self-intersects";
+    case 4:
+      return "a very small input feature (sliver or near-duplicate point)";
+    case 5:
+      return "two very close input facets";
+    case 10:
+      return "an input error";
+    default:
+      return "error code " + std::to_string(code);
   }
 }
 
 }  // namespace
 
-SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+SplitSurface split_surface_to_size(const std::vector<Vec3>& points,
+                                   const std::vector<std::array<int, 3>>& triangles,
                                    const std::vector<double>& point_edge_mm) {
   SplitSurface s{points, triangles, {}, point_edge_mm};
   s.source.resize(triangles.size());
@@ -141,7 +150,8 @@ SplitSurface split_surface_to_size(const std::vector<Vec3>& points, const std::v
       if (split == 0) {
         emit(t[0], t[1], t[2], src);
       } else if (split == 3) {
-        emit(t[0], m[0], m[2], src), emit(m[0], t[1], m[1], src), emit(m[2], m[1], t[2], src), emit(m[0], m[1], m[2], src);
+        emit(t[0], m[0], m[2], src), emit(m[0], t[1], m[1], src), emit(m[2], m[1], t[2], src),
+            emit(m[0], m[1], m[2], src);
       } else {
         // Rotate so that edge 0 (a-b) is split; with two, edge 1 (b-c) is the other one.
         int r = 0;
@@ -172,7 +182,8 @@ std::string parameter_problem(const std::vector<Vec3>& points, const TetgenParam
   if (!(params.max_edge_mm > 0) || !(params.radius_edge >= 1.0))
     return "mesh.max_edge_mm must be > 0 and the radius-edge bound >= 1";
   if (params.point_edge_mm.empty()) return {};
-  if (params.point_edge_mm.size() != points.size()) return "the point sizing field must have one edge length per input point";
+  if (params.point_edge_mm.size() != points.size())
+    return "the point sizing field must have one edge length per input point";
   for (double h : params.point_edge_mm)
     if (!(h > 0)) return "the point sizing field must be > 0 everywhere";
   return {};
@@ -207,7 +218,8 @@ bool read_mesh(int fd, TetgenResult& result) {
   if (ok) {
     result.surface.resize(nf);
     result.surface_source.resize(nf);
-    ok = read_all(fd, result.surface.data(), sizeof(int) * 3 * nf) && read_all(fd, result.surface_source.data(), sizeof(int) * nf);
+    ok = read_all(fd, result.surface.data(), sizeof(int) * 3 * nf) &&
+         read_all(fd, result.surface_source.data(), sizeof(int) * nf);
   }
   if (!ok) return false;
   result.nodes.resize(np);

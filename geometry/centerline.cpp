@@ -1,10 +1,5 @@
 #include "geometry/centerline.hpp"
 
-#include "geometry/polyline.hpp"
-
-#include "geometry/cgal_types.hpp"
-#include "geometry/shortest_path.hpp"
-
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -18,6 +13,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "geometry/cgal_types.hpp"
+#include "geometry/polyline.hpp"
+#include "geometry/shortest_path.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -54,7 +53,8 @@ std::vector<Vec3> smooth_polyline(std::vector<Vec3> pts, int iterations, double 
 
 }  // namespace
 
-std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what) {
+std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline,
+                                         const char* what) {
   std::vector<std::vector<int>> loops = boundary_loops(tube);
   if (loops.size() < 2) throw std::invalid_argument(std::string(what) + " needs a tube with two open ends");
   auto centroid = [&](const std::vector<int>& loop) {
@@ -63,7 +63,8 @@ std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerli
     return Vec3(c / static_cast<double>(loop.size()));
   };
   const Vec3& start = centerline.points.front();
-  if ((centroid(loops[0]) - start).norm() > (centroid(loops[1]) - start).norm()) std::swap(loops[0], loops[1]);
+  if ((centroid(loops[0]) - start).norm() > (centroid(loops[1]) - start).norm())
+    std::swap(loops[0], loops[1]);
   return {std::move(loops[0]), std::move(loops[1])};
 }
 
@@ -142,15 +143,17 @@ std::vector<Vec3> minimal_voronoi_path(const VoronoiGraph& g, const Vec3& from, 
     }
     return best;
   };
-  const std::vector<int> nodes_on_path = shortest_path(g.nodes, nearest_node(from), nearest_node(to), [&](int n, const auto& visit) {
-    const int ci = g.cell_of_node[n];
-    for (int k = 0; k < 4; ++k) {
-      const int m = g.cells[ci]->neighbor(k)->info();
-      if (m < 0) continue;
-      const int cm = g.cell_of_node[m];
-      visit(m, (g.centre[ci] - g.centre[cm]).norm() * 0.5 * (1.0 / g.radius[ci] + 1.0 / g.radius[cm]));  // ∫ 1/R ds
-    }
-  });
+  const std::vector<int> nodes_on_path =
+      shortest_path(g.nodes, nearest_node(from), nearest_node(to), [&](int n, const auto& visit) {
+        const int ci = g.cell_of_node[n];
+        for (int k = 0; k < 4; ++k) {
+          const int m = g.cells[ci]->neighbor(k)->info();
+          if (m < 0) continue;
+          const int cm = g.cell_of_node[m];
+          visit(m, (g.centre[ci] - g.centre[cm]).norm() * 0.5 *
+                       (1.0 / g.radius[ci] + 1.0 / g.radius[cm]));  // ∫ 1/R ds
+        }
+      });
   if (nodes_on_path.empty()) return {};
   std::vector<Vec3> path{from};
   for (int n : nodes_on_path) path.push_back(g.centre[g.cell_of_node[n]]);
@@ -167,8 +170,9 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   };
   if (params.spacing_mm <= 0 || params.max_surface_points < 100 || params.smoothing_factor <= 0 ||
       params.smoothing_factor > 1 || params.smoothing_iterations < 0)
-    throw std::invalid_argument("centerline parameters out of range (spacing_mm > 0, max_surface_points >= 100, "
-                                "0 < smoothing_factor <= 1, smoothing_iterations >= 0)");
+    throw std::invalid_argument(
+        "centerline parameters out of range (spacing_mm > 0, max_surface_points >= 100, "
+        "0 < smoothing_factor <= 1, smoothing_iterations >= 0)");
   const std::vector<std::vector<int>> loops = boundary_loops(tube);
   if (loops.size() < 2)
     throw std::invalid_argument("the clipped scan has " + std::to_string(loops.size()) +
@@ -185,21 +189,23 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   VoronoiGraph graph;
   build_interior_voronoi(sample_points(tube, params.max_surface_points), capped_cgal, graph);
   report(0.7);
-  if (graph.nodes < 2) throw std::invalid_argument("the clipped scan encloses no volume; check the clip planes");
+  if (graph.nodes < 2)
+    throw std::invalid_argument("the clipped scan encloses no volume; check the clip planes");
 
   // 4. Minimal path on the interior Voronoi graph between the end caps.
   const std::vector<Vec3> path = minimal_voronoi_path(graph, cap_centres[0], cap_centres[1]);
   if (path.empty())
-    throw std::invalid_argument("no interior path joins the two open ends of the clipped scan; the clip planes may "
-                                "cut two different limbs");
+    throw std::invalid_argument(
+        "no interior path joins the two open ends of the clipped scan; the clip planes may "
+        "cut two different limbs");
   report(0.85);
 
   // 5. Smooth the zigzag Voronoi path and resample it at uniform spacing.
   Centerline result;
   result.voronoi_vertices = static_cast<std::size_t>(graph.nodes);
   const std::vector<Vec3> uniform = resample_polyline(path, params.spacing_mm);
-  result.points = resample_polyline(smooth_polyline(uniform, params.smoothing_iterations, params.smoothing_factor),
-                                    params.spacing_mm);
+  result.points = resample_polyline(
+      smooth_polyline(uniform, params.smoothing_iterations, params.smoothing_factor), params.spacing_mm);
   result.length_mm = polyline_length(result.points);
 
   // 6. Radius along it: distance to the wall, the maximal inscribed sphere there.
@@ -207,7 +213,8 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
   AabbTree wall(faces(tube_cgal).first, faces(tube_cgal).second, tube_cgal);
   wall.accelerate_distance_queries();
   result.radius_mm.reserve(result.points.size());
-  for (const Vec3& p : result.points) result.radius_mm.push_back(std::sqrt(wall.squared_distance(to_point(p))));
+  for (const Vec3& p : result.points)
+    result.radius_mm.push_back(std::sqrt(wall.squared_distance(to_point(p))));
   report(1.0);
   return result;
 }

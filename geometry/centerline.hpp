@@ -3,25 +3,26 @@
 // with cost 1/R (R = radius of the maximal inscribed sphere), smoothed and resampled.
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <array>
 #include <functional>
 #include <vector>
 
+#include "geometry/mesh.hpp"
+
 namespace orthocast::geometry {
 
 struct CenterlineParams {
-  int max_surface_points = 40000;   ///< surface samples fed to the Delaunay triangulation (subsampled above this)
-  double spacing_mm = 1.0;          ///< arc-length spacing of the output points, mm
-  int smoothing_iterations = 100;   ///< Laplacian smoothing passes on the Voronoi path (end points fixed)
-  double smoothing_factor = 0.5;    ///< Laplacian step, 0 < factor <= 1
+  int max_surface_points =
+      40000;                ///< surface samples fed to the Delaunay triangulation (subsampled above this)
+  double spacing_mm = 1.0;  ///< arc-length spacing of the output points, mm
+  int smoothing_iterations = 100;  ///< Laplacian smoothing passes on the Voronoi path (end points fixed)
+  double smoothing_factor = 0.5;   ///< Laplacian step, 0 < factor <= 1
 };
 
 struct Centerline {
-  std::vector<Vec3> points;        ///< from the first end to the second, spacing_mm apart, mm
-  std::vector<double> radius_mm;   ///< distance from each point to the surface (inscribed-sphere radius), mm
-  double length_mm = 0;            ///< integrated arc length, mm
+  std::vector<Vec3> points;       ///< from the first end to the second, spacing_mm apart, mm
+  std::vector<double> radius_mm;  ///< distance from each point to the surface (inscribed-sphere radius), mm
+  double length_mm = 0;           ///< integrated arc length, mm
   std::size_t voronoi_vertices = 0;  ///< interior Voronoi vertices in the graph (diagnostic)
 
   /// Unit tangents (central differences; one-sided at the ends), pointing from first to last point.
@@ -42,8 +43,8 @@ Centerline compute_centerline(const SurfaceMesh& tube, const CenterlineParams& p
 /// The tube's two longest boundary loops (its end rims), ordered so that the first surrounds the
 /// centerline's first point (matched by loop centroid).
 /// @throws std::invalid_argument if the tube has fewer than two boundary loops (`what` names the caller).
-std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline, const char* what);
-
+std::array<std::vector<int>, 2> end_rims(const SurfaceMesh& tube, const Centerline& centerline,
+                                         const char* what);
 
 /// The two fine-clip planes (paper, "Computing geometric reference" ii), normals into the tube;
 /// fine_clip() places them.
@@ -51,6 +52,5 @@ struct EndPlanes {
   Plane first;
   Plane second;
 };
-
 
 }  // namespace orthocast::geometry

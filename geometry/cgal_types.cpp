@@ -12,8 +12,8 @@ CgalMesh to_cgal(const SurfaceMesh& mesh) {
   for (const Vec3& p : mesh.vertices) vid.push_back(out.add_vertex(to_point(p)));
   for (const Triangle& t : mesh.triangles) {
     if (out.add_face(vid[t[0]], vid[t[1]], vid[t[2]]) == CgalMesh::null_face())
-      throw std::runtime_error("internal: triangle (" + std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
-                               std::to_string(t[2]) + ") breaks the manifold connectivity");
+      throw std::runtime_error("internal: triangle (" + std::to_string(t[0]) + ", " + std::to_string(t[1]) +
+                               ", " + std::to_string(t[2]) + ") breaks the manifold connectivity");
   }
   return out;
 }
@@ -34,7 +34,8 @@ SurfaceMesh from_cgal(const CgalMesh& mesh) {
       if (k < 3) t[k] = index[v.idx()];
       ++k;
     }
-    if (k != 3) throw std::runtime_error("internal: CGAL mesh has a face with " + std::to_string(k) + " vertices");
+    if (k != 3)
+      throw std::runtime_error("internal: CGAL mesh has a face with " + std::to_string(k) + " vertices");
     out.triangles.push_back(t);
   }
   return out;

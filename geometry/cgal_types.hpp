@@ -2,10 +2,10 @@
 // SurfaceMesh. Never include this from a public header (CGAL headers are slow to compile).
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 

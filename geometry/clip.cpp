@@ -1,13 +1,13 @@
 #include "geometry/clip.hpp"
 
-#include "geometry/cgal_types.hpp"
-
 #include <CGAL/Polygon_mesh_processing/clip.h>
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "geometry/cgal_types.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -17,8 +17,8 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 std::string describe(const char* name, const Plane& p) {
   std::ostringstream s;
   s.precision(5);
-  s << name << " clip plane (point " << p.point.x() << ", " << p.point.y() << ", " << p.point.z() << "; normal "
-    << p.normal.x() << ", " << p.normal.y() << ", " << p.normal.z() << ")";
+  s << name << " clip plane (point " << p.point.x() << ", " << p.point.y() << ", " << p.point.z()
+    << "; normal " << p.normal.x() << ", " << p.normal.y() << ", " << p.normal.z() << ")";
   return s.str();
 }
 
@@ -39,13 +39,15 @@ SurfaceMesh drop_outside(const SurfaceMesh& mesh, const Plane& a, const Plane& b
 
 void clip_by(CgalMesh& mesh, const Plane& plane) {
   // PMP::clip keeps the negative side; our normal points into the kept side, so flip it.
-  const Kernel::Plane_3 cgal_plane(to_point(plane.point), Vector3(-plane.normal.x(), -plane.normal.y(), -plane.normal.z()));
+  const Kernel::Plane_3 cgal_plane(to_point(plane.point),
+                                   Vector3(-plane.normal.x(), -plane.normal.y(), -plane.normal.z()));
   PMP::clip(mesh, cgal_plane, CGAL::parameters::clip_volume(false));
 }
 
 void check_plane(const char* name, const Plane& p, const SurfaceMesh& scan) {
   if (!p.point.allFinite() || !p.normal.allFinite() || p.normal.norm() < 1e-12)
-    throw std::invalid_argument(describe(name, p) + " is not a valid plane; give a finite point and a non-zero normal");
+    throw std::invalid_argument(describe(name, p) +
+                                " is not a valid plane; give a finite point and a non-zero normal");
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const Vec3& v : scan.vertices) {
     const double d = p.signed_distance(v);
@@ -60,7 +62,8 @@ void check_plane(const char* name, const Plane& p, const SurfaceMesh& scan) {
 
 }  // namespace
 
-TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in, const std::optional<Vec3>& near) {
+TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in,
+                   const std::optional<Vec3>& near) {
   Plane a = a_in, b = b_in;
   if (a.normal.norm() > 0) a.normal.normalize();
   if (b.normal.norm() > 0) b.normal.normalize();
@@ -68,12 +71,14 @@ TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in
   check_plane("second", b, scan);
 
   if (a.signed_distance(b.point) <= 0 || b.signed_distance(a.point) <= 0)
-    throw std::invalid_argument("the two clip planes leave no room between them: each normal must point from its "
-                                "plane towards the other plane");
+    throw std::invalid_argument(
+        "the two clip planes leave no room between them: each normal must point from its "
+        "plane towards the other plane");
   SurfaceMesh band = drop_outside(scan, a, b);
   if (band.triangles.empty())
-    throw std::invalid_argument("the two clip planes leave nothing of the scan between them; check that each normal "
-                                "points towards the other plane");
+    throw std::invalid_argument(
+        "the two clip planes leave nothing of the scan between them; check that each normal "
+        "points towards the other plane");
 
   CgalMesh mesh = to_cgal(band);
   clip_by(mesh, a);
@@ -81,7 +86,8 @@ TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in
   mesh.collect_garbage();
   SurfaceMesh clipped = from_cgal(mesh);
   if (clipped.triangles.empty())
-    throw std::invalid_argument("the two clip planes leave nothing of the scan between them; move them apart");
+    throw std::invalid_argument(
+        "the two clip planes leave nothing of the scan between them; move them apart");
 
   int ncomp = 0;
   const std::vector<int> comp = triangle_components(clipped, &ncomp);
@@ -112,8 +118,9 @@ TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in
     }
   }
   if (chosen < 0)
-    throw std::invalid_argument("no tube lies between the clip planes: no piece of the scan reaches both planes; "
-                                "place both planes across the same limb segment");
+    throw std::invalid_argument(
+        "no tube lies between the clip planes: no piece of the scan reaches both planes; "
+        "place both planes across the same limb segment");
   std::vector<bool> keep(comp.size());
   for (std::size_t f = 0; f < comp.size(); ++f) keep[f] = comp[f] == chosen;
   result.mesh = extract_triangles(clipped, keep);

@@ -1,9 +1,9 @@
 // Stages 1 and 3: clip a scan between two planes and keep the tube-like piece between them.
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <optional>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 

@@ -4,10 +4,10 @@
 // (its zero set, cut_where_negative) and the ligament rule (material kept between features).
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <memory>
 #include <vector>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 
@@ -50,6 +50,7 @@ double union_signed_distance(const std::vector<const CutFeature*>& features, con
 
 /// The surface with everything the features remove cut away, in one level-set pass (cut_where_negative);
 /// the surface itself when there is no feature.
-SurfaceMesh cut_features(const SurfaceMesh& surface, const std::vector<const CutFeature*>& features, double snap_mm);
+SurfaceMesh cut_features(const SurfaceMesh& surface, const std::vector<const CutFeature*>& features,
+                         double snap_mm);
 
 }  // namespace orthocast::geometry

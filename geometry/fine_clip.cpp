@@ -1,11 +1,11 @@
 #include "geometry/fine_clip.hpp"
 
-#include "geometry/polyline.hpp"
-
 #include <algorithm>
 #include <functional>
 #include <limits>
 #include <stdexcept>
+
+#include "geometry/polyline.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -76,8 +76,9 @@ FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerlin
   const double s_last =
       s_first < 0 ? -1 : first_clear(arc, arc.length(), -arc.spacing(), -1, count, clears_rim(loops[1]));
   if (s_first < 0 || s_last < 0 || s_last - s_first < 2 * arc.spacing())
-    throw std::invalid_argument("no plane perpendicular to the centerline fits between the raw clip planes; move the "
-                                "clip planes further apart or make them less oblique to the limb");
+    throw std::invalid_argument(
+        "no plane perpendicular to the centerline fits between the raw clip planes; move the "
+        "clip planes further apart or make them less oblique to the limb");
 
   FineClip result;
   result.ends = {arc.plane(s_first, +1, count), arc.plane(s_last, -1, count)};

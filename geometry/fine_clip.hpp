@@ -13,9 +13,9 @@ struct FineClipParams {
 };
 
 struct FineClip {
-  TubeClip tube;          ///< the fine cast surface, its two rims on `ends`
-  EndPlanes ends;         ///< the two fine-clip planes, normals into the tube
-  Centerline centerline;  ///< the centerline trimmed to the fine ends
+  TubeClip tube;                  ///< the fine cast surface, its two rims on `ends`
+  EndPlanes ends;                 ///< the two fine-clip planes, normals into the tube
+  Centerline centerline;          ///< the centerline trimmed to the fine ends
   double trimmed_mm[2] = {0, 0};  ///< centerline length removed at the first / second end
 };
 

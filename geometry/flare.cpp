@@ -11,7 +11,8 @@ void check(const FlareParams& p) {
   if (!(p.band_mm > 0) || !std::isfinite(p.band_mm))
     throw std::invalid_argument("flare.band_mm must be > 0 (the paper uses 3-5 mm)");
   if (!(p.max_coefficient >= 1.0) || !(p.max_coefficient <= 2.0))
-    throw std::invalid_argument("flare.max_coefficient must be in [1, 2] (1 = no flare; the paper uses 1.15)");
+    throw std::invalid_argument(
+        "flare.max_coefficient must be in [1, 2] (1 = no flare; the paper uses 1.15)");
 }
 
 }  // namespace
@@ -25,7 +26,8 @@ double flare_coefficient(double distance_mm, const FlareParams& params) {
 SurfaceMesh flare_ends(const SurfaceMesh& tube, const Centerline& centerline, const EndPlanes& ends,
                        const FlareParams& params) {
   check(params);
-  if (centerline.points.size() < 2) throw std::invalid_argument("flare_ends needs a centerline of two or more points");
+  if (centerline.points.size() < 2)
+    throw std::invalid_argument("flare_ends needs a centerline of two or more points");
   SurfaceMesh out = tube;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(out.vertices.size()); ++i) {
@@ -38,7 +40,7 @@ SurfaceMesh flare_ends(const SurfaceMesh& tube, const Centerline& centerline, co
     const Vec3& axis = d_first < d_second ? ends.first.normal : ends.second.normal;
     Vec3 radial = a - centerline.closest_point(a);
     radial -= radial.dot(axis) * axis;
-    a += (b - 1.0) * radial;                         // eq. (1): A' - C = b (A - C)
+    a += (b - 1.0) * radial;  // eq. (1): A' - C = b (A - C)
   }
   return out;
 }

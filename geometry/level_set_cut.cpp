@@ -5,7 +5,8 @@
 
 namespace orthocast::geometry {
 
-SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f, double snap_mm) {
+SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
+                               double snap_mm) {
   SurfaceMesh out;
   out.vertices = mesh.vertices;
   std::vector<double> value(mesh.vertices.size());
@@ -43,7 +44,8 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<doub
       if (value[a] >= 0) polygon.push_back(a);
       if ((value[a] > 0 && value[b] < 0) || (value[a] < 0 && value[b] > 0)) polygon.push_back(crossing(a, b));
     }
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) out.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+      out.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
   }
   return extract_triangles(out, std::vector<bool>(out.triangles.size(), true));
 }

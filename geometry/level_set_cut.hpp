@@ -1,9 +1,9 @@
 // Cutting a surface along the zero set of a function: the booleans of the surface pattern.
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <functional>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 
@@ -15,6 +15,7 @@ namespace orthocast::geometry {
 /// Vertices with |f| < snap_mm are treated as lying on the zero set (the cut runs through them), so that the
 /// cut leaves no slivers; the cut curve is then off the exact zero set by less than snap_mm there.
 /// @pre mesh is an oriented 2-manifold; f is continuous.
-SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f, double snap_mm);
+SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
+                               double snap_mm);
 
 }  // namespace orthocast::geometry

@@ -1,7 +1,6 @@
 #include "geometry/mesh.hpp"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <numeric>
 #include <span>
@@ -25,7 +24,9 @@ class OutgoingEdges {
       for (int k = 0; k < 3; ++k) target_[fill[t[k]]++] = t[(k + 1) % 3];
   }
   int vertex_count() const { return static_cast<int>(offset_.size()) - 1; }
-  std::span<const int> targets(int a) const { return {target_.data() + offset_[a], target_.data() + offset_[a + 1]}; }
+  std::span<const int> targets(int a) const {
+    return {target_.data() + offset_[a], target_.data() + offset_[a + 1]};
+  }
   int count(int a, int b) const {
     int n = 0;
     for (int t : targets(a)) n += t == b;
@@ -67,7 +68,8 @@ EdgeTopology edge_topology(const SurfaceMesh& mesh) {
     const std::span<const int> targets = out.targets(a);
     for (std::size_t i = 0; i < targets.size(); ++i) {
       const int b = targets[i];
-      if (std::find(targets.begin(), targets.begin() + i, b) != targets.begin() + i) continue;  // each a->b once
+      if (std::find(targets.begin(), targets.begin() + i, b) != targets.begin() + i)
+        continue;  // each a->b once
       const int forward = out.count(a, b), backward = out.count(b, a);
       topo.misoriented_edges += forward - 1;
       if (backward == 0) ++topo.boundary_edges;
@@ -152,7 +154,8 @@ std::vector<Vec3> vertex_normals(const SurfaceMesh& mesh) {
   std::vector<Vec3> normals(mesh.vertices.size(), Vec3::Zero());
   for (const Triangle& t : mesh.triangles) {
     // The cross product's length is twice the area: area weighting comes for free.
-    const Vec3 n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Vec3 n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     for (int k = 0; k < 3; ++k) normals[t[k]] += n;
   }
   for (Vec3& n : normals) {
@@ -178,8 +181,7 @@ std::vector<std::vector<int>> vertex_neighbours(const SurfaceMesh& mesh) {
 
 double surface_area(const SurfaceMesh& mesh) {
   double area = 0;
-  for (const Triangle& t : mesh.triangles)
-    area += triangle_area(mesh, t);
+  for (const Triangle& t : mesh.triangles) area += triangle_area(mesh, t);
   return area;
 }
 
@@ -237,7 +239,8 @@ std::vector<Vec3> cap_boundary_loops(SurfaceMesh& mesh) {
     const int ci = static_cast<int>(mesh.vertices.size());
     mesh.vertices.push_back(c);
     // The loop runs along its triangles' edges; the cap uses each edge reversed.
-    for (std::size_t i = 0; i < loop.size(); ++i) mesh.triangles.push_back({loop[(i + 1) % loop.size()], loop[i], ci});
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      mesh.triangles.push_back({loop[(i + 1) % loop.size()], loop[i], ci});
     centroids.push_back(c);
   }
   return centroids;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Dense>  // Geometry module: cross products
-
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -44,7 +43,9 @@ struct EdgeTopology {
   std::size_t boundary_edges = 0;      ///< used by one triangle
   std::size_t non_manifold_edges = 0;  ///< used by more than two triangles
   std::size_t misoriented_edges = 0;   ///< used twice in the same direction (inconsistent orientation)
-  bool closed_manifold() const { return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0; }
+  bool closed_manifold() const {
+    return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0;
+  }
 };
 EdgeTopology edge_topology(const SurfaceMesh& mesh);
 
@@ -67,7 +68,9 @@ std::vector<Vec3> vertex_normals(const SurfaceMesh& mesh);
 std::vector<std::vector<int>> vertex_neighbours(const SurfaceMesh& mesh);
 
 /// Area of the triangle (a, b, c), mm².
-inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
+inline double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
 inline double triangle_area(const SurfaceMesh& mesh, const Triangle& t) {
   return triangle_area(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
 }

@@ -1,10 +1,10 @@
 #include "geometry/mesh_checks.hpp"
 
-#include "geometry/cgal_types.hpp"
-
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <vector>
+
+#include "geometry/cgal_types.hpp"
 
 namespace orthocast::geometry {
 
@@ -38,7 +38,8 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
         for (auto f : {pairs[i].first, pairs[i].second})
           for (auto v : vertices_around_face(cgal.halfedge(f), cgal)) c += to_vec(cgal.point(v)) / 6.0;
         r.self_intersection_sites.push_back(c);
-        r.self_intersection_pairs.push_back({static_cast<int>(pairs[i].first), static_cast<int>(pairs[i].second)});
+        r.self_intersection_pairs.push_back(
+            {static_cast<int>(pairs[i].first), static_cast<int>(pairs[i].second)});
       }
     }
   }

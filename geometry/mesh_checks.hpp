@@ -1,23 +1,23 @@
 // Quality checks of a closed solid: the facts every exported solid must report (and pass).
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <array>
 #include <cstddef>
 #include <vector>
 
+#include "geometry/mesh.hpp"
+
 namespace orthocast::geometry {
 
 struct SolidReport {
-  bool closed = false;               ///< no boundary edges
-  bool manifold = false;             ///< every edge in exactly two triangles, consistently oriented
-  bool outward = false;              ///< the enclosed volume is positive
+  bool closed = false;                 ///< no boundary edges
+  bool manifold = false;               ///< every edge in exactly two triangles, consistently oriented
+  bool outward = false;                ///< the enclosed volume is positive
   std::size_t self_intersections = 0;  ///< pairs of intersecting triangles (CGAL PMP::self_intersections)
   std::vector<Vec3> self_intersection_sites;  ///< centroids of the first few intersecting pairs, mm
   std::vector<std::array<int, 2>> self_intersection_pairs;  ///< their triangle indices
   int components = 0;
-  int genus = -1;                    ///< from the Euler characteristic, for closed manifold meshes
+  int genus = -1;  ///< from the Euler characteristic, for closed manifold meshes
   double volume_mm3 = 0;
   double surface_area_mm2 = 0;
   std::size_t vertices = 0, triangles = 0;

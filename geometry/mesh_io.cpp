@@ -1,7 +1,5 @@
 #include "geometry/mesh_io.hpp"
 
-#include "geometry/cgal_types.hpp"
-
 #include <CGAL/IO/polygon_soup_io.h>
 
 #include <algorithm>
@@ -12,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
+
+#include "geometry/cgal_types.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -36,7 +36,8 @@ bool stl_is_ascii(const std::filesystem::path& path) {
 
 void check_binary_stl_size(const std::filesystem::path& path, std::uintmax_t size) {
   if (size < 84)
-    throw std::invalid_argument("'" + path.string() + "' is truncated: a binary STL needs an 84-byte header, the file has " +
+    throw std::invalid_argument("'" + path.string() +
+                                "' is truncated: a binary STL needs an 84-byte header, the file has " +
                                 std::to_string(size) + " bytes; re-export the scan");
   std::ifstream in(path, std::ios::binary);
   in.seekg(80);
@@ -44,11 +45,13 @@ void check_binary_stl_size(const std::filesystem::path& path, std::uintmax_t siz
   in.read(reinterpret_cast<char*>(&count), 4);
   const std::uintmax_t expected = 84 + 50ull * count;
   if (size < expected)
-    throw std::invalid_argument("'" + path.string() + "' is truncated: its header announces " + std::to_string(count) +
-                                " triangles (" + std::to_string(expected) + " bytes) but the file has " +
-                                std::to_string(size) + " bytes; re-export or re-download the scan");
+    throw std::invalid_argument("'" + path.string() + "' is truncated: its header announces " +
+                                std::to_string(count) + " triangles (" + std::to_string(expected) +
+                                " bytes) but the file has " + std::to_string(size) +
+                                " bytes; re-export or re-download the scan");
   if (count == 0)
-    throw std::invalid_argument("'" + path.string() + "' holds no triangles; export the scan as a triangle mesh");
+    throw std::invalid_argument("'" + path.string() +
+                                "' holds no triangles; export the scan as a triangle mesh");
 }
 
 // Binary STL fast path. CGAL's STL reader merges corner points through a std::map, which takes ~2.5 s
@@ -102,9 +105,11 @@ PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path, ec))
     throw std::invalid_argument("scan file '" + path.string() + "' does not exist; check the path");
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument("'" + path.string() + "' is not a regular file; pass a mesh file (.stl, .obj, .ply)");
+    throw std::invalid_argument("'" + path.string() +
+                                "' is not a regular file; pass a mesh file (.stl, .obj, .ply)");
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec || size == 0) throw std::invalid_argument("scan file '" + path.string() + "' is empty; re-export the scan");
+  if (ec || size == 0)
+    throw std::invalid_argument("scan file '" + path.string() + "' is empty; re-export the scan");
 
   PolygonSoup soup;
   const std::string ext = lower_extension(path);
@@ -134,7 +139,8 @@ PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
     throw std::invalid_argument("could not parse '" + path.string() + "' as " + soup.format +
                                 " (truncated or malformed); re-export the scan");
   if (polygons.empty())
-    throw std::invalid_argument("'" + path.string() + "' holds no triangles; export the scan as a triangle mesh");
+    throw std::invalid_argument("'" + path.string() +
+                                "' holds no triangles; export the scan as a triangle mesh");
 
   soup.points.reserve(points.size());
   for (const Point3& p : points) soup.points.emplace_back(p.x(), p.y(), p.z());
@@ -144,8 +150,9 @@ PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
     ids.reserve(poly.size());
     for (std::size_t id : poly) {
       if (id >= points.size())
-        throw std::invalid_argument("'" + path.string() + "' refers to vertex " + std::to_string(id) + " of " +
-                                    std::to_string(points.size()) + "; the file is corrupt, re-export it");
+        throw std::invalid_argument("'" + path.string() + "' refers to vertex " + std::to_string(id) +
+                                    " of " + std::to_string(points.size()) +
+                                    "; the file is corrupt, re-export it");
       ids.push_back(static_cast<int>(id));
     }
     soup.polygons.push_back(std::move(ids));
@@ -160,7 +167,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
       path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(rd() % 1000000));
   {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'; check that the folder is writable");
+    if (!out)
+      throw std::runtime_error("cannot write '" + tmp.string() + "'; check that the folder is writable");
     try {
       write(out);
       out.flush();
@@ -178,7 +186,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot move '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+    throw std::runtime_error("cannot move '" + tmp.string() + "' to '" + path.string() +
+                             "': " + ec.message());
   }
 }
 
@@ -223,7 +232,8 @@ void write_polyline_vtk(const std::filesystem::path& path, const std::vector<Vec
     for (std::size_t i = 0; i < points.size(); ++i) out << ' ' << i;
     out << '\n';
     if (!scalars.empty()) {
-      out << "POINT_DATA " << points.size() << "\nSCALARS " << scalar_name << " double 1\nLOOKUP_TABLE default\n";
+      out << "POINT_DATA " << points.size() << "\nSCALARS " << scalar_name
+          << " double 1\nLOOKUP_TABLE default\n";
       for (double s : scalars) out << s << '\n';
     }
   });

@@ -2,13 +2,13 @@
 // file beside the target and renames it into place, so a failed run never leaves a partial file.
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 

@@ -27,7 +27,8 @@ double polyline_length(const std::vector<Vec3>& points) {
 PolylineFoot closest_on_polyline(const std::vector<Vec3>& line, const Vec3& p) {
   PolylineFoot foot;
   foot.point = line.front();
-  double best_d2 = line.size() == 1 ? (p - line.front()).squaredNorm() : std::numeric_limits<double>::infinity();
+  double best_d2 =
+      line.size() == 1 ? (p - line.front()).squaredNorm() : std::numeric_limits<double>::infinity();
   double s = 0;
   for (std::size_t i = 0; i + 1 < line.size(); ++i) {
     const Vec3 d = line[i + 1] - line[i];
@@ -67,7 +68,8 @@ std::vector<Vec3> resample_polyline(const std::vector<Vec3>& input, double spaci
     const Vec3 p0 = seg > 0 ? pts[seg - 1] : 2 * p1 - p2;
     const Vec3 p3 = seg + 2 < pts.size() ? pts[seg + 2] : 2 * p2 - p1;
     const double u2 = u * u, u3 = u2 * u;
-    out.push_back(0.5 * ((2 * p1) + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u2 + (-p0 + 3 * p1 - 3 * p2 + p3) * u3));
+    out.push_back(0.5 * ((2 * p1) + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u2 +
+                         (-p0 + 3 * p1 - 3 * p2 + p3) * u3));
   }
   out.front() = pts.front();
   out.back() = pts.back();

@@ -2,10 +2,10 @@
 // uniform resampling.
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <utility>
 #include <vector>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 

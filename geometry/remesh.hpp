@@ -1,9 +1,9 @@
 // Stage 5: even the triangle size of the flared surface before offsetting (CGAL isotropic remeshing).
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <functional>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 

@@ -1,7 +1,5 @@
 #include "geometry/scan_import.hpp"
 
-#include "geometry/cgal_types.hpp"
-
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <fmt/format.h>
 
@@ -9,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
+
+#include "geometry/cgal_types.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -34,7 +34,8 @@ SurfaceMesh triangulate_soup(const PolygonSoup& soup, double unit_scale_to_mm, I
       mesh.triangles.push_back(t);
     }
   }
-  if (mesh.triangles.empty()) throw std::invalid_argument("the scan has no usable triangles; export it as a triangle mesh");
+  if (mesh.triangles.empty())
+    throw std::invalid_argument("the scan has no usable triangles; export it as a triangle mesh");
   return mesh;
 }
 
@@ -48,9 +49,10 @@ SurfaceMesh single_component(const SurfaceMesh& mesh, bool keep_largest, ImportS
   for (int c : comp) ++size[c];
   const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
   if (!keep_largest)
-    throw std::invalid_argument("the scan has " + std::to_string(ncomp) + " separate pieces (largest " +
-                                std::to_string(size[largest]) + " of " + std::to_string(mesh.triangles.size()) +
-                                " triangles); clean it, or pass --largest-component to keep the largest only");
+    throw std::invalid_argument(
+        "the scan has " + std::to_string(ncomp) + " separate pieces (largest " +
+        std::to_string(size[largest]) + " of " + std::to_string(mesh.triangles.size()) +
+        " triangles); clean it, or pass --largest-component to keep the largest only");
   std::vector<bool> keep(comp.size());
   for (std::size_t f = 0; f < comp.size(); ++f) keep[f] = comp[f] == largest;
   stats.triangles_dropped_components = mesh.triangles.size() - size[largest];
@@ -64,12 +66,15 @@ void orient_consistently(SurfaceMesh& mesh, ImportStats& stats) {
   for (const Vec3& p : mesh.vertices) pts.push_back(to_point(p));
   std::vector<std::vector<std::size_t>> polys;
   polys.reserve(mesh.triangles.size());
-  for (const Triangle& t : mesh.triangles) polys.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+  for (const Triangle& t : mesh.triangles)
+    polys.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
   const bool orientable = CGAL::Polygon_mesh_processing::orient_polygon_soup(pts, polys);
   if (!orientable || pts.size() != mesh.vertices.size())
-    throw std::invalid_argument("the scan is not an orientable manifold surface (pinched vertices or a Moebius "
-                                "band); repair it (e.g. meshfix) first");
-  for (std::size_t f = 0; f < polys.size(); ++f) mesh.triangles[f] = {int(polys[f][0]), int(polys[f][1]), int(polys[f][2])};
+    throw std::invalid_argument(
+        "the scan is not an orientable manifold surface (pinched vertices or a Moebius "
+        "band); repair it (e.g. meshfix) first");
+  for (std::size_t f = 0; f < polys.size(); ++f)
+    mesh.triangles[f] = {int(polys[f][0]), int(polys[f][1]), int(polys[f][2])};
   stats.orientation_repaired = true;
 }
 
@@ -78,13 +83,15 @@ void check_extent(const ImportParams& params, ImportStats& stats, const SurfaceM
   stats.bbox = bounding_box(mesh);
   const double extent = stats.bbox.extent().maxCoeff();
   if (extent < params.min_extent_mm)
-    throw std::invalid_argument(fmt::format("the scan spans only {:.4g} mm, but a limb spans 100-2000 mm: it is not in mm "
-                                            "(metres? inches?); set \"units\" in the config to the scan's unit",
-                                            extent));
+    throw std::invalid_argument(
+        fmt::format("the scan spans only {:.4g} mm, but a limb spans 100-2000 mm: it is not in mm "
+                    "(metres? inches?); set \"units\" in the config to the scan's unit",
+                    extent));
   if (extent > params.max_extent_mm)
-    throw std::invalid_argument(fmt::format("the scan spans {:.4g} mm, more than a limb; it is not in mm (micrometres?) - "
-                                            "set \"units\" in the config to the scan's unit",
-                                            extent));
+    throw std::invalid_argument(
+        fmt::format("the scan spans {:.4g} mm, more than a limb; it is not in mm (micrometres?) - "
+                    "set \"units\" in the config to the scan's unit",
+                    extent));
 }
 
 // Outward: with the open ends closed by fans, the enclosed volume must be positive.
@@ -111,8 +118,9 @@ ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
   // Non-manifold edges make every later stage ill-defined: refuse them, naming how many.
   const EdgeTopology topology = edge_topology(mesh);
   if (topology.non_manifold_edges)
-    throw std::invalid_argument("the scan is non-manifold: " + std::to_string(topology.non_manifold_edges) +
-                                " edges are shared by more than two triangles; repair it (e.g. admesh, meshfix) first");
+    throw std::invalid_argument(
+        "the scan is non-manifold: " + std::to_string(topology.non_manifold_edges) +
+        " edges are shared by more than two triangles; repair it (e.g. admesh, meshfix) first");
   mesh = single_component(mesh, params.keep_largest_component, stats);
   if (topology.misoriented_edges != 0) orient_consistently(mesh, stats);
   check_extent(params, stats, mesh);

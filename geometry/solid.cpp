@@ -1,7 +1,5 @@
 #include "geometry/solid.hpp"
 
-#include "geometry/cgal_types.hpp"
-
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -10,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 #include <unordered_set>
+
+#include "geometry/cgal_types.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -26,7 +26,8 @@ std::vector<Vec3> step_directions(const SurfaceMesh& shell, const std::vector<Ve
   std::vector<Vec3> n = vertex_normals(shell);
   for (const std::vector<int>& loop : loops)
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      const Vec3 t = shell.vertices[loop[(i + 1) % loop.size()]] - shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
+      const Vec3 t = shell.vertices[loop[(i + 1) % loop.size()]] -
+                     shell.vertices[loop[(i + loop.size() - 1) % loop.size()]];
       if (t.norm() == 0) continue;
       const Vec3 u = t.normalized();
       Vec3& nv = n[loop[i]];
@@ -69,7 +70,8 @@ void smooth_directions(std::vector<Vec3>& n, const std::vector<std::vector<int>>
 // Only triangles with a vertex in `where` (and loop corners in it) are checked, all when it is empty.
 std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Vec3>& n, double h,
                                   const std::vector<unsigned char>& boundary_edge_bits,
-                                  const std::vector<std::vector<int>>& loops, const std::vector<char>& where) {
+                                  const std::vector<std::vector<int>>& loops,
+                                  const std::vector<char>& where) {
   const double heights[] = {0.25 * h, 0.5 * h, 0.75 * h, h};
   auto at = [&](int v, double s) -> Vec3 { return shell.vertices[v] + s * n[v]; };
   auto checked = [&](int v) { return where.empty() || where[v]; };
@@ -120,16 +122,19 @@ std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Ve
 // widening the region every few rounds, until no prism folds or the rounds run out. Boundary directions
 // (hole, gap and rim walls square to the skin) are held at first, so the interior next to them adapts;
 // a fold whose triangle lies on the boundary itself (a gap's wall meeting a rim at a corner) releases the
-// boundary vertices in the region too, rim vertices staying within their rim plane so the end faces stay flat.
+// boundary vertices in the region too, rim vertices staying within their rim plane so the end faces stay
+// flat.
 void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double h,
                          const std::vector<std::vector<int>>& neighbours, const std::vector<char>& boundary,
-                         const std::vector<Vec3>& rim_axis, const std::vector<unsigned char>& boundary_edge_bits,
+                         const std::vector<Vec3>& rim_axis,
+                         const std::vector<unsigned char>& boundary_edge_bits,
                          const std::vector<std::vector<int>>& loops) {
   std::vector<char> region(n.size(), 0);
   const std::vector<char> none(n.size(), 0), all;
   for (int round = 0; round < 60; ++round) {
     // After the first full check only the region can change: its directions are the only ones smoothed.
-    const std::vector<int> bad = folding_vertices(shell, n, h, boundary_edge_bits, loops, round == 0 ? all : region);
+    const std::vector<int> bad =
+        folding_vertices(shell, n, h, boundary_edge_bits, loops, round == 0 ? all : region);
     if (bad.empty()) return;
     for (int v : bad) {
       region[v] = 1;
@@ -155,7 +160,8 @@ void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double 
 // end, and a vertex moved along it would poke through the flat end face (or the gap's wall through it
 // where the gap meets the rim). The direction's component along the plane normal is raised just enough
 // that p + h n stays on the plane's side (rim vertices already move within their plane).
-void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, double h, const std::vector<Plane>& ends) {
+void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, double h,
+                            const std::vector<Plane>& ends) {
   for (std::size_t v = 0; v < n.size(); ++v)
     for (const Plane& end : ends) {
       const double least = -end.signed_distance(shell.vertices[v]) / h;  // n·N must be >= least
@@ -171,13 +177,15 @@ void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, doub
 // prism of that step would fold. boundary[v] marks every boundary vertex.
 std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness, int steps, int smoothing,
                                    const std::vector<Vec3>& rim_axis, const std::vector<char>& boundary,
-                                   const std::vector<std::vector<int>>& loops, const std::vector<Plane>& ends) {
+                                   const std::vector<std::vector<int>>& loops,
+                                   const std::vector<Plane>& ends) {
   SurfaceMesh shell = surface;
   const std::vector<std::vector<int>> neighbours = vertex_neighbours(surface);
   // Bit k of a triangle: its edge t[k] - t[k+1] is a boundary edge.
   std::unordered_set<std::uint64_t> boundary_edges;
   for (const std::vector<int>& loop : loops)
-    for (std::size_t i = 0; i < loop.size(); ++i) boundary_edges.insert(edge_key(loop[i], loop[(i + 1) % loop.size()]));
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      boundary_edges.insert(edge_key(loop[i], loop[(i + 1) % loop.size()]));
   std::vector<unsigned char> boundary_edge_bits(surface.triangles.size(), 0);
   for (std::size_t f = 0; f < surface.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -195,11 +203,12 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
 }
 
 // Offset and stitch (eq. 3), without the thickness measurement and the checks.
-CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims_in,
-                         std::vector<Vec3>& outer_out) {
+CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
+                         const std::vector<Plane>& flat_rims_in, std::vector<Vec3>& outer_out) {
   if (!(params.thickness_mm > 0) || !std::isfinite(params.thickness_mm))
     throw std::invalid_argument("solid.thickness_mm must be > 0");
-  if (!(params.step_mm > 0) || !std::isfinite(params.step_mm)) throw std::invalid_argument("solid.step_mm must be > 0");
+  if (!(params.step_mm > 0) || !std::isfinite(params.step_mm))
+    throw std::invalid_argument("solid.step_mm must be > 0");
   if (params.smoothing_iterations < 0) throw std::invalid_argument("solid.smoothing_iterations must be >= 0");
 
   CastSolid result;
@@ -233,8 +242,8 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, 
 
   result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
   const std::vector<Vec3> outer =
-      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis, boundary, loops,
-                       flat_rims);
+      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis,
+                       boundary, loops, flat_rims);
 
   // Stitch: inner shell = the surface reversed (its normals then point out of the solid, into the limb),
   // outer shell = the offset copy, and one wall quad per boundary edge a -> b: (a, b, b', a').
@@ -267,7 +276,8 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params, 
 
 }  // namespace
 
-CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims) {
+CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
+                      const std::vector<Plane>& flat_rims) {
   std::vector<Vec3> outer;
   CastSolid result = stitched_solid(surface, params, flat_rims, outer);
   const CgalMesh inner = to_cgal(surface);
@@ -289,7 +299,8 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, con
   return result;
 }
 
-double solid_volume(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims) {
+double solid_volume(const SurfaceMesh& surface, const SolidParams& params,
+                    const std::vector<Plane>& flat_rims) {
   std::vector<Vec3> outer;
   return signed_volume(stitched_solid(surface, params, flat_rims, outer).mesh);
 }

@@ -8,9 +8,10 @@
 namespace orthocast::geometry {
 
 struct SolidParams {
-  double thickness_mm = 2.0;     ///< total wall thickness t of eq. (3), mm
-  double step_mm = 1.0;          ///< offset per step, mm; the paper suggests 1 mm steps to avoid folding
-  int smoothing_iterations = 3;  ///< passes of neighbour averaging of each step's offset directions (before untangling)
+  double thickness_mm = 2.0;  ///< total wall thickness t of eq. (3), mm
+  double step_mm = 1.0;       ///< offset per step, mm; the paper suggests 1 mm steps to avoid folding
+  int smoothing_iterations =
+      3;  ///< passes of neighbour averaging of each step's offset directions (before untangling)
 };
 
 /// Which part of the solid a triangle belongs to.
@@ -22,8 +23,8 @@ struct CastSolid {
   std::vector<int> wall_loop;        ///< per triangle: the surface boundary loop a wall face closes, else -1
   std::vector<bool> loop_is_rim;     ///< per boundary loop: lies on one of the flat rim planes
   SolidReport report;
-  int steps = 0;                 ///< offset steps taken
-  double thickness_min_mm = 0;   ///< distance from outer-shell vertices to the inner shell
+  int steps = 0;                ///< offset steps taken
+  double thickness_min_mm = 0;  ///< distance from outer-shell vertices to the inner shell
   double thickness_mean_mm = 0;
   double thickness_max_mm = 0;
 };
@@ -31,18 +32,20 @@ struct CastSolid {
 /// Offsets `surface` (outward-oriented open tube: skin side) along its vertex normals, p' = p + t n (eq. 3),
 /// in ceil(thickness/step) equal steps with the directions recomputed each step, averaged
 /// `smoothing_iterations` times with their neighbours and then untangled locally wherever the step would fold
-/// (ARCHITECTURE.md). Boundary vertices on one of `flat_rims` move within that plane, so the end faces are flat
-/// annuli, and no vertex crosses a rim plane; other boundary vertices (hole and gap edges) move square to
-/// their edge, so hole and gap walls are square to the skin. Every boundary loop is stitched with a wall of
-/// quads (each loop pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
+/// (ARCHITECTURE.md). Boundary vertices on one of `flat_rims` move within that plane, so the end faces are
+/// flat annuli, and no vertex crosses a rim plane; other boundary vertices (hole and gap edges) move square
+/// to their edge, so hole and gap walls are square to the skin. Every boundary loop is stitched with a wall
+/// of quads (each loop pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
 /// @param flat_rims planes of the flat end rims; empty = the best-fit planes of the two longest loops.
 /// @pre surface is an oriented 2-manifold with boundary, normals pointing out of the limb.
 /// @throws std::invalid_argument for thickness <= 0 or step <= 0; the returned report says whether the
 ///         solid is closed and free of self-intersections (the caller decides whether that is fatal).
-CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims = {});
+CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
+                      const std::vector<Plane>& flat_rims = {});
 
 /// The volume (mm³) of the solid build_solid would make, without measuring or checking it (a reference
 /// volume: the cast without its pattern, to report what the holes remove).
-double solid_volume(const SurfaceMesh& surface, const SolidParams& params, const std::vector<Plane>& flat_rims = {});
+double solid_volume(const SurfaceMesh& surface, const SolidParams& params,
+                    const std::vector<Plane>& flat_rims = {});
 
 }  // namespace orthocast::geometry

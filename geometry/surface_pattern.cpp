@@ -1,21 +1,20 @@
 #include "geometry/surface_pattern.hpp"
 
-#include "geometry/cgal_types.hpp"
-#include "geometry/cut_feature.hpp"
-#include "geometry/polyline.hpp"
-#include "geometry/shortest_path.hpp"
-
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_slicer.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "geometry/cgal_types.hpp"
+#include "geometry/cut_feature.hpp"
+#include "geometry/polyline.hpp"
+#include "geometry/shortest_path.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -25,7 +24,6 @@ using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, AabbPrimitive>>;
 using Slicer = CGAL::Polygon_mesh_slicer<CgalMesh, Kernel>;
 
 constexpr double kDeg = M_PI / 180.0;
-
 
 // First hit of the ray origin + t d (t > 0, d in the loop's plane) with the closed polyline; falls back
 // to the loop point nearest the ray when the ray misses (a loop that does not surround the origin).
@@ -68,15 +66,18 @@ int nearest_vertex(const SurfaceMesh& m, const Vec3& p) {
 namespace {
 
 void check_ventilation(const VentilationParams& vp) {
-  if (vp.holes_per_row < 2) throw std::invalid_argument("ventilation.holes_per_row must be at least 2 (eq. 2 divides by m - 1)");
+  if (vp.holes_per_row < 2)
+    throw std::invalid_argument("ventilation.holes_per_row must be at least 2 (eq. 2 divides by m - 1)");
   if (!(vp.blank_angle_deg >= 0 && vp.blank_angle_deg < 180))
-    throw std::invalid_argument("ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
+    throw std::invalid_argument(
+        "ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
   if (!(vp.hole_diameter_mm > 0)) throw std::invalid_argument("ventilation.hole_diameter_mm must be > 0");
   if (!(vp.row_spacing_mm > 0)) throw std::invalid_argument("ventilation.row_spacing_mm must be > 0");
   if (vp.row_spacing_mm < vp.hole_diameter_mm + vp.min_ligament_mm)
-    throw std::invalid_argument(fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
-                                            "(need row_spacing_mm >= hole_diameter_mm + min_ligament_mm = {:.3g} mm)",
-                                            vp.row_spacing_mm, vp.hole_diameter_mm, vp.hole_diameter_mm + vp.min_ligament_mm));
+    throw std::invalid_argument(
+        fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
+                    "(need row_spacing_mm >= hole_diameter_mm + min_ligament_mm = {:.3g} mm)",
+                    vp.row_spacing_mm, vp.hole_diameter_mm, vp.hole_diameter_mm + vp.min_ligament_mm));
 }
 
 // The polyline loop the cutting plane through c cuts from the surface that surrounds c: of all the loops,
@@ -104,7 +105,8 @@ std::vector<Vec3> slice_loop(const Slicer& slicer, const Vec3& c, const Vec3& ax
 
 // The bundle of vector lines of eq. (2) from the reference direction `ref`, θ to 360 - θ in steps of β;
 // each hole centre where its line meets the loop. Neighbouring holes must leave a ligament.
-void place_row_holes(const VentilationParams& vp, const HoleLayout& layout, const Vec3& c, const Vec3& ref, HoleRow& row) {
+void place_row_holes(const VentilationParams& vp, const HoleLayout& layout, const Vec3& c, const Vec3& ref,
+                     HoleRow& row) {
   const Vec3 side = layout.axis.cross(ref);
   for (int j = 0; j < vp.holes_per_row; ++j) {
     const double phi = vp.blank_angle_deg + j * layout.beta_deg;  // from θ to 360 - θ
@@ -115,16 +117,18 @@ void place_row_holes(const VentilationParams& vp, const HoleLayout& layout, cons
   for (std::size_t j = 0; j + 1 < row.hole_centres.size(); ++j) {
     const double gap = (row.hole_centres[j + 1] - row.hole_centres[j]).norm();
     if (gap < vp.hole_diameter_mm + vp.min_ligament_mm)
-      throw std::invalid_argument(fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
-                                              "narrowest loop, which leaves no {:.3g} mm ligament; lower "
-                                              "ventilation.holes_per_row or ventilation.hole_diameter_mm",
-                                              vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
+      throw std::invalid_argument(
+          fmt::format("ventilation: {} holes of {:.3g} mm per row are only {:.3g} mm apart on the "
+                      "narrowest loop, which leaves no {:.3g} mm ligament; lower "
+                      "ventilation.holes_per_row or ventilation.hole_diameter_mm",
+                      vp.holes_per_row, vp.hole_diameter_mm, gap, vp.min_ligament_mm));
   }
 }
 
 }  // namespace
 
-HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params) {
+HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline,
+                            const PatternParams& params) {
   const VentilationParams& vp = params.ventilation;
   check_ventilation(vp);
   if (centerline.points.size() < 2) throw std::invalid_argument("the surface pattern needs a centerline");
@@ -133,9 +137,10 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   tree.accelerate_distance_queries();
   const double marker_distance = std::sqrt(tree.squared_distance(to_point(params.marker)));
   if (marker_distance > 10.0)
-    throw std::invalid_argument(fmt::format("the marker lies {:.3g} mm off the cast surface; place it on the limb where "
-                                            "the opening gap should run (within 10 mm of the skin)",
-                                            marker_distance));
+    throw std::invalid_argument(
+        fmt::format("the marker lies {:.3g} mm off the cast surface; place it on the limb where "
+                    "the opening gap should run (within 10 mm of the skin)",
+                    marker_distance));
 
   // The cutting planes' normal (the mean tangent), β of eq. (2), C_u, and the rows centred in the
   // effective length at exactly row_spacing_mm.
@@ -149,15 +154,18 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
   const double total = arc.length();
   layout.effective_length_mm = total - params.margin_mm[0] - params.margin_mm[1];
   if (layout.effective_length_mm < 0)
-    throw std::invalid_argument(fmt::format("the margins ({:.3g} + {:.3g} mm) are longer than the centerline ({:.3g} mm); "
-                                            "reduce margin_mm",
-                                            params.margin_mm[0], params.margin_mm[1], total));
+    throw std::invalid_argument(
+        fmt::format("the margins ({:.3g} + {:.3g} mm) are longer than the centerline ({:.3g} mm); "
+                    "reduce margin_mm",
+                    params.margin_mm[0], params.margin_mm[1], total));
   const int rows = static_cast<int>(std::floor(layout.effective_length_mm / vp.row_spacing_mm + 1e-9)) + 1;
-  const double first = params.margin_mm[0] + 0.5 * (layout.effective_length_mm - (rows - 1) * vp.row_spacing_mm);
+  const double first =
+      params.margin_mm[0] + 0.5 * (layout.effective_length_mm - (rows - 1) * vp.row_spacing_mm);
   // Reference direction: C_u -> marker, carried to every C_ai (parallel), in the cutting plane.
   Vec3 ref = params.marker - layout.marker_foot;
   ref -= ref.dot(layout.axis) * layout.axis;
-  if (ref.norm() < 1e-9) throw std::invalid_argument("the marker lies on the centerline; place it on the limb's surface");
+  if (ref.norm() < 1e-9)
+    throw std::invalid_argument("the marker lies on the centerline; place it on the limb's surface");
   ref.normalize();
 
   const Slicer slicer(mesh);
@@ -172,12 +180,13 @@ HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& center
     place_row_holes(vp, layout, c, ref, row);
     layout.rows.push_back(std::move(row));
   }
-  if (layout.rows.empty()) throw std::invalid_argument("no cutting plane crosses the cast surface; check the margins");
+  if (layout.rows.empty())
+    throw std::invalid_argument("no cutting plane crosses the cast surface; check the margins");
   return layout;
 }
 
-GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline,
-                 const Vec3& reference) {
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points,
+                 const Centerline& centerline, const Vec3& reference) {
   if (alpha_points.empty()) throw std::invalid_argument("the opening gap needs at least one alpha point");
   GapPath gap;
   // End points: the rim points nearest the first and last alpha points (paper, Fig. 5).
@@ -207,10 +216,10 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
   raw.push_back(surface.vertices[previous]);
   for (std::size_t i = 1; i < gap.control_points.size(); ++i) {
     const int next = nearest_vertex(surface, gap.control_points[i]);
-    const std::vector<int> piece = shortest_path(static_cast<int>(surface.vertices.size()), previous, next,
-                                                 [&](int v, const auto& visit) {
-                                                   for (int w : adj[v]) visit(w, (surface.vertices[v] - surface.vertices[w]).norm());
-                                                 });
+    const std::vector<int> piece = shortest_path(
+        static_cast<int>(surface.vertices.size()), previous, next, [&](int v, const auto& visit) {
+          for (int w : adj[v]) visit(w, (surface.vertices[v] - surface.vertices[w]).norm());
+        });
     for (std::size_t k = 1; k < piece.size(); ++k) raw.push_back(surface.vertices[piece[k]]);
     previous = next;
   }
@@ -222,7 +231,8 @@ GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_poin
   for (int round = 0; round < 20; ++round) {
     std::vector<Vec3> next = path;
     for (int it = 0; it < 10; ++it) {
-      for (std::size_t i = 1; i + 1 < path.size(); ++i) next[i] = 0.5 * path[i] + 0.25 * (path[i - 1] + path[i + 1]);
+      for (std::size_t i = 1; i + 1 < path.size(); ++i)
+        next[i] = 0.5 * path[i] + 0.25 * (path[i - 1] + path[i + 1]);
       std::swap(path, next);
     }
     for (std::size_t i = 1; i + 1 < path.size(); ++i) path[i] = to_vec(tree.closest_point(to_point(path[i])));
@@ -247,8 +257,8 @@ std::vector<Vec3> extended_past_rims(std::vector<Vec3> path, double width_mm) {
 // Keeps the planned hole centres that leave min_ligament_mm of material to every feature already kept (the
 // gap, earlier holes) and to both rims beyond their band (the flare's); counts the others as dropped.
 void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, const VentilationParams& vp,
-                 double rim_band_mm, const std::vector<const CutFeature*>& keep_clear_of, SurfacePattern& pattern,
-                 CutFeatures& hole_features) {
+                 double rim_band_mm, const std::vector<const CutFeature*>& keep_clear_of,
+                 SurfacePattern& pattern, CutFeatures& hole_features) {
   const double r = 0.5 * vp.hole_diameter_mm, clearance = r + vp.min_ligament_mm;
   const std::vector<Vec3> normals = vertex_normals(surface);
   std::vector<const CutFeature*> kept = keep_clear_of;
@@ -282,8 +292,8 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
     Vec3 reference = params.marker - pattern.layout.marker_foot;
     reference -= reference.dot(pattern.layout.axis) * pattern.layout.axis;
     pattern.gap = plan_gap(surface, alphas, centerline, reference.normalized());
-    gap_feature.push_back(
-        std::make_unique<SweptTube>(extended_past_rims(pattern.gap.path, params.gap.width_mm), 0.5 * params.gap.width_mm));
+    gap_feature.push_back(std::make_unique<SweptTube>(
+        extended_past_rims(pattern.gap.path, params.gap.width_mm), 0.5 * params.gap.width_mm));
   }
   std::vector<const CutFeature*> cuts;
   for (const auto& f : gap_feature) cuts.push_back(f.get());

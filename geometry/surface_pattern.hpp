@@ -2,11 +2,11 @@
 // loops, placed around a blank strip that a user marker defines, and the opening gap along that strip.
 #pragma once
 
-#include "geometry/centerline.hpp"
-#include "geometry/mesh.hpp"
-
 #include <array>
 #include <vector>
+
+#include "geometry/centerline.hpp"
+#include "geometry/mesh.hpp"
 
 namespace orthocast::geometry {
 
@@ -25,7 +25,7 @@ struct GapParams {
 };
 
 struct PatternParams {
-  Vec3 marker = Vec3::Zero();              ///< user-specified point: the blank strip's centre line
+  Vec3 marker = Vec3::Zero();               ///< user-specified point: the blank strip's centre line
   std::array<double, 2> margin_mm{15, 15};  ///< centerline length without holes at the first / second end
   /// Band next to each rim (the flare's) that no hole may reach into: its funnel is curved the other way,
   /// and a hole's wall there converges with the crease.
@@ -36,19 +36,19 @@ struct PatternParams {
 
 /// One cutting plane and what it gives (Fig. 3).
 struct HoleRow {
-  double arc_mm = 0;               ///< position of C_ai along the centerline from its first point
-  Plane plane;                     ///< through C_ai, normal = mean centerline tangent
-  std::vector<Vec3> loop;          ///< the polyline loop the plane cuts from the surface
-  Vec3 alpha = Vec3::Zero();       ///< alpha point: where the reference direction meets the loop
-  std::vector<Vec3> hole_centres;  ///< one per vector line of the bundle (before ligament checks)
+  double arc_mm = 0;                    ///< position of C_ai along the centerline from its first point
+  Plane plane;                          ///< through C_ai, normal = mean centerline tangent
+  std::vector<Vec3> loop;               ///< the polyline loop the plane cuts from the surface
+  Vec3 alpha = Vec3::Zero();            ///< alpha point: where the reference direction meets the loop
+  std::vector<Vec3> hole_centres;       ///< one per vector line of the bundle (before ligament checks)
   std::vector<double> hole_angles_deg;  ///< angle of each vector line from the reference direction
 };
 
 struct HoleLayout {
-  Vec3 axis = Vec3::UnitZ();         ///< mean centerline tangent: the cutting planes' normal
-  Vec3 marker_foot = Vec3::Zero();   ///< C_u: the centerline point nearest the marker
-  double effective_length_mm = 0;    ///< centerline length minus the two margins
-  double beta_deg = 0;               ///< eq. (2): (360 - 2θ) / (m - 1)
+  Vec3 axis = Vec3::UnitZ();        ///< mean centerline tangent: the cutting planes' normal
+  Vec3 marker_foot = Vec3::Zero();  ///< C_u: the centerline point nearest the marker
+  double effective_length_mm = 0;   ///< centerline length minus the two margins
+  double beta_deg = 0;              ///< eq. (2): (360 - 2θ) / (m - 1)
   std::vector<HoleRow> rows;
 };
 
@@ -56,7 +56,8 @@ struct HoleLayout {
 /// @throws std::invalid_argument for m < 2, θ outside [0, 180), a marker more than 10 mm off the surface,
 ///         margins that leave no effective length, or a diameter that leaves no ligament between
 ///         neighbouring holes of a row or between rows.
-HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline, const PatternParams& params);
+HoleLayout plan_ventilation(const SurfaceMesh& surface, const Centerline& centerline,
+                            const PatternParams& params);
 
 struct GapPath {
   std::vector<Vec3> control_points;  ///< alpha points, densified, plus the two end points on the rims
@@ -71,8 +72,8 @@ struct GapPath {
 /// point nearest the last alpha point (a slanted exit leaves an acute sliver of wall at the rim).
 /// @param alpha_points the rows' alpha points in order along the centerline (at least one).
 /// @param reference unit direction from the centerline towards the marker.
-GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points, const Centerline& centerline,
-                 const Vec3& reference);
+GapPath plan_gap(const SurfaceMesh& surface, const std::vector<Vec3>& alpha_points,
+                 const Centerline& centerline, const Vec3& reference);
 
 struct Hole {
   Vec3 centre = Vec3::Zero();
@@ -83,10 +84,10 @@ struct Hole {
 struct SurfacePattern {
   HoleLayout layout;
   GapPath gap;
-  std::vector<Hole> holes;        ///< kept holes
-  int holes_dropped = 0;          ///< too close to a rim, the gap or another hole (min_ligament_mm)
-  SurfaceMesh with_holes;         ///< the surface with the holes cut (the FEA model, gap bonded)
-  SurfaceMesh with_holes_and_gap; ///< ... and the gap cut (the printable cast)
+  std::vector<Hole> holes;         ///< kept holes
+  int holes_dropped = 0;           ///< too close to a rim, the gap or another hole (min_ligament_mm)
+  SurfaceMesh with_holes;          ///< the surface with the holes cut (the FEA model, gap bonded)
+  SurfaceMesh with_holes_and_gap;  ///< ... and the gap cut (the printable cast)
 };
 
 /// Plans holes and gap, drops holes that violate the ligament, and cuts the surface (level-set booleans).

@@ -9,17 +9,19 @@
 
 namespace orthocast::test {
 
-inline std::filesystem::path shared_data(const char* name) { return std::filesystem::path(ORTHOCAST_SHARED_DATA) / name; }
+inline std::filesystem::path shared_data(const char* name) {
+  return std::filesystem::path(ORTHOCAST_SHARED_DATA) / name;
+}
 
 inline bool in_ci() { return std::getenv("CI") != nullptr; }
 
 }  // namespace orthocast::test
 
 /// Skips the test (or fails it under CI) when the shared data file `path` is missing.
-#define ORTHOCAST_REQUIRE_SHARED_DATA(path)                                                                  \
-  do {                                                                                                       \
-    if (!std::filesystem::exists(path)) {                                                                    \
-      if (::orthocast::test::in_ci()) FAIL() << "shared data missing in CI: " << (path);                     \
-      GTEST_SKIP() << "shared data missing: " << (path);                                                     \
-    }                                                                                                        \
+#define ORTHOCAST_REQUIRE_SHARED_DATA(path)                                              \
+  do {                                                                                   \
+    if (!std::filesystem::exists(path)) {                                                \
+      if (::orthocast::test::in_ci()) FAIL() << "shared data missing in CI: " << (path); \
+      GTEST_SKIP() << "shared data missing: " << (path);                                 \
+    }                                                                                    \
   } while (0)

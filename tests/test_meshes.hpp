@@ -1,12 +1,11 @@
 // Synthetic meshes with known geometry for the unit tests (all lengths mm).
 #pragma once
 
-#include "geometry/mesh.hpp"
-
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <random>
+
+#include "geometry/mesh.hpp"
 
 namespace orthocast::test {
 

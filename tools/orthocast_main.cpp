@@ -2,22 +2,22 @@
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
 // produce a valid result, 4 internal error, 5 optimize found no feasible design.
-#include "optimize/load_case/analysis_spec.hpp"
-#include "optimize/pipeline/solid_analysis.hpp"
-#include "optimize/config/config.hpp"
-#include "optimize/pipeline/design.hpp"
-#include "optimize/pipeline/design_outputs.hpp"
-#include "optimize/search/optimizer.hpp"
-#include "optimize/report/report.hpp"
-#include "optimize/version.hpp"
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
-#include <unistd.h>
+
+#include "optimize/config/config.hpp"
+#include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/pipeline/solid_analysis.hpp"
+#include "optimize/report/report.hpp"
+#include "optimize/search/optimizer.hpp"
+#include "optimize/version.hpp"
 
 namespace {
 
@@ -39,8 +39,8 @@ class ProgressPrinter {
     o.on_progress = [this](double f) {
       if (!tty_ || !open_) return;
       const int width = 30, filled = static_cast<int>(f * width + 0.5);
-      std::fprintf(stderr, "\r\033[K  [%.*s%.*s] %3d%%", filled, "##############################", width - filled,
-                   "..............................", static_cast<int>(f * 100 + 0.5));
+      std::fprintf(stderr, "\r\033[K  [%.*s%.*s] %3d%%", filled, "##############################",
+                   width - filled, "..............................", static_cast<int>(f * 100 + 0.5));
     };
     return o;
   }
@@ -58,8 +58,8 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point start_;
 };
 
-int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir, bool export_ccx,
-                        bool quiet);
+int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir,
+                        bool export_ccx, bool quiet);
 
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
                        bool keep_stages, bool quiet, bool largest_component, bool analyze, bool export_ccx) {
@@ -74,28 +74,33 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     const auto& s = result.solid.report;
     std::fprintf(stderr,
                  "cast: %zu triangles, closed %s, self-intersections %zu, volume %.0f mm3, mass %.1f g (%s), "
-                 "thickness %.2f mm (measured %.2f-%.2f mm), centerline %.1f mm; %.2f s\nwrote %s/cast.stl, %s/design.json\n",
+                 "thickness %.2f mm (measured %.2f-%.2f mm), centerline %.1f mm; %.2f s\nwrote %s/cast.stl, "
+                 "%s/design.json\n",
                  s.triangles, s.closed ? "yes" : "no", s.self_intersections, s.volume_mm3, result.mass_g,
                  config.material.name.c_str(), config.solid.thickness_mm, result.solid.thickness_min_mm,
-                 result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds, outdir.c_str(),
-                 outdir.c_str());
+                 result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds,
+                 outdir.c_str(), outdir.c_str());
     if (result.pattern)
-      std::fprintf(stderr, "holes: %zu (%d dropped), gap %.1f mm; load case: %.1f mm2 loaded, %.0f N -> %s/loads.json\n",
-                   result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
-                   result.load.loaded_area_mm2, result.load.total_force_n, outdir.c_str());
+      std::fprintf(
+          stderr,
+          "holes: %zu (%d dropped), gap %.1f mm; load case: %.1f mm2 loaded, %.0f N -> %s/loads.json\n",
+          result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
+          result.load.loaded_area_mm2, result.load.total_force_n, outdir.c_str());
   }
   if (analyze) {
     if (!result.pattern)
-      throw std::invalid_argument("--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
+      throw std::invalid_argument(
+          "--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
     return run_analyze_command(outdir + "/fea_model.stl", outdir + "/loads.json", outdir, export_ccx, quiet);
   }
   return 0;
 }
 
-int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir, bool export_ccx,
-                        bool quiet) {
+int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir,
+                        bool export_ccx, bool quiet) {
   const orthocast::fem::AnalysisSpec spec = orthocast::optimize::load_analysis_spec(loads);
-  if (!quiet) std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
+  if (!quiet)
+    std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
   const auto a = orthocast::optimize::analyze_solid_file(solid, spec);
   orthocast::optimize::write_analysis_outputs(outdir, solid, spec, a, export_ccx);
   orthocast::optimize::write_analysis_report(outdir, solid, spec, a);
@@ -103,22 +108,24 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
     const auto& r = a.fea;
     std::fprintf(stderr,
                  "mesh: %zu nodes, %zu elements (%s), %zu dofs; loaded area %.1f mm2, applied force %.1f N\n"
-                 "max displacement %.4f mm; max von Mises %.2f MPa (Gauss points), %.2f MPa (nodal), %.2f MPa (%.2g mm ball "
+                 "max displacement %.4f mm; max von Mises %.2f MPa (Gauss points), %.2f MPa (nodal), %.2f "
+                 "MPa (%.2g mm ball "
                  "average); min safety factor "
-                 "%.2f (yield %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu, report.md, report.html%s\n",
-                 r.mesh.nodes.size(), r.mesh.element_count(), r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4",
-                 r.solution.dofs, r.loaded_area_mm2, r.solution.applied_force.norm(), r.max_displacement_mm,
-                 r.max_von_mises_gauss_mpa, r.max_von_mises_nodal_mpa, r.max_von_mises_averaged_mpa,
-                 spec.stress_average_radius_mm, r.min_safety_factor, spec.material.yield_mpa,
-                 r.solution.equilibrium_error, r.total_s, outdir.c_str(), outdir.c_str(),
-                 export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
+                 "%.2f (yield %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu, "
+                 "report.md, report.html%s\n",
+                 r.mesh.nodes.size(), r.mesh.element_count(),
+                 r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4", r.solution.dofs, r.loaded_area_mm2,
+                 r.solution.applied_force.norm(), r.max_displacement_mm, r.max_von_mises_gauss_mpa,
+                 r.max_von_mises_nodal_mpa, r.max_von_mises_averaged_mpa, spec.stress_average_radius_mm,
+                 r.min_safety_factor, spec.material.yield_mpa, r.solution.equilibrium_error, r.total_s,
+                 outdir.c_str(), outdir.c_str(), export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
   }
   return 0;
 }
 
 // Exit code 5: the search found no design that meets the constraints (outputs report the closest one).
-int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir, bool quiet,
-                         bool largest_component) {
+int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
+                         bool quiet, bool largest_component) {
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
   orthocast::geometry::ImportParams import;
   import.unit_scale_to_mm = config.unit_scale_to_mm();
@@ -132,11 +139,12 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
   if (!quiet) {
     std::fprintf(stderr,
                  "%s: %s -> %.1f g, SF %.2f, max displacement %.3f mm (full mesh); "
-                 "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, history.csv, best/\n",
+                 "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, "
+                 "history.csv, best/\n",
                  result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest",
-                 orthocast::optimize::describe(o.variables).c_str(), o.mass_g, o.min_safety_factor, o.max_displacement_mm,
-                 result.start_full.mass_g, result.start_full.min_safety_factor, result.evaluations,
-                 result.stop_reason.c_str(), result.wall_s, outdir.c_str());
+                 orthocast::optimize::describe(o.variables).c_str(), o.mass_g, o.min_safety_factor,
+                 o.max_displacement_mm, result.start_full.mass_g, result.start_full.min_safety_factor,
+                 result.evaluations, result.stop_reason.c_str(), result.wall_s, outdir.c_str());
   }
   if (!result.found_feasible) {
     std::fprintf(stderr, "orthocast: no design in the ranges is feasible (binding: %s); see %s/report.md\n",
@@ -149,13 +157,16 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"orthocast: patient-specific, ventilated 3D-printed orthopedic casts from limb scans (units: mm, MPa, N, g)"};
+  CLI::App app{
+      "orthocast: patient-specific, ventilated 3D-printed orthopedic casts from limb scans (units: mm, MPa, "
+      "N, g)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("orthocast ") + orthocast::optimize::orthocast_version());
 
   std::string scan, config, outdir;
   bool keep_stages = false, quiet = false, largest = false;
-  CLI::App* design = app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
+  CLI::App* design =
+      app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
   design->add_option("scan", scan, "limb scan: STL (binary/ASCII), OBJ or PLY")->required();
   design->add_option("--config,-c", config, "JSON config (see tools/examples/forearm.json)")->required();
   design->add_option("-o,--output", outdir, "output folder (created if missing)")->required();
@@ -163,23 +174,29 @@ int main(int argc, char** argv) {
   design->add_flag("--quiet,-q", quiet, "no progress on stderr");
   design->add_flag("--largest-component", largest, "keep only the largest piece of a multi-piece scan");
   bool design_analyze = false, design_ccx = false;
-  design->add_flag("--analyze", design_analyze, "then run `orthocast analyze` on fea_model.stl with loads.json");
+  design->add_flag("--analyze", design_analyze,
+                   "then run `orthocast analyze` on fea_model.stl with loads.json");
   design->add_flag("--export-ccx", design_ccx, "with --analyze: also write the CalculiX deck model.inp");
 
   std::string solid, loads, analyze_out;
   bool export_ccx = false;
-  CLI::App* analyze = app.add_subcommand("analyze", "closed solid + load case -> TetGen mesh, linear-elastic FEA (fea.json, fea.vtu)");
-  analyze->add_option("solid", solid, "closed solid: STL, OBJ or PLY (e.g. a cast's fea_model.stl)")->required();
-  analyze->add_option("--loads,-l", loads, "load-case JSON (README: selectors, pressure, material, mesh)")->required();
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "closed solid + load case -> TetGen mesh, linear-elastic FEA (fea.json, fea.vtu)");
+  analyze->add_option("solid", solid, "closed solid: STL, OBJ or PLY (e.g. a cast's fea_model.stl)")
+      ->required();
+  analyze->add_option("--loads,-l", loads, "load-case JSON (README: selectors, pressure, material, mesh)")
+      ->required();
   analyze->add_option("-o,--output", analyze_out, "output folder (created if missing)")->required();
   analyze->add_flag("--export-ccx", export_ccx, "also write model.inp, a CalculiX deck of the same analysis");
   analyze->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string opt_scan, opt_config, opt_out;
   bool opt_largest = false;
-  CLI::App* optimize = app.add_subcommand("optimize", "the lightest safe cast: NLopt over hole diameter, holes per row, thickness, with FEA");
+  CLI::App* optimize = app.add_subcommand(
+      "optimize", "the lightest safe cast: NLopt over hole diameter, holes per row, thickness, with FEA");
   optimize->add_option("scan", opt_scan, "limb scan: STL, OBJ or PLY")->required();
-  optimize->add_option("--config,-c", opt_config, "JSON config with a marker and an \"optimize\" section")->required();
+  optimize->add_option("--config,-c", opt_config, "JSON config with a marker and an \"optimize\" section")
+      ->required();
   optimize->add_option("-o,--output", opt_out, "output folder (created if missing)")->required();
   optimize->add_flag("--quiet,-q", quiet, "no progress on stderr");
   optimize->add_flag("--largest-component", opt_largest, "keep only the largest piece of a multi-piece scan");
@@ -191,7 +208,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*design)
-      return run_design_command(scan, config, outdir, keep_stages, quiet, largest, design_analyze, design_ccx);
+      return run_design_command(scan, config, outdir, keep_stages, quiet, largest, design_analyze,
+                                design_ccx);
     if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet, opt_largest);
   } catch (const std::invalid_argument& e) {

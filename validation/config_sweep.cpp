@@ -9,10 +9,6 @@
 // Prints one line per config with --verbose, then the tally per outcome and per message (numbers stripped);
 // --dump DIR writes the config of every run that did not give a valid cast (DIR/config_<n>.json), to replay
 // with design_benchmark.
-#include "geometry/scan_import.hpp"
-#include "optimize/config/config.hpp"
-#include "optimize/pipeline/design.hpp"
-
 #include <fmt/format.h>
 
 #include <chrono>
@@ -24,6 +20,10 @@
 #include <random>
 #include <regex>
 #include <string>
+
+#include "geometry/scan_import.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
 
 namespace {
 
@@ -47,11 +47,13 @@ DesignConfig draw(const DesignConfig& base, std::mt19937& rng) {
 }
 
 std::string describe(const DesignConfig& c) {
-  return fmt::format("t {:.2f} step {:.2f} band {:.1f} b {:.2f} edge {:.2f} margins {:.0f}/{:.0f} d {:.2f} m {} rows {:.1f} "
-                     "theta {:.0f} gap {:.2f}",
-                     c.solid.thickness_mm, c.solid.step_mm, c.flare.band_mm, c.flare.max_coefficient,
-                     c.remesh.target_edge_mm, c.margin_mm[0], c.margin_mm[1], c.ventilation.hole_diameter_mm,
-                     c.ventilation.holes_per_row, c.ventilation.row_spacing_mm, c.ventilation.blank_angle_deg, c.gap.width_mm);
+  return fmt::format(
+      "t {:.2f} step {:.2f} band {:.1f} b {:.2f} edge {:.2f} margins {:.0f}/{:.0f} d {:.2f} m {} rows {:.1f} "
+      "theta {:.0f} gap {:.2f}",
+      c.solid.thickness_mm, c.solid.step_mm, c.flare.band_mm, c.flare.max_coefficient,
+      c.remesh.target_edge_mm, c.margin_mm[0], c.margin_mm[1], c.ventilation.hole_diameter_mm,
+      c.ventilation.holes_per_row, c.ventilation.row_spacing_mm, c.ventilation.blank_angle_deg,
+      c.gap.width_mm);
 }
 
 // Where a folded solid's self-intersections are: near a hole's edge, the gap's, a rim, or elsewhere.
@@ -62,11 +64,13 @@ std::string fold_sites(const orthocast::optimize::DesignResult& r, const DesignC
     for (const Vec3& x : solid->report.self_intersection_sites) {
       std::string site = "elsewhere";
       const auto& ends = r.fine_clip.ends;
-      const double rim = std::min(std::abs(ends.first.signed_distance(x)), std::abs(ends.second.signed_distance(x)));
+      const double rim =
+          std::min(std::abs(ends.first.signed_distance(x)), std::abs(ends.second.signed_distance(x)));
       if (rim < c.flare.band_mm + c.solid.thickness_mm) site = "rim/flare band";
       if (r.pattern) {
         for (const auto& h : r.pattern->holes)
-          if ((x - h.centre).norm() < 0.5 * c.ventilation.hole_diameter_mm + c.solid.thickness_mm + 1) site = "hole edge";
+          if ((x - h.centre).norm() < 0.5 * c.ventilation.hole_diameter_mm + c.solid.thickness_mm + 1)
+            site = "hole edge";
         for (const Vec3& q : r.pattern->gap.path)
           if ((x - q).norm() < 0.5 * c.gap.width_mm + c.solid.thickness_mm + 1) site = "gap edge";
       }
@@ -135,7 +139,8 @@ int main(int argc, char** argv) {
       ++outcomes[outcome];
       if (!dump.empty() && outcome != "valid") {
         std::filesystem::create_directories(dump);
-        std::ofstream(std::filesystem::path(dump) / fmt::format("config_{}.json", i + 1)) << optimize::design_config_json(c) << '\n';
+        std::ofstream(std::filesystem::path(dump) / fmt::format("config_{}.json", i + 1))
+            << optimize::design_config_json(c) << '\n';
       }
       if (!message.empty()) ++messages[outcome + ": " + kind_of(message)];
       if (verbose)
@@ -143,9 +148,10 @@ int main(int argc, char** argv) {
                     message.empty() ? "" : "  | ", message.c_str());
       std::fflush(stdout);
     }
-    std::printf("\nconfig sweep: %s, seed %u, %d configs, %.0f s (%.1f s per config)\n", argv[1], seed, count, seconds,
-                seconds / count);
-    for (const auto& [o, n] : outcomes) std::printf("  %-18s %4d  (%.1f %%)\n", o.c_str(), n, 100.0 * n / count);
+    std::printf("\nconfig sweep: %s, seed %u, %d configs, %.0f s (%.1f s per config)\n", argv[1], seed, count,
+                seconds, seconds / count);
+    for (const auto& [o, n] : outcomes)
+      std::printf("  %-18s %4d  (%.1f %%)\n", o.c_str(), n, 100.0 * n / count);
     for (const auto& [m, n] : messages) std::printf("  %4d x %s\n", n, m.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -2,11 +2,6 @@
 // and its share of the total (units: s, %). Usage:
 //   design_benchmark SCAN CONFIG.json [--repeat N] [--dump DIR]
 // --dump writes every stage mesh (even when the solid is invalid) for inspection.
-#include "geometry/mesh_io.hpp"
-#include "optimize/config/config.hpp"
-#include "optimize/pipeline/design.hpp"
-#include "optimize/pipeline/design_outputs.hpp"
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +9,11 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include "geometry/mesh_io.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -55,8 +55,10 @@ int main(int argc, char** argv) {
     }
     std::printf("%-12s %10.3f %7.1f%%\n", "total", total, 100.0);
     const auto& s = last.solid.report;
-    std::printf("solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f g\n",
-                s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
+    std::printf(
+        "solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f "
+        "g\n",
+        s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
     auto print_pairs = [&](const geometry::CastSolid& solid, const char* name) {
       static const char* kinds[] = {"inner", "outer", "wall"};
       auto face = [&](int f) {
@@ -76,11 +78,11 @@ int main(int argc, char** argv) {
     print_pairs(last.solid, "cast");
     print_pairs(last.fea_model, "fea model");
     const auto& fm = last.fea_model.report;
-    std::printf("fea model: %zu triangles, closed %d, self-intersections %zu, genus %d\n", fm.triangles, fm.closed,
-                fm.self_intersections, fm.genus);
+    std::printf("fea model: %zu triangles, closed %d, self-intersections %zu, genus %d\n", fm.triangles,
+                fm.closed, fm.self_intersections, fm.genus);
     if (last.pattern)
-      std::printf("holes: %zu kept, %d dropped; gap %.1f mm\n", last.pattern->holes.size(), last.pattern->holes_dropped,
-                  last.pattern->gap.length_mm);
+      std::printf("holes: %zu kept, %d dropped; gap %.1f mm\n", last.pattern->holes.size(),
+                  last.pattern->holes_dropped, last.pattern->gap.length_mm);
     if (!dump.empty()) {
       std::filesystem::create_directories(dump);
       geometry::write_stl(dump + "/raw_clip.stl", last.raw_clip.mesh);
@@ -93,7 +95,8 @@ int main(int argc, char** argv) {
         geometry::write_stl(dump + "/patterned.stl", last.pattern->with_holes_and_gap);
         geometry::write_polylines_vtk(dump + "/gap_path.vtk", {last.pattern->gap.path});
       }
-      geometry::write_polyline_vtk(dump + "/centerline.vtk", last.fine_clip.centerline.points, "radius_mm", last.fine_clip.centerline.radius_mm);
+      geometry::write_polyline_vtk(dump + "/centerline.vtk", last.fine_clip.centerline.points, "radius_mm",
+                                   last.fine_clip.centerline.radius_mm);
     }
     return s.valid() ? 0 : 3;
   } catch (const std::exception& e) {

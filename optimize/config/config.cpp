@@ -2,11 +2,11 @@
 // fields. The README's config table lists the same keys and ranges.
 #include "optimize/config/config.hpp"
 
-#include "optimize/config/json_schema.hpp"
-
 #include <fmt/format.h>
 
 #include <stdexcept>
+
+#include "optimize/config/json_schema.hpp"
 
 namespace orthocast::optimize {
 
@@ -38,17 +38,20 @@ Schema<geometry::FineClipParams> fine_clip_schema() {
 
 Schema<geometry::FlareParams> flare_schema() {
   using S = geometry::FlareParams;
-  return {{number<S>("band_mm", &S::band_mm, 0.0, 100.0, true), number<S>("max_coefficient", &S::max_coefficient, 1.0, 2.0)}};
+  return {{number<S>("band_mm", &S::band_mm, 0.0, 100.0, true),
+           number<S>("max_coefficient", &S::max_coefficient, 1.0, 2.0)}};
 }
 
 Schema<geometry::RemeshParams> remesh_schema() {
   using S = geometry::RemeshParams;
-  return {{number<S>("target_edge_mm", &S::target_edge_mm, 0.05, 20.0), integer<S>("iterations", &S::iterations, 1, 50)}};
+  return {{number<S>("target_edge_mm", &S::target_edge_mm, 0.05, 20.0),
+           integer<S>("iterations", &S::iterations, 1, 50)}};
 }
 
 Schema<geometry::VentilationParams> ventilation_schema() {
   using S = geometry::VentilationParams;
-  return {{boolean<S>("enabled", &S::enabled), number<S>("hole_diameter_mm", &S::hole_diameter_mm, 0.0, 50.0, true),
+  return {{boolean<S>("enabled", &S::enabled),
+           number<S>("hole_diameter_mm", &S::hole_diameter_mm, 0.0, 50.0, true),
            integer<S>("holes_per_row", &S::holes_per_row, 2, 200),
            number<S>("row_spacing_mm", &S::row_spacing_mm, 0.0, 500.0, true),
            number<S>("blank_angle_deg", &S::blank_angle_deg, 0.0, 179.999),
@@ -62,13 +65,15 @@ Schema<geometry::GapParams> gap_schema() {
 
 Schema<geometry::SolidParams> solid_schema() {
   using S = geometry::SolidParams;
-  return {{number<S>("thickness_mm", &S::thickness_mm, 0.0, 30.0, true), number<S>("step_mm", &S::step_mm, 0.0, 30.0, true),
+  return {{number<S>("thickness_mm", &S::thickness_mm, 0.0, 30.0, true),
+           number<S>("step_mm", &S::step_mm, 0.0, 30.0, true),
            integer<S>("smoothing_iterations", &S::smoothing_iterations, 0, 100)}};
 }
 
 Schema<LoadParams> load_schema() {
   using S = LoadParams;
-  return {{number<S>("pressure_mpa", &S::pressure_mpa, -1e4, 1e4), number<S>("ring_mm", &S::ring_mm, 0.0, 100.0, true),
+  return {{number<S>("pressure_mpa", &S::pressure_mpa, -1e4, 1e4),
+           number<S>("ring_mm", &S::ring_mm, 0.0, 100.0, true),
            custom<S>(
                "holes",
                [](const JsonReader& r, S& s) {
@@ -88,15 +93,17 @@ Schema<LoadParams> load_schema() {
 Schema<FeaMeshSettings> fea_schema() {
   using S = FeaMeshSettings;
   return {{number<S>("max_edge_mm", &S::max_edge_mm, 0.05, 50.0),
-           choice<S, bool>("surface", &S::refine_surface, {{"keep", false}, {"refine", true}}, refine_surface_explanation()),
+           choice<S, bool>("surface", &S::refine_surface, {{"keep", false}, {"refine", true}},
+                           refine_surface_explanation()),
            number<S>("hole_edge_mm", &S::hole_edge_mm, 0.0, 50.0),
            choice<S, fem::SafetyBasis>("safety_factor_basis", &S::safety_factor_basis, safety_basis_names(),
                                        safety_basis_explanation()),
            number<S>("stress_average_radius_mm", &S::stress_average_radius_mm, 0.01, 100.0)},
           [](const S& s, const JsonReader&) {
             if (s.hole_edge_mm > 0 && !s.refine_surface)
-              throw std::invalid_argument("'fea.hole_edge_mm' needs \"surface\": \"refine\" (kept surface triangles cannot "
-                                          "get finer at the holes)");
+              throw std::invalid_argument(
+                  "'fea.hole_edge_mm' needs \"surface\": \"refine\" (kept surface triangles cannot "
+                  "get finer at the holes)");
           }};
 }
 
@@ -113,11 +120,13 @@ void read_variable_ranges(const JsonReader& r, OptimizeSettings& o) {
     const json& a = v.at(var.name);
     if (!a.is_array() || a.size() != 2 || !a[0].is_number() || !a[1].is_number() ||
         (var.integer && (!a[0].is_number_integer() || !a[1].is_number_integer())))
-      throw std::invalid_argument("'" + key + "' must be a range [min, max]" + (var.integer ? " of whole numbers" : ""));
+      throw std::invalid_argument("'" + key + "' must be a range [min, max]" +
+                                  (var.integer ? " of whole numbers" : ""));
     const double lo = a[0].get<double>(), hi = a[1].get<double>();
     if (!(lo < hi)) throw std::invalid_argument("'" + key + "' is an empty range: min must be below max");
     if (lo < var.limits[0] || hi > var.limits[1])
-      throw std::invalid_argument(fmt::format("'{}' must lie within [{:g}, {:g}]", key, var.limits[0], var.limits[1]));
+      throw std::invalid_argument(
+          fmt::format("'{}' must lie within [{:g}, {:g}]", key, var.limits[0], var.limits[1]));
     o.ranges[var.name] = {lo, hi};
   }
 }
@@ -134,7 +143,8 @@ json write_variable_ranges(const OptimizeSettings& o) {
 
 Schema<OptimizeSettings> optimize_schema() {
   using S = OptimizeSettings;
-  return {{custom<S>("variables", read_variable_ranges, [](const S& s, json& j) { j["variables"] = write_variable_ranges(s); }),
+  return {{custom<S>("variables", read_variable_ranges,
+                     [](const S& s, json& j) { j["variables"] = write_variable_ranges(s); }),
            number<S>("min_safety_factor", &S::min_safety_factor, 0.0, 1e3, true),
            number<S>("max_displacement_mm", &S::max_displacement_mm, 0.0, 1e3, true),
            integer<S>("max_evaluations", &S::max_evaluations, 1, 100000),
@@ -145,11 +155,13 @@ Schema<OptimizeSettings> optimize_schema() {
 // The two raw clip planes, normals into the kept part, facing each other.
 void read_clip(const JsonReader& root, C& c) {
   if (!root.has("clip"))
-    throw std::invalid_argument("'clip' is required: two planes [{\"point\": [x,y,z], \"normal\": [x,y,z]}, {...}] "
-                                "with normals pointing into the part to keep");
+    throw std::invalid_argument(
+        "'clip' is required: two planes [{\"point\": [x,y,z], \"normal\": [x,y,z]}, {...}] "
+        "with normals pointing into the part to keep");
   const json& clip = root.at("clip");
   if (!clip.is_array() || clip.size() != 2)
-    throw std::invalid_argument("'clip' must be an array of exactly two planes {\"point\": [...], \"normal\": [...]}");
+    throw std::invalid_argument(
+        "'clip' must be an array of exactly two planes {\"point\": [...], \"normal\": [...]}");
   for (std::size_t i = 0; i < 2; ++i) {
     const JsonReader plane(clip[i], "clip[" + std::to_string(i) + "]");
     plane.allow_only({"point", "normal"});
@@ -161,8 +173,9 @@ void read_clip(const JsonReader& root, C& c) {
   }
   if (c.clip[0].normal.dot(c.clip[1].normal) > -0.2 || c.clip[0].signed_distance(c.clip[1].point) <= 0 ||
       c.clip[1].signed_distance(c.clip[0].point) <= 0)
-    throw std::invalid_argument("the two clip planes must face each other: each normal points from its plane "
-                                "towards the other plane's point");
+    throw std::invalid_argument(
+        "the two clip planes must face each other: each normal points from its plane "
+        "towards the other plane's point");
 }
 
 void read_margins(const JsonReader& root, C& c) {
@@ -177,20 +190,22 @@ void read_margins(const JsonReader& root, C& c) {
 const Schema<C>& design_config_schema() {
   static const Schema<C> schema = {
       {text<C>("units", &C::units),
-       custom<C>("clip", read_clip, [](const C& c, json& j) { j["clip"] = json::array({to_json(c.clip[0]), to_json(c.clip[1])}); }),
+       custom<C>("clip", read_clip,
+                 [](const C& c, json& j) {
+                   j["clip"] = json::array({to_json(c.clip[0]), to_json(c.clip[1])});
+                 }),
        section<C>("centerline", &C::centerline, centerline_schema()),
        section<C>("fine_clip", &C::fine_clip, fine_clip_schema()),
-       section<C>("flare", &C::flare, flare_schema()),
-       section<C>("remesh", &C::remesh, remesh_schema()),
+       section<C>("flare", &C::flare, flare_schema()), section<C>("remesh", &C::remesh, remesh_schema()),
        optional_point<C>("marker", &C::marker),
-       custom<C>("margin_mm", read_margins, [](const C& c, json& j) { j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]}; }),
+       custom<C>("margin_mm", read_margins,
+                 [](const C& c, json& j) {
+                   j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]};
+                 }),
        section<C>("ventilation", &C::ventilation, ventilation_schema()),
-       section<C>("gap", &C::gap, gap_schema()),
-       section<C>("solid", &C::solid, solid_schema()),
-       section<C>("material", &C::material, material_schema()),
-       section<C>("load", &C::load, load_schema()),
-       section<C>("fea", &C::fea, fea_schema()),
-       section<C>("optimize", &C::optimize, optimize_schema())},
+       section<C>("gap", &C::gap, gap_schema()), section<C>("solid", &C::solid, solid_schema()),
+       section<C>("material", &C::material, material_schema()), section<C>("load", &C::load, load_schema()),
+       section<C>("fea", &C::fea, fea_schema()), section<C>("optimize", &C::optimize, optimize_schema())},
       [](const C& c, const JsonReader&) {
         c.unit_scale_to_mm();  // validates the unit name
         fem::validate(c.material);
@@ -201,7 +216,8 @@ const Schema<C>& design_config_schema() {
 }  // namespace
 
 std::string refine_surface_explanation() {
-  return "\"keep\" (the solid's triangles are the FE boundary faces) or \"refine\" (TetGen splits them in their planes "
+  return "\"keep\" (the solid's triangles are the FE boundary faces) or \"refine\" (TetGen splits them in "
+         "their planes "
          "to reach max_edge_mm)";
 }
 
@@ -211,7 +227,8 @@ std::vector<std::pair<std::string, fem::SafetyBasis>> safety_basis_names() {
 }
 
 std::string safety_basis_explanation() {
-  return "\"gauss_peak\" (max von Mises at the Gauss points, the paper's) or \"ball_average\" (von Mises averaged over "
+  return "\"gauss_peak\" (max von Mises at the Gauss points, the paper's) or \"ball_average\" (von Mises "
+         "averaged over "
          "a small ball: mesh-independent)";
 }
 
@@ -225,8 +242,12 @@ DesignConfig load_design_config(const std::filesystem::path& path) {
   return load_json_file<DesignConfig>(path, "config", parse_design_config);
 }
 
-nlohmann::json design_config_to_json(const DesignConfig& config) { return write_section(design_config_schema(), config); }
+nlohmann::json design_config_to_json(const DesignConfig& config) {
+  return write_section(design_config_schema(), config);
+}
 
-std::string design_config_json(const DesignConfig& config, int indent) { return design_config_to_json(config).dump(indent); }
+std::string design_config_json(const DesignConfig& config, int indent) {
+  return design_config_to_json(config).dump(indent);
+}
 
 }  // namespace orthocast::optimize

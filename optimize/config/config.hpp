@@ -2,8 +2,14 @@
 // checks, and written back (defaults filled in) into every output so each result can be reproduced.
 #pragma once
 
-#include "fem/stress_measures.hpp"
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
 #include "fem/material.hpp"
+#include "fem/stress_measures.hpp"
 #include "geometry/centerline.hpp"
 #include "geometry/fine_clip.hpp"
 #include "geometry/flare.hpp"
@@ -13,20 +19,14 @@
 #include "geometry/surface_pattern.hpp"
 #include "optimize/search/design_variables.hpp"
 
-#include <array>
-#include <filesystem>
-#include <map>
-#include <optional>
-#include <string>
-
 namespace orthocast::optimize {
 
 /// The paper's load case for fea_model.stl (written to loads.json): pressure on the outer surface in a ring
 /// around the holes, the two end rims fixed. The paper does not give the loaded area, so it is a choice.
 struct LoadParams {
-  double pressure_mpa = 3.0;  ///< paper: 3 MPa
-  double ring_mm = 1.5;       ///< width of the loaded ring around each hole's edge, mm
-  int holes = -1;             ///< rings around all holes (-1) or the N holes nearest `center`
+  double pressure_mpa = 3.0;             ///< paper: 3 MPa
+  double ring_mm = 1.5;                  ///< width of the loaded ring around each hole's edge, mm
+  int holes = -1;                        ///< rings around all holes (-1) or the N holes nearest `center`
   std::optional<geometry::Vec3> center;  ///< for `holes` = N; default: the middle of the centerline
 };
 
@@ -34,16 +34,17 @@ struct LoadParams {
 struct OptimizeSettings {
   /// Search range of each design variable, by its name in design_variables() (optimize.variables).
   std::map<std::string, std::array<double, 2>> ranges = default_variable_ranges();
-  double min_safety_factor = 3.0;           ///< yield / max von Mises (Gauss points) at least this
-  double max_displacement_mm = 4.9;         ///< the paper's allowable deformation
+  double min_safety_factor = 3.0;    ///< yield / max von Mises (Gauss points) at least this
+  double max_displacement_mm = 4.9;  ///< the paper's allowable deformation
   int max_evaluations = 60;
   double time_limit_s = 1800;
-  double coarse_max_edge_mm = 3.0;          ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
+  double coarse_max_edge_mm =
+      3.0;  ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
 };
 
 /// How the paper's load case is meshed (loads.json's "mesh").
 struct FeaMeshSettings {
-  double max_edge_mm = 1.5;   ///< target tet edge
+  double max_edge_mm = 1.5;  ///< target tet edge
   /// false: the fea model's triangles are the FE boundary faces (the surface remesh sets the FE size
   /// at the surface); true: TetGen splits them in their planes (same geometry) to reach max_edge_mm.
   bool refine_surface = false;
@@ -56,20 +57,22 @@ struct FeaMeshSettings {
 };
 
 struct DesignConfig {
-  std::string units = "mm";                  ///< unit of the scan file and of the clip points: mm, cm, m or in
-  std::array<geometry::Plane, 2> clip;       ///< required: raw clip planes, normals into the kept part (scan units)
+  std::string units = "mm";  ///< unit of the scan file and of the clip points: mm, cm, m or in
+  std::array<geometry::Plane, 2>
+      clip;  ///< required: raw clip planes, normals into the kept part (scan units)
   geometry::CenterlineParams centerline;
   geometry::FineClipParams fine_clip;
   geometry::FlareParams flare;
   geometry::RemeshParams remesh;
-  std::optional<geometry::Vec3> marker;    ///< user point of the blank strip and gap (scan units); none = no pattern
+  std::optional<geometry::Vec3>
+      marker;  ///< user point of the blank strip and gap (scan units); none = no pattern
   std::array<double, 2> margin_mm{15, 15};  ///< centerline length kept free of holes at each end
   geometry::VentilationParams ventilation;
   geometry::GapParams gap;
   geometry::SolidParams solid;
   fem::Material material;
   LoadParams load;
-  FeaMeshSettings fea;                     ///< "fea": the FE mesh written into loads.json
+  FeaMeshSettings fea;  ///< "fea": the FE mesh written into loads.json
   OptimizeSettings optimize;
 
   /// Factor from `units` to mm.

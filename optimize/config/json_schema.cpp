@@ -1,7 +1,5 @@
 #include "optimize/config/json_schema.hpp"
 
-#include "optimize/version.hpp"
-
 #include <fmt/format.h>
 
 #include <cmath>
@@ -9,11 +7,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "optimize/version.hpp"
+
 namespace orthocast::optimize {
 
 const char* orthocast_version() { return ORTHOCAST_VERSION; }
 
-JsonReader::JsonReader(const nlohmann::json& object, std::string path) : object_(object), path_(std::move(path)) {
+JsonReader::JsonReader(const nlohmann::json& object, std::string path)
+    : object_(object), path_(std::move(path)) {
   if (!object_.is_object())
     throw std::invalid_argument((path_.empty() ? std::string("the config") : "'" + path_ + "'") +
                                 " must be a JSON object {...}");
@@ -22,8 +23,8 @@ JsonReader::JsonReader(const nlohmann::json& object, std::string path) : object_
 void JsonReader::allow_only(const std::vector<std::string>& allowed) const {
   for (const auto& [key, unused] : object_.items())
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw std::invalid_argument("unknown key '" + key_path(key.c_str()) + "'; allowed here: " +
-                                  fmt::format("{}", fmt::join(allowed, ", ")));
+      throw std::invalid_argument("unknown key '" + key_path(key.c_str()) +
+                                  "'; allowed here: " + fmt::format("{}", fmt::join(allowed, ", ")));
 }
 
 void JsonReader::number(const char* key, double& value, double lo, double hi, bool open_lo) const {
@@ -32,8 +33,8 @@ void JsonReader::number(const char* key, double& value, double lo, double hi, bo
   if (!v.is_number()) throw std::invalid_argument("'" + key_path(key) + "' must be a number");
   const double x = v.get<double>();
   if (!std::isfinite(x) || (open_lo ? x <= lo : x < lo) || x > hi)
-    throw std::invalid_argument(fmt::format("'{}' = {:g} is out of range; it must be {} {:g} and <= {:g}", key_path(key), x,
-                                            open_lo ? ">" : ">=", lo, hi));
+    throw std::invalid_argument(fmt::format("'{}' = {:g} is out of range; it must be {} {:g} and <= {:g}",
+                                            key_path(key), x, open_lo ? ">" : ">=", lo, hi));
   value = x;
 }
 
@@ -49,7 +50,8 @@ void JsonReader::integer(const char* key, int& value, int lo, int hi) const {
 
 void JsonReader::boolean(const char* key, bool& value) const {
   if (!has(key)) return;
-  if (!object_.at(key).is_boolean()) throw std::invalid_argument("'" + key_path(key) + "' must be true or false");
+  if (!object_.at(key).is_boolean())
+    throw std::invalid_argument("'" + key_path(key) + "' must be true or false");
   value = object_.at(key).get<bool>();
 }
 
@@ -66,13 +68,16 @@ void JsonReader::vec3(const char* key, geometry::Vec3& value, bool nonzero) cons
     throw std::invalid_argument("'" + key_path(key) + "' must be an array of three numbers [x, y, z]");
   geometry::Vec3 x(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   if (!x.allFinite()) throw std::invalid_argument("'" + key_path(key) + "' has a non-finite component");
-  if (nonzero && x.norm() < 1e-12) throw std::invalid_argument("'" + key_path(key) + "' must not be the zero vector");
+  if (nonzero && x.norm() < 1e-12)
+    throw std::invalid_argument("'" + key_path(key) + "' must not be the zero vector");
   value = x;
 }
 
 nlohmann::json to_json(const geometry::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
-nlohmann::json to_json(const geometry::Plane& p) { return {{"point", to_json(p.point)}, {"normal", to_json(p.normal)}}; }
+nlohmann::json to_json(const geometry::Plane& p) {
+  return {{"point", to_json(p.point)}, {"normal", to_json(p.normal)}};
+}
 
 Schema<fem::Material> material_schema() {
   using M = fem::Material;
@@ -92,12 +97,16 @@ nlohmann::json parse_json_text(const std::string& text, const char* what) {
 
 std::string read_text_file(const std::filesystem::path& path, const char* what) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument(std::string(what) + " file '" + path.string() + "' cannot be read; check the path");
+  if (!in)
+    throw std::invalid_argument(std::string(what) + " file '" + path.string() +
+                                "' cannot be read; check the path");
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
 }
 
-nlohmann::json output_header(const char* output) { return {{"version", orthocast_version()}, {"output", output}}; }
+nlohmann::json output_header(const char* output) {
+  return {{"version", orthocast_version()}, {"output", output}};
+}
 
 }  // namespace orthocast::optimize

@@ -3,18 +3,17 @@
 // every output cannot drift apart. Private to optimize/*.cpp (nlohmann in the interface).
 #pragma once
 
-#include "fem/material.hpp"
-#include "fem/stress_measures.hpp"
-#include "geometry/mesh.hpp"
-
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "fem/material.hpp"
+#include "fem/stress_measures.hpp"
+#include "geometry/mesh.hpp"
 
 namespace orthocast::optimize {
 
@@ -139,7 +138,8 @@ Field<S> optional_point(const char* key, At at_) {
 
 /// A value named by one of a few strings; anything else is the error "'<path>' must be <explanation>".
 template <class S, class V, class At>
-Field<S> choice(const char* key, At at_, std::vector<std::pair<std::string, V>> names, std::string explanation) {
+Field<S> choice(const char* key, At at_, std::vector<std::pair<std::string, V>> names,
+                std::string explanation) {
   auto at = accessor<S>(at_);
   return {key,
           [=](const JsonReader& r, S& s) {

@@ -1,9 +1,9 @@
 #include "optimize/load_case/analysis_spec.hpp"
 
-#include "optimize/config/json_schema.hpp"
-
 #include <functional>
 #include <stdexcept>
+
+#include "optimize/config/json_schema.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -49,7 +49,8 @@ fem::Selector parse_selector(const json& j, const std::string& path) {
     r.allow_only({"triangles"});
     s.kind = fem::Selector::Kind::triangles;
     for (const auto& t : r.at("triangles")) {
-      if (!t.is_number_integer()) throw std::invalid_argument("'" + path + ".triangles' must hold triangle indices");
+      if (!t.is_number_integer())
+        throw std::invalid_argument("'" + path + ".triangles' must hold triangle indices");
       s.triangles.push_back(t.get<int>());
     }
   } else if (r.has("any")) {
@@ -60,7 +61,8 @@ fem::Selector parse_selector(const json& j, const std::string& path) {
     for (std::size_t i = 0; i < list.size(); ++i)
       s.any.push_back(parse_selector(list[i], path + ".any[" + std::to_string(i) + "]"));
   } else {
-    throw std::invalid_argument("'" + path + "' must be one of {\"plane\"}, {\"cylinder\"}, {\"sphere\"}, {\"box\"}, "
+    throw std::invalid_argument("'" + path +
+                                "' must be one of {\"plane\"}, {\"cylinder\"}, {\"sphere\"}, {\"box\"}, "
                                 "{\"triangles\"}, {\"any\"}");
   }
   return s;
@@ -70,13 +72,18 @@ json selector_json(const fem::Selector& s) {
   using K = fem::Selector::Kind;
   switch (s.kind) {
     case K::plane:
-      return {{"plane", {{"point", to_json(s.point)}, {"normal", to_json(s.direction)}}}, {"tolerance_mm", s.tolerance_mm}};
-    case K::cylinder:
-      return {{"cylinder", {{"point", to_json(s.point)}, {"axis", to_json(s.direction)}, {"radius_mm", s.radius_mm}}},
+      return {{"plane", {{"point", to_json(s.point)}, {"normal", to_json(s.direction)}}},
               {"tolerance_mm", s.tolerance_mm}};
-    case K::sphere: return {{"sphere", {{"center", to_json(s.point)}, {"radius_mm", s.radius_mm}}}};
-    case K::box: return {{"box", {{"min", to_json(s.box_min)}, {"max", to_json(s.box_max)}}}};
-    case K::triangles: return {{"triangles", s.triangles}};
+    case K::cylinder:
+      return {{"cylinder",
+               {{"point", to_json(s.point)}, {"axis", to_json(s.direction)}, {"radius_mm", s.radius_mm}}},
+              {"tolerance_mm", s.tolerance_mm}};
+    case K::sphere:
+      return {{"sphere", {{"center", to_json(s.point)}, {"radius_mm", s.radius_mm}}}};
+    case K::box:
+      return {{"box", {{"min", to_json(s.box_min)}, {"max", to_json(s.box_max)}}}};
+    case K::triangles:
+      return {{"triangles", s.triangles}};
     case K::any: {
       json list = json::array();
       for (const auto& sub : s.any) list.push_back(selector_json(sub));
@@ -89,13 +96,15 @@ json selector_json(const fem::Selector& s) {
 // A list under `key`: each item read by `item(json, path)` and written by `write(item)`.
 template <class T>
 Field<Spec> list(const char* key, std::vector<T> Spec::*member, const char* shape,
-                 std::function<T(const json&, const std::string&)> item, std::function<json(const T&)> write) {
+                 std::function<T(const json&, const std::string&)> item,
+                 std::function<json(const T&)> write) {
   return custom<Spec>(
       key,
       [=](const JsonReader& r, Spec& spec) {
         if (!r.has(key)) return;
         const json& items = r.at(key);
-        if (!items.is_array()) throw std::invalid_argument("'" + r.key_path(key) + "' must be an array of " + shape);
+        if (!items.is_array())
+          throw std::invalid_argument("'" + r.key_path(key) + "' must be an array of " + shape);
         for (std::size_t i = 0; i < items.size(); ++i)
           (spec.*member).push_back(item(items[i], r.key_path(key) + "[" + std::to_string(i) + "]"));
       },
@@ -108,7 +117,8 @@ Field<Spec> list(const char* key, std::vector<T> Spec::*member, const char* shap
 fem::LocalSize parse_local_size(const json& j, const std::string& path) {
   const JsonReader l(j, path);
   l.allow_only({"faces", "max_edge_mm"});
-  if (!l.has("faces") || !l.has("max_edge_mm")) throw std::invalid_argument("'" + path + "' needs \"faces\" and \"max_edge_mm\"");
+  if (!l.has("faces") || !l.has("max_edge_mm"))
+    throw std::invalid_argument("'" + path + "' needs \"faces\" and \"max_edge_mm\"");
   fem::LocalSize local;
   l.number("max_edge_mm", local.max_edge_mm, 0.01, 100.0);
   local.faces = parse_selector(l.at("faces"), path + ".faces");
@@ -118,7 +128,8 @@ fem::LocalSize parse_local_size(const json& j, const std::string& path) {
 fem::PressureLoad parse_pressure(const json& j, const std::string& path) {
   const JsonReader r(j, path);
   r.allow_only({"mpa", "faces"});
-  if (!r.has("mpa") || !r.has("faces")) throw std::invalid_argument("'" + path + "' needs \"mpa\" and \"faces\"");
+  if (!r.has("mpa") || !r.has("faces"))
+    throw std::invalid_argument("'" + path + "' needs \"mpa\" and \"faces\"");
   fem::PressureLoad load;
   r.number("mpa", load.mpa, -1e4, 1e4);
   load.faces = parse_selector(r.at("faces"), path + ".faces");
@@ -135,28 +146,34 @@ fem::Vec3 parse_point(const json& j, const std::string& path) {
 const auto itself = [](auto& spec) -> auto& { return spec; };
 
 Schema<Spec> mesh_schema() {
-  return {{integer<Spec>("refine", [](auto& s) -> auto& { return s.mesh.refine_levels; }, 0, 3),
-           number<Spec>("max_edge_mm", [](auto& s) -> auto& { return s.mesh.max_edge_mm; }, 0.01, 100.0),
-           number<Spec>("radius_edge", [](auto& s) -> auto& { return s.mesh.radius_edge; }, 1.05, 10.0),
-           choice<Spec, bool>("surface", [](auto& s) -> auto& { return s.mesh.keep_surface; },
-                              {{"keep", true}, {"refine", false}}, refine_surface_explanation()),
-           list<fem::LocalSize>("local", &Spec::local_size, "{\"faces\": SELECTOR, \"max_edge_mm\": h}", parse_local_size,
-                                [](const fem::LocalSize& l) {
-                                  return json{{"faces", selector_json(l.faces)}, {"max_edge_mm", l.max_edge_mm}};
-                                }),
+  return {{integer<Spec>(
+               "refine", [](auto& s) -> auto& { return s.mesh.refine_levels; }, 0, 3),
+           number<Spec>(
+               "max_edge_mm", [](auto& s) -> auto& { return s.mesh.max_edge_mm; }, 0.01, 100.0),
+           number<Spec>(
+               "radius_edge", [](auto& s) -> auto& { return s.mesh.radius_edge; }, 1.05, 10.0),
+           choice<Spec, bool>(
+               "surface", [](auto& s) -> auto& { return s.mesh.keep_surface; },
+               {{"keep", true}, {"refine", false}}, refine_surface_explanation()),
+           list<fem::LocalSize>(
+               "local", &Spec::local_size, "{\"faces\": SELECTOR, \"max_edge_mm\": h}", parse_local_size,
+               [](const fem::LocalSize& l) {
+                 return json{{"faces", selector_json(l.faces)}, {"max_edge_mm", l.max_edge_mm}};
+               }),
            choice<Spec, int>("element", &Spec::element_nodes, {{"quadratic", 10}, {"linear", 4}},
                              "\"quadratic\" (10-node tets) or \"linear\" (4-node)")},
           [](const Spec& s, const JsonReader&) {
             if (!s.local_size.empty() && s.mesh.keep_surface)
-              throw std::invalid_argument("'mesh.local' needs \"surface\": \"refine\" (with \"keep\" the surface triangles "
-                                          "cannot get finer)");
+              throw std::invalid_argument(
+                  "'mesh.local' needs \"surface\": \"refine\" (with \"keep\" the surface triangles "
+                  "cannot get finer)");
           }};
 }
 
 Schema<Spec> stress_schema() {
   return {{number<Spec>("average_radius_mm", &Spec::stress_average_radius_mm, 0.01, 100.0),
-           choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis, safety_basis_names(),
-                                          safety_basis_explanation())}};
+           choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis,
+                                          safety_basis_names(), safety_basis_explanation())}};
 }
 
 const Schema<Spec>& analysis_spec_schema() {
@@ -166,17 +183,21 @@ const Schema<Spec>& analysis_spec_schema() {
            [](const JsonReader& r, Spec&) {
              std::string units = "mm";
              r.string("units", units);
-             if (units != "mm") throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
+             if (units != "mm")
+               throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
            },
            [](const Spec&, json& j) { j["units"] = "mm"; }),
        section<Spec>("material", &Spec::material, material_schema()),
-       section<Spec>("mesh", itself, mesh_schema()),
-       section<Spec>("stress", itself, stress_schema()),
+       section<Spec>("mesh", itself, mesh_schema()), section<Spec>("stress", itself, stress_schema()),
        list<fem::Selector>("fixed", &Spec::fixed, "selectors", parse_selector, selector_json),
        list<fem::Selector>("roller", &Spec::roller, "selectors", parse_selector, selector_json),
-       list<fem::PressureLoad>("pressure", &Spec::pressure, "{\"mpa\": p, \"faces\": SELECTOR}", parse_pressure,
-                               [](const fem::PressureLoad& p) { return json{{"mpa", p.mpa}, {"faces", selector_json(p.faces)}}; }),
-       list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point, [](const fem::Vec3& p) { return to_json(p); })},
+       list<fem::PressureLoad>("pressure", &Spec::pressure, "{\"mpa\": p, \"faces\": SELECTOR}",
+                               parse_pressure,
+                               [](const fem::PressureLoad& p) {
+                                 return json{{"mpa", p.mpa}, {"faces", selector_json(p.faces)}};
+                               }),
+       list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
+                       [](const fem::Vec3& p) { return to_json(p); })},
       [](const Spec& spec, const JsonReader&) {
         if (spec.fixed.empty() && spec.roller.empty())
           throw std::invalid_argument("the load case needs at least one \"fixed\" (or \"roller\") selector");
@@ -196,6 +217,8 @@ fem::AnalysisSpec load_analysis_spec(const std::filesystem::path& path) {
   return load_json_file<fem::AnalysisSpec>(path, "load case", parse_analysis_spec);
 }
 
-std::string analysis_spec_json(const fem::AnalysisSpec& spec) { return write_section(analysis_spec_schema(), spec).dump(2); }
+std::string analysis_spec_json(const fem::AnalysisSpec& spec) {
+  return write_section(analysis_spec_schema(), spec).dump(2);
+}
 
 }  // namespace orthocast::optimize

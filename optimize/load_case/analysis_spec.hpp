@@ -2,10 +2,10 @@
 // pressures and probes, as fem::AnalysisSpec, and back.
 #pragma once
 
-#include "fem/analysis.hpp"
-
 #include <filesystem>
 #include <string>
+
+#include "fem/analysis.hpp"
 
 namespace orthocast::optimize {
 

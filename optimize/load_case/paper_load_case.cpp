@@ -13,8 +13,9 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   std::vector<int> order(holes.size());
   for (std::size_t i = 0; i < holes.size(); ++i) order[i] = static_cast<int>(i);
   if (config.load.holes > 0) {
-    const geometry::Vec3 centre = config.load.center ? geometry::Vec3(*config.load.center * config.unit_scale_to_mm())
-                                                     : cl.points[cl.points.size() / 2];
+    const geometry::Vec3 centre = config.load.center
+                                      ? geometry::Vec3(*config.load.center * config.unit_scale_to_mm())
+                                      : cl.points[cl.points.size() / 2];
     std::sort(order.begin(), order.end(), [&](int a, int b) {
       return (holes[a].centre - centre).norm() < (holes[b].centre - centre).norm();
     });
@@ -26,7 +27,8 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::outer) continue;
     const auto& t = fea.mesh.triangles[f];
-    const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    const geometry::Vec3 c =
+        (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
     for (int h : order) {
       const geometry::Vec3 d = c - holes[h].centre;
       const double along = d.dot(holes[h].normal);

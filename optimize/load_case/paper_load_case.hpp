@@ -3,13 +3,13 @@
 // `load.holes` choose it.
 #pragma once
 
+#include <vector>
+
 #include "fem/analysis.hpp"
 #include "geometry/centerline.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/surface_pattern.hpp"
 #include "optimize/config/config.hpp"
-
-#include <vector>
 
 namespace orthocast::optimize {
 
@@ -19,7 +19,7 @@ struct PaperLoadCase {
   std::vector<int> pressure_triangles;  ///< outer-shell triangles within ring_mm of a loaded hole's edge
   std::vector<int> loaded_holes;        ///< indices into the pattern's holes
   double loaded_area_mm2 = 0;
-  double total_force_n = 0;             ///< pressure x loaded area
+  double total_force_n = 0;  ///< pressure x loaded area
 };
 
 /// Rings of outer-shell triangles around the loaded holes (centroid within r + ring_mm of the hole axis and

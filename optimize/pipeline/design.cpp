@@ -1,18 +1,21 @@
 #include "optimize/pipeline/design.hpp"
 
-#include "geometry/flare.hpp"
-#include "geometry/remesh.hpp"
-
 #include <fmt/format.h>
 
 #include <chrono>
 #include <stdexcept>
 
+#include "geometry/flare.hpp"
+#include "geometry/remesh.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
-// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model, reference solid]
-int stage_count(const DesignConfig& c) { return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 10 : 7; }
+// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model, reference
+// solid]
+int stage_count(const DesignConfig& c) {
+  return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 10 : 7;
+}
 
 class StageClock {
  public:
@@ -39,8 +42,8 @@ class StageClock {
 
 geometry::Plane scaled(const geometry::Plane& p, double scale) { return {p.point * scale, p.normal}; }
 
-void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& config, const DesignObserver& observer,
-                         DesignResult& r, StageClock& clock) {
+void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& config,
+                         const DesignObserver& observer, DesignResult& r, StageClock& clock) {
   const double scale = config.unit_scale_to_mm();
   r.raw_clip = clock.run("raw clip", [&] {
     return geometry::clip_tube(scan, scaled(config.clip[0], scale), scaled(config.clip[1], scale));
@@ -48,13 +51,14 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
   r.centerline = clock.run("centerline", [&] {
     return geometry::compute_centerline(r.raw_clip.mesh, config.centerline, observer.on_progress);
   });
-  r.fine_clip = clock.run("fine clip", [&] {
-    return geometry::fine_clip(scan, r.raw_clip, r.centerline, config.fine_clip);
-  });
+  r.fine_clip = clock.run(
+      "fine clip", [&] { return geometry::fine_clip(scan, r.raw_clip, r.centerline, config.fine_clip); });
   r.flared = clock.run("flare", [&] {
-    return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends, config.flare);
+    return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends,
+                                config.flare);
   });
-  r.remeshed = clock.run("remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
+  r.remeshed = clock.run(
+      "remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
 }
 
 // The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
@@ -82,9 +86,12 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
   r.solid = clock.run("solid", [&] {
     return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims);
   });
-  r.fea_model = r.pattern ? clock.run("fea model", [&] { return geometry::build_solid(r.pattern->with_holes, config.solid, rims); })
-                          : r.solid;
-  r.mass_g = r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
+  r.fea_model =
+      r.pattern ? clock.run("fea model",
+                            [&] { return geometry::build_solid(r.pattern->with_holes, config.solid, rims); })
+                : r.solid;
+  r.mass_g =
+      r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
   if (r.pattern) {
     // The same cast without holes or gap: the reference for the volume the pattern removes.
     r.unpatterned_volume_mm3 =
@@ -102,26 +109,32 @@ void require_valid_solid(const DesignResult& r) {
   for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {
     const geometry::SolidReport& s = solid->report;
     if (!s.closed || !s.manifold)
-      throw std::runtime_error("the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
+      throw std::runtime_error(
+          "the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
     if (s.self_intersections == 0) continue;
     // Where: the offset cannot fold locally (solid.cpp untangles that), so what is left is a wall that meets
     // itself - a flare whose funnel bends more sharply than the wall is thick, or holes too small for the
     // surface's edges to make round.
-    const geometry::Vec3 at = s.self_intersection_sites.empty() ? geometry::Vec3::Zero() : s.self_intersection_sites.front();
+    const geometry::Vec3 at =
+        s.self_intersection_sites.empty() ? geometry::Vec3::Zero() : s.self_intersection_sites.front();
     const auto& ends = r.fine_clip.ends;
-    const double to_rim = std::min(std::abs(ends.first.signed_distance(at)), std::abs(ends.second.signed_distance(at)));
+    const double to_rim =
+        std::min(std::abs(ends.first.signed_distance(at)), std::abs(ends.second.signed_distance(at)));
     const std::string fix =
         to_rim < 15.0 ? "widen flare.band_mm, lower flare.max_coefficient or thin solid.thickness_mm"
-                      : "raise ventilation.hole_diameter_mm or lower remesh.target_edge_mm (a hole needs several surface "
+                      : "raise ventilation.hole_diameter_mm or lower remesh.target_edge_mm (a hole needs "
+                        "several surface "
                         "edges to be round), or thin solid.thickness_mm";
-    throw std::runtime_error(fmt::format("the {} self-intersects ({} triangle pairs) near ({:.1f}, {:.1f}, {:.1f}) mm, {:.0f} mm "
-                                         "from a rim, where the wall meets itself; {}",
-                                         solid == &r.solid ? "cast solid" : "fea model", s.self_intersections, at.x(), at.y(),
-                                         at.z(), to_rim, fix));
+    throw std::runtime_error(
+        fmt::format("the {} self-intersects ({} triangle pairs) near ({:.1f}, {:.1f}, {:.1f}) mm, {:.0f} mm "
+                    "from a rim, where the wall meets itself; {}",
+                    solid == &r.solid ? "cast solid" : "fea model", s.self_intersections, at.x(), at.y(),
+                    at.z(), to_rim, fix));
   }
 }
 
-DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config,
+                            const DesignObserver& observer) {
   DesignResult r;
   r.input = scan.stats;
   StageClock clock(r, observer, stage_count(config));
@@ -137,7 +150,8 @@ DesignResult complete_design(DesignResult r, const DesignConfig& config, const D
   return r;
 }
 
-DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config, const DesignObserver& observer) {
+DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config,
+                        const DesignObserver& observer) {
   return complete_design(prepare_design(scan, config, observer), config, observer);
 }
 
@@ -148,7 +162,8 @@ DesignResult run_design(const std::filesystem::path& scan_path, const DesignConf
   geometry::ImportParams import;
   import.unit_scale_to_mm = config.unit_scale_to_mm();
   import.keep_largest_component = options.keep_largest_component;
-  const geometry::ImportedScan scan = clock.run("import", [&] { return geometry::import_scan(scan_path, import); });
+  const geometry::ImportedScan scan =
+      clock.run("import", [&] { return geometry::import_scan(scan_path, import); });
   r.input = scan.stats;
   design_after_import(scan.mesh, config, observer, r, clock);
   design_pattern_and_solids(config, r, clock);

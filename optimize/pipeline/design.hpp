@@ -3,6 +3,13 @@
 // runs them in order and times them.
 #pragma once
 
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
 #include "geometry/centerline.hpp"
 #include "geometry/clip.hpp"
 #include "geometry/fine_clip.hpp"
@@ -11,13 +18,6 @@
 #include "geometry/surface_pattern.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/load_case/paper_load_case.hpp"
-
-#include <filesystem>
-#include <functional>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <vector>
 
 namespace orthocast::optimize {
 
@@ -36,7 +36,7 @@ struct DesignResult {
   geometry::ImportStats input;
   geometry::TubeClip raw_clip;
   geometry::Centerline centerline;  ///< on the raw clip, end to end
-  geometry::FineClip fine_clip;      ///< fine surface, end planes and the centerline trimmed to them
+  geometry::FineClip fine_clip;     ///< fine surface, end planes and the centerline trimmed to them
   geometry::SurfaceMesh flared;
   geometry::SurfaceMesh remeshed;
   std::optional<geometry::SurfacePattern> pattern;  ///< holes and gap (absent without a marker)
@@ -45,7 +45,7 @@ struct DesignResult {
   double mass_g = 0;              ///< cast volume x material density
   double solid_mass_g = 0;        ///< mass of the same cast without holes or gap (for the removed volume)
   double unpatterned_volume_mm3 = 0;
-  PaperLoadCase load;             ///< the load case for fea_model (loads.json)
+  PaperLoadCase load;  ///< the load case for fea_model (loads.json)
   std::vector<StageTiming> timings;
   double total_seconds = 0;
 };
@@ -56,8 +56,8 @@ struct DesignOptions {
 
 /// Runs every stage on a scan file. The result's solid may still be invalid (see require_valid_solid).
 /// @throws std::invalid_argument for bad input (file, config, geometry that the config does not fit).
-DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& config, const DesignOptions& options,
-                        const DesignObserver& observer = {});
+DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& config,
+                        const DesignOptions& options, const DesignObserver& observer = {});
 
 /// The stages that do not depend on the surface pattern, thickness or load (raw clip ... remesh): what an
 /// optimizer computes once. complete_design adds the pattern, the solids and the load case.

@@ -1,11 +1,11 @@
 #include "optimize/pipeline/design_outputs.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include "geometry/mesh_io.hpp"
 #include "optimize/config/json_schema.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
-
-#include <cmath>
-#include <stdexcept>
 
 namespace orthocast::optimize {
 namespace {
@@ -13,11 +13,16 @@ namespace {
 using nlohmann::json;
 
 json solid_report_json(const geometry::SolidReport& s) {
-  return {{"closed", s.closed},         {"manifold", s.manifold},
-          {"outward_oriented", s.outward}, {"self_intersections", s.self_intersections},
-          {"components", s.components}, {"genus", s.genus},
-          {"vertices", s.vertices},     {"triangles", s.triangles},
-          {"volume_mm3", s.volume_mm3}, {"surface_area_mm2", s.surface_area_mm2}};
+  return {{"closed", s.closed},
+          {"manifold", s.manifold},
+          {"outward_oriented", s.outward},
+          {"self_intersections", s.self_intersections},
+          {"components", s.components},
+          {"genus", s.genus},
+          {"vertices", s.vertices},
+          {"triangles", s.triangles},
+          {"volume_mm3", s.volume_mm3},
+          {"surface_area_mm2", s.surface_area_mm2}};
 }
 
 json input_json(const std::filesystem::path& scan, const geometry::ImportStats& in) {
@@ -121,11 +126,12 @@ void write_stage_meshes(const std::filesystem::path& outdir, const DesignResult&
 
 }  // namespace
 
-std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& r) {
+std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,
+                               const DesignResult& r) {
   json j;
   j["orthocast"] = output_header("design");
-  j["units"] = {{"length", "mm"}, {"area", "mm2"}, {"volume", "mm3"}, {"mass", "g"}, {"time", "s"},
-                {"density", "g/cm3"}, {"stress", "MPa"}};
+  j["units"] = {{"length", "mm"}, {"area", "mm2"},      {"volume", "mm3"}, {"mass", "g"},
+                {"time", "s"},    {"density", "g/cm3"}, {"stress", "MPa"}};
   j["config"] = design_config_to_json(config);
   j["input"] = input_json(scan, r.input);
   j["raw_clip"] = {{"triangles", r.raw_clip.mesh.triangles.size()},
@@ -136,7 +142,8 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
   j["fine_clip"] = {{"triangles", r.fine_clip.tube.mesh.triangles.size()},
                     {"components_found", r.fine_clip.tube.components_found},
                     {"boundary_loops", r.fine_clip.tube.boundary_loops}};
-  j["remesh"] = {{"triangles", r.remeshed.triangles.size()}, {"mean_edge_mm", geometry::mean_edge_length(r.remeshed)}};
+  j["remesh"] = {{"triangles", r.remeshed.triangles.size()},
+                 {"mean_edge_mm", geometry::mean_edge_length(r.remeshed)}};
   j["solid"] = solid_json(config, r);
   j["fea_model"] = solid_report_json(r.fea_model.report);
   if (r.pattern) {

@@ -2,16 +2,17 @@
 // every stage's mesh.
 #pragma once
 
-#include "optimize/pipeline/design.hpp"
-
 #include <filesystem>
 #include <string>
+
+#include "optimize/pipeline/design.hpp"
 
 namespace orthocast::optimize {
 
 /// design.json's content: the config as applied, input statistics, every stage's facts, the solids'
 /// checks, holes, gap, load case and timings.
-std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config, const DesignResult& result);
+std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,
+                               const DesignResult& result);
 
 /// loads.json's content: the paper's load case on fea_model.stl in `orthocast analyze` format.
 std::string paper_loads_json(const DesignConfig& config, const DesignResult& result);

@@ -1,16 +1,16 @@
 #include "optimize/pipeline/solid_analysis.hpp"
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <stdexcept>
+
 #include "fem/results_io.hpp"
 #include "geometry/mesh_checks.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/scan_import.hpp"
 #include "optimize/config/json_schema.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
-
-#include <sys/resource.h>
-
-#include <algorithm>
-#include <stdexcept>
 
 namespace orthocast::optimize {
 namespace {
@@ -26,25 +26,26 @@ double peak_memory_mb() {
 // fea.json's "results": the maxima, where they are, the safety factor and its basis, equilibrium.
 nlohmann::json results_json(const fem::AnalysisSpec& spec, const fem::AnalysisResult& r) {
   const fem::ElasticSolution& s = r.solution;
-  return {
-      {"max_displacement_mm", r.max_displacement_mm},
-      {"max_displacement_at", to_json(r.max_displacement_at)},
-      {"max_von_mises_gauss_mpa", r.max_von_mises_gauss_mpa},
-      {"max_von_mises_gauss_at", to_json(r.max_von_mises_gauss_at)},
-      {"max_von_mises_nodal_mpa", r.max_von_mises_nodal_mpa},
-      {"max_von_mises_nodal_at", to_json(r.max_von_mises_nodal_at)},
-      {"max_von_mises_averaged_mpa", r.max_von_mises_averaged_mpa},
-      {"max_von_mises_averaged_at", to_json(r.max_von_mises_averaged_at)},
-      {"averaged_basis", "von Mises volume-averaged over the solid within stress.average_radius_mm of a Gauss point"},
-      {"min_safety_factor", r.min_safety_factor},
-      {"safety_factor_basis", fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm)},
-      {"compliance_nmm", s.compliance_nmm},
-      {"applied_force_n", to_json(s.applied_force)},
-      {"applied_force_magnitude_n", s.applied_force.norm()},
-      {"reaction_force_n", to_json(s.reaction_force)},
-      {"equilibrium_error", s.equilibrium_error},
-      {"solver", s.solver},
-      {"solver_relative_residual", s.relative_residual}};
+  return {{"max_displacement_mm", r.max_displacement_mm},
+          {"max_displacement_at", to_json(r.max_displacement_at)},
+          {"max_von_mises_gauss_mpa", r.max_von_mises_gauss_mpa},
+          {"max_von_mises_gauss_at", to_json(r.max_von_mises_gauss_at)},
+          {"max_von_mises_nodal_mpa", r.max_von_mises_nodal_mpa},
+          {"max_von_mises_nodal_at", to_json(r.max_von_mises_nodal_at)},
+          {"max_von_mises_averaged_mpa", r.max_von_mises_averaged_mpa},
+          {"max_von_mises_averaged_at", to_json(r.max_von_mises_averaged_at)},
+          {"averaged_basis",
+           "von Mises volume-averaged over the solid within stress.average_radius_mm of a Gauss point"},
+          {"min_safety_factor", r.min_safety_factor},
+          {"safety_factor_basis",
+           fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm)},
+          {"compliance_nmm", s.compliance_nmm},
+          {"applied_force_n", to_json(s.applied_force)},
+          {"applied_force_magnitude_n", s.applied_force.norm()},
+          {"reaction_force_n", to_json(s.reaction_force)},
+          {"equilibrium_error", s.equilibrium_error},
+          {"solver", s.solver},
+          {"solver_relative_residual", s.relative_residual}};
 }
 
 }  // namespace
@@ -55,10 +56,12 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
   const geometry::ImportedScan solid = geometry::import_scan(path, params);
   const geometry::SolidReport report = geometry::inspect_solid(solid.mesh);
   if (!report.closed)
-    throw std::invalid_argument("'" + path.string() + "' is not a closed solid (it has open edges); pass a closed "
+    throw std::invalid_argument("'" + path.string() +
+                                "' is not a closed solid (it has open edges); pass a closed "
                                 "mesh such as a cast's fea_model.stl");
   if (report.self_intersections > 0)
-    throw std::invalid_argument("'" + path.string() + "' self-intersects (" + std::to_string(report.self_intersections) +
+    throw std::invalid_argument("'" + path.string() + "' self-intersects (" +
+                                std::to_string(report.self_intersections) +
                                 " triangle pairs); TetGen needs a clean surface - repair it first");
   std::vector<std::array<int, 3>> triangles(solid.mesh.triangles.begin(), solid.mesh.triangles.end());
   SolidAnalysis a;
@@ -68,30 +71,44 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
   return a;
 }
 
-std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec, const SolidAnalysis& a) {
+std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,
+                            const SolidAnalysis& a) {
   const fem::AnalysisResult& r = a.fea;
   const fem::ElasticSolution& s = r.solution;
   nlohmann::json j;
   j["orthocast"] = output_header("analyze");
-  j["units"] = {{"length", "mm"}, {"stress", "MPa"}, {"force", "N"}, {"area", "mm2"}, {"volume", "mm3"},
-                {"time", "s"}, {"memory", "MiB"}};
+  j["units"] = {{"length", "mm"},  {"stress", "MPa"}, {"force", "N"},   {"area", "mm2"},
+                {"volume", "mm3"}, {"time", "s"},     {"memory", "MiB"}};
   j["load_case"] = nlohmann::json::parse(analysis_spec_json(spec));
-  j["solid"] = {{"file", solid.string()}, {"triangles", a.surface_triangles}, {"volume_mm3", a.solid_volume_mm3},
+  j["solid"] = {{"file", solid.string()},
+                {"triangles", a.surface_triangles},
+                {"volume_mm3", a.solid_volume_mm3},
                 {"tet_volume_mm3", fem::mesh_volume(r.mesh)}};
-  j["mesh"] = {{"mesher", "TetGen " + r.meshing.switches}, {"nodes", r.mesh.nodes.size()},
+  j["mesh"] = {{"mesher", "TetGen " + r.meshing.switches},
+               {"nodes", r.mesh.nodes.size()},
                {"elements", r.mesh.element_count()},
-               {"element_type", r.mesh.nodes_per_element == 10 ? "C3D10 (10-node tetrahedron)" : "C3D4 (4-node tetrahedron)"},
-               {"gauss_points_per_element", s.gauss_points_per_element}, {"dofs", s.dofs}, {"free_dofs", s.free_dofs}};
-  j["loads"] = {{"loaded_area_mm2", r.loaded_area_mm2}, {"fixed_area_mm2", r.fixed_area_mm2},
-                {"pressure_faces", r.load.pressure.size()}, {"fixed_nodes", r.load.fixed_nodes.size()},
+               {"element_type",
+                r.mesh.nodes_per_element == 10 ? "C3D10 (10-node tetrahedron)" : "C3D4 (4-node tetrahedron)"},
+               {"gauss_points_per_element", s.gauss_points_per_element},
+               {"dofs", s.dofs},
+               {"free_dofs", s.free_dofs}};
+  j["loads"] = {{"loaded_area_mm2", r.loaded_area_mm2},
+                {"fixed_area_mm2", r.fixed_area_mm2},
+                {"pressure_faces", r.load.pressure.size()},
+                {"fixed_nodes", r.load.fixed_nodes.size()},
                 {"roller_nodes", r.load.roller_nodes.size()}};
   j["results"] = results_json(spec, r);
   nlohmann::json probes = nlohmann::json::array();
   for (const auto& p : r.probes)
-    probes.push_back({{"point", to_json(p.point)}, {"inside", p.inside}, {"displacement_mm", to_json(p.displacement_mm)},
+    probes.push_back({{"point", to_json(p.point)},
+                      {"inside", p.inside},
+                      {"displacement_mm", to_json(p.displacement_mm)},
                       {"von_mises_mpa", p.von_mises_mpa}});
   j["probes"] = probes;
-  j["timings_s"] = {{"mesh", r.mesh_s}, {"assemble", s.assemble_s}, {"solve", s.solve_s}, {"recover", s.recover_s},
+  j["timings_s"] = {{"mesh", r.mesh_s},
+                    {"assemble", s.assemble_s},
+                    {"solve", s.solve_s},
+                    {"recover", s.recover_s},
                     {"total", r.total_s}};
   j["peak_memory_mib"] = peak_memory_mb();
   return j.dump(2);

@@ -1,10 +1,10 @@
 // `orthocast analyze`: a closed solid file and a load case in, the analysis and its result files out.
 #pragma once
 
-#include "fem/analysis.hpp"
-
 #include <filesystem>
 #include <string>
+
+#include "fem/analysis.hpp"
 
 namespace orthocast::optimize {
 
@@ -14,13 +14,15 @@ struct SolidAnalysis {
   double solid_volume_mm3 = 0;
 };
 
-/// Reads a closed solid (STL/OBJ/PLY/OFF), checks it (closed, manifold, no self-intersections) and analyzes it.
+/// Reads a closed solid (STL/OBJ/PLY/OFF), checks it (closed, manifold, no self-intersections) and analyzes
+/// it.
 /// @throws std::invalid_argument for a bad file, an open or self-intersecting solid, or a bad load case;
 ///         std::runtime_error if TetGen fails.
 SolidAnalysis analyze_solid_file(const std::filesystem::path& solid, const fem::AnalysisSpec& spec);
 
 /// fea.json's content.
-std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec, const SolidAnalysis& a);
+std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,
+                            const SolidAnalysis& a);
 
 /// Writes fea.json and fea.vtu (and model.inp with export_ccx) atomically into outdir.
 void write_analysis_outputs(const std::filesystem::path& outdir, const std::filesystem::path& solid,

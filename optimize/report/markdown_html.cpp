@@ -1,9 +1,9 @@
 #include "optimize/report/markdown_html.hpp"
 
-#include <boost/archive/iterators/base64_from_binary.hpp>
-#include <boost/archive/iterators/transform_width.hpp>
 #include <md4c-html.h>
 
+#include <boost/archive/iterators/base64_from_binary.hpp>
+#include <boost/archive/iterators/transform_width.hpp>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -56,8 +56,10 @@ std::string markdown_to_html(const std::string& markdown, const std::filesystem:
   const std::string body = embed_images(markdown, image_dir);
   md_html(
       body.data(), static_cast<MD_SIZE>(body.size()),
-      [](const MD_CHAR* text, MD_SIZE size, void* out) { static_cast<std::string*>(out)->append(text, size); }, &html,
-      MD_DIALECT_GITHUB, 0);
+      [](const MD_CHAR* text, MD_SIZE size, void* out) {
+        static_cast<std::string*>(out)->append(text, size);
+      },
+      &html, MD_DIALECT_GITHUB, 0);
   html += "</body></html>\n";
   return html;
 }

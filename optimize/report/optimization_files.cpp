@@ -1,11 +1,10 @@
-#include "optimize/report/report.hpp"
-
-#include "optimize/config/json_schema.hpp"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <sstream>
+
+#include "optimize/config/json_schema.hpp"
+#include "optimize/report/report.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -38,8 +37,9 @@ nlohmann::json evaluation_json(const DesignEvaluation& e) {
 
 std::string optimum_json(const DesignConfig& config, const OptimizationResult& r) {
   auto design = [](const DesignEvaluation& coarse, const DesignEvaluation& full) {
-    return nlohmann::json{
-        {"variables", variables_json(full.variables)}, {"coarse", evaluation_json(coarse)}, {"full", evaluation_json(full)}};
+    return nlohmann::json{{"variables", variables_json(full.variables)},
+                          {"coarse", evaluation_json(coarse)},
+                          {"full", evaluation_json(full)}};
   };
   nlohmann::json j;
   j["orthocast"] = output_header("optimize");
@@ -48,8 +48,10 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
   j["optimum"] = design(r.optimum_coarse, r.optimum_full);
   j["optimum"]["is_feasible_optimum"] = r.found_feasible;
   if (!r.found_feasible)
-    j["optimum"]["note"] = "no design in the ranges met the constraints at the full mesh: this is the closest design, "
-                           "not an optimum; binding constraint: " + r.optimum_full.binding;
+    j["optimum"]["note"] =
+        "no design in the ranges met the constraints at the full mesh: this is the closest design, "
+        "not an optimum; binding constraint: " +
+        r.optimum_full.binding;
   j["evaluations"] = r.evaluations;
   j["wall_s"] = r.wall_s;
   j["algorithm"] = r.algorithm;
@@ -71,9 +73,9 @@ std::string history_csv(const OptimizationResult& r) {
     const DesignEvaluation& e = r.history[i];
     s << i + 1;
     for (double v : e.variables) s << ',' << v;
-    s << ',' << e.mass_g << ',' << e.min_safety_factor << ',' << e.max_displacement_mm << ',' << e.max_von_mises_mpa << ','
-      << e.max_von_mises_averaged_mpa << ',' << (e.feasible ? 1 : 0) << ',' << (e.valid_geometry ? 1 : 0) << ','
-      << e.seconds << '\n';
+    s << ',' << e.mass_g << ',' << e.min_safety_factor << ',' << e.max_displacement_mm << ','
+      << e.max_von_mises_mpa << ',' << e.max_von_mises_averaged_mpa << ',' << (e.feasible ? 1 : 0) << ','
+      << (e.valid_geometry ? 1 : 0) << ',' << e.seconds << '\n';
   }
   return s.str();
 }
@@ -88,31 +90,41 @@ std::string history_svg(const OptimizationResult& r, double min_sf) {
   auto ym = [&](double m) { return H - B - (H - T - B) * m / (mmax * 1.1); };
   auto ys = [&](double s) { return H - B - (H - T - B) * s / (smax * 1.1); };
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<line x1=\"" << L << "\" y1=\"" << H - B << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"black\"/>\n"
-    << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"#1f77b4\"/>\n"
-    << "<line x1=\"" << W - R << "\" y1=\"" << T << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"#d62728\"/>\n"
+    << "<line x1=\"" << L << "\" y1=\"" << H - B << "\" x2=\"" << W - R << "\" y2=\"" << H - B
+    << "\" stroke=\"black\"/>\n"
+    << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B
+    << "\" stroke=\"#1f77b4\"/>\n"
+    << "<line x1=\"" << W - R << "\" y1=\"" << T << "\" x2=\"" << W - R << "\" y2=\"" << H - B
+    << "\" stroke=\"#d62728\"/>\n"
     << "<text x=\"" << W / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\">evaluation</text>\n"
-    << "<text x=\"12\" y=\"" << T - 10 << "\" fill=\"#1f77b4\">mass (g), 0-" << fmt::format("{:.0f}", mmax * 1.1) << "</text>\n"
-    << "<text x=\"" << W - 12 << "\" y=\"" << T - 10 << "\" fill=\"#d62728\" text-anchor=\"end\">safety factor, 0-" << fmt::format("{:.1f}", smax * 1.1)
+    << "<text x=\"12\" y=\"" << T - 10 << "\" fill=\"#1f77b4\">mass (g), 0-"
+    << fmt::format("{:.0f}", mmax * 1.1) << "</text>\n"
+    << "<text x=\"" << W - 12 << "\" y=\"" << T - 10
+    << "\" fill=\"#d62728\" text-anchor=\"end\">safety factor, 0-" << fmt::format("{:.1f}", smax * 1.1)
     << "</text>\n"
     << "<line x1=\"" << L << "\" y1=\"" << ys(min_sf) << "\" x2=\"" << W - R << "\" y2=\"" << ys(min_sf)
     << "\" stroke=\"#d62728\" stroke-dasharray=\"4 4\"/>\n"
-    << "<text x=\"" << W - R - 4 << "\" y=\"" << ys(min_sf) - 4 << "\" fill=\"#d62728\" text-anchor=\"end\">required SF " << fmt::format("{:.2f}", min_sf)
-    << "</text>\n";
+    << "<text x=\"" << W - R - 4 << "\" y=\"" << ys(min_sf) - 4
+    << "\" fill=\"#d62728\" text-anchor=\"end\">required SF " << fmt::format("{:.2f}", min_sf) << "</text>\n";
   for (std::size_t i = 0; i < r.history.size(); ++i) {
     const auto& e = r.history[i];
-    s << "<text x=\"" << x(i) << "\" y=\"" << H - B + 14 << "\" text-anchor=\"middle\" font-size=\"10\">" << i + 1 << "</text>\n";
+    s << "<text x=\"" << x(i) << "\" y=\"" << H - B + 14 << "\" text-anchor=\"middle\" font-size=\"10\">"
+      << i + 1 << "</text>\n";
     if (!e.valid_geometry) {
-      s << "<text x=\"" << x(i) << "\" y=\"" << H - B - 4 << "\" text-anchor=\"middle\" fill=\"gray\">x</text>\n";
+      s << "<text x=\"" << x(i) << "\" y=\"" << H - B - 4
+        << "\" text-anchor=\"middle\" fill=\"gray\">x</text>\n";
       continue;
     }
-    s << "<circle cx=\"" << x(i) << "\" cy=\"" << ym(e.mass_g) << "\" r=\"4\" fill=\"" << (e.feasible ? "#1f77b4" : "none")
-      << "\" stroke=\"#1f77b4\"/>\n"
-      << "<rect x=\"" << x(i) - 3 << "\" y=\"" << ys(e.min_safety_factor) - 3 << "\" width=\"6\" height=\"6\" fill=\"#d62728\"/>\n";
+    s << "<circle cx=\"" << x(i) << "\" cy=\"" << ym(e.mass_g) << "\" r=\"4\" fill=\""
+      << (e.feasible ? "#1f77b4" : "none") << "\" stroke=\"#1f77b4\"/>\n"
+      << "<rect x=\"" << x(i) - 3 << "\" y=\"" << ys(e.min_safety_factor) - 3
+      << "\" width=\"6\" height=\"6\" fill=\"#d62728\"/>\n";
   }
-  s << "<text x=\"" << L + 8 << "\" y=\"" << T + 12 << "\">filled circle: feasible, open: infeasible, x: invalid geometry</text>\n</svg>\n";
+  s << "<text x=\"" << L + 8 << "\" y=\"" << T + 12
+    << "\">filled circle: feasible, open: infeasible, x: invalid geometry</text>\n</svg>\n";
   return s.str();
 }
 

@@ -1,20 +1,22 @@
 #include "optimize/report/report.hpp"
 
+#include <fmt/format.h>
+
+#include <stdexcept>
+
 #include "geometry/mesh_io.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/report/stress_pictures.hpp"
 #include "optimize/version.hpp"
 
-#include <fmt/format.h>
-
-#include <stdexcept>
-
 namespace orthocast::optimize {
 namespace {
 
 std::string f(double v, int digits = 2) { return fmt::format("{:.{}f}", v, digits); }
-std::string at(const fem::Vec3& x) { return "(" + f(x.x(), 1) + ", " + f(x.y(), 1) + ", " + f(x.z(), 1) + ")"; }
+std::string at(const fem::Vec3& x) {
+  return "(" + f(x.x(), 1) + ", " + f(x.y(), 1) + ", " + f(x.z(), 1) + ")";
+}
 std::string sci(double v) { return fmt::format("{:.1e}", v); }
 
 void write_report(const std::filesystem::path& outdir, const std::string& markdown) {
@@ -35,57 +37,69 @@ struct OptimizeReport {
     const DesignEvaluation &s0 = r.start_full, &s1 = r.optimum_full;
     std::string md = "## Result\n\n";
     if (r.found_feasible) {
-      md += "The lightest safe design found weighs **" + f(s1.mass_g, 1) + " g** (" + best_config.material.name +
-            "), against " + f(s0.mass_g, 1) + " g for the start design and about 1000 g for a traditional plaster cast (" +
+      md += "The lightest safe design found weighs **" + f(s1.mass_g, 1) + " g** (" +
+            best_config.material.name + "), against " + f(s0.mass_g, 1) +
+            " g for the start design and about 1000 g for a traditional plaster cast (" +
             f(100.0 * s1.mass_g / 1000.0, 0) + " % of it).\n\n";
       if (!s0.feasible)
         md += "The start design is **not safe** at the full mesh (" + s0.binding + ": safety factor " +
               f(s0.min_safety_factor) + ", displacement " + f(s0.max_displacement_mm, 3) +
               " mm), so the optimum may be heavier than the start.\n\n";
       else if (s1.mass_g >= s0.mass_g - 1e-9)
-        md += "No lighter safe design was found: the start design is already the lightest safe one the search saw.\n\n";
+        md +=
+            "No lighter safe design was found: the start design is already the lightest safe one the search "
+            "saw.\n\n";
     } else {
-      md += "**No design within the variable ranges meets the constraints at the full mesh size.** The closest design "
-            "is reported below; it is not safe to use. Binding constraint: " + s1.binding + ".\n\n";
+      md +=
+          "**No design within the variable ranges meets the constraints at the full mesh size.** The closest "
+          "design "
+          "is reported below; it is not safe to use. Binding constraint: " +
+          s1.binding + ".\n\n";
     }
-    md += std::string("| | start | ") + (r.found_feasible ? "optimum" : "closest design") + " |\n|---|---|---|\n";
+    md += std::string("| | start | ") + (r.found_feasible ? "optimum" : "closest design") +
+          " |\n|---|---|---|\n";
     auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
       md += "| " + name + " | " + a + " | " + b + " |\n";
     };
     for (std::size_t i = 0; i < design_variables().size(); ++i) {
       const DesignVariable& v = design_variables()[i];
-      auto value = [&](const DesignEvaluation& e) { return v.integer ? std::to_string(std::lround(e.variables[i])) : f(e.variables[i]); };
+      auto value = [&](const DesignEvaluation& e) {
+        return v.integer ? std::to_string(std::lround(e.variables[i])) : f(e.variables[i]);
+      };
       row(v.label, value(s0), value(s1));
     }
     const FeaMeshSettings& fea = config.fea;
     row("mass (g)", f(s0.mass_g, 1), f(s1.mass_g, 1));
     row("max von Mises, Gauss points (MPa)", f(s0.max_von_mises_mpa), f(s1.max_von_mises_mpa));
-    row("max von Mises, " + f(fea.stress_average_radius_mm) + " mm ball average (MPa)", f(s0.max_von_mises_averaged_mpa),
-        f(s1.max_von_mises_averaged_mpa));
+    row("max von Mises, " + f(fea.stress_average_radius_mm) + " mm ball average (MPa)",
+        f(s0.max_von_mises_averaged_mpa), f(s1.max_von_mises_averaged_mpa));
     row("max displacement (mm)", f(s0.max_displacement_mm, 3), f(s1.max_displacement_mm, 3));
-    row("min safety factor (" + fem::safety_basis_description(fea.safety_factor_basis, fea.stress_average_radius_mm) + ")",
+    row("min safety factor (" +
+            fem::safety_basis_description(fea.safety_factor_basis, fea.stress_average_radius_mm) + ")",
         f(s0.min_safety_factor), f(s1.min_safety_factor));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
-    md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) + ", max displacement <= " +
-          f(config.optimize.max_displacement_mm) + " mm (the paper's allowable), ligaments >= " +
-          f(config.ventilation.min_ligament_mm) + " mm.\n\n";
+    md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
+          ", max displacement <= " + f(config.optimize.max_displacement_mm) +
+          " mm (the paper's allowable), ligaments >= " + f(config.ventilation.min_ligament_mm) + " mm.\n\n";
     return md;
   }
 
   std::string load_case() const {
     const LoadParams& load = config.load;
-    std::string md = "## Load case\n\n- " + f(load.pressure_mpa) + " MPa on the outer surface in rings " + f(load.ring_mm) +
-                     " mm wide around the edges of " + (load.holes < 0 ? std::string("all") : std::to_string(load.holes)) +
-                     " hole(s) (the paper: \"a 3 MPa pressure applied on areas near ventilated holes\"; it does not give "
-                     "the area)\n";
+    std::string md =
+        "## Load case\n\n- " + f(load.pressure_mpa) + " MPa on the outer surface in rings " +
+        f(load.ring_mm) + " mm wide around the edges of " +
+        (load.holes < 0 ? std::string("all") : std::to_string(load.holes)) +
+        " hole(s) (the paper: \"a 3 MPa pressure applied on areas near ventilated holes\"; it does not give "
+        "the area)\n";
     if (have_design)
-      md += "- loaded area " + f(r.best_design.load.loaded_area_mm2, 1) + " mm2, total force (pressure x area) " +
-            f(r.best_design.load.total_force_n, 1) + " N; the two end rims fixed (" +
-            std::to_string(r.best_design.load.fixed_triangles.size()) +
+      md += "- loaded area " + f(r.best_design.load.loaded_area_mm2, 1) +
+            " mm2, total force (pressure x area) " + f(r.best_design.load.total_force_n, 1) +
+            " N; the two end rims fixed (" + std::to_string(r.best_design.load.fixed_triangles.size()) +
             " triangles, the paper's Velcro-strapped opening edges)\n";
     const fem::Material& m = config.material;
-    md += "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", yield " + f(m.yield_mpa, 1) +
-          " MPa, density " + f(m.density_g_cm3) + " g/cm3\n\n";
+    md += "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", yield " +
+          f(m.yield_mpa, 1) + " MPa, density " + f(m.density_g_cm3) + " g/cm3\n\n";
     return md;
   }
 
@@ -94,22 +108,28 @@ struct OptimizeReport {
     const FeaMeshSettings& s = config.fea;
     std::string md = "## Where the stress is highest\n\n";
     md += "- max von Mises " + f(fea.max_von_mises_gauss_mpa) + " MPa at the Gauss points" +
-          (s.safety_factor_basis == fem::SafetyBasis::gauss_peak ? " (the safety-factor basis)" : "") + " at " +
-          at(fea.max_von_mises_gauss_at) + "; " + f(fea.max_von_mises_nodal_mpa) + " MPa averaged at the nodes; " +
-          f(fea.max_von_mises_averaged_mpa) + " MPa averaged over a " + f(s.stress_average_radius_mm) + " mm ball" +
+          (s.safety_factor_basis == fem::SafetyBasis::gauss_peak ? " (the safety-factor basis)" : "") +
+          " at " + at(fea.max_von_mises_gauss_at) + "; " + f(fea.max_von_mises_nodal_mpa) +
+          " MPa averaged at the nodes; " + f(fea.max_von_mises_averaged_mpa) + " MPa averaged over a " +
+          f(s.stress_average_radius_mm) + " mm ball" +
           (s.safety_factor_basis == fem::SafetyBasis::ball_average ? " (the safety-factor basis)" : "") +
           " (converges under mesh refinement, the pointwise peak does not: validation/README.md)\n";
-    md += "- max displacement " + f(fea.max_displacement_mm, 3) + " mm at " + at(fea.max_displacement_at) + "\n\n";
+    md += "- max displacement " + f(fea.max_displacement_mm, 3) + " mm at " + at(fea.max_displacement_at) +
+          "\n\n";
     for (const std::string& p : pictures) md += "![von Mises stress](best/" + p + ")\n\n";
-    if (pictures.empty()) md += "(No stress pictures: f3d and xvfb-run are not installed; best/fea.vtu opens in ParaView.)\n\n";
+    if (pictures.empty())
+      md += "(No stress pictures: f3d and xvfb-run are not installed; best/fea.vtu opens in ParaView.)\n\n";
     md += "## Mesh and convergence\n\n";
-    md += "- full mesh: " + std::to_string(fea.mesh.nodes.size()) + " nodes, " + std::to_string(fea.mesh.element_count()) +
-          " quadratic tetrahedra (C3D10), " + std::to_string(fea.solution.dofs) + " dofs; TetGen `" +
-          fea.meshing.switches + "`; equilibrium error " + sci(fea.solution.equilibrium_error) + "\n";
-    md += "- search mesh: surface edge " + f(config.optimize.coarse_max_edge_mm) + " mm; full mesh: " +
-          f(config.remesh.target_edge_mm) + " mm. Coarse vs full at the optimum: safety factor " +
-          f(r.optimum_coarse.min_safety_factor) + " vs " + f(r.optimum_full.min_safety_factor) + ", displacement " +
-          f(r.optimum_coarse.max_displacement_mm, 3) + " vs " + f(r.optimum_full.max_displacement_mm, 3) + " mm\n\n";
+    md += "- full mesh: " + std::to_string(fea.mesh.nodes.size()) + " nodes, " +
+          std::to_string(fea.mesh.element_count()) + " quadratic tetrahedra (C3D10), " +
+          std::to_string(fea.solution.dofs) + " dofs; TetGen `" + fea.meshing.switches +
+          "`; equilibrium error " + sci(fea.solution.equilibrium_error) + "\n";
+    md += "- search mesh: surface edge " + f(config.optimize.coarse_max_edge_mm) +
+          " mm; full mesh: " + f(config.remesh.target_edge_mm) +
+          " mm. Coarse vs full at the optimum: safety factor " + f(r.optimum_coarse.min_safety_factor) +
+          " vs " + f(r.optimum_full.min_safety_factor) + ", displacement " +
+          f(r.optimum_coarse.max_displacement_mm, 3) + " vs " + f(r.optimum_full.max_displacement_mm, 3) +
+          " mm\n\n";
     return md;
   }
 
@@ -118,22 +138,25 @@ struct OptimizeReport {
     for (const DesignVariable& v : design_variables()) {
       const auto& [lo, hi] = config.optimize.ranges.at(v.name);
       ranges += std::string(ranges.empty() ? "" : ", ") + v.label + " " +
-                (v.integer ? fmt::format("[{}, {}] (rounded)", std::lround(lo), std::lround(hi)) : "[" + f(lo) + ", " + f(hi) + "]");
+                (v.integer ? fmt::format("[{}, {}] (rounded)", std::lround(lo), std::lround(hi))
+                           : "[" + f(lo) + ", " + f(hi) + "]");
     }
     std::string md = "## Search\n\n- " + r.algorithm + " on " + ranges + "\n";
-    md += "- " + std::to_string(r.evaluations) + " evaluations, stop: " + r.stop_reason + ", wall time " + f(r.wall_s, 0) +
-          " s\n";
-    md += "- the coarse search mesh resolves the stress at the hole edges less sharply than the full mesh (start: " +
-          f(r.start_coarse.max_von_mises_mpa) + " MPa coarse vs " + f(r.start_full.max_von_mises_mpa) +
-          " MPa full); coarse-feasible designs are therefore re-checked at the full mesh, lightest first\n\n";
+    md += "- " + std::to_string(r.evaluations) + " evaluations, stop: " + r.stop_reason + ", wall time " +
+          f(r.wall_s, 0) + " s\n";
+    md +=
+        "- the coarse search mesh resolves the stress at the hole edges less sharply than the full mesh "
+        "(start: " +
+        f(r.start_coarse.max_von_mises_mpa) + " MPa coarse vs " + f(r.start_full.max_von_mises_mpa) +
+        " MPa full); coarse-feasible designs are therefore re-checked at the full mesh, lightest first\n\n";
     md += "![mass and safety factor over the evaluations](history.svg)\n";
     return md;
   }
 
   std::string markdown(const std::filesystem::path& scan) const {
     std::string md = "# orthocast stress and safety report\n\n";
-    md += std::string("All lengths mm, stresses MPa, forces N, masses g. Generated by orthocast ") + orthocast_version() +
-          " from `" + scan.filename().string() + "`.\n\n";
+    md += std::string("All lengths mm, stresses MPa, forces N, masses g. Generated by orthocast ") +
+          orthocast_version() + " from `" + scan.filename().string() + "`.\n\n";
     md += result() + load_case();
     if (have_design) md += stress_and_mesh();
     return md + search();
@@ -141,8 +164,8 @@ struct OptimizeReport {
 };
 
 // best/: the chosen design's files, as `orthocast design` and `orthocast analyze` write them.
-void write_best_design(const std::filesystem::path& best, const std::filesystem::path& scan, const DesignConfig& config,
-                       const OptimizationResult& r) {
+void write_best_design(const std::filesystem::path& best, const std::filesystem::path& scan,
+                       const DesignConfig& config, const OptimizationResult& r) {
   write_design_outputs(best, scan, config, r.best_design, false);
   SolidAnalysis a;
   a.fea = r.best_fea;
@@ -167,8 +190,9 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   geometry::write_file_atomic(outdir / "optimum.json", [&](std::ostream& o) { o << opt << '\n'; });
   geometry::write_file_atomic(outdir / "history.csv", [&](std::ostream& o) { o << csv; });
   geometry::write_file_atomic(outdir / "history.svg", [&](std::ostream& o) { o << svg; });
-  const OptimizeReport report{config, best_config, r, have_design,
-                              have_design ? render_design_stress(best, r.best_design) : std::vector<std::string>{}};
+  const OptimizeReport report{
+      config, best_config, r, have_design,
+      have_design ? render_design_stress(best, r.best_design) : std::vector<std::string>{}};
   write_report(outdir, report.markdown(scan));
 }
 
@@ -178,33 +202,38 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   const fem::ElasticSolution& sol = r.solution;
   const std::vector<std::string> pictures = render_solid_stress(outdir, r.mesh, r.max_von_mises_gauss_at);
   std::string md = "# orthocast stress and safety report\n\n";
-  md += "All lengths mm, stresses MPa, forces N, masses g. Analysis of `" + solid.filename().string() + "` by orthocast " +
-        orthocast_version() + ".\n\n";
+  md += "All lengths mm, stresses MPa, forces N, masses g. Analysis of `" + solid.filename().string() +
+        "` by orthocast " + orthocast_version() + ".\n\n";
   md += "## Result\n\n| quantity | value |\n|---|---|\n";
-  md += "| max von Mises, Gauss points (MPa) | " + f(r.max_von_mises_gauss_mpa) + " at " + at(r.max_von_mises_gauss_at) + " |\n";
+  md += "| max von Mises, Gauss points (MPa) | " + f(r.max_von_mises_gauss_mpa) + " at " +
+        at(r.max_von_mises_gauss_at) + " |\n";
   md += "| max von Mises, nodal average (MPa) | " + f(r.max_von_mises_nodal_mpa) + " |\n";
   md += "| max von Mises, averaged over a " + f(spec.stress_average_radius_mm) + " mm ball (MPa) | " +
         f(r.max_von_mises_averaged_mpa) + " at " + at(r.max_von_mises_averaged_at) +
         " (mesh-independent; the pointwise peak grows as the mesh is refined at a sharp edge) |\n";
-  md += "| max displacement (mm) | " + f(r.max_displacement_mm, 3) + " at " + at(r.max_displacement_at) + " |\n";
-  md += "| min safety factor (" + fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm) +
-        ") | " + f(r.min_safety_factor) + " |\n";
+  md += "| max displacement (mm) | " + f(r.max_displacement_mm, 3) + " at " + at(r.max_displacement_at) +
+        " |\n";
+  md += "| min safety factor (" +
+        fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm) + ") | " +
+        f(r.min_safety_factor) + " |\n";
   md += "| mass (g) | " + f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) +
         " (about 1000 g for a plaster cast) |\n\n";
   md += "## Load case\n\n";
-  md += "- loaded area " + f(r.loaded_area_mm2, 1) + " mm2, total force (pressure x area) " + f(r.pressure_force_n, 1) +
-        " N, net applied force " + f(sol.applied_force.norm(), 1) + " N; fixed area " + f(r.fixed_area_mm2, 1) + " mm2\n";
-  md += "- material " + spec.material.name + ": E " + f(spec.material.E_mpa, 0) + " MPa, nu " + f(spec.material.nu) +
-        ", yield " + f(spec.material.yield_mpa, 1) + " MPa\n\n";
+  md += "- loaded area " + f(r.loaded_area_mm2, 1) + " mm2, total force (pressure x area) " +
+        f(r.pressure_force_n, 1) + " N, net applied force " + f(sol.applied_force.norm(), 1) +
+        " N; fixed area " + f(r.fixed_area_mm2, 1) + " mm2\n";
+  md += "- material " + spec.material.name + ": E " + f(spec.material.E_mpa, 0) + " MPa, nu " +
+        f(spec.material.nu) + ", yield " + f(spec.material.yield_mpa, 1) + " MPa\n\n";
   for (const std::string& p : pictures) md += "![von Mises stress](" + p + ")\n\n";
-  if (pictures.empty()) md += "(No stress pictures: f3d and xvfb-run are not installed; fea.vtu opens in ParaView.)\n\n";
+  if (pictures.empty())
+    md += "(No stress pictures: f3d and xvfb-run are not installed; fea.vtu opens in ParaView.)\n\n";
   md += "## Mesh\n\n";
-  md += "- " + std::to_string(r.mesh.nodes.size()) + " nodes, " + std::to_string(r.mesh.element_count()) + " " +
-        (r.mesh.nodes_per_element == 10 ? "quadratic (C3D10)" : "linear (C3D4)") + " tetrahedra, " +
+  md += "- " + std::to_string(r.mesh.nodes.size()) + " nodes, " + std::to_string(r.mesh.element_count()) +
+        " " + (r.mesh.nodes_per_element == 10 ? "quadratic (C3D10)" : "linear (C3D4)") + " tetrahedra, " +
         std::to_string(sol.dofs) + " dofs; TetGen `" + r.meshing.switches + "`, refine " +
         std::to_string(spec.mesh.refine_levels) + "\n";
-  md += "- solver " + sol.solver + ", relative residual " + sci(sol.relative_residual) + ", equilibrium error " +
-        sci(sol.equilibrium_error) + "\n";
+  md += "- solver " + sol.solver + ", relative residual " + sci(sol.relative_residual) +
+        ", equilibrium error " + sci(sol.equilibrium_error) + "\n";
   write_report(outdir, md);
 }
 

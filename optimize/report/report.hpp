@@ -2,12 +2,12 @@
 // report (report.md and a self-contained report.html) an engineer hands on, for `optimize` and `analyze`.
 #pragma once
 
+#include <filesystem>
+#include <string>
+
 #include "optimize/config/config.hpp"
 #include "optimize/pipeline/solid_analysis.hpp"
 #include "optimize/search/optimizer.hpp"
-
-#include <filesystem>
-#include <string>
 
 namespace orthocast::optimize {
 

@@ -1,8 +1,7 @@
 #include "optimize/report/stress_pictures.hpp"
 
-#include <fmt/format.h>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -39,16 +38,16 @@ bool run_quietly(const std::vector<std::string>& args) {
 std::string triple(const fem::Vec3& v) { return fmt::format("{:g},{:g},{:g}", v.x(), v.y(), v.z()); }
 
 // dir/fea.vtu coloured by von Mises from two sides (along +side and -side, `up` up).
-std::vector<std::string> render_stress(const std::filesystem::path& dir, const fem::Vec3& focus, const fem::Vec3& up,
-                                       const fem::Vec3& side, double distance) {
+std::vector<std::string> render_stress(const std::filesystem::path& dir, const fem::Vec3& focus,
+                                       const fem::Vec3& up, const fem::Vec3& side, double distance) {
   std::vector<std::string> made;
   const std::pair<const char*, double> views[] = {{"stress_side_a.png", 1.0}, {"stress_side_b.png", -1.0}};
   for (const auto& [name, sign] : views) {
     const fem::Vec3 eye = focus + sign * distance * side;
-    const bool ok = run_quietly({"xvfb-run", "-a", "f3d", "--output=" + (dir / name).string(), "--resolution=900,560",
-                                 "--scalars=von_mises_mpa", "--bar", "--camera-position=" + triple(eye),
-                                 "--camera-focal-point=" + triple(focus), "--camera-view-up=" + triple(up),
-                                 (dir / "fea.vtu").string()});
+    const bool ok = run_quietly({"xvfb-run", "-a", "f3d", "--output=" + (dir / name).string(),
+                                 "--resolution=900,560", "--scalars=von_mises_mpa", "--bar",
+                                 "--camera-position=" + triple(eye), "--camera-focal-point=" + triple(focus),
+                                 "--camera-view-up=" + triple(up), (dir / "fea.vtu").string()});
     if (!ok) break;  // not installed, or no display: the report says so
     if (std::filesystem::exists(dir / name)) made.push_back(name);
   }
@@ -63,7 +62,8 @@ std::vector<std::string> render_design_stress(const std::filesystem::path& dir, 
   const fem::Vec3 axis = (cl.points.back() - cl.points.front()).normalized();
   fem::Vec3 side = axis.unitOrthogonal();
   if (design.pattern && !design.pattern->gap.path.empty()) {
-    fem::Vec3 r = design.pattern->gap.path[design.pattern->gap.path.size() / 2] - design.pattern->layout.marker_foot;
+    fem::Vec3 r =
+        design.pattern->gap.path[design.pattern->gap.path.size() / 2] - design.pattern->layout.marker_foot;
     r -= r.dot(axis) * axis;
     if (r.norm() > 0) side = r.normalized();
   }

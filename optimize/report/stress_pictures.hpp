@@ -1,12 +1,12 @@
 // Pictures of a result's von Mises field, rendered headless by f3d (under xvfb-run) from fea.vtu.
 #pragma once
 
-#include "fem/tet_mesh.hpp"
-#include "optimize/pipeline/design.hpp"
-
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "fem/tet_mesh.hpp"
+#include "optimize/pipeline/design.hpp"
 
 namespace orthocast::optimize {
 

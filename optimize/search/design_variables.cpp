@@ -1,22 +1,43 @@
 #include "optimize/search/design_variables.hpp"
 
-#include "optimize/config/config.hpp"
-
 #include <fmt/format.h>
 
 #include <cmath>
+
+#include "optimize/config/config.hpp"
 
 namespace orthocast::optimize {
 
 const std::vector<DesignVariable>& design_variables() {
   static const std::vector<DesignVariable> table = {
-      {"hole_diameter_mm", "hole diameter (mm)", "d", "mm", 20, false, {0.1, 50}, {1.5, 6.0},
+      {"hole_diameter_mm",
+       "hole diameter (mm)",
+       "d",
+       "mm",
+       20,
+       false,
+       {0.1, 50},
+       {1.5, 6.0},
        [](const DesignConfig& c) { return c.ventilation.hole_diameter_mm; },
        [](DesignConfig& c, double v) { c.ventilation.hole_diameter_mm = v; }},
-      {"holes_per_row", "holes per row", "m", "", 1, true, {2, 200}, {4, 20},
+      {"holes_per_row",
+       "holes per row",
+       "m",
+       "",
+       1,
+       true,
+       {2, 200},
+       {4, 20},
        [](const DesignConfig& c) { return static_cast<double>(c.ventilation.holes_per_row); },
        [](DesignConfig& c, double v) { c.ventilation.holes_per_row = static_cast<int>(std::lround(v)); }},
-      {"thickness_mm", "wall thickness (mm)", "t", "mm", 20, false, {0.1, 30}, {1.5, 4.0},
+      {"thickness_mm",
+       "wall thickness (mm)",
+       "t",
+       "mm",
+       20,
+       false,
+       {0.1, 30},
+       {1.5, 4.0},
        [](const DesignConfig& c) { return c.solid.thickness_mm; },
        [](DesignConfig& c, double v) { c.solid.thickness_mm = v; }},
   };
@@ -53,7 +74,8 @@ std::string describe(const DesignPoint& point, int precision) {
   std::string out;
   for (std::size_t i = 0; i < point.size(); ++i) {
     const DesignVariable& v = design_variables()[i];
-    out += fmt::format("{}{} {:.{}g}{}{}", i ? ", " : "", v.symbol, point[i], precision, *v.unit ? " " : "", v.unit);
+    out += fmt::format("{}{} {:.{}g}{}{}", i ? ", " : "", v.symbol, point[i], precision, *v.unit ? " " : "",
+                       v.unit);
   }
   return out;
 }

@@ -15,14 +15,14 @@ namespace orthocast::optimize {
 struct DesignConfig;
 
 struct DesignVariable {
-  const char* name;                 ///< key, e.g. "hole_diameter_mm"
-  const char* label;                ///< report row, e.g. "hole diameter (mm)"
-  const char* symbol;               ///< in progress lines, e.g. "d" (the paper's m for holes per row)
-  const char* unit;                 ///< "mm", or "" for a count
-  double per_unit;                  ///< resolution: values are rounded to multiples of 1 / per_unit (20: 0.05 mm)
-  bool integer;                     ///< a count: relaxed to a real variable in the search and rounded
-  std::array<double, 2> limits;     ///< the widest range a config may give
-  std::array<double, 2> defaults;   ///< the range when the config gives none
+  const char* name;    ///< key, e.g. "hole_diameter_mm"
+  const char* label;   ///< report row, e.g. "hole diameter (mm)"
+  const char* symbol;  ///< in progress lines, e.g. "d" (the paper's m for holes per row)
+  const char* unit;    ///< "mm", or "" for a count
+  double per_unit;     ///< resolution: values are rounded to multiples of 1 / per_unit (20: 0.05 mm)
+  bool integer;        ///< a count: relaxed to a real variable in the search and rounded
+  std::array<double, 2> limits;    ///< the widest range a config may give
+  std::array<double, 2> defaults;  ///< the range when the config gives none
   double (*get)(const DesignConfig&);
   void (*set)(DesignConfig&, double);
 };

@@ -1,16 +1,18 @@
 #include "optimize/search/evaluator.hpp"
 
-#include "optimize/pipeline/design_outputs.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
+#include "optimize/pipeline/design_outputs.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
-double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 }  // namespace
 
@@ -37,10 +39,11 @@ const DesignEvaluation* DesignEvaluator::cached(const DesignPoint& point, bool f
   return it == cache_.end() ? nullptr : &it->second;
 }
 
-void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e, DesignResult* keep_design,
-                              fem::AnalysisResult* keep_fea) {
+void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e,
+                              DesignResult* keep_design, fem::AnalysisResult* keep_fea) {
   auto prepared = prepared_.find(full_mesh);
-  if (prepared == prepared_.end()) prepared = prepared_.emplace(full_mesh, prepare_design(scan_, config)).first;
+  if (prepared == prepared_.end())
+    prepared = prepared_.emplace(full_mesh, prepare_design(scan_, config)).first;
   DesignResult design = complete_design(prepared->second, config);
   // The full-mesh check demands a printable cast; the coarse search only needs a clean FEA model
   // (TetGen's input) - a coarse cast's few folded triangles at the gap change its mass by far less than
@@ -49,14 +52,16 @@ void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, Design
     require_valid_solid(design);
   } else if (!design.fea_model.report.valid()) {
     throw std::runtime_error("the coarse FEA model is not a clean solid (" +
-                             std::to_string(design.fea_model.report.self_intersections) + " self-intersections)");
+                             std::to_string(design.fea_model.report.self_intersections) +
+                             " self-intersections)");
   }
   if (!design.pattern || design.pattern->holes.empty())
     throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
   e.valid_geometry = true;
   e.mass_g = design.mass_g;
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
-  std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(), design.fea_model.mesh.triangles.end());
+  std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
+                                            design.fea_model.mesh.triangles.end());
   fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
   e.min_safety_factor = fea.min_safety_factor;
   e.max_displacement_mm = fea.max_displacement_mm;
@@ -74,8 +79,8 @@ void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, Design
   if (keep_fea) *keep_fea = std::move(fea);
 }
 
-DesignEvaluation DesignEvaluator::evaluate(const DesignPoint& point, bool full_mesh, DesignResult* keep_design,
-                                           fem::AnalysisResult* keep_fea) {
+DesignEvaluation DesignEvaluator::evaluate(const DesignPoint& point, bool full_mesh,
+                                           DesignResult* keep_design, fem::AnalysisResult* keep_fea) {
   const CacheKey key = cache_key(point, full_mesh);
   if (!keep_design && !keep_fea) {
     auto it = cache_.find(key);

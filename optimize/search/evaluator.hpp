@@ -3,24 +3,24 @@
 // and every evaluation cached by its rounded design point.
 #pragma once
 
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "fem/analysis.hpp"
 #include "geometry/scan_import.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/pipeline/design.hpp"
 #include "optimize/search/design_variables.hpp"
 
-#include <map>
-#include <string>
-#include <utility>
-#include <vector>
-
 namespace orthocast::optimize {
 
 /// What one analysis of a design says (a row of history.csv, a block of optimum.json).
 struct DesignEvaluation {
-  DesignPoint variables;           ///< one value per row of design_variables()
-  bool valid_geometry = false;     ///< the design pipeline produced valid solids with the ligaments kept
-  std::string invalid_reason;      ///< why not, one line
+  DesignPoint variables;        ///< one value per row of design_variables()
+  bool valid_geometry = false;  ///< the design pipeline produced valid solids with the ligaments kept
+  std::string invalid_reason;   ///< why not, one line
   double mass_g = 0;
   double min_safety_factor = 0;
   double max_displacement_mm = 0;
@@ -28,9 +28,9 @@ struct DesignEvaluation {
   double max_von_mises_averaged_mpa = 0;  ///< averaged over the fea.stress_average_radius_mm ball
   /// max(1 - SF / SF_min, u / u_max - 1): <= 0 when both limits hold (NLopt's inequality constraint).
   double constraint = 0;
-  bool feasible = false;           ///< valid, SF >= min, displacement <= max
-  std::string binding;             ///< the constraint that fails (or is closest to failing)
-  double violation = 0;            ///< largest relative constraint violation (0 when feasible)
+  bool feasible = false;  ///< valid, SF >= min, displacement <= max
+  std::string binding;    ///< the constraint that fails (or is closest to failing)
+  double violation = 0;   ///< largest relative constraint violation (0 when feasible)
   double seconds = 0;
   std::size_t dofs = 0;
 };

@@ -1,18 +1,20 @@
 #include "optimize/search/optimizer.hpp"
 
 #include <fmt/format.h>
-#include <nlopt.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 
 namespace orthocast::optimize {
 namespace {
 
-double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // The search runs on x in [0, 1]^n (each variable scaled to its range): COBYLA's trust region is isotropic.
 DesignPoint decode(const std::vector<double>& x, const OptimizeSettings& o) {
@@ -35,13 +37,20 @@ std::vector<double> encode(const DesignPoint& p, const OptimizeSettings& o) {
 
 std::string stop_reason(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached (the design stopped changing)";
-    case nlopt::MAXEVAL_REACHED: return "max_evaluations reached";
-    case nlopt::MAXTIME_REACHED: return "time_limit_s reached";
-    default: return "nlopt result " + std::to_string(static_cast<int>(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached (the design stopped changing)";
+    case nlopt::MAXEVAL_REACHED:
+      return "max_evaluations reached";
+    case nlopt::MAXTIME_REACHED:
+      return "time_limit_s reached";
+    default:
+      return "nlopt result " + std::to_string(static_cast<int>(r));
   }
 }
 
@@ -50,10 +59,15 @@ class Search {
  public:
   Search(const geometry::ImportedScan& scan, const DesignConfig& config,
          const std::function<void(const std::string&)>& progress)
-      : config_(config), o_(config.optimize), evaluator_(scan, config), progress_(progress), t_start_(now_s()) {}
+      : config_(config),
+        o_(config.optimize),
+        evaluator_(scan, config),
+        progress_(progress),
+        t_start_(now_s()) {}
 
   OptimizationResult run() {
-    const DesignPoint start = decode(encode(design_point_of(config_), o_), o_);  // clamped and rounded as every evaluation
+    const DesignPoint start =
+        decode(encode(design_point_of(config_), o_), o_);  // clamped and rounded as every evaluation
     result_.start_coarse = evaluator_.evaluate(start, false);
     record(result_.start_coarse);
     if (!result_.start_coarse.valid_geometry)
@@ -80,9 +94,10 @@ class Search {
     if (!e.valid_geometry)
       line += "invalid (" + e.invalid_reason.substr(0, 80) + ")";
     else
-      line += fmt::format("{:.4g} g, SF {:.3g}, u {:.3g} mm {}", e.mass_g, e.min_safety_factor, e.max_displacement_mm,
-                          e.feasible ? "feasible" : "infeasible");
-    line += "; best " + (std::isfinite(best_mass_) ? fmt::format("{:.4g} g", best_mass_) : std::string("none feasible")) +
+      line += fmt::format("{:.4g} g, SF {:.3g}, u {:.3g} mm {}", e.mass_g, e.min_safety_factor,
+                          e.max_displacement_mm, e.feasible ? "feasible" : "infeasible");
+    line += "; best " +
+            (std::isfinite(best_mass_) ? fmt::format("{:.4g} g", best_mass_) : std::string("none feasible")) +
             fmt::format("; ETA {:.3g} s", eta);
     say(line);
   }
@@ -120,7 +135,8 @@ class Search {
           return static_cast<Search*>(self)->evaluate_at(x).constraint;
         },
         this, 1e-4);
-    opt.set_maxeval(std::max(1, o_.max_evaluations * 5));  // a safety net: repeats of rounded designs are free
+    opt.set_maxeval(
+        std::max(1, o_.max_evaluations * 5));  // a safety net: repeats of rounded designs are free
     opt.set_maxtime(o_.time_limit_s);
     opt.set_xtol_abs(1.0 / 200);
     opt.set_initial_step(std::vector<double>(n, 0.2));
@@ -147,11 +163,14 @@ class Search {
     std::vector<DesignEvaluation> candidates;
     for (const DesignEvaluation& e : result_.history)
       if (e.feasible) candidates.push_back(e);
-    std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
     for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
-      if (const DesignEvaluation* known = evaluator_.cached(candidates[i].variables, true); known && !known->feasible)
+      if (const DesignEvaluation* known = evaluator_.cached(candidates[i].variables, true);
+          known && !known->feasible)
         continue;  // already found unsafe at the full mesh (the start, typically)
-      say(fmt::format("re-analysing candidate {} ({:.4g} g coarse) at the full mesh size", i + 1, candidates[i].mass_g));
+      say(fmt::format("re-analysing candidate {} ({:.4g} g coarse) at the full mesh size", i + 1,
+                      candidates[i].mass_g));
       DesignResult design;
       fem::AnalysisResult fea;
       const DesignEvaluation full = evaluator_.evaluate(candidates[i].variables, true, &design, &fea);
@@ -170,7 +189,8 @@ class Search {
         if (e.violation < closest->violation) closest = &e;
       result_.optimum_coarse = *closest;
       say("no feasible design found; re-analysing the closest one at the full mesh size");
-      result_.optimum_full = evaluator_.evaluate(closest->variables, true, &result_.best_design, &result_.best_fea);
+      result_.optimum_full =
+          evaluator_.evaluate(closest->variables, true, &result_.best_design, &result_.best_fea);
     } else if (result_.start_full.feasible && result_.start_full.mass_g <= result_.optimum_full.mass_g) {
       // The start itself is the lightest safe design found.
       result_.optimum_coarse = result_.start_coarse;
@@ -193,7 +213,8 @@ class Search {
 
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                                    const std::function<void(const std::string&)>& progress) {
-  if (!config.marker) throw std::invalid_argument("optimize needs a \"marker\" in the config: without it there are no holes");
+  if (!config.marker)
+    throw std::invalid_argument("optimize needs a \"marker\" in the config: without it there are no holes");
   if (!config.ventilation.enabled) throw std::invalid_argument("optimize needs ventilation.enabled = true");
   return Search(scan, config, progress).run();
 }

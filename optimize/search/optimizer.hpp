@@ -4,15 +4,15 @@
 // so that the coarse search cannot pass off an unsafe design.
 #pragma once
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "fem/analysis.hpp"
 #include "geometry/scan_import.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/pipeline/design.hpp"
 #include "optimize/search/evaluator.hpp"
-
-#include <functional>
-#include <string>
-#include <vector>
 
 namespace orthocast::optimize {
 

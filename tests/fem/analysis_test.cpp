@@ -2,12 +2,12 @@
 // surfaces, local sizes, refinement, the stress measures it reports.
 #include "fem/analysis.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -106,14 +106,16 @@ TEST(Analysis, ASelectorThatSelectsNothingIsNamed) {
   AnalysisSpec spec;
   Selector fixed, miss;
   fixed.kind = Selector::Kind::plane, fixed.direction = Vec3::UnitX();
-  miss.kind = Selector::Kind::sphere, miss.point = Vec3(100, 100, 100), miss.radius_mm = 1, miss.label = "pressure[0].faces";
+  miss.kind = Selector::Kind::sphere, miss.point = Vec3(100, 100, 100), miss.radius_mm = 1,
+  miss.label = "pressure[0].faces";
   spec.fixed = {fixed};
   spec.pressure = {{1.0, miss}};
   try {
     analyze_surface(pts, tris, spec);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'pressure[0].faces' selects no triangle"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'pressure[0].faces' selects no triangle"), std::string::npos)
+        << e.what();
   }
 }
 

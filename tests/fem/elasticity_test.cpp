@@ -1,11 +1,11 @@
 // The in-house FEM against invariants and analytic solutions.
 #include "fem/elasticity.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -20,10 +20,12 @@ std::vector<int> nodes_where(const TetMesh& m, const std::function<bool(const Ve
   return out;
 }
 
-std::vector<PressureFace> faces_where(const TetMesh& m, double p, const std::function<bool(const Vec3&)>& pred) {
+std::vector<PressureFace> faces_where(const TetMesh& m, double p,
+                                      const std::function<bool(const Vec3&)>& pred) {
   std::vector<PressureFace> out;
   for (const BoundaryFace& f : boundary_faces(m))
-    if (pred(m.nodes[f.nodes[0]]) && pred(m.nodes[f.nodes[1]]) && pred(m.nodes[f.nodes[2]])) out.push_back({f, p});
+    if (pred(m.nodes[f.nodes[0]]) && pred(m.nodes[f.nodes[1]]) && pred(m.nodes[f.nodes[2]]))
+      out.push_back({f, p});
   return out;
 }
 
@@ -71,7 +73,8 @@ TEST(Elasticity, LameCylinderMatchesTheFormulaWithinOnePercent) {
   add_rollers(lc, m, 1, 0.0);
   add_rollers(lc, m, 2, 0.0);
   add_rollers(lc, m, 2, h);
-  lc.pressure = faces_where(m, p, [&](const Vec3& x) { return std::abs(std::hypot(x.x(), x.y()) - ri) < 1e-6; });
+  lc.pressure =
+      faces_where(m, p, [&](const Vec3& x) { return std::abs(std::hypot(x.x(), x.y()) - ri) < 1e-6; });
   const ElasticSolution s = solve_elasticity(m, kPP, lc);
   const double E = kPP.E_mpa, nu = kPP.nu, k = ri * ri * p / (ro * ro - ri * ri);
   auto u_exact = [&](double r) { return k * (1 + nu) / E * ((1 - 2 * nu) * r + ro * ro / r); };
@@ -145,7 +148,8 @@ TEST(Elasticity, TooFewConstraintsIsAClearError) {
   LoadCase none;
   EXPECT_THROW(solve_elasticity(m, kPP, none), std::invalid_argument);
   LoadCase line;  // nodes on one edge only: rotation about that edge stays free
-  line.fixed_nodes = nodes_where(m, [](const Vec3& x) { return std::abs(x.y()) < 1e-9 && std::abs(x.z()) < 1e-9; });
+  line.fixed_nodes =
+      nodes_where(m, [](const Vec3& x) { return std::abs(x.y()) < 1e-9 && std::abs(x.z()) < 1e-9; });
   try {
     solve_elasticity(m, kPP, line);
     FAIL();

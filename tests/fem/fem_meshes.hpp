@@ -2,12 +2,12 @@
 // along its main diagonal (conforming across neighbours), mapped through any function of (i, j, k).
 #pragma once
 
-#include "fem/tet_mesh.hpp"
-
 #include <array>
 #include <functional>
 #include <random>
 #include <vector>
+
+#include "fem/tet_mesh.hpp"
 
 namespace orthocast::test {
 
@@ -19,12 +19,14 @@ struct GridMesh {
 };
 
 /// Nodes at map(i / nx, j / ny, k / nz) for 0 <= i <= nx, ...
-inline GridMesh grid_mesh(int nx, int ny, int nz, const std::function<fem::Vec3(double, double, double)>& map) {
+inline GridMesh grid_mesh(int nx, int ny, int nz,
+                          const std::function<fem::Vec3(double, double, double)>& map) {
   GridMesh g{{}, {}, nx, ny, nz};
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i) g.nodes.push_back(map(double(i) / nx, double(j) / ny, double(k) / nz));
-  static constexpr int kTets[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
+  static constexpr int kTets[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7},
+                                      {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -36,8 +38,10 @@ inline GridMesh grid_mesh(int nx, int ny, int nz, const std::function<fem::Vec3(
 }
 
 /// A box [0,a]x[0,b]x[0,c]; interior nodes moved randomly by up to `jitter` of a cell (irregular mesh).
-inline GridMesh box_mesh(double a, double b, double c, int nx, int ny, int nz, double jitter = 0.0, unsigned seed = 3) {
-  GridMesh g = grid_mesh(nx, ny, nz, [&](double x, double y, double z) { return fem::Vec3(a * x, b * y, c * z); });
+inline GridMesh box_mesh(double a, double b, double c, int nx, int ny, int nz, double jitter = 0.0,
+                         unsigned seed = 3) {
+  GridMesh g =
+      grid_mesh(nx, ny, nz, [&](double x, double y, double z) { return fem::Vec3(a * x, b * y, c * z); });
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-jitter, jitter);
   for (int k = 1; k < nz; ++k)
@@ -48,7 +52,8 @@ inline GridMesh box_mesh(double a, double b, double c, int nx, int ny, int nz, d
 }
 
 // A closed, outward box surface [0,a]x[0,b]x[0,c] with each face split into 2 x 2 quads.
-inline void box_surface(double a, double b, double c, std::vector<fem::Vec3>& pts, std::vector<std::array<int, 3>>& tris) {
+inline void box_surface(double a, double b, double c, std::vector<fem::Vec3>& pts,
+                        std::vector<std::array<int, 3>>& tris) {
   pts.clear();
   tris.clear();
   const int n = 2;
@@ -64,12 +69,12 @@ inline void box_surface(double a, double b, double c, std::vector<fem::Vec3>& pt
       }
   };
   const fem::Vec3 X(a, 0, 0), Y(0, b, 0), Z(0, 0, c), O = fem::Vec3::Zero();
-  grid(O, Y, X);      // z = 0, normal -z
-  grid(Z, X, Y);      // z = c, normal +z
-  grid(O, X, Z);      // y = 0, normal -y
-  grid(Y, Z, X);      // y = b, normal +y
-  grid(O, Z, Y);      // x = 0, normal -x
-  grid(X, Y, Z);      // x = a, normal +x
+  grid(O, Y, X);  // z = 0, normal -z
+  grid(Z, X, Y);  // z = c, normal +z
+  grid(O, X, Z);  // y = 0, normal -y
+  grid(Y, Z, X);  // y = b, normal +y
+  grid(O, Z, Y);  // x = 0, normal -x
+  grid(X, Y, Z);  // x = a, normal +x
   // Merge the duplicated edge points so that the surface is closed.
   std::vector<int> remap(pts.size());
   std::vector<fem::Vec3> unique;

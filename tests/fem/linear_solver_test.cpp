@@ -22,7 +22,8 @@ SymmetricSparseMatrix laplacian(int n, double shift) {
 Eigen::MatrixXd dense(const SymmetricSparseMatrix& K) {
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.size, K.size);
   for (int c = 0; c < K.size; ++c)
-    for (int i = K.column_start[c]; i < K.column_start[c + 1]; ++i) D(K.row_index[i], c) = D(c, K.row_index[i]) = K.value[i];
+    for (int i = K.column_start[c]; i < K.column_start[c + 1]; ++i)
+      D(K.row_index[i], c) = D(c, K.row_index[i]) = K.value[i];
   return D;
 }
 

@@ -2,11 +2,11 @@
 // model (nodes, elements, material, supports, pressures) card by card.
 #include "fem/results_io.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <sstream>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -60,7 +60,8 @@ TEST(Vtu, HoldsEveryNodeAndElementWithItsFields) {
   for (const char* field : {"displacement_mm", "von_mises_mpa", "safety_factor", "von_mises_max_gauss_mpa"})
     EXPECT_NE(vtu.find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
   const std::string types = vtu.substr(vtu.find("Name=\"types\""));
-  EXPECT_EQ(count(types.substr(0, types.find("</DataArray>")), "\n24"), b.mesh.element_count());  // VTK_QUADRATIC_TETRA
+  EXPECT_EQ(count(types.substr(0, types.find("</DataArray>")), "\n24"),
+            b.mesh.element_count());  // VTK_QUADRATIC_TETRA
 }
 
 TEST(CalculixDeck, StatesTheSameModelCardByCard) {

@@ -1,9 +1,9 @@
 // Selectors on a box surface: each kind picks exactly the faces it names; explicit indices are checked.
 #include "fem/selectors.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -27,7 +27,8 @@ TEST_F(Selectors, PlanePicksOneFace) {
 
 TEST_F(Selectors, SphereAndBoxTestCentroids) {
   Selector sphere;
-  sphere.kind = Selector::Kind::sphere, sphere.point = Vec3(0, 1, 0.5), sphere.radius_mm = 0.6;  // the x = 0 face's centre
+  sphere.kind = Selector::Kind::sphere, sphere.point = Vec3(0, 1, 0.5),
+  sphere.radius_mm = 0.6;  // the x = 0 face's centre
   EXPECT_GE(pick(sphere).size(), 1u);
   EXPECT_LE(pick(sphere).size(), 8u);
   Selector box;
@@ -61,7 +62,8 @@ TEST_F(Selectors, OutOfRangeIndicesAndEmptySelectionsAreNamed) {
     select_required(pts_, tris_, far, "pressure");
     FAIL() << "an empty selection must be refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'pressure[0].faces' selects no triangle"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'pressure[0].faces' selects no triangle"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,10 +1,10 @@
 // Stress measures read off a solution: the ball average, the safety-factor basis, probes.
 #include "fem/stress_measures.hpp"
 
+#include <gtest/gtest.h>
+
 #include "fem/analysis.hpp"
 #include "fem/fem_meshes.hpp"
-
-#include <gtest/gtest.h>
 
 namespace orthocast::fem {
 namespace {
@@ -30,7 +30,8 @@ TEST(BallAverage, AveragedStressLiesBetweenTheMeanAndThePeak) {
   EXPECT_LT(r.max_von_mises_averaged_mpa, r.max_von_mises_gauss_mpa);
   double mean = 0, volume = 0;
   for (std::size_t q = 0; q < r.solution.von_mises_gauss.size(); ++q)
-    mean += r.solution.von_mises_gauss[q] * r.solution.gauss_volumes[q], volume += r.solution.gauss_volumes[q];
+    mean += r.solution.von_mises_gauss[q] * r.solution.gauss_volumes[q],
+        volume += r.solution.gauss_volumes[q];
   EXPECT_NEAR(volume, 40.0, 1e-9);
   EXPECT_GT(r.max_von_mises_averaged_mpa, mean / volume);
   EXPECT_LT(r.max_von_mises_averaged_at.x(), 2.0);  // near the clamped end, where the bending moment peaks

@@ -1,9 +1,9 @@
 // The reference element: stiffness invariants, shape functions.
 #include "fem/tet_element.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -13,7 +13,8 @@ const Material kPP{"PP", 0.90, 1300.0, 0.42, 35.0};
 class ElementStiffness : public ::testing::TestWithParam<int> {};
 
 TEST_P(ElementStiffness, IsSymmetricAndAnnihilatesRigidBodyModes) {
-  const std::vector<Vec3> x = {Vec3(0.1, 0.0, 0.2), Vec3(1.3, 0.2, -0.1), Vec3(0.2, 1.1, 0.3), Vec3(0.3, 0.4, 1.7)};
+  const std::vector<Vec3> x = {Vec3(0.1, 0.0, 0.2), Vec3(1.3, 0.2, -0.1), Vec3(0.2, 1.1, 0.3),
+                               Vec3(0.3, 0.4, 1.7)};
   const TetMesh m = GetParam() == 10 ? make_quadratic(x, {{0, 1, 2, 3}}) : make_linear(x, {{0, 1, 2, 3}});
   const Eigen::MatrixXd K = element_stiffness(m, 0, kPP);
   const int n = m.nodes_per_element;
@@ -43,7 +44,8 @@ TEST(ShapeFunctions, PartitionUnityAndAreOneAtTheirOwnNode) {
     for (int a = 0; a < n; ++a) {
       const Eigen::VectorXd N = shape_values(n, node_naturals()[a]);
       EXPECT_NEAR(N.sum(), 1.0, 1e-14);
-      for (int b = 0; b < n; ++b) EXPECT_NEAR(N[b], a == b ? 1.0 : 0.0, 1e-14) << n << " nodes, node " << a << ", N_" << b;
+      for (int b = 0; b < n; ++b)
+        EXPECT_NEAR(N[b], a == b ? 1.0 : 0.0, 1e-14) << n << " nodes, node " << a << ", N_" << b;
     }
     EXPECT_NEAR(shape_values(n, Vec3(0.2, 0.3, 0.1)).sum(), 1.0, 1e-14);
   }

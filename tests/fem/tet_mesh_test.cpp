@@ -1,9 +1,9 @@
 // Tetrahedral meshes on plain arrays: boundary faces, quadratic nodes, uniform refinement.
 #include "fem/tet_mesh.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
 namespace {

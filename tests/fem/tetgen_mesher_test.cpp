@@ -1,20 +1,22 @@
 // TetGen wrapper: meshes that keep or split the surface, the sizing field, the in-plane split, failures.
 #include "fem/tetgen_mesher.hpp"
 
-#include "fem/fem_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "fem/fem_meshes.hpp"
+
 namespace orthocast::fem {
 namespace {
 
 using test::box_surface;
 
-double area(const std::vector<Vec3>& x, const std::array<int, 3>& t) { return triangle_area(x[t[0]], x[t[1]], x[t[2]]); }
+double area(const std::vector<Vec3>& x, const std::array<int, 3>& t) {
+  return triangle_area(x[t[0]], x[t[1]], x[t[2]]);
+}
 
 TetgenParams tetgen_params(double max_edge_mm, bool keep_surface = true) {
   TetgenParams p;
@@ -33,8 +35,9 @@ TEST(Tetgen, MeshesABoxKeepingItsSurface) {
   for (int s : r.surface_source) EXPECT_TRUE(s >= 0 && s < static_cast<int>(tris.size()));
   const TetMesh m = make_quadratic(r.nodes, r.tets);
   EXPECT_NEAR(mesh_volume(m), 80.0, 1e-9);
-  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(r.nodes[i], pts[i]);  // input points keep their index
-  for (const auto& t : r.tets) {  // every tet has a positive volume
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    EXPECT_EQ(r.nodes[i], pts[i]);  // input points keep their index
+  for (const auto& t : r.tets) {    // every tet has a positive volume
     const Vec3 &a = r.nodes[t[0]], &b = r.nodes[t[1]], &c = r.nodes[t[2]], &d = r.nodes[t[3]];
     EXPECT_GT(std::abs((b - a).dot((c - a).cross(d - a))), 1e-12);
   }
@@ -58,7 +61,8 @@ TEST(Tetgen, RefinedSurfaceStaysInItsSourceTriangles) {
     const Vec3 n = (pts[tris[t][1]] - pts[tris[t][0]]).cross(pts[tris[t][2]] - pts[tris[t][0]]).normalized();
     for (int v : r.surface[f]) EXPECT_NEAR(n.dot(r.nodes[v] - pts[tris[t][0]]), 0.0, 1e-9);
     covered[t] += area(r.nodes, r.surface[f]);
-    for (int k = 0; k < 3; ++k) longest = std::max(longest, (r.nodes[r.surface[f][k]] - r.nodes[r.surface[f][(k + 1) % 3]]).norm());
+    for (int k = 0; k < 3; ++k)
+      longest = std::max(longest, (r.nodes[r.surface[f][k]] - r.nodes[r.surface[f][(k + 1) % 3]]).norm());
   }
   for (std::size_t t = 0; t < tris.size(); ++t) EXPECT_NEAR(covered[t], area(pts, tris[t]), 1e-9);
   EXPECT_LT(longest, 2.0);  // the 5.4 mm input edges were split
@@ -88,7 +92,8 @@ TEST(Tetgen, ASizingFieldSetsTheEdgeLengthAndRefinesWhereAsked) {
   // The sizing field is met on average (a bare volume bound -a gives edges about half its regular-tet edge).
   EXPECT_NEAR(mean_tet_edge(a), 1.5, 0.3);
   auto nodes_near = [](const TetgenResult& r, double x0, double x1) {
-    return std::count_if(r.nodes.begin(), r.nodes.end(), [&](const Vec3& p) { return p.x() >= x0 && p.x() <= x1; });
+    return std::count_if(r.nodes.begin(), r.nodes.end(),
+                         [&](const Vec3& p) { return p.x() >= x0 && p.x() <= x1; });
   };
   // 0.3 mm on the 4 x 2 mm end face: ~(4/0.3)(2/0.3) nodes there, against a handful at 1.5 mm.
   EXPECT_GT(nodes_near(b, 9.999, 10.0), 60);
@@ -151,6 +156,7 @@ TEST(Tetgen, AnOpenSurfaceFailsWithoutCrashingTheCaller) {
 }
 
 // Rollers on three faces, pressure on the fourth: uniform uniaxial stress, exact for any mesh. With the
-// surface kept (-Y) and with TetGen splitting it (the load then sits on the pieces of the selected triangles).
+// surface kept (-Y) and with TetGen splitting it (the load then sits on the pieces of the selected
+// triangles).
 }  // namespace
 }  // namespace orthocast::fem

@@ -1,9 +1,9 @@
 // Stage 2: the VMTK-style centerline on shapes whose medial axis is known.
 #include "geometry/centerline.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -20,7 +20,8 @@ TEST(Centerline, OfACylinderIsItsAxis) {
   for (std::size_t i = c.points.size() / 4; i < 3 * c.points.size() / 4; ++i)
     EXPECT_NEAR(c.radius_mm[i], 15 * std::cos(M_PI / 48), 0.05);
   // Spacing is uniform.
-  for (std::size_t i = 1; i < c.points.size(); ++i) EXPECT_NEAR((c.points[i] - c.points[i - 1]).norm(), 1.0, 0.05);
+  for (std::size_t i = 1; i < c.points.size(); ++i)
+    EXPECT_NEAR((c.points[i] - c.points[i - 1]).norm(), 1.0, 0.05);
 }
 
 TEST(Centerline, IsPoseInvariant) {
@@ -43,7 +44,8 @@ TEST(Centerline, FollowsABentTube) {
     for (int i = 0; i < around; ++i) {
       const double phi = 0.5 * M_PI * j / along, a = 2 * M_PI * (i + 0.5 * (j % 2)) / around;
       const double rr = R + r * std::cos(a);
-      m.vertices.emplace_back(rr * std::cos(phi), rr * std::sin(phi), r * std::sin(a) + 1e-3 * std::sin(7.0 * i * j));
+      m.vertices.emplace_back(rr * std::cos(phi), rr * std::sin(phi),
+                              r * std::sin(a) + 1e-3 * std::sin(7.0 * i * j));
     }
   auto id = [&](int i, int j) { return j * around + ((i % around) + around) % around; };
   for (int j = 0; j < along; ++j)

@@ -1,9 +1,9 @@
 // Stage 1: clipping between two planes, with the degenerate cases named one per test.
 #include "geometry/clip.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -81,7 +81,8 @@ TEST(Clip, NearestPieceIsKept) {
   const int offset = static_cast<int>(two.vertices.size());
   for (const Vec3& v : other.vertices) two.vertices.push_back(v);
   for (Triangle t : other.triangles) two.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
-  const TubeClip c = clip_tube(two, {Vec3(0, 0, 20), Vec3(0, 0, 1)}, {Vec3(0, 0, 70), Vec3(0, 0, -1)}, Vec3(100, 0, 45));
+  const TubeClip c =
+      clip_tube(two, {Vec3(0, 0, 20), Vec3(0, 0, 1)}, {Vec3(0, 0, 70), Vec3(0, 0, -1)}, Vec3(100, 0, 45));
   EXPECT_EQ(c.components_found, 2);
   EXPECT_GT(bounding_box(c.mesh).min.x(), 50);
 }

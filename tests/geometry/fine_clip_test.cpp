@@ -1,9 +1,9 @@
 // Stage 3: the fine clip squares the ends of an obliquely cut tube.
 #include "geometry/fine_clip.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {

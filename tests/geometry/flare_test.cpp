@@ -1,9 +1,9 @@
 // Stage 4: the flare of eq. (1).
 #include "geometry/flare.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {

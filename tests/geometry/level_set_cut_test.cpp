@@ -1,11 +1,11 @@
 // The level-set boolean: a ball cut out of a flat sheet leaves a round hole of the right area.
 #include "geometry/level_set_cut.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -26,10 +26,11 @@ SurfaceMesh sheet(double size, int n) {
 TEST(LevelSetCut, BallLeavesARoundHoleOfTheRightArea) {
   const SurfaceMesh s = sheet(20, 40);
   const double r = 3.0;
-  const SurfaceMesh cut = cut_where_negative(s, [&](const Vec3& x) { return x.norm() - r; }, 0.05);
+  const SurfaceMesh cut = cut_where_negative(
+      s, [&](const Vec3& x) { return x.norm() - r; }, 0.05);
   EXPECT_NEAR(surface_area(cut), 400 - M_PI * r * r, 0.02 * M_PI * r * r);
   const auto loops = boundary_loops(cut);
-  ASSERT_EQ(loops.size(), 2u);  // the sheet's border and the hole
+  ASSERT_EQ(loops.size(), 2u);                                          // the sheet's border and the hole
   for (int v : loops[1]) EXPECT_NEAR(cut.vertices[v].norm(), r, 0.05);  // on the circle (within the snap)
   EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
   EXPECT_EQ(edge_topology(cut).misoriented_edges, 0u);
@@ -37,8 +38,13 @@ TEST(LevelSetCut, BallLeavesARoundHoleOfTheRightArea) {
 
 TEST(LevelSetCut, NothingNegativeKeepsTheMeshAndAllNegativeRemovesIt) {
   const SurfaceMesh s = sheet(10, 5);
-  EXPECT_EQ(cut_where_negative(s, [](const Vec3&) { return 1.0; }, 0.0).triangles.size(), s.triangles.size());
-  EXPECT_TRUE(cut_where_negative(s, [](const Vec3&) { return -1.0; }, 0.0).triangles.empty());
+  EXPECT_EQ(cut_where_negative(
+                s, [](const Vec3&) { return 1.0; }, 0.0)
+                .triangles.size(),
+            s.triangles.size());
+  EXPECT_TRUE(cut_where_negative(
+                  s, [](const Vec3&) { return -1.0; }, 0.0)
+                  .triangles.empty());
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // Solid checks: closed, manifold, outward, self-intersections, genus, volume.
 #include "geometry/mesh_checks.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {

@@ -1,13 +1,13 @@
 // Mesh files: what the writers write reads back; writes are atomic (no partial file on failure).
 #include "geometry/mesh_io.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -50,7 +50,8 @@ TEST_F(MeshIo, OffAndObjPolygonsAreRead) {
 }
 
 TEST_F(MeshIo, VtkFilesHoldTheirPoints) {
-  write_polyline_vtk(dir_ / "line.vtk", {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0)}, "radius_mm", {1, 2, 3});
+  write_polyline_vtk(dir_ / "line.vtk", {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0)}, "radius_mm",
+                     {1, 2, 3});
   std::ifstream in(dir_ / "line.vtk");
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("POINTS 3"), std::string::npos);
@@ -60,8 +61,9 @@ TEST_F(MeshIo, VtkFilesHoldTheirPoints) {
 }
 
 TEST_F(MeshIo, AFailedWriteLeavesNoFile) {
-  EXPECT_THROW(write_file_atomic(dir_ / "out.json", [](std::ostream&) { throw std::runtime_error("disk full"); }),
-               std::runtime_error);
+  EXPECT_THROW(
+      write_file_atomic(dir_ / "out.json", [](std::ostream&) { throw std::runtime_error("disk full"); }),
+      std::runtime_error);
   EXPECT_FALSE(fs::exists(dir_ / "out.json"));
   std::size_t left = 0;
   for (const auto& e : fs::directory_iterator(dir_)) left += e.is_regular_file();

@@ -1,9 +1,9 @@
 // Stage 5: isotropic remeshing before the offset.
 #include "geometry/remesh.hpp"
 
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
+
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {

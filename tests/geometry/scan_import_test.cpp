@@ -1,13 +1,13 @@
 // Stage 0: reading scans in every supported format, and every kind of bad input refused with a clear error.
 #include "geometry/scan_import.hpp"
 
-#include "geometry/mesh_io.hpp"
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <limits>
+
+#include "geometry/mesh_io.hpp"
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -33,7 +33,8 @@ class ScanImport : public ::testing::Test {
       FAIL() << "expected an error containing '" << fragment << "'";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "error must be one line: " << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos)
+          << "error must be one line: " << e.what();
     }
   }
   fs::path dir_;
@@ -44,7 +45,8 @@ std::string ascii_stl(const SurfaceMesh& m) {
   s << "solid t\n";
   for (const Triangle& t : m.triangles) {
     s << "facet normal 0 0 0\nouter loop\n";
-    for (int v : t) s << "vertex " << m.vertices[v].x() << ' ' << m.vertices[v].y() << ' ' << m.vertices[v].z() << '\n';
+    for (int v : t)
+      s << "vertex " << m.vertices[v].x() << ' ' << m.vertices[v].y() << ' ' << m.vertices[v].z() << '\n';
     s << "endloop\nendfacet\n";
   }
   s << "endsolid t\n";
@@ -100,7 +102,8 @@ TEST_F(ScanImport, InwardScanIsFlippedOutward) {
 TEST_F(ScanImport, InconsistentOrientationIsRepaired) {
   SurfaceMesh m = tube();
   for (std::size_t f = 0; f < m.triangles.size(); f += 7) std::swap(m.triangles[f][1], m.triangles[f][2]);
-  const ImportedScan s = import_scan(PolygonSoup{"obj", m.vertices, [&] {
+  const ImportedScan s = import_scan(PolygonSoup{"obj", m.vertices,
+                                                 [&] {
                                                    std::vector<std::vector<int>> p;
                                                    for (auto t : m.triangles) p.push_back({t[0], t[1], t[2]});
                                                    return p;
@@ -110,9 +113,15 @@ TEST_F(ScanImport, InconsistentOrientationIsRepaired) {
   EXPECT_EQ(edge_topology(s.mesh).misoriented_edges, 0u);
 }
 
-TEST_F(ScanImport, MissingFile) { expect_error([&] { import_scan(dir_ / "nope.stl", {}); }, "does not exist"); }
-TEST_F(ScanImport, EmptyFile) { expect_error([&] { import_scan(file("e.stl", ""), {}); }, "empty"); }
-TEST_F(ScanImport, UnknownFormat) { expect_error([&] { import_scan(file("s.xyz", "1 2 3"), {}); }, "unknown mesh format"); }
+TEST_F(ScanImport, MissingFile) {
+  expect_error([&] { import_scan(dir_ / "nope.stl", {}); }, "does not exist");
+}
+TEST_F(ScanImport, EmptyFile) {
+  expect_error([&] { import_scan(file("e.stl", ""), {}); }, "empty");
+}
+TEST_F(ScanImport, UnknownFormat) {
+  expect_error([&] { import_scan(file("s.xyz", "1 2 3"), {}); }, "unknown mesh format");
+}
 
 TEST_F(ScanImport, TruncatedBinaryStl) {
   write_stl(dir_ / "full.stl", tube());
@@ -128,8 +137,11 @@ TEST_F(ScanImport, MalformedObj) {
 
 TEST_F(ScanImport, NoTriangles) {
   expect_error([&] { import_scan(PolygonSoup{"obj", {Vec3(0, 0, 0)}, {}}, {}); }, "no usable triangles");
-  expect_error([&] { import_scan(PolygonSoup{"obj", {Vec3(0, 0, 0), Vec3(1, 0, 0)}, {{0, 1, 1}}}, {}); },
-               "no usable triangles");
+  expect_error(
+      [&] {
+        import_scan(PolygonSoup{"obj", {Vec3(0, 0, 0), Vec3(1, 0, 0)}, {{0, 1, 1}}}, {});
+      },
+      "no usable triangles");
 }
 
 TEST_F(ScanImport, NanCoordinate) {

@@ -1,11 +1,11 @@
 // Stage 7: the offset solid of eq. (3).
 #include "geometry/solid.hpp"
 
+#include <gtest/gtest.h>
+
 #include "geometry/cut_feature.hpp"
 #include "geometry/remesh.hpp"
 #include "test_meshes.hpp"
-
-#include <gtest/gtest.h>
 
 namespace orthocast::geometry {
 namespace {
@@ -33,14 +33,16 @@ TEST(Solid, ThickWallsAroundSmallHolesAndAGapThroughTheRimsDoNotFold) {
   const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 60, 120, 60, 1e-3), {1.5, 3});
   const SweptTube gap({Vec3(20, 0, -10), Vec3(20, 0, 70)}, 1.2);
   std::vector<SphereHole> holes;
-  for (int k = 1; k < 8; ++k) holes.emplace_back(Vec3(20 * std::cos(0.8 * k), 20 * std::sin(0.8 * k), 30), 2.0);
+  for (int k = 1; k < 8; ++k)
+    holes.emplace_back(Vec3(20 * std::cos(0.8 * k), 20 * std::sin(0.8 * k), 30), 2.0);
   std::vector<const CutFeature*> features{&gap};
   for (const SphereHole& h : holes) features.push_back(&h);
   const SurfaceMesh cut = remesh_isotropic(cut_features(tube, features, 1e-9), {1.5, 2});
   const std::vector<Plane> rims = {{Vec3(0, 0, 0), Vec3::UnitZ()}, {Vec3(0, 0, 60), -Vec3::UnitZ()}};
   for (double t : {1.5, 3.5}) {
     const CastSolid s = build_solid(cut, {t, 1.0, 3}, rims);
-    EXPECT_TRUE(s.report.valid()) << "t " << t << ": " << s.report.self_intersections << " self-intersections";
+    EXPECT_TRUE(s.report.valid()) << "t " << t << ": " << s.report.self_intersections
+                                  << " self-intersections";
     EXPECT_EQ(s.report.genus, 7) << "t " << t;  // the gap opens the tube: one handle per hole
     EXPECT_NEAR(s.thickness_mean_mm, t, 0.03 * t);
   }
@@ -49,7 +51,8 @@ TEST(Solid, ThickWallsAroundSmallHolesAndAGapThroughTheRimsDoNotFold) {
 TEST(Solid, IsPoseInvariant) {
   const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.5, 2});
   const double v0 = build_solid(tube, {2.0, 1.0, 3}).report.volume_mm3;
-  const double v1 = build_solid(test::transformed(tube, test::some_rigid_motion()), {2.0, 1.0, 3}).report.volume_mm3;
+  const double v1 =
+      build_solid(test::transformed(tube, test::some_rigid_motion()), {2.0, 1.0, 3}).report.volume_mm3;
   EXPECT_NEAR(v1, v0, 1e-6 * v0);
 }
 

@@ -1,12 +1,12 @@
 // The surface pattern (eq. 2, ventilation holes, opening gap) on a cylinder, where every angle is known.
 #include "geometry/surface_pattern.hpp"
 
-#include "geometry/solid.hpp"
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "geometry/solid.hpp"
+#include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {

@@ -1,4 +1,5 @@
-// The tiny optimization problem the optimize tests share: a clipped cylinder, a coarse mesh, two loaded holes.
+// The tiny optimization problem the optimize tests share: a clipped cylinder, a coarse mesh, two loaded
+// holes.
 #pragma once
 
 #include "geometry/scan_import.hpp"

@@ -1,20 +1,19 @@
 // The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
 // output files; good input writes cast.stl and design.json.
-#include "geometry/mesh_io.hpp"
-#include "shared_data.hpp"
-#include "test_meshes.hpp"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "geometry/mesh_io.hpp"
+#include "shared_data.hpp"
+#include "test_meshes.hpp"
 
 namespace {
 
@@ -47,7 +46,8 @@ class Cli : public ::testing::Test {
     dir_ = test_dir();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    config_ = write("config.json", R"({"clip": [{"point": [327.10, 336.81, 32.70], "normal": [0.5226, -0.4599, 0.7179]},
+    config_ = write("config.json",
+                    R"({"clip": [{"point": [327.10, 336.81, 32.70], "normal": [0.5226, -0.4599, 0.7179]},
       {"point": [425.28, 250.41, 167.57], "normal": [-0.5226, 0.4599, -0.7179]}], "remesh": {"target_edge_mm": 2.5}})");
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -58,7 +58,8 @@ class Cli : public ::testing::Test {
   // Runs a design expected to fail: exit code 2, a one-line error naming `fragment`, no output folder.
   void expect_bad_input(const std::string& scan, const fs::path& config, const std::string& fragment) {
     const fs::path out = dir_ / "out";
-    const CliRun r = run("design " + scan + " --config " + config.string() + " -o " + out.string() + " --quiet");
+    const CliRun r =
+        run("design " + scan + " --config " + config.string() + " -o " + out.string() + " --quiet");
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
     std::string line = r.err;
@@ -79,27 +80,32 @@ TEST_F(Cli, EmptyAndTruncatedScan) {
   expect_bad_input(write("trunc.stl", std::string(84, '\x01')).string(), config_, "truncated");
 }
 
-TEST_F(Cli, UnknownFormat) { expect_bad_input(write("scan.3mf", "x").string(), config_, "unknown mesh format"); }
+TEST_F(Cli, UnknownFormat) {
+  expect_bad_input(write("scan.3mf", "x").string(), config_, "unknown mesh format");
+}
 
 TEST_F(Cli, BadConfig) {
   ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
   expect_bad_input(kCoarse, write("bad.json", R"({"clip": [], "flare": {}})"), "exactly two planes");
   expect_bad_input(kCoarse, write("typo.json", R"({"clip": [{"point": [0,0,0], "normal": [0,0,1]},
-    {"point": [0,0,9], "normal": [0,0,-1]}], "solid": {"thicknes_mm": 2}})"), "unknown key 'solid.thicknes_mm'");
+    {"point": [0,0,9], "normal": [0,0,-1]}], "solid": {"thicknes_mm": 2}})"),
+                   "unknown key 'solid.thicknes_mm'");
   expect_bad_input(kCoarse, dir_ / "no-config.json", "cannot be read");
 }
 
 TEST_F(Cli, ScanInMetresWhenUnitsSayMm) {
   // A 0.3 m limb written in metres.
   std::ostringstream s;
-  s << "solid m\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.3 0 0\nvertex 0 0.1 0\nendloop\nendfacet\nendsolid m\n";
+  s << "solid m\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.3 0 0\nvertex 0 0.1 "
+       "0\nendloop\nendfacet\nendsolid m\n";
   expect_bad_input(write("metres.stl", s.str()).string(), config_, "not in mm");
 }
 
 TEST_F(Cli, ClipPlaneMissingTheScan) {
   ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
   expect_bad_input(kCoarse, write("miss.json", R"({"clip": [{"point": [3000, 0, 0], "normal": [1, 0, 0]},
-    {"point": [4000, 0, 0], "normal": [-1, 0, 0]}]})"), "misses the scan");
+    {"point": [4000, 0, 0], "normal": [-1, 0, 0]}]})"),
+                   "misses the scan");
 }
 
 TEST_F(Cli, DesignsTheCoarseForearm) {
@@ -110,7 +116,8 @@ TEST_F(Cli, DesignsTheCoarseForearm) {
   EXPECT_TRUE(fs::exists(out / "cast.stl"));
   EXPECT_TRUE(fs::exists(out / "design.json"));
   EXPECT_NE(r.err.find("[7/7] solid"), std::string::npos) << r.err;
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string()[0], '.') << "temp file left";
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string()[0], '.') << "temp file left";
 }
 
 TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
@@ -119,28 +126,33 @@ TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   const fs::path good = write("good.json", R"({"fixed": [)" + fixed + R"(], "pressure": [{"mpa": 1.0, "faces":
       {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}], "mesh": {"max_edge_mm": 2}})");
   const fs::path out = dir_ / "fea";
-  CliRun r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + good.string() + " -o " + out.string() +
-                 " --export-ccx");
+  CliRun r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + good.string() + " -o " +
+                 out.string() + " --export-ccx");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"fea.json", "fea.vtu", "model.inp"}) EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream json(out / "fea.json");
   const std::string text((std::istreambuf_iterator<char>(json)), {});
-  for (const char* key : {"max_von_mises_gauss_mpa", "min_safety_factor", "equilibrium_error", "loaded_area_mm2"})
+  for (const char* key :
+       {"max_von_mises_gauss_mpa", "min_safety_factor", "equilibrium_error", "loaded_area_mm2"})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
   // Refined surface, finer at the loaded end, safety factor from the ball-averaged stress.
-  const fs::path local = write("local.json", R"({"fixed": [)" + fixed + R"(], "pressure": [{"mpa": 1.0, "faces":
+  const fs::path local =
+      write("local.json", R"({"fixed": [)" + fixed + R"(], "pressure": [{"mpa": 1.0, "faces":
       {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}], "mesh": {"max_edge_mm": 2, "surface": "refine",
       "local": [{"faces": {"box": {"min": [9, -1, -1], "max": [11, 5, 3]}}, "max_edge_mm": 0.5}]},
       "stress": {"safety_factor_basis": "ball_average", "average_radius_mm": 0.4}})");
-  r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + local.string() + " -o " + (dir_ / "fea_local").string());
+  r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + local.string() + " -o " +
+          (dir_ / "fea_local").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json a = nlohmann::json::parse(std::ifstream(dir_ / "fea_local" / "fea.json"));
   const nlohmann::json b = nlohmann::json::parse(std::ifstream(out / "fea.json"));
   EXPECT_GT(a["mesh"]["nodes"].get<int>(), b["mesh"]["nodes"].get<int>());
   EXPECT_EQ(a["load_case"]["stress"]["safety_factor_basis"], "ball_average");
-  EXPECT_NEAR(a["results"]["min_safety_factor"].get<double>(), 35.0 / a["results"]["max_von_mises_averaged_mpa"].get<double>(), 1e-9);
-  EXPECT_NEAR(b["results"]["min_safety_factor"].get<double>(), 35.0 / b["results"]["max_von_mises_gauss_mpa"].get<double>(), 1e-9);
+  EXPECT_NEAR(a["results"]["min_safety_factor"].get<double>(),
+              35.0 / a["results"]["max_von_mises_averaged_mpa"].get<double>(), 1e-9);
+  EXPECT_NEAR(b["results"]["min_safety_factor"].get<double>(),
+              35.0 / b["results"]["max_von_mises_gauss_mpa"].get<double>(), 1e-9);
   EXPECT_NEAR(a["loads"]["loaded_area_mm2"].get<double>(), 8.0, 1e-9);
 
   struct Bad {
@@ -152,14 +164,17 @@ TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
       {R"({"fixed": [)" + fixed + R"(], "mesh": {"max_edge": 2}})", "unknown key 'mesh.max_edge'"},
       {R"({"fixed": [{"cone": {}}]})", "must be one of"},
       {R"({"fixed": [)" + fixed + R"(], "mesh": {"surface": "fine"}})", "'mesh.surface' must be"},
-      {R"({"fixed": [)" + fixed + R"(], "mesh": {"local": [{"faces": )" + fixed + R"(, "max_edge_mm": 0.5}]}})",
+      {R"({"fixed": [)" + fixed + R"(], "mesh": {"local": [{"faces": )" + fixed +
+           R"(, "max_edge_mm": 0.5}]}})",
        "needs \"surface\": \"refine\""},
-      {R"({"fixed": [)" + fixed + R"(], "stress": {"safety_factor_basis": "peak"}})", "'stress.safety_factor_basis' must be"},
+      {R"({"fixed": [)" + fixed + R"(], "stress": {"safety_factor_basis": "peak"}})",
+       "'stress.safety_factor_basis' must be"},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const fs::path loads = write("bad" + std::to_string(i) + ".json", bad[i].json);
     const fs::path o = dir_ / ("bad_out" + std::to_string(i));
-    const CliRun b = run("analyze " + (dir_ / "block.stl").string() + " --loads " + loads.string() + " -o " + o.string());
+    const CliRun b =
+        run("analyze " + (dir_ / "block.stl").string() + " --loads " + loads.string() + " -o " + o.string());
     EXPECT_EQ(b.exit_code, 2) << bad[i].json << ": " << b.err;
     EXPECT_NE(b.err.find(bad[i].fragment), std::string::npos) << b.err;
     EXPECT_FALSE(fs::exists(o));
@@ -182,10 +197,13 @@ TEST_F(Cli, OptimizeSaysPlainlyWhenNoDesignIsFeasible) {
     "optimize": {"min_safety_factor": 1000, "max_evaluations": 1, "coarse_max_edge_mm": 2.5,
                  "variables": {"hole_diameter_mm": [3, 6], "holes_per_row": [4, 8], "thickness_mm": [1.5, 3]}}})");
   const fs::path out = dir_ / "opt";
-  const CliRun r = run("optimize " + (dir_ / "tube.stl").string() + " --config " + config.string() + " -o " + out.string());
+  const CliRun r = run("optimize " + (dir_ / "tube.stl").string() + " --config " + config.string() + " -o " +
+                       out.string());
   EXPECT_EQ(r.exit_code, 5) << r.err;
-  EXPECT_NE(r.err.find("no design in the ranges is feasible (binding: min_safety_factor)"), std::string::npos) << r.err;
-  for (const char* f : {"optimum.json", "history.csv", "report.md", "report.html"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(r.err.find("no design in the ranges is feasible (binding: min_safety_factor)"), std::string::npos)
+      << r.err;
+  for (const char* f : {"optimum.json", "history.csv", "report.md", "report.html"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
 }
 
 TEST_F(Cli, UsageErrorWithoutArguments) { EXPECT_NE(run("").exit_code, 0); }

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "expect_error.hpp"
-
 #include <fstream>
+
+#include "expect_error.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -72,7 +72,8 @@ TEST(Config, OutOfRangeValuesAreRejected) {
 }
 
 TEST(Config, FeaMeshSettings) {
-  const DesignConfig c = parse_design_config(with(R"("fea": {"max_edge_mm": 2, "surface": "refine", "hole_edge_mm": 0.5})"));
+  const DesignConfig c =
+      parse_design_config(with(R"("fea": {"max_edge_mm": 2, "surface": "refine", "hole_edge_mm": 0.5})"));
   EXPECT_DOUBLE_EQ(c.fea.max_edge_mm, 2.0);
   EXPECT_TRUE(c.fea.refine_surface);
   EXPECT_DOUBLE_EQ(c.fea.hole_edge_mm, 0.5);
@@ -82,7 +83,8 @@ TEST(Config, FeaMeshSettings) {
   expect_error(with(R"("fea": {"hole_edge_mm": 0.5})"), "needs \"surface\": \"refine\"");
   expect_error(with(R"("fea": {"surface": "refine", "hole_edge_mm": -1})"), "fea.hole_edge_mm");
   expect_error(with(R"("fea": {"safety_factor_basis": "average"})"), "fea.safety_factor_basis");
-  const DesignConfig b = parse_design_config(with(R"("fea": {"safety_factor_basis": "ball_average", "stress_average_radius_mm": 0.8})"));
+  const DesignConfig b = parse_design_config(
+      with(R"("fea": {"safety_factor_basis": "ball_average", "stress_average_radius_mm": 0.8})"));
   EXPECT_EQ(b.fea.safety_factor_basis, fem::SafetyBasis::ball_average);
   EXPECT_DOUBLE_EQ(b.fea.stress_average_radius_mm, 0.8);
 }

@@ -19,12 +19,13 @@ struct Toy {
 };
 
 Schema<Toy> toy_schema() {
-  return {{number<Toy>("length_mm", &Toy::length_mm, 0.0, 10.0, true), integer<Toy>("count", &Toy::count, 1, 5),
-           boolean<Toy>("on", &Toy::on), text<Toy>("name", &Toy::name), optional_point<Toy>("where", &Toy::where),
-           choice<Toy, int>("mode", &Toy::mode, {{"one", 1}, {"two", 2}}, "\"one\" or \"two\"")},
-          [](const Toy& t, const JsonReader&) {
-            if (t.count > 4 && t.on) throw std::invalid_argument("'toy.count' > 4 needs \"on\": false");
-          }};
+  return {
+      {number<Toy>("length_mm", &Toy::length_mm, 0.0, 10.0, true), integer<Toy>("count", &Toy::count, 1, 5),
+       boolean<Toy>("on", &Toy::on), text<Toy>("name", &Toy::name), optional_point<Toy>("where", &Toy::where),
+       choice<Toy, int>("mode", &Toy::mode, {{"one", 1}, {"two", 2}}, "\"one\" or \"two\"")},
+      [](const Toy& t, const JsonReader&) {
+        if (t.count > 4 && t.on) throw std::invalid_argument("'toy.count' > 4 needs \"on\": false");
+      }};
 }
 
 Toy read(const std::string& text) {
@@ -54,7 +55,8 @@ TEST(JsonSchema, EchoRoundTripsAndOmitsAbsentOptionals) {
 }
 
 TEST(JsonSchema, ErrorsNameTheKeyPathTheProblemAndTheRange) {
-  expect_error(R"({"lenght_mm": 1})", "unknown key 'toy.lenght_mm'; allowed here: length_mm, count, on, name, where, mode");
+  expect_error(R"({"lenght_mm": 1})",
+               "unknown key 'toy.lenght_mm'; allowed here: length_mm, count, on, name, where, mode");
   expect_error(R"({"length_mm": 0})", "'toy.length_mm' = 0 is out of range; it must be > 0 and <= 10");
   expect_error(R"({"length_mm": "2"})", "'toy.length_mm' must be a number");
   expect_error(R"({"count": 2.5})", "'toy.count' must be a whole number");

@@ -61,12 +61,15 @@ TEST(AnalysisSpec, BadInputIsNamed) {
   expect_error("{" + fixed + R"(, "mesh": {"element": "cubic"}})", "'mesh.element' must be");
   expect_error("{" + fixed + R"(, "mesh": {"local": [{"faces": {"triangles": [1]}, "max_edge_mm": 0.5}]}})",
                "'mesh.local' needs \"surface\": \"refine\"");
-  expect_error("{" + fixed + R"(, "stress": {"safety_factor_basis": "peak"}})", "'stress.safety_factor_basis' must be");
+  expect_error("{" + fixed + R"(, "stress": {"safety_factor_basis": "peak"}})",
+               "'stress.safety_factor_basis' must be");
   expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1}]})", "'pressure[0]' needs \"mpa\" and \"faces\"");
-  expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1, "faces": {"cone": {}}}]})", "'pressure[0].faces' must be one of");
+  expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1, "faces": {"cone": {}}}]})",
+               "'pressure[0].faces' must be one of");
   expect_error("{" + fixed + R"(, "probes": [[1, 2]]})", "'probes[0].p' must be an array of three numbers");
   expect_error("{" + fixed + R"(, "material": {"nu": 0.6}})", "'material.nu' = 0.6 is out of range");
-  expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})", "'fixed[0].plane.normal' must not be the zero vector");
+  expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})",
+               "'fixed[0].plane.normal' must not be the zero vector");
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // The paper's load case on a design: fixed rims, pressure rings, and the FE mesh refined at the loaded holes.
 #include "optimize/load_case/paper_load_case.hpp"
 
+#include <gtest/gtest.h>
+
 #include "optimize/optimize_fixtures.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
-
-#include <gtest/gtest.h>
 
 namespace orthocast::optimize {
 namespace {
@@ -18,12 +18,16 @@ TEST(PaperLoadCase, FixesTheRimWallsAndLoadsRingsAroundTheNearestHoles) {
   ASSERT_TRUE(design.pattern);
   const PaperLoadCase& load = design.load;
   ASSERT_EQ(load.loaded_holes.size(), 2u);  // "holes": 2
-  const geometry::Vec3 middle = design.fine_clip.centerline.points[design.fine_clip.centerline.points.size() / 2];
+  const geometry::Vec3 middle =
+      design.fine_clip.centerline.points[design.fine_clip.centerline.points.size() / 2];
   double farthest_loaded = 0;
-  for (int h : load.loaded_holes) farthest_loaded = std::max(farthest_loaded, (design.pattern->holes[h].centre - middle).norm());
+  for (int h : load.loaded_holes)
+    farthest_loaded = std::max(farthest_loaded, (design.pattern->holes[h].centre - middle).norm());
   for (std::size_t h = 0; h < design.pattern->holes.size(); ++h)
-    if (std::find(load.loaded_holes.begin(), load.loaded_holes.end(), static_cast<int>(h)) == load.loaded_holes.end())
-      EXPECT_GE((design.pattern->holes[h].centre - middle).norm(), farthest_loaded - 1e-9);  // the nearest are loaded
+    if (std::find(load.loaded_holes.begin(), load.loaded_holes.end(), static_cast<int>(h)) ==
+        load.loaded_holes.end())
+      EXPECT_GE((design.pattern->holes[h].centre - middle).norm(),
+                farthest_loaded - 1e-9);  // the nearest are loaded
   for (int t : load.fixed_triangles) EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::wall);
   // Each ring is at most the annulus between r and r + ring_mm, on the outer shell.
   const double r = 0.5 * config.ventilation.hole_diameter_mm, R = r + config.load.ring_mm;
@@ -37,7 +41,8 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   DesignConfig config = tiny_config(0.5);
   const DesignResult design = run_design(cylinder_scan(), config);
   ASSERT_TRUE(design.pattern);
-  const std::vector<std::array<int, 3>> tris(design.fea_model.mesh.triangles.begin(), design.fea_model.mesh.triangles.end());
+  const std::vector<std::array<int, 3>> tris(design.fea_model.mesh.triangles.begin(),
+                                             design.fea_model.mesh.triangles.end());
   config.fea.refine_surface = true;
   fem::AnalysisSpec uniform = design_analysis_spec(config, design);
   uniform.element_nodes = 4;  // the mesh is what is tested: linear elements keep the test fast
@@ -59,7 +64,10 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
     std::size_t n = 0;
     for (const fem::Vec3& x : r.mesh.nodes)
       for (const fem::Selector& ball : local.local_size[0].faces.any)
-        if ((x - ball.point).norm() < ball.radius_mm) { ++n; break; }
+        if ((x - ball.point).norm() < ball.radius_mm) {
+          ++n;
+          break;
+        }
     return n;
   };
   EXPECT_GT(nodes_near_loaded_holes(b), 3 * nodes_near_loaded_holes(a));

@@ -2,22 +2,23 @@
 // coarse mesh (surface remeshed at 2 mm, one loaded hole), pinned to the figures this code computes.
 // A change of any figure beyond its tolerance is a change of behaviour: explain it, then re-pin with
 // the figures this test prints on failure.
-#include "optimize/pipeline/design.hpp"
-#include "optimize/pipeline/design_outputs.hpp"
-
-#include "geometry/scan_import.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
+#include "geometry/scan_import.hpp"
+#include "optimize/pipeline/design.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
-const std::filesystem::path kScan = std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm_hand_scan.stl";
+const std::filesystem::path kScan =
+    std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm_hand_scan.stl";
 
 TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
-  DesignConfig config = load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm.json");
+  DesignConfig config =
+      load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm.json");
   config.remesh.target_edge_mm = 2.0;
   config.load.holes = 1;
   config.fea.max_edge_mm = 2.5;
@@ -28,7 +29,7 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   EXPECT_EQ(design.solid.report.genus, 190);
   EXPECT_EQ(design.fea_model.report.genus, 191);
   EXPECT_NEAR(design.solid.report.volume_mm3, 65598.51, 1e-6 * 65598.51);  // mm³
-  EXPECT_NEAR(design.mass_g, 59.0387, 1e-6 * 59.0387);                       // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.mass_g, 59.0387, 1e-6 * 59.0387);                     // PP, 0.90 g/cm³
   EXPECT_NEAR(design.load.loaded_area_mm2, 22.7730, 1e-5 * 22.7730);
 
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
@@ -36,8 +37,9 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
                                                   design.fea_model.mesh.triangles.end());
   const fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
   EXPECT_EQ(fea.solution.dofs, 409914u);
-  // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The CLI's
-  // `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by ~1e-4.)
+  // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The
+  // CLI's `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by
+  // ~1e-4.)
   EXPECT_NEAR(fea.max_displacement_mm, 0.819751, 1e-5 * 0.819751);
   EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 27.8124, 1e-5 * 27.8124);
   EXPECT_NEAR(fea.min_safety_factor, 1.25843, 1e-5 * 1.25843);

@@ -2,14 +2,14 @@
 // with the result, loads.json round-trips, and an invalid design writes nothing.
 #include "optimize/pipeline/design_outputs.hpp"
 
-#include "optimize/load_case/analysis_spec.hpp"
-#include "optimize/optimize_fixtures.hpp"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/optimize_fixtures.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 
 class DesignOutputs : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { design_ = new DesignResult(run_design(test::cylinder_scan(), test::tiny_config(1.0))); }
+  static void SetUpTestSuite() {
+    design_ = new DesignResult(run_design(test::cylinder_scan(), test::tiny_config(1.0)));
+  }
   static void TearDownTestSuite() { delete design_; }
   void SetUp() override {
     out_ = fs::path(::testing::TempDir()) / "orthocast_design_outputs";
@@ -34,8 +36,9 @@ TEST_F(DesignOutputs, WritesEveryFileAndDesignJsonAgreesWithTheResult) {
   const DesignConfig config = test::tiny_config(1.0);
   ASSERT_TRUE(design_->pattern);
   write_design_outputs(out_, "cylinder.stl", config, *design_, true);
-  for (const char* f : {"cast.stl", "fea_model.stl", "loads.json", "design.json", "raw_clip.stl", "patterned_surface.stl",
-                        "slice_loops.vtk", "alpha_points.vtk", "hole_centres.vtk", "gap_path.vtk", "centerline.vtk"})
+  for (const char* f :
+       {"cast.stl", "fea_model.stl", "loads.json", "design.json", "raw_clip.stl", "patterned_surface.stl",
+        "slice_loops.vtk", "alpha_points.vtk", "hole_centres.vtk", "gap_path.vtk", "centerline.vtk"})
     EXPECT_TRUE(fs::exists(out_ / f)) << f;
   std::ifstream in(out_ / "design.json");
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -57,7 +60,8 @@ TEST_F(DesignOutputs, WritesEveryFileAndDesignJsonAgreesWithTheResult) {
 TEST_F(DesignOutputs, AnInvalidSolidWritesNothing) {
   DesignResult bad = *design_;
   bad.solid.report.self_intersections = 3;
-  EXPECT_THROW(write_design_outputs(out_, "cylinder.stl", test::tiny_config(1.0), bad, false), std::runtime_error);
+  EXPECT_THROW(write_design_outputs(out_, "cylinder.stl", test::tiny_config(1.0), bad, false),
+               std::runtime_error);
   EXPECT_FALSE(fs::exists(out_));
 }
 

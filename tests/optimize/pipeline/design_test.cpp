@@ -1,14 +1,14 @@
 // The whole design pipeline on a small real limb mesh (the coarse MakeHuman forearm, 3.7k triangles).
 #include "optimize/pipeline/design.hpp"
-#include "optimize/pipeline/design_outputs.hpp"
-
-#include "geometry/mesh_io.hpp"
-#include "shared_data.hpp"
-#include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+
+#include "geometry/mesh_io.hpp"
+#include "optimize/pipeline/design_outputs.hpp"
+#include "shared_data.hpp"
+#include "test_meshes.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -83,7 +83,8 @@ TEST_F(Design, RotatedAndMovedScanGivesTheSameVolume) {
     p.normal = T.linear() * p.normal;
   }
   const DesignResult r = run_design(moved, c);
-  EXPECT_NEAR(r.solid.report.volume_mm3, result_->solid.report.volume_mm3, 0.005 * result_->solid.report.volume_mm3);
+  EXPECT_NEAR(r.solid.report.volume_mm3, result_->solid.report.volume_mm3,
+              0.005 * result_->solid.report.volume_mm3);
 }
 
 TEST_F(Design, ClipPlaneMissingTheScanIsAnError) {
@@ -97,14 +98,15 @@ TEST_F(Design, OutputsAreWrittenAndComplete) {
   const fs::path out = fs::path(::testing::TempDir()) / "design_outputs";
   fs::remove_all(out);
   write_design_outputs(out, kCoarseForearm, forearm_config(), *result_, true);
-  for (const char* f : {"cast.stl", "design.json", "raw_clip.stl", "fine_clip.stl", "flared.stl", "remeshed.stl",
-                        "centerline.vtk"})
+  for (const char* f : {"cast.stl", "design.json", "raw_clip.stl", "fine_clip.stl", "flared.stl",
+                        "remeshed.stl", "centerline.vtk"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const geometry::ImportedScan back = geometry::import_scan(out / "cast.stl", {});
   EXPECT_EQ(back.mesh.triangles.size(), result_->solid.mesh.triangles.size());
   const std::string json = design_report_json(kCoarseForearm, forearm_config(), *result_);
-  for (const char* key : {"\"centerline\"", "\"length_mm\"", "\"ends\"", "\"self_intersections\"", "\"volume_mm3\"",
-                          "\"surface_area_mm2\"", "\"mass_g\"", "\"thickness_mm\"", "\"timings_s\"", "\"units\""})
+  for (const char* key :
+       {"\"centerline\"", "\"length_mm\"", "\"ends\"", "\"self_intersections\"", "\"volume_mm3\"",
+        "\"surface_area_mm2\"", "\"mass_g\"", "\"thickness_mm\"", "\"timings_s\"", "\"units\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   fs::remove_all(out);
 }

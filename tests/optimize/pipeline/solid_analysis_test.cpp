@@ -1,14 +1,14 @@
 // `orthocast analyze`'s work on a solid file: the checks before meshing, and fea.json's shape.
 #include "optimize/pipeline/solid_analysis.hpp"
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include "geometry/mesh_io.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
 #include "test_meshes.hpp"
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <filesystem>
 
 namespace orthocast::optimize {
 namespace {
@@ -40,7 +40,8 @@ TEST_F(SolidAnalysisFile, AnalyzesAClosedSolidAndReportsInMillimetres) {
   EXPECT_EQ(j["units"]["length"], "mm");
   EXPECT_EQ(j["units"]["stress"], "MPa");
   EXPECT_EQ(j["orthocast"]["output"], "analyze");
-  for (const char* key : {"max_von_mises_gauss_mpa", "min_safety_factor", "max_displacement_mm", "equilibrium_error"})
+  for (const char* key :
+       {"max_von_mises_gauss_mpa", "min_safety_factor", "max_displacement_mm", "equilibrium_error"})
     EXPECT_TRUE(j["results"].contains(key)) << key;
   EXPECT_EQ(j["mesh"]["dofs"], a.fea.solution.dofs);
   EXPECT_EQ(nlohmann::json(j["load_case"]).dump(), nlohmann::json::parse(analysis_spec_json(spec)).dump());

@@ -1,10 +1,10 @@
 // optimum.json, history.csv and history.svg from a search's result.
-#include "optimize/report/report.hpp"
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include "optimize/optimize_fixtures.hpp"
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "optimize/report/report.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -17,9 +17,10 @@ TEST(OptimizationFiles, HistoryHasAColumnPerDesignVariable) {
   e.mass_g = 111.8;
   r.history = {e, e};
   const std::string csv = history_csv(r);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "evaluation,hole_diameter_mm,holes_per_row,thickness_mm,mass_g,min_safety_factor,max_displacement_mm,"
-            "max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,valid_geometry,seconds");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "evaluation,hole_diameter_mm,holes_per_row,thickness_mm,mass_g,min_safety_factor,max_displacement_mm,"
+      "max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,valid_geometry,seconds");
   EXPECT_NE(csv.find("\n1,3.1,15,3.75,111.8,"), std::string::npos) << csv;
   const std::string svg = history_svg(r, 3.0);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
@@ -35,7 +36,8 @@ TEST(OptimizationFiles, OptimumJsonKeepsItsShape) {
   r.found_feasible = true;
   r.evaluations = 1;
   const nlohmann::json j = nlohmann::json::parse(optimum_json(test::tiny_config(3.0), r));
-  for (const char* key : {"start", "optimum", "evaluations", "wall_s", "algorithm", "stop_reason", "config", "units"})
+  for (const char* key :
+       {"start", "optimum", "evaluations", "wall_s", "algorithm", "stop_reason", "config", "units"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["optimum"]["variables"]["holes_per_row"], 15);
   EXPECT_TRUE(j["optimum"]["variables"]["holes_per_row"].is_number_integer());

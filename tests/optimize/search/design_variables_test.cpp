@@ -2,10 +2,10 @@
 // the config's optimize.variables ranges are checked against the row's limits.
 #include "optimize/search/design_variables.hpp"
 
+#include <gtest/gtest.h>
+
 #include "optimize/config/config.hpp"
 #include "optimize/optimize_fixtures.hpp"
-
-#include <gtest/gtest.h>
 
 namespace orthocast::optimize {
 namespace {
@@ -19,7 +19,8 @@ TEST(DesignVariables, EachRowSetsAndReadsItsConfigField) {
   EXPECT_DOUBLE_EQ(c.ventilation.hole_diameter_mm, 3.75);
   EXPECT_EQ(c.ventilation.holes_per_row, 12);
   EXPECT_DOUBLE_EQ(c.solid.thickness_mm, 2.75);
-  EXPECT_EQ(with_design_point(base, design_point_of(base)).ventilation.holes_per_row, base.ventilation.holes_per_row);
+  EXPECT_EQ(with_design_point(base, design_point_of(base)).ventilation.holes_per_row,
+            base.ventilation.holes_per_row);
 }
 
 TEST(DesignVariables, RoundToTheirResolutionAndDescribeThemselves) {
@@ -37,14 +38,17 @@ TEST(DesignVariables, ConfigRangesDefaultToTheTableAndEchoAsTheConfigSaysThem) {
   for (const DesignVariable& v : design_variables())
     if (std::string(v.name) != "holes_per_row") EXPECT_EQ(c.optimize.ranges.at(v.name), v.defaults) << v.name;
   EXPECT_EQ(c.optimize.ranges.at("holes_per_row"), (std::array<double, 2>{6, 9}));
-  EXPECT_NE(design_config_json(c).find("\"holes_per_row\": [\n        6,\n        9\n      ]"), std::string::npos)
+  EXPECT_NE(design_config_json(c).find("\"holes_per_row\": [\n        6,\n        9\n      ]"),
+            std::string::npos)
       << design_config_json(c);
   try {
-    parse_design_config(R"({"clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}],
+    parse_design_config(
+        R"({"clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}],
                             "optimize": {"variables": {"thickness_mm": [0.01, 3]}}})");
     FAIL() << "a range beyond the row's limits must be refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'optimize.variables.thickness_mm' must lie within [0.1, 30]"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'optimize.variables.thickness_mm' must lie within [0.1, 30]"),
+              std::string::npos)
         << e.what();
   }
 }

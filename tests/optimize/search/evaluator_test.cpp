@@ -1,9 +1,9 @@
 // The evaluator: the cache by rounded design point, and invalid geometry as an infeasible evaluation.
 #include "optimize/search/evaluator.hpp"
 
-#include "optimize/optimize_fixtures.hpp"
-
 #include <gtest/gtest.h>
+
+#include "optimize/optimize_fixtures.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -24,13 +24,15 @@ TEST(Evaluator, CachesByTheRoundedPointAndNamesTheBindingConstraint) {
   EXPECT_DOUBLE_EQ(b.mass_g, a.mass_g);
   ASSERT_NE(evaluator.cached({4.0, 6, 2.0}, false), nullptr);
   EXPECT_EQ(evaluator.cached({4.0, 6, 2.0}, true), nullptr);  // the full mesh is another cache line
-  EXPECT_DOUBLE_EQ(evaluator.config_for({4.0, 6, 2.0}, false).remesh.target_edge_mm, config.optimize.coarse_max_edge_mm);
+  EXPECT_DOUBLE_EQ(evaluator.config_for({4.0, 6, 2.0}, false).remesh.target_edge_mm,
+                   config.optimize.coarse_max_edge_mm);
 }
 
 TEST(Evaluator, InvalidGeometryIsInfeasibleWithAReasonNeverACrash) {
   const geometry::ImportedScan scan = test::cylinder_scan();
   DesignEvaluator evaluator(scan, test::tiny_config(1.0));
-  const DesignEvaluation e = evaluator.evaluate({6.0, 30, 2.0}, false);  // 30 holes of 6 mm per row cannot fit
+  const DesignEvaluation e =
+      evaluator.evaluate({6.0, 30, 2.0}, false);  // 30 holes of 6 mm per row cannot fit
   EXPECT_FALSE(e.valid_geometry);
   EXPECT_FALSE(e.feasible);
   EXPECT_NE(e.invalid_reason.find("ligament"), std::string::npos) << e.invalid_reason;

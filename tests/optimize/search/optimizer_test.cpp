@@ -1,13 +1,13 @@
 // The optimizer on a tiny problem: a clipped cylinder, a coarse mesh, a few evaluations.
 #include "optimize/search/optimizer.hpp"
 
-#include "optimize/optimize_fixtures.hpp"
-#include "optimize/report/report.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "optimize/optimize_fixtures.hpp"
+#include "optimize/report/report.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -55,7 +55,8 @@ TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {
 }
 
 TEST(Optimizer, BadSettingsAreRefused) {
-  const std::string clip = R"("clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}])";
+  const std::string clip =
+      R"("clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}])";
   auto expect = [&](const std::string& opt, const char* fragment) {
     try {
       parse_design_config("{" + clip + ", \"optimize\": " + opt + "}");
