@@ -220,34 +220,38 @@ Eigen::VectorXd recover_stresses(const TetMesh& mesh, const Material& material, 
   std::vector<double> nodal_sum(nodes, 0.0);
   std::vector<int> nodal_count(nodes, 0);
   Eigen::VectorXd internal = Eigen::VectorXd::Zero(3 * nodes);
+  std::string first_error;  // an exception must not leave the parallel region
 #pragma omp parallel
   {
     std::vector<double> local_sum(nodes, 0.0);
     std::vector<int> local_count(nodes, 0);
     Eigen::VectorXd local_internal = Eigen::VectorXd::Zero(3 * nodes);
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t e = 0; e < static_cast<std::ptrdiff_t>(ne); ++e) {
-      const int* el = mesh.element(e);
-      Eigen::VectorXd ue(3 * n);
-      for (int a = 0; a < n; ++a) ue.segment<3>(3 * a) = sol.displacement.segment<3>(3 * el[a]);
-      for (std::size_t q = 0; q < qp.size(); ++q) {
-        double det = 0;
-        const Eigen::MatrixXd B = strain_displacement(shape_gradients(mesh, el, qp[q].natural, &det));
-        const Vec6 sigma = D * (B * ue);
-        const double JxW = det * qp[q].weight;
-        sol.von_mises_gauss[e * qp.size() + q] = von_mises(sigma);
-        sol.gauss_volumes[e * qp.size() + q] = JxW;
-        sol.gauss_points[e * qp.size() + q] = natural_to_physical(mesh, el, qp[q].natural);
-        const Eigen::VectorXd fe = B.transpose() * sigma * JxW;  // ∫ Bᵀ σ dV
-        for (int a = 0; a < n; ++a) local_internal.segment<3>(3 * el[a]) += fe.segment<3>(3 * a);
+    for (std::ptrdiff_t e = 0; e < static_cast<std::ptrdiff_t>(ne); ++e) try {
+        const int* el = mesh.element(e);
+        Eigen::VectorXd ue(3 * n);
+        for (int a = 0; a < n; ++a) ue.segment<3>(3 * a) = sol.displacement.segment<3>(3 * el[a]);
+        for (std::size_t q = 0; q < qp.size(); ++q) {
+          double det = 0;
+          const Eigen::MatrixXd B = strain_displacement(shape_gradients(mesh, el, qp[q].natural, &det));
+          const Vec6 sigma = D * (B * ue);
+          const double JxW = det * qp[q].weight;
+          sol.von_mises_gauss[e * qp.size() + q] = von_mises(sigma);
+          sol.gauss_volumes[e * qp.size() + q] = JxW;
+          sol.gauss_points[e * qp.size() + q] = natural_to_physical(mesh, el, qp[q].natural);
+          const Eigen::VectorXd fe = B.transpose() * sigma * JxW;  // ∫ Bᵀ σ dV
+          for (int a = 0; a < n; ++a) local_internal.segment<3>(3 * el[a]) += fe.segment<3>(3 * a);
+        }
+        for (int a = 0; a < n; ++a) {
+          double det = 0;
+          const Eigen::MatrixXd B = strain_displacement(shape_gradients(mesh, el, node_naturals()[a], &det));
+          local_sum[el[a]] += von_mises(D * (B * ue));
+          ++local_count[el[a]];
+        }
+      } catch (const std::invalid_argument& ex) {
+#pragma omp critical
+        if (first_error.empty()) first_error = ex.what();
       }
-      for (int a = 0; a < n; ++a) {
-        double det = 0;
-        const Eigen::MatrixXd B = strain_displacement(shape_gradients(mesh, el, node_naturals()[a], &det));
-        local_sum[el[a]] += von_mises(D * (B * ue));
-        ++local_count[el[a]];
-      }
-    }
 #pragma omp critical
     {
       for (std::size_t v = 0; v < nodes; ++v) {
@@ -257,6 +261,7 @@ Eigen::VectorXd recover_stresses(const TetMesh& mesh, const Material& material, 
       internal += local_internal;
     }
   }
+  if (!first_error.empty()) throw std::invalid_argument(first_error);
   sol.von_mises_nodal.resize(nodes);
   for (std::size_t v = 0; v < nodes; ++v)
     sol.von_mises_nodal[v] = nodal_count[v] ? nodal_sum[v] / nodal_count[v] : 0;

@@ -84,6 +84,10 @@ std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Ve
       const Triangle& t = shell.triangles[f];
       if (!checked(t[0]) && !checked(t[1]) && !checked(t[2])) continue;
       const Vec3 n0 = (at(t[1], 0) - at(t[0], 0)).cross(at(t[2], 0) - at(t[0], 0));
+      // A degenerate triangle has no orientation to keep (and no smoothing could give it one).
+      if (n0.squaredNorm() <=
+          1e-12 * (at(t[1], 0) - at(t[0], 0)).squaredNorm() * (at(t[2], 0) - at(t[0], 0)).squaredNorm())
+        continue;
       bool folds = false;
       for (double s : heights) {
         const Vec3 ns = (at(t[1], s) - at(t[0], s)).cross(at(t[2], s) - at(t[0], s));
@@ -93,6 +97,9 @@ std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Ve
           if (!(boundary_edge_bits[f] & (1 << k))) continue;
           const Vec3 up = n[i] + n[j];
           const double side0 = (at(o, 0) - at(i, 0)).dot((at(j, 0) - at(i, 0)).cross(up));
+          if (side0 * side0 <=
+              1e-12 * n0.squaredNorm() * (at(j, 0) - at(i, 0)).squaredNorm() * up.squaredNorm())
+            continue;  // the third vertex lies in the wall's plane: no side to keep
           const double side = (at(o, s) - at(i, s)).dot((at(j, s) - at(i, s)).cross(up));
           folds |= side * side0 <= 0.05 * side0 * side0;
         }
@@ -106,7 +113,7 @@ std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Ve
   for (const std::vector<int>& loop : loops)
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const int a = loop[(i + loop.size() - 1) % loop.size()], b = loop[i], c = loop[(i + 1) % loop.size()];
-      if (!checked(b)) continue;
+      if (!checked(a) && !checked(b) && !checked(c)) continue;
       const double turn0 = (at(b, 0) - at(a, 0)).cross(at(c, 0) - at(b, 0)).dot(n[b]);
       if (std::abs(turn0) < 1e-12) continue;
       for (double s : heights)
@@ -116,6 +123,26 @@ std::vector<int> folding_vertices(const SurfaceMesh& shell, const std::vector<Ve
         }
     }
   return bad;
+}
+
+// Keeps every step on the kept side of the end planes: near a flared rim the skin's normal leans past the
+// end, and a vertex moved along it would poke through the flat end face (or the gap's wall through it
+// where the gap meets the rim). The direction's component along the plane normal is raised just enough
+// that p + h n stays on the plane's side (rim vertices already move within their plane). With `which`, only
+// those vertices.
+void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, double h,
+                            const std::vector<Plane>& ends, const std::vector<char>& which = {}) {
+  for (std::size_t v = 0; v < n.size(); ++v)
+    for (const Plane& end : ends) {
+      if (!which.empty() && !which[v]) continue;
+      const double d = end.signed_distance(shell.vertices[v]);
+      if (d < 0) continue;          // beyond this (infinite) plane already: it is not this vertex's end
+      const double least = -d / h;  // n·N must be >= least
+      for (int it = 0; it < 2 && n[v].dot(end.normal) < least; ++it) {
+        n[v] += (least - n[v].dot(end.normal)) * end.normal;
+        n[v].normalize();
+      }
+    }
 }
 
 // Local untangling: smooths the directions around folding triangles (their vertices and one ring more),
@@ -153,23 +180,8 @@ void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double 
         n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];
         if (n[v].norm() > 0) n[v].normalize();
       }
+    keep_behind_end_planes(shell, n, h, ends, region);  // averaging must not lead a vertex past an end
   }
-}
-
-// Keeps every step on the kept side of the end planes: near a flared rim the skin's normal leans past the
-// end, and a vertex moved along it would poke through the flat end face (or the gap's wall through it
-// where the gap meets the rim). The direction's component along the plane normal is raised just enough
-// that p + h n stays on the plane's side (rim vertices already move within their plane).
-void keep_behind_end_planes(const SurfaceMesh& shell, std::vector<Vec3>& n, double h,
-                            const std::vector<Plane>& ends) {
-  for (std::size_t v = 0; v < n.size(); ++v)
-    for (const Plane& end : ends) {
-      const double least = -end.signed_distance(shell.vertices[v]) / h;  // n·N must be >= least
-      for (int it = 0; it < 2 && n[v].dot(end.normal) < least; ++it) {
-        n[v] += (least - n[v].dot(end.normal)) * end.normal;
-        n[v].normalize();
-      }
-    }
 }
 
 // Offsets positions in `steps` equal steps of height h along directions recomputed at each step (eq. 3
@@ -196,7 +208,7 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
     std::vector<Vec3> n = step_directions(shell, rim_axis, loops);
     for (int pass = 0; pass < smoothing; ++pass) smooth_directions(n, neighbours, boundary, {});
     keep_behind_end_planes(shell, n, h, ends);
-    untangle_directions(shell, n, h, neighbours, boundary, rim_axis, boundary_edge_bits, loops);
+    untangle_directions(shell, n, h, neighbours, boundary, rim_axis, boundary_edge_bits, loops, ends);
     for (std::size_t v = 0; v < n.size(); ++v) shell.vertices[v] += h * n[v];  // eq. (3), one step
   }
   return shell.vertices;

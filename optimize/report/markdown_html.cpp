@@ -44,12 +44,18 @@ std::string embed_images(const std::string& markdown, const std::filesystem::pat
   return out;
 }
 
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
 }  // namespace
 
 std::string markdown_to_html(const std::string& markdown, const std::filesystem::path& image_dir,
                              const std::string& title) {
   std::string html =
-      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + title +
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escaped(title) +
       "</title><style>body{font-family:sans-serif;max-width:960px;margin:2em auto;line-height:1.4}"
       "table{border-collapse:collapse}td,th{border:1px solid #aaa;padding:3px 8px;text-align:left}"
       "img{max-width:100%}</style></head><body>\n";
@@ -59,7 +65,7 @@ std::string markdown_to_html(const std::string& markdown, const std::filesystem:
       [](const MD_CHAR* text, MD_SIZE size, void* out) {
         static_cast<std::string*>(out)->append(text, size);
       },
-      &html, MD_DIALECT_GITHUB, 0);
+      &html, MD_DIALECT_GITHUB | MD_FLAG_NOHTML, 0);  // text such as a material name is never markup
   html += "</body></html>\n";
   return html;
 }

@@ -22,6 +22,9 @@ TEST(ReportHtml, RendersEmphasisCodeAndTablesAsHtml) {
   EXPECT_NE(html.find("<table>"), std::string::npos);
   EXPECT_NE(html.find("<li>two</li>"), std::string::npos);
   EXPECT_EQ(html.find("**"), std::string::npos);
+  const std::string raw = markdown_to_html("material <b>PP</b> & co", ".", "a <title>");
+  EXPECT_NE(raw.find("&lt;b&gt;PP&lt;/b&gt; &amp; co"), std::string::npos) << raw;  // text, never markup
+  EXPECT_NE(raw.find("<title>a &lt;title&gt;</title>"), std::string::npos);
   EXPECT_EQ(html.find('`'), std::string::npos);
 }
 
