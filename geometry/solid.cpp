@@ -155,7 +155,7 @@ void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double 
                          const std::vector<std::vector<int>>& neighbours, const std::vector<char>& boundary,
                          const std::vector<Vec3>& rim_axis,
                          const std::vector<unsigned char>& boundary_edge_bits,
-                         const std::vector<std::vector<int>>& loops) {
+                         const std::vector<std::vector<int>>& loops, const std::vector<Plane>& ends) {
   std::vector<char> region(n.size(), 0);
   const std::vector<char> none(n.size(), 0), all;
   for (int round = 0; round < 60; ++round) {
