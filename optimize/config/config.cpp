@@ -81,8 +81,8 @@ Schema<LoadParams> load_schema() {
                  const json& h = r.at("holes");
                  if (h.is_string() && h.get<std::string>() == "all")
                    s.holes = -1;
-                 else if (h.is_number_integer() && h.get<int>() >= 1)
-                   s.holes = h.get<int>();
+                 else if (whole_number_in(h, 1, 100000))
+                   s.holes = static_cast<int>(h.get<long long>());
                  else
                    throw std::invalid_argument("'load.holes' must be \"all\" or a whole number >= 1");
                },

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -42,7 +43,9 @@ void JsonReader::integer(const char* key, int& value, int lo, int hi) const {
   if (!has(key)) return;
   const auto& v = object_.at(key);
   if (!v.is_number_integer()) throw std::invalid_argument("'" + key_path(key) + "' must be a whole number");
-  const long long x = v.get<long long>();
+  // Beyond long long an unsigned value would wrap negative: clamp it above any range first.
+  const long long x =
+      v.is_number_unsigned() && v.get<unsigned long long>() > LLONG_MAX ? LLONG_MAX : v.get<long long>();
   if (x < lo || x > hi)
     throw std::invalid_argument(fmt::format("'{}' = {} is out of range [{}, {}]", key_path(key), x, lo, hi));
   value = static_cast<int>(x);
@@ -71,6 +74,14 @@ void JsonReader::vec3(const char* key, geometry::Vec3& value, bool nonzero) cons
   if (nonzero && x.norm() < 1e-12)
     throw std::invalid_argument("'" + key_path(key) + "' must not be the zero vector");
   value = x;
+}
+
+bool whole_number_in(const nlohmann::json& v, long long lo, long long hi) {
+  if (!v.is_number_integer()) return false;
+  if (v.is_number_unsigned())
+    return hi >= 0 && v.get<unsigned long long>() <= static_cast<unsigned long long>(hi) &&
+           static_cast<long long>(v.get<unsigned long long>()) >= lo;
+  return v.get<long long>() >= lo && v.get<long long>() <= hi;
 }
 
 nlohmann::json to_json(const geometry::Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }

@@ -44,6 +44,10 @@ class JsonReader {
   std::string path_;
 };
 
+/// Whether `v` is a whole number in [lo, hi], tested before any narrowing (a huge value must not wrap into
+/// range).
+bool whole_number_in(const nlohmann::json& v, long long lo, long long hi);
+
 nlohmann::json to_json(const geometry::Vec3& v);
 nlohmann::json to_json(const geometry::Plane& p);
 

@@ -1,5 +1,6 @@
 #include "optimize/load_case/analysis_spec.hpp"
 
+#include <climits>
 #include <functional>
 #include <stdexcept>
 
@@ -48,10 +49,15 @@ fem::Selector parse_selector(const json& j, const std::string& path) {
   } else if (r.has("triangles")) {
     r.allow_only({"triangles"});
     s.kind = fem::Selector::Kind::triangles;
-    for (const auto& t : r.at("triangles")) {
-      if (!t.is_number_integer())
-        throw std::invalid_argument("'" + path + ".triangles' must hold triangle indices");
-      s.triangles.push_back(t.get<int>());
+    const json& list = r.at("triangles");
+    if (!list.is_array())
+      throw std::invalid_argument("'" + path + ".triangles' must be an array of triangle indices");
+    for (const auto& t : list) {
+      // Range-checked before narrowing: a huge index must not wrap into a valid one.
+      if (!whole_number_in(t, 0, INT_MAX))
+        throw std::invalid_argument("'" + path +
+                                    ".triangles' must hold triangle indices (whole numbers >= 0)");
+      s.triangles.push_back(static_cast<int>(t.get<long long>()));
     }
   } else if (r.has("any")) {
     r.allow_only({"any"});
@@ -137,9 +143,10 @@ fem::PressureLoad parse_pressure(const json& j, const std::string& path) {
 }
 
 fem::Vec3 parse_point(const json& j, const std::string& path) {
-  const json holder = {{"p", j}};
-  fem::Vec3 p;
-  JsonReader(holder, path).vec3("p", p);
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw std::invalid_argument("'" + path + "' must be an array of three numbers [x, y, z]");
+  const fem::Vec3 p(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  if (!p.allFinite()) throw std::invalid_argument("'" + path + "' has a non-finite component");
   return p;
 }
 

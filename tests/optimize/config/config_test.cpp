@@ -59,6 +59,9 @@ TEST(Config, UnknownKeysAreRejectedByName) {
 }
 
 TEST(Config, OutOfRangeValuesAreRejected) {
+  expect_error(with(R"("load": {"holes": 4294967297})"), "'load.holes' must be \"all\" or a whole number");
+  expect_error(with(R"("ventilation": {"holes_per_row": 18446744073709551615})"),
+               "'ventilation.holes_per_row' =");
   expect_error(with(R"("solid": {"thickness_mm": 0})"), "solid.thickness_mm");
   expect_error(with(R"("solid": {"thickness_mm": -1})"), "solid.thickness_mm");
   expect_error(with(R"("solid": {"step_mm": 0})"), "solid.step_mm");

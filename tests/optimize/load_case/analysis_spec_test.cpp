@@ -66,7 +66,9 @@ TEST(AnalysisSpec, BadInputIsNamed) {
   expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1}]})", "'pressure[0]' needs \"mpa\" and \"faces\"");
   expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1, "faces": {"cone": {}}}]})",
                "'pressure[0].faces' must be one of");
-  expect_error("{" + fixed + R"(, "probes": [[1, 2]]})", "'probes[0].p' must be an array of three numbers");
+  expect_error("{" + fixed + R"(, "probes": [[1, 2]]})", "'probes[0]' must be an array of three numbers");
+  expect_error(R"({"fixed": [{"triangles": 5}]})", "'fixed[0].triangles' must be an array");
+  expect_error(R"({"fixed": [{"triangles": [4294967297]}]})", "must hold triangle indices");
   expect_error("{" + fixed + R"(, "material": {"nu": 0.6}})", "'material.nu' = 0.6 is out of range");
   expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})",
                "'fixed[0].plane.normal' must not be the zero vector");
