@@ -157,11 +157,11 @@ void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double 
                          const std::vector<unsigned char>& boundary_edge_bits,
                          const std::vector<std::vector<int>>& loops, const std::vector<Plane>& ends) {
   std::vector<char> region(n.size(), 0);
-  const std::vector<char> none(n.size(), 0), all;
+  const std::vector<char> hold_none(n.size(), 0), check_all;
   for (int round = 0; round < 60; ++round) {
     // After the first full check only the region can change: its directions are the only ones smoothed.
     const std::vector<int> bad =
-        folding_vertices(shell, n, h, boundary_edge_bits, loops, round == 0 ? all : region);
+        folding_vertices(shell, n, h, boundary_edge_bits, loops, round == 0 ? check_all : region);
     if (bad.empty()) return;
     for (int v : bad) {
       region[v] = 1;
@@ -174,7 +174,7 @@ void untangle_directions(const SurfaceMesh& shell, std::vector<Vec3>& n, double 
           for (int w : neighbours[v]) grown[w] = 1;
       region.swap(grown);
     }
-    smooth_directions(n, neighbours, round < 5 ? boundary : none, region);
+    smooth_directions(n, neighbours, round < 5 ? boundary : hold_none, region);
     for (std::size_t v = 0; v < n.size(); ++v)
       if (region[v] && rim_axis[v].squaredNorm() > 0) {
         n[v] -= n[v].dot(rim_axis[v]) * rim_axis[v];

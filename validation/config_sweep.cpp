@@ -91,7 +91,8 @@ std::string kind_of(const std::string& message) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s SCAN BASE_CONFIG.json [--count N] [--seed S] [--verbose]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCAN BASE_CONFIG.json [--count N] [--seed S] [--verbose] [--dump DIR]\n",
+                 argv[0]);
     return 1;
   }
   int count = 50;
