@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "geometry/cgal_types.hpp"
+#include "geometry/self_union.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -286,28 +287,68 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
   return result;
 }
 
+// A global collision (two distant parts of the wall meeting in a crease sharper than the wall is thick,
+// which no local check of the offset sees): the cast is the union of what the shells enclose, so the
+// patches inside it are cut away. Kept only when the result is a valid solid of the same topology (an
+// overlap that closed a hole would silently change the pattern); otherwise the solid and its report stay
+// as they are and the caller reports the self-intersection.
+void join_overlapping_shells(CastSolid& solid) {
+  if (!solid.report.closed || !solid.report.manifold) return;
+  std::vector<int> origin(solid.mesh.triangles.size());
+  for (std::size_t f = 0; f < origin.size(); ++f) origin[f] = static_cast<int>(f);
+  SurfaceMesh joined = solid.mesh;
+  SolidReport report;
+  try {
+    if (!remove_self_overlaps(joined, origin)) return;
+    report = inspect_solid(joined);
+  } catch (const std::runtime_error&) {
+    return;  // a connectivity the union could not make manifold
+  }
+  if (!report.valid() || report.components != solid.report.components || report.genus != solid.report.genus)
+    return;
+  std::vector<SolidFace> kind(origin.size());
+  std::vector<int> loop(origin.size());
+  for (std::size_t f = 0; f < origin.size(); ++f) {
+    kind[f] = solid.face_kind[origin[f]];
+    loop[f] = solid.wall_loop[origin[f]];
+  }
+  solid.overlapping_pairs_resolved = solid.report.self_intersections;
+  solid.mesh = std::move(joined);
+  solid.face_kind = std::move(kind);
+  solid.wall_loop = std::move(loop);
+  solid.report = report;
+}
+
 }  // namespace
 
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
                       const std::vector<Plane>& flat_rims) {
   std::vector<Vec3> outer;
   CastSolid result = stitched_solid(surface, params, flat_rims, outer);
-  const CgalMesh inner = to_cgal(surface);
+  result.report = inspect_solid(result.mesh);
+  if (result.report.self_intersections > 0) join_overlapping_shells(result);
 
-  // Achieved thickness: distance of each outer vertex to the inner shell.
+  // Achieved thickness: distance of each outer-shell vertex to the inner shell.
+  std::vector<char> on_outer(result.mesh.vertices.size(), 0);
+  for (std::size_t f = 0; f < result.mesh.triangles.size(); ++f)
+    if (result.face_kind[f] == SolidFace::outer)
+      for (int v : result.mesh.triangles[f]) on_outer[v] = 1;
+  const CgalMesh inner = to_cgal(surface);
   AabbTree tree(faces(inner).first, faces(inner).second, inner);
   tree.accelerate_distance_queries();
   double lo = std::numeric_limits<double>::infinity(), hi = 0, sum = 0;
-  for (const Vec3& p : outer) {
-    const double d = std::sqrt(tree.squared_distance(to_point(p)));
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < on_outer.size(); ++v) {
+    if (!on_outer[v]) continue;
+    const double d = std::sqrt(tree.squared_distance(to_point(result.mesh.vertices[v])));
     lo = std::min(lo, d);
     hi = std::max(hi, d);
     sum += d;
+    ++count;
   }
-  result.thickness_min_mm = lo;
+  result.thickness_min_mm = count == 0 ? 0 : lo;
   result.thickness_max_mm = hi;
-  result.thickness_mean_mm = outer.empty() ? 0 : sum / outer.size();
-  result.report = inspect_solid(result.mesh);
+  result.thickness_mean_mm = count == 0 ? 0 : sum / count;
   return result;
 }
 

@@ -24,6 +24,9 @@ struct CastSolid {
   std::vector<bool> loop_is_rim;     ///< per boundary loop: lies on one of the flat rim planes
   SolidReport report;
   int steps = 0;                ///< offset steps taken
+  /// Triangle pairs of the stitched shells that passed through each other (a crease sharper than the wall
+  /// is thick) and were resolved by keeping the union of what they enclose; 0 when nothing overlapped.
+  std::size_t overlapping_pairs_resolved = 0;
   double thickness_min_mm = 0;  ///< distance from outer-shell vertices to the inner shell
   double thickness_mean_mm = 0;
   double thickness_max_mm = 0;

@@ -73,6 +73,8 @@ void check_ventilation(const VentilationParams& vp) {
         "ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
   if (!(vp.hole_diameter_mm > 0)) throw std::invalid_argument("ventilation.hole_diameter_mm must be > 0");
   if (!(vp.row_spacing_mm > 0)) throw std::invalid_argument("ventilation.row_spacing_mm must be > 0");
+  if (vp.rim_segments < 6)
+    throw std::invalid_argument("ventilation.rim_segments must be at least 6 (edges round a hole's rim)");
   if (vp.row_spacing_mm < vp.hole_diameter_mm + vp.min_ligament_mm)
     throw std::invalid_argument(
         fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
@@ -304,9 +306,30 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
   // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
   // care of the slivers the exact cut leaves.
-  const double snap = 1e-9 * mean_edge_length(surface);
-  pattern.with_holes = cut_features(surface, hole_cuts, snap);
-  pattern.with_holes_and_gap = gap ? cut_features(surface, cuts, snap) : pattern.with_holes;
+  const double edge = mean_edge_length(surface);
+  const double rim_edge = M_PI * params.ventilation.hole_diameter_mm / params.ventilation.rim_segments;
+  const SurfaceMesh* cut_surface = &surface;
+  SurfaceMesh refined;
+  if (!pattern.holes.empty() && rim_edge < 0.8 * edge) {
+    // The rim's edge within the hole and two of its edges beyond, then rings whose edges grow 1.6x each,
+    // each two of its edges wide, up to the surface's: graded, so the triangles between stay well shaped.
+    double radius = 0.5 * params.ventilation.hole_diameter_mm;
+    for (double e = rim_edge; e < 0.8 * edge; e *= 1.6) {
+      radius += 2 * e;
+      pattern.hole_rims.levels.push_back({radius, e});
+    }
+    for (const Hole& h : pattern.holes) pattern.hole_rims.centers.push_back(h.centre);
+    refined = remesh_isotropic(surface, {edge, 3}, pattern.hole_rims, /*only_finer=*/true);
+    cut_surface = &refined;
+  }
+  const double snap = 1e-9 * edge;
+  const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
+  auto even_out = [&](const SurfaceMesh& cut) {
+    return !pattern.hole_rims.levels.empty() ? remesh_isotropic(cut, clean, pattern.hole_rims)
+                                         : remesh_isotropic(cut, clean);
+  };
+  pattern.with_holes = even_out(cut_features(*cut_surface, hole_cuts, snap));
+  pattern.with_holes_and_gap = gap ? even_out(cut_features(*cut_surface, cuts, snap)) : pattern.with_holes;
   return pattern;
 }
 

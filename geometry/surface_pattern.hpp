@@ -7,6 +7,7 @@
 
 #include "geometry/centerline.hpp"
 #include "geometry/mesh.hpp"
+#include "geometry/remesh.hpp"
 
 namespace orthocast::geometry {
 
@@ -17,6 +18,10 @@ struct VentilationParams {
   double row_spacing_mm = 8.0;    ///< distance between the cutting planes along the centerline
   double blank_angle_deg = 25.0;  ///< θ of eq. (2): half-width of the blank strip around the marker
   double min_ligament_mm = 1.5;   ///< least material between a hole and a rim, the gap or another hole
+  /// Edges round each hole's rim: the surface within a hole and a ring around it is remeshed to
+  /// π d / rim_segments (when that is finer than the surface), so a hole is a round polygon and not the
+  /// triangle or square of the few surface edges it would otherwise cross.
+  int rim_segments = 8;
 };
 
 struct GapParams {
@@ -30,6 +35,9 @@ struct PatternParams {
   /// Band next to each rim (the flare's) that no hole may reach into: its funnel is curved the other way,
   /// and a hole's wall there converges with the crease.
   double rim_band_mm = 0;
+  /// Edge length of the short remesh that evens out the slivers the cut leaves (hole and gap edges stay on
+  /// their cut curves, so the offset does not fold there); 0 = the surface's mean edge length.
+  double remesh_edge_mm = 0;
   VentilationParams ventilation;
   GapParams gap;
 };
@@ -88,9 +96,14 @@ struct SurfacePattern {
   int holes_dropped = 0;           ///< too close to a rim, the gap or another hole (min_ligament_mm)
   SurfaceMesh with_holes;          ///< the surface with the holes cut (the FEA model, gap bonded)
   SurfaceMesh with_holes_and_gap;  ///< ... and the gap cut (the printable cast)
+  /// Where the surface was refined for round hole rims (no levels: nowhere); the remesh after the cut keeps
+  /// these edge lengths there.
+  LocalEdgeLength hole_rims;
 };
 
-/// Plans holes and gap, drops holes that violate the ligament, and cuts the surface (level-set booleans).
+/// Plans holes and gap, drops holes that violate the ligament, refines the surface round the holes (see
+/// VentilationParams::rim_segments), cuts it (level-set booleans) and evens the cut surfaces out with a
+/// short remesh.
 /// @param ends the two end planes (rims), for the rim ligament check.
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params);

@@ -26,6 +26,7 @@ orthocast_test(geometry_tests
   geometry/flare_test.cpp
   geometry/remesh_test.cpp
   geometry/solid_test.cpp
+  geometry/self_union_test.cpp
   geometry/surface_pattern_test.cpp
   geometry/level_set_cut_test.cpp
   geometry/cut_feature_test.cpp

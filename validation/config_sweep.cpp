@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
     std::mt19937 rng(seed);
     std::map<std::string, int> outcomes, messages;
     double seconds = 0;
+    int resolved = 0;  // valid casts whose shells overlapped and were resolved by their union
     for (int i = 0; i < count; ++i) {
       const DesignConfig c = draw(base, rng);
       std::string outcome, message;
@@ -128,6 +129,12 @@ int main(int argc, char** argv) {
           throw;
         }
         outcome = "valid";
+        if (r.solid.overlapping_pairs_resolved > 0 || r.fea_model.overlapping_pairs_resolved > 0) {
+          ++resolved;
+          if (verbose)
+            message = fmt::format("overlaps resolved: {} cast, {} fea model pairs", r.solid.overlapping_pairs_resolved,
+                                  r.fea_model.overlapping_pairs_resolved);
+        }
       } catch (const std::invalid_argument& e) {
         outcome = "refused (exit 2)", message = e.what();
       } catch (const std::runtime_error& e) {
@@ -143,7 +150,7 @@ int main(int argc, char** argv) {
         std::ofstream(std::filesystem::path(dump) / fmt::format("config_{}.json", i + 1))
             << optimize::design_config_json(c) << '\n';
       }
-      if (!message.empty()) ++messages[outcome + ": " + kind_of(message)];
+      if (!message.empty() && outcome != "valid") ++messages[outcome + ": " + kind_of(message)];
       if (verbose)
         std::printf("%3d %-18s %5.1f s  %s%s%s\n", i + 1, outcome.c_str(), s, describe(c).c_str(),
                     message.empty() ? "" : "  | ", message.c_str());
@@ -153,6 +160,8 @@ int main(int argc, char** argv) {
                 seconds, seconds / count);
     for (const auto& [o, n] : outcomes)
       std::printf("  %-18s %4d  (%.1f %%)\n", o.c_str(), n, 100.0 * n / count);
+    std::printf("  of the valid: %d (%.1f %%) with overlapping shells resolved by their union\n", resolved,
+                100.0 * resolved / count);
     for (const auto& [m, n] : messages) std::printf("  %4d x %s\n", n, m.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -56,9 +56,10 @@ int main(int argc, char** argv) {
     std::printf("%-12s %10.3f %7.1f%%\n", "total", total, 100.0);
     const auto& s = last.solid.report;
     std::printf(
-        "solid: %zu triangles, closed %d, manifold %d, self-intersections %zu, volume %.1f mm3, mass %.2f "
-        "g\n",
-        s.triangles, s.closed, s.manifold, s.self_intersections, s.volume_mm3, last.mass_g);
+        "solid: %zu triangles, closed %d, manifold %d, self-intersections %zu (overlaps resolved: %zu cast, "
+        "%zu fea model), volume %.1f mm3, mass %.2f g\n",
+        s.triangles, s.closed, s.manifold, s.self_intersections, last.solid.overlapping_pairs_resolved,
+        last.fea_model.overlapping_pairs_resolved, s.volume_mm3, last.mass_g);
     auto print_pairs = [&](const geometry::CastSolid& solid, const char* name) {
       static const char* kinds[] = {"inner", "outer", "wall"};
       auto face = [&](int f) {

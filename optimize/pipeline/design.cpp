@@ -70,17 +70,10 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
       p.marker = *config.marker * config.unit_scale_to_mm();
       p.margin_mm = config.margin_mm;
       p.rim_band_mm = config.flare.band_mm;
+      p.remesh_edge_mm = config.remesh.target_edge_mm;
       p.ventilation = config.ventilation;
       p.gap = config.gap;
-      geometry::SurfacePattern pattern =
-          geometry::make_surface_pattern(r.remeshed, r.fine_clip.centerline, {rims[0], rims[1]}, p);
-      // The booleans leave small triangles where the cut passes close to vertices; a short remesh evens
-      // them out (hole and gap edges stay on their cut curves), so the offset does not fold there.
-      geometry::RemeshParams clean = config.remesh;
-      clean.iterations = 2;
-      pattern.with_holes = geometry::remesh_isotropic(pattern.with_holes, clean);
-      pattern.with_holes_and_gap = geometry::remesh_isotropic(pattern.with_holes_and_gap, clean);
-      return pattern;
+      return geometry::make_surface_pattern(r.remeshed, r.fine_clip.centerline, {rims[0], rims[1]}, p);
     });
   }
   r.solid = clock.run("solid", [&] {

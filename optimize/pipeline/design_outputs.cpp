@@ -60,6 +60,7 @@ json solid_json(const DesignConfig& config, const DesignResult& r) {
   json solid = solid_report_json(r.solid.report);
   solid["thickness_mm"] = config.solid.thickness_mm;
   solid["offset_steps"] = r.solid.steps;
+  solid["overlapping_triangle_pairs_resolved"] = r.solid.overlapping_pairs_resolved;
   solid["measured_thickness_mm"] = {{"min", r.solid.thickness_min_mm},
                                     {"mean", r.solid.thickness_mean_mm},
                                     {"max", r.solid.thickness_max_mm},

@@ -48,6 +48,33 @@ TEST(Solid, ThickWallsAroundSmallHolesAndAGapThroughTheRimsDoNotFold) {
   }
 }
 
+TEST(Solid, ShellsMeetingInACreaseSharperThanTheWallAreJoinedIntoTheirUnion) {
+  // A funnel (eq. 1) whose radius grows 1.3x over a 2 mm band that runs obliquely round the tube, as at an
+  // elbow end, under a 4 mm wall: the crease is sharper than the wall is thick, and the outer shell offset
+  // from its two sides passes through itself.
+  const double r = 20, L = 60, band = 2, t = 4;
+  SurfaceMesh tube = remesh_isotropic(test::open_cylinder(r, L, 120, 60, 1e-3), {1.0, 3});
+  for (Vec3& v : tube.vertices) {
+    const double along = v.z() - 0.3 * v.x();  // distance into the band, measured obliquely
+    if (along < band) v.head<2>() *= 1.0 + 0.3 * (1.0 - std::max(along, 0.0) / band);
+  }
+  const CastSolid s = build_solid(tube, {t, 1.0, 3});
+  EXPECT_GT(s.overlapping_pairs_resolved, 0u);  // the case this test is for
+  EXPECT_TRUE(s.report.valid()) << s.report.self_intersections << " self-intersections";
+  EXPECT_EQ(s.report.components, 1);
+  EXPECT_EQ(s.report.genus, 1);
+  EXPECT_GT(s.thickness_min_mm, 0.5 * t);
+  EXPECT_NEAR(s.thickness_mean_mm, t, 0.05 * t);
+  // The union holds at least the plain tube's wall and less than the funnel's wall counted twice.
+  const double plain = M_PI * ((r + t) * (r + t) - r * r) * L;
+  EXPECT_GT(s.report.volume_mm3, plain);
+  EXPECT_LT(s.report.volume_mm3, 1.1 * plain);
+  ASSERT_EQ(s.face_kind.size(), s.mesh.triangles.size());
+  ASSERT_EQ(s.wall_loop.size(), s.mesh.triangles.size());
+  for (std::size_t f = 0; f < s.face_kind.size(); ++f)
+    if (s.face_kind[f] == SolidFace::wall) ASSERT_GE(s.wall_loop[f], 0);
+}
+
 TEST(Solid, IsPoseInvariant) {
   const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.5, 2});
   const double v0 = build_solid(tube, {2.0, 1.0, 3}).report.volume_mm3;

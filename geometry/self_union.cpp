@@ -1,0 +1,77 @@
+#include "geometry/self_union.hpp"
+
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+
+#include <stdexcept>
+
+#include "geometry/cgal_types.hpp"
+
+namespace orthocast::geometry {
+namespace {
+
+using FaceTagMap = CgalMesh::Property_map<CgalMesh::Face_index, int>;
+
+// Carries a split triangle's tag to each of its pieces. The corefinement copies its visitor, so the state
+// it shares lives in the caller.
+struct TagInheritance : CGAL::Polygon_mesh_processing::Corefinement::Default_visitor<CgalMesh> {
+  FaceTagMap* tags = nullptr;
+  int* current = nullptr;
+  void before_subface_creations(CgalMesh::Face_index split, CgalMesh&) { *current = (*tags)[split]; }
+  void after_subface_created(CgalMesh::Face_index created, CgalMesh&) { (*tags)[created] = *current; }
+};
+
+// Where the intersection curve of two overlapping sheets ends (the cusp of a fold), the union's boundary
+// pinches: two fans of triangles share one vertex. Each fan gets its own copy of the vertex, moved a
+// thousandth of its edge length into its own fan, so the boundary is a 2-manifold that touches nowhere;
+// the solid changes by less than the input's rounding.
+void separate_pinched_vertices(CgalMesh& mesh) {
+  std::vector<std::vector<CgalMesh::Vertex_index>> pinched;
+  CGAL::Polygon_mesh_processing::duplicate_non_manifold_vertices(
+      mesh, CGAL::parameters::output_iterator(std::back_inserter(pinched)));
+  for (const std::vector<CgalMesh::Vertex_index>& copies : pinched)
+    for (CgalMesh::Vertex_index v : copies) {
+      Vec3 centroid = Vec3::Zero();
+      int count = 0;
+      for (CgalMesh::Vertex_index w : vertices_around_target(mesh.halfedge(v), mesh)) {
+        centroid += to_vec(mesh.point(w));
+        ++count;
+      }
+      if (count == 0) continue;
+      const Vec3 p = to_vec(mesh.point(v));
+      mesh.point(v) = to_point(p + 1e-3 * (centroid / count - p));
+    }
+}
+
+}  // namespace
+
+bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag) {
+  if (face_tag.size() != mesh.triangles.size())
+    throw std::invalid_argument("remove_self_overlaps needs one tag per triangle");
+  CgalMesh cgal = to_cgal(mesh);
+  FaceTagMap tags = cgal.add_property_map<CgalMesh::Face_index, int>("f:tag", -1).first;
+  for (CgalMesh::Face_index f : cgal.faces()) tags[f] = face_tag[f.idx()];
+  int current = -1;
+  TagInheritance visitor;
+  visitor.tags = &tags;
+  visitor.current = &current;
+  try {
+    if (!CGAL::Polygon_mesh_processing::experimental::autorefine_and_remove_self_intersections(
+            cgal, CGAL::parameters::visitor(visitor)))
+      return false;
+  } catch (const std::exception&) {
+    // CGAL 5.5's autorefinement gives up on three triangles crossing at one point ("non-handled triple
+    // intersection"): the overlap stays unresolved and the caller reports it.
+    return false;
+  }
+  separate_pinched_vertices(cgal);
+  SurfaceMesh resolved = from_cgal(cgal);  // compacts in face order, as the loop below does
+  std::vector<int> resolved_tag;
+  resolved_tag.reserve(resolved.triangles.size());
+  for (CgalMesh::Face_index f : cgal.faces()) resolved_tag.push_back(tags[f]);
+  mesh = std::move(resolved);
+  face_tag = std::move(resolved_tag);
+  return true;
+}
+
+}  // namespace orthocast::geometry

@@ -1,0 +1,20 @@
+// The outer hull of a closed mesh that overlaps itself: where distant parts of a solid's boundary pass through
+// each other (an offset shell meeting itself in a crease sharper than the wall is thick), the solid they bound
+// is the union of the overlapping parts. Private to geometry/ (used by the solid stage).
+#pragma once
+
+#include <vector>
+
+#include "geometry/mesh.hpp"
+
+namespace orthocast::geometry {
+
+/// Replaces `mesh` by the boundary of the union of the volume it encloses: the triangles are split along
+/// their mutual intersections (exact predicates, CGAL's autorefinement) and the patches that lie inside the
+/// volume are dropped. `face_tag` holds one value per triangle; each piece of a split triangle inherits its
+/// triangle's value. Returns false (and leaves both unchanged) when the intersections could not all be
+/// resolved (e.g. coplanar overlaps).
+/// @pre mesh is a closed, oriented 2-manifold (it may self-intersect); face_tag.size() == triangles.
+bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag);
+
+}  // namespace orthocast::geometry

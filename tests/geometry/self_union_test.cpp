@@ -1,0 +1,61 @@
+// The union of a self-overlapping closed mesh (the solid stage's fallback for shells that pass through
+// each other).
+#include "geometry/self_union.hpp"
+
+#include <gtest/gtest.h>
+
+#include "geometry/mesh_checks.hpp"
+#include "test_meshes.hpp"
+
+namespace orthocast::geometry {
+namespace {
+
+// Two 2 mm cubes in one mesh, the second shifted by (1, 1, 1) mm: they overlap in a 1 mm cube.
+SurfaceMesh overlapping_cubes() {
+  SurfaceMesh m = test::box(2, 2, 2);
+  const SurfaceMesh b = test::box(2, 2, 2);
+  const int n = static_cast<int>(m.vertices.size());
+  for (const Vec3& v : b.vertices) m.vertices.push_back(v + Vec3(1, 1, 1));
+  for (const Triangle& t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return m;
+}
+
+TEST(SelfUnion, OfTwoOverlappingCubesIsTheirUnionAndEveryPieceKeepsItsTag) {
+  SurfaceMesh m = overlapping_cubes();
+  ASSERT_GT(inspect_solid(m).self_intersections, 0u);
+  std::vector<int> tag(m.triangles.size());
+  for (std::size_t f = 0; f < tag.size(); ++f) tag[f] = f < 12 ? 0 : 1;
+  ASSERT_TRUE(remove_self_overlaps(m, tag));
+  const SolidReport r = inspect_solid(m);
+  EXPECT_TRUE(r.valid());
+  EXPECT_EQ(r.components, 1);
+  EXPECT_NEAR(r.volume_mm3, 8 + 8 - 1, 1e-9);
+  EXPECT_NEAR(r.surface_area_mm2, 2 * 24 - 2 * 3, 1e-9);  // each cube loses the 3 mm2 inside the other
+  ASSERT_EQ(tag.size(), m.triangles.size());
+  double area_of_first = 0;
+  for (std::size_t f = 0; f < tag.size(); ++f) {
+    ASSERT_TRUE(tag[f] == 0 || tag[f] == 1);
+    const Triangle& t = m.triangles[f];
+    if (tag[f] == 0) area_of_first += triangle_area(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+  }
+  EXPECT_NEAR(area_of_first, 24 - 3, 1e-9);
+}
+
+TEST(SelfUnion, LeavesAMeshWithoutOverlapsAsItIs) {
+  SurfaceMesh m = test::box(3, 2, 1);
+  const SurfaceMesh before = m;
+  std::vector<int> tag(m.triangles.size(), 5);
+  ASSERT_TRUE(remove_self_overlaps(m, tag));
+  EXPECT_EQ(m.triangles.size(), before.triangles.size());
+  EXPECT_NEAR(inspect_solid(m).volume_mm3, 6, 1e-12);
+  for (int t : tag) EXPECT_EQ(t, 5);
+}
+
+TEST(SelfUnion, NeedsOneTagPerTriangle) {
+  SurfaceMesh m = test::box(1, 1, 1);
+  std::vector<int> tag(3, 0);
+  EXPECT_THROW(remove_self_overlaps(m, tag), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orthocast::geometry
