@@ -2,6 +2,7 @@
 
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 
 #include <stdexcept>
 
@@ -71,6 +72,43 @@ bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag) {
   for (CgalMesh::Face_index f : cgal.faces()) resolved_tag.push_back(tags[f]);
   mesh = std::move(resolved);
   face_tag = std::move(resolved_tag);
+  return true;
+}
+
+bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face_tag) {
+  if (face_tag.size() != mesh.triangles.size())
+    throw std::invalid_argument("repair_self_intersections_locally needs one tag per triangle");
+  CgalMesh cgal = to_cgal(mesh);
+  FaceTagMap tags = cgal.add_property_map<CgalMesh::Face_index, int>("f:tag", -1).first;
+  for (CgalMesh::Face_index f : cgal.faces()) tags[f] = face_tag[f.idx()];
+  try {
+    if (!CGAL::Polygon_mesh_processing::experimental::remove_self_intersections(
+            cgal, CGAL::parameters::preserve_genus(true)))
+      return false;
+  } catch (const std::exception&) {
+    return false;
+  }
+  // The refilled patches take the tag of a neighbour, spreading inward from their borders.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (CgalMesh::Face_index f : cgal.faces()) {
+      if (tags[f] >= 0) continue;
+      for (CgalMesh::Halfedge_index h : halfedges_around_face(cgal.halfedge(f), cgal)) {
+        const CgalMesh::Face_index g = cgal.face(cgal.opposite(h));
+        if (g != CgalMesh::null_face() && tags[g] >= 0) {
+          tags[f] = tags[g];
+          changed = true;
+          break;
+        }
+      }
+    }
+  }
+  SurfaceMesh repaired = from_cgal(cgal);
+  std::vector<int> repaired_tag;
+  repaired_tag.reserve(repaired.triangles.size());
+  for (CgalMesh::Face_index f : cgal.faces()) repaired_tag.push_back(tags[f]);
+  mesh = std::move(repaired);
+  face_tag = std::move(repaired_tag);
   return true;
 }
 

@@ -17,4 +17,12 @@ namespace orthocast::geometry {
 /// @pre mesh is a closed, oriented 2-manifold (it may self-intersect); face_tag.size() == triangles.
 bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag);
 
+/// Local repair where the union cannot be formed (a crossing curve that ends on an edge both crossing
+/// sheets share, as where the outer shell folds over a hole's wall): the triangles around the
+/// self-intersections are removed and the holes refilled and faired, keeping the genus (CGAL's
+/// experimental remove_self_intersections). Refilled triangles take a neighbour's tag. Returns false (and
+/// leaves both unchanged) when CGAL could not remove every intersection.
+/// @pre as remove_self_overlaps.
+bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face_tag);
+
 }  // namespace orthocast::geometry

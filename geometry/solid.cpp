@@ -289,34 +289,42 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
 
 // A global collision (two distant parts of the wall meeting in a crease sharper than the wall is thick,
 // which no local check of the offset sees): the cast is the union of what the shells enclose, so the
-// patches inside it are cut away. Kept only when the result is a valid solid of the same topology (an
-// overlap that closed a hole would silently change the pattern); otherwise the solid and its report stay
-// as they are and the caller reports the self-intersection.
+// patches inside it are cut away. Where the crossing curve ends on an edge both sheets share (the outer
+// shell folding over a hole's wall) the union is not defined by closed curves and CGAL's cannot be
+// trusted; the local repair (remove the crossing triangles, refill, fair) takes over. A result is kept
+// only when it is a valid solid of the same topology and within 1 % of the volume (an overlap that closed
+// a hole would silently change the pattern); otherwise the solid and its report stay as they are and the
+// caller reports the self-intersection.
 void join_overlapping_shells(CastSolid& solid) {
   if (!solid.report.closed || !solid.report.manifold) return;
-  std::vector<int> origin(solid.mesh.triangles.size());
-  for (std::size_t f = 0; f < origin.size(); ++f) origin[f] = static_cast<int>(f);
-  SurfaceMesh joined = solid.mesh;
-  SolidReport report;
-  try {
-    if (!remove_self_overlaps(joined, origin)) return;
-    report = inspect_solid(joined);
-  } catch (const std::runtime_error&) {
-    return;  // a connectivity the union could not make manifold
-  }
-  if (!report.valid() || report.components != solid.report.components || report.genus != solid.report.genus)
+  for (auto resolve : {&remove_self_overlaps, &repair_self_intersections_locally}) {
+    std::vector<int> origin(solid.mesh.triangles.size());
+    for (std::size_t f = 0; f < origin.size(); ++f) origin[f] = static_cast<int>(f);
+    SurfaceMesh joined = solid.mesh;
+    SolidReport report;
+    try {
+      if (!resolve(joined, origin)) continue;
+      report = inspect_solid(joined);
+    } catch (const std::runtime_error&) {
+      continue;  // a connectivity that could not be made manifold
+    }
+    if (!report.valid() || report.components != solid.report.components ||
+        report.genus != solid.report.genus ||
+        std::abs(report.volume_mm3 - solid.report.volume_mm3) > 0.01 * solid.report.volume_mm3)
+      continue;
+    std::vector<SolidFace> kind(origin.size());
+    std::vector<int> loop(origin.size());
+    for (std::size_t f = 0; f < origin.size(); ++f) {
+      kind[f] = solid.face_kind[origin[f]];
+      loop[f] = solid.wall_loop[origin[f]];
+    }
+    solid.overlapping_pairs_resolved = solid.report.self_intersections;
+    solid.mesh = std::move(joined);
+    solid.face_kind = std::move(kind);
+    solid.wall_loop = std::move(loop);
+    solid.report = report;
     return;
-  std::vector<SolidFace> kind(origin.size());
-  std::vector<int> loop(origin.size());
-  for (std::size_t f = 0; f < origin.size(); ++f) {
-    kind[f] = solid.face_kind[origin[f]];
-    loop[f] = solid.wall_loop[origin[f]];
   }
-  solid.overlapping_pairs_resolved = solid.report.self_intersections;
-  solid.mesh = std::move(joined);
-  solid.face_kind = std::move(kind);
-  solid.wall_loop = std::move(loop);
-  solid.report = report;
 }
 
 }  // namespace

@@ -25,7 +25,8 @@ struct CastSolid {
   SolidReport report;
   int steps = 0;                ///< offset steps taken
   /// Triangle pairs of the stitched shells that passed through each other (a crease sharper than the wall
-  /// is thick) and were resolved by keeping the union of what they enclose; 0 when nothing overlapped.
+  /// is thick) and were resolved by the union of what they enclose, or by a local repair where the union
+  /// is not defined; 0 when nothing overlapped.
   std::size_t overlapping_pairs_resolved = 0;
   double thickness_min_mm = 0;  ///< distance from outer-shell vertices to the inner shell
   double thickness_mean_mm = 0;

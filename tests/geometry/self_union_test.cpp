@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "geometry/mesh_checks.hpp"
+#include "geometry/remesh.hpp"
 #include "test_meshes.hpp"
 
 namespace orthocast::geometry {
@@ -51,10 +52,36 @@ TEST(SelfUnion, LeavesAMeshWithoutOverlapsAsItIs) {
   for (int t : tag) EXPECT_EQ(t, 5);
 }
 
+TEST(SelfUnion, LocalRepairRemovesASpikeThroughTheOppositeFaceAndKeepsTheGenus) {
+  // A 10 mm cube whose top-centre vertex is pulled 1 mm through the bottom: a spike crossing the bottom
+  // face, an intersection curve the union cannot close. The local repair cuts the spike's faces away and
+  // refills the hole.
+  SurfaceMesh m = remesh_isotropic(test::box(10, 10, 10), {1.0, 3});
+  int top = 0;
+  for (std::size_t v = 1; v < m.vertices.size(); ++v)
+    if ((m.vertices[v] - Vec3(5, 5, 10)).norm() < (m.vertices[top] - Vec3(5, 5, 10)).norm())
+      top = static_cast<int>(v);
+  m.vertices[top] = Vec3(5, 5, -1);
+  ASSERT_GT(inspect_solid(m).self_intersections, 0u);
+  std::vector<int> tag(m.triangles.size());
+  for (std::size_t f = 0; f < tag.size(); ++f) {
+    const Triangle& t = m.triangles[f];
+    tag[f] = (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]).z() / 3 > 5 ? 1 : 0;
+  }
+  ASSERT_TRUE(repair_self_intersections_locally(m, tag));
+  const SolidReport r = inspect_solid(m);
+  EXPECT_TRUE(r.valid()) << r.self_intersections << " self-intersections";
+  EXPECT_EQ(r.genus, 0);
+  EXPECT_NEAR(r.volume_mm3, 1000, 50);  // the cube, less the spike's dent
+  ASSERT_EQ(tag.size(), m.triangles.size());
+  for (int t : tag) EXPECT_TRUE(t == 0 || t == 1);
+}
+
 TEST(SelfUnion, NeedsOneTagPerTriangle) {
   SurfaceMesh m = test::box(1, 1, 1);
   std::vector<int> tag(3, 0);
   EXPECT_THROW(remove_self_overlaps(m, tag), std::invalid_argument);
+  EXPECT_THROW(repair_self_intersections_locally(m, tag), std::invalid_argument);
 }
 
 }  // namespace
