@@ -38,6 +38,7 @@ orthocast_test(optimize_tests
   optimize/pipeline/design_outputs_test.cpp
   optimize/pipeline/solid_analysis_test.cpp
   optimize/pipeline/bundled_design_test.cpp
+  optimize/pipeline/shared_scans_test.cpp
   optimize/load_case/paper_load_case_test.cpp
   optimize/load_case/analysis_spec_test.cpp
   optimize/search/design_variables_test.cpp

@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     std::mt19937 rng(seed);
     std::map<std::string, int> outcomes, messages;
     double seconds = 0;
-    int resolved = 0;  // valid casts whose shells overlapped and were resolved by their union
+    int resolved = 0;  // valid casts whose shells overlapped and were resolved
     for (int i = 0; i < count; ++i) {
       const DesignConfig c = draw(base, rng);
       std::string outcome, message;
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
                 seconds, seconds / count);
     for (const auto& [o, n] : outcomes)
       std::printf("  %-18s %4d  (%.1f %%)\n", o.c_str(), n, 100.0 * n / count);
-    std::printf("  of the valid: %d (%.1f %%) with overlapping shells resolved by their union\n", resolved,
+    std::printf("  of the valid: %d (%.1f %%) with overlapping shells resolved (their union, or a local repair)\n", resolved,
                 100.0 * resolved / count);
     for (const auto& [m, n] : messages) std::printf("  %4d x %s\n", n, m.c_str());
     return 0;

@@ -92,6 +92,12 @@ int main(int argc, char** argv) {
       import.unit_scale_to_mm = base.unit_scale_to_mm();
       const auto scan = orthocast::geometry::import_scan(c.scan, import);
       const Vec3 marker = c.name.rfind("bundled", 0) == 0 ? c.marker : skin_point(scan.mesh, c.clip, c.marker);
+      std::printf("%s: clip {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, "
+                  "marker (%.2f, %.2f, %.2f) mm\n",
+                  c.name.c_str(), c.clip[0].point.x(), c.clip[0].point.y(), c.clip[0].point.z(), c.clip[0].normal.x(),
+                  c.clip[0].normal.y(), c.clip[0].normal.z(), c.clip[1].point.x(), c.clip[1].point.y(),
+                  c.clip[1].point.z(), c.clip[1].normal.x(), c.clip[1].normal.y(), c.clip[1].normal.z(), marker.x(),
+                  marker.y(), marker.z());
       for (double t : c.thickness_mm) {
         DesignConfig config = base;
         config.clip = c.clip;
