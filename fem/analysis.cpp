@@ -19,6 +19,8 @@ void check_spec(const AnalysisSpec& spec) {
     throw std::invalid_argument("too few constraints: the load case has no \"fixed\" or \"roller\" selector");
   if (!(spec.stress_average_radius_mm > 0))
     throw std::invalid_argument("the stress averaging radius must be > 0 mm");
+  if (!(spec.exclude_near_supports_mm >= 0) || !std::isfinite(spec.exclude_near_supports_mm))
+    throw std::invalid_argument("stress.exclude_near_supports_mm must be >= 0 (0: no band is excluded)");
   if (!spec.local_size.empty() && spec.mesh.keep_surface)
     throw std::invalid_argument(
         "local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
@@ -201,16 +203,27 @@ void summarize(const AnalysisSpec& spec, AnalysisResult& r) {
     if (s.von_mises_nodal[v] > r.max_von_mises_nodal_mpa)
       r.max_von_mises_nodal_mpa = s.von_mises_nodal[v], r.max_von_mises_nodal_at = r.mesh.nodes[v];
   }
-  for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q)
-    if (s.von_mises_gauss[q] > r.max_von_mises_gauss_mpa)
-      r.max_von_mises_gauss_mpa = s.von_mises_gauss[q], r.max_von_mises_gauss_at = s.gauss_points[q];
-  if (!s.gauss_points.empty()) {
-    const std::size_t q =
-        max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
-    r.max_von_mises_averaged_at = s.gauss_points[q];
+  std::vector<Vec3> supports;
+  for (int v : r.load.fixed_nodes) supports.push_back(r.mesh.nodes[v]);
+  for (const RollerNode& v : r.load.roller_nodes) supports.push_back(r.mesh.nodes[v.node]);
+  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
+  for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q) {
+    const double vm = s.von_mises_gauss[q];
+    if (vm > r.max_von_mises_gauss_mpa) r.max_von_mises_gauss_mpa = vm, r.max_von_mises_gauss_at = s.gauss_points[q];
+    if (near[q] && vm > r.max_von_mises_near_supports_mpa)
+      r.max_von_mises_near_supports_mpa = vm, r.max_von_mises_near_supports_at = s.gauss_points[q];
+    if (!near[q] && vm > r.max_von_mises_gauss_away_mpa)
+      r.max_von_mises_gauss_away_mpa = vm, r.max_von_mises_gauss_away_at = s.gauss_points[q];
   }
-  const double basis_mpa = spec.safety_factor_basis == SafetyBasis::gauss_peak ? r.max_von_mises_gauss_mpa
-                                                                               : r.max_von_mises_averaged_mpa;
+  if (!s.gauss_points.empty()) {
+    std::size_t q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
+    r.max_von_mises_averaged_at = s.gauss_points[q];
+    q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_away_mpa, near);
+    r.max_von_mises_averaged_away_at = s.gauss_points[q];
+  }
+  const double basis_mpa = spec.safety_factor_basis == SafetyBasis::gauss_peak
+                               ? r.max_von_mises_gauss_away_mpa
+                               : r.max_von_mises_averaged_away_mpa;
   r.min_safety_factor =
       basis_mpa > 0 ? spec.material.yield_mpa / basis_mpa : std::numeric_limits<double>::infinity();
   for (const Vec3& p : spec.probes) r.probes.push_back(probe(r.mesh, spec.material, s, p));

@@ -36,6 +36,11 @@ struct AnalysisSpec {
   /// pointwise peak at a sharp corner grows without bound under refinement, the average converges.
   double stress_average_radius_mm = 0.5;
   SafetyBasis safety_factor_basis = SafetyBasis::gauss_peak;
+  /// Gauss points within this distance of a fixed or roller node are left out of the safety factor's
+  /// basis: where a constrained face meets a free one the elastic stress is singular, a artefact of the
+  /// idealised support; by Saint-Venant's principle the stress a few wall thicknesses away does not depend
+  /// on how the support is modelled. Their own peak is reported apart. 0 = every Gauss point counts.
+  double exclude_near_supports_mm = 0;
   int element_nodes = 10;  ///< 10 (quadratic, default) or 4 (linear, locks in bending: for comparisons)
   std::vector<Selector> fixed, roller;
   std::vector<PressureLoad> pressure;
@@ -54,11 +59,17 @@ struct AnalysisResult {
   Vec3 max_displacement_at = Vec3::Zero();
   double max_von_mises_gauss_mpa = 0, max_von_mises_nodal_mpa = 0;
   Vec3 max_von_mises_gauss_at = Vec3::Zero(), max_von_mises_nodal_at = Vec3::Zero();
-  double min_safety_factor = 0;  ///< yield / the stress spec.safety_factor_basis names
+  double min_safety_factor = 0;  ///< yield / the stress spec.safety_factor_basis names, away from supports
   /// Max over the Gauss points of the von Mises stress volume-averaged over the solid within
   /// stress_average_radius_mm of the point, and where it sits.
   double max_von_mises_averaged_mpa = 0;
   Vec3 max_von_mises_averaged_at = Vec3::Zero();
+  /// The same two peaks over the Gauss points beyond spec.exclude_near_supports_mm of the supports (what
+  /// the safety factor divides; equal to the above when nothing is excluded), and the Gauss peak within.
+  double max_von_mises_gauss_away_mpa = 0, max_von_mises_averaged_away_mpa = 0;
+  Vec3 max_von_mises_gauss_away_at = Vec3::Zero(), max_von_mises_averaged_away_at = Vec3::Zero();
+  double max_von_mises_near_supports_mpa = 0;
+  Vec3 max_von_mises_near_supports_at = Vec3::Zero();
   std::vector<ProbeResult> probes;
   double mesh_s = 0, total_s = 0;
 };

@@ -12,70 +12,108 @@ const char* safety_basis_name(SafetyBasis basis) {
   return basis == SafetyBasis::gauss_peak ? "gauss_peak" : "ball_average";
 }
 
-std::string safety_basis_description(SafetyBasis basis, double radius_mm) {
-  if (basis == SafetyBasis::gauss_peak) return "yield / max von Mises at the Gauss points";
+std::string safety_basis_description(SafetyBasis basis, double radius_mm, double exclude_near_supports_mm) {
   std::ostringstream s;
-  s << "yield / max von Mises averaged over a " << radius_mm << " mm ball";
+  if (basis == SafetyBasis::gauss_peak)
+    s << "yield / max von Mises at the Gauss points";
+  else
+    s << "yield / max von Mises averaged over a " << radius_mm << " mm ball";
+  if (exclude_near_supports_mm > 0) s << ", beyond " << exclude_near_supports_mm << " mm of the supports";
   return s.str();
 }
 
-std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, double* value_mpa) {
-  const std::size_t n = s.gauss_points.size();
-  // Gauss points sorted by the cell of a uniform grid of size `radius`: every point within `radius` of a
-  // point lies in one of the 27 cells around its own.
-  auto cell_of = [&](const Vec3& x) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / radius)),
-                           static_cast<int>(std::floor(x.y() / radius)),
-                           static_cast<int>(std::floor(x.z() / radius)));
-  };
-  auto key_of = [](const Eigen::Vector3i& c) {
-    constexpr std::uint64_t bias = 1u << 20;  // cells within +-2^20 x radius of the origin
+namespace {
+
+// Points sorted by the cell of a uniform grid of size `cell`: every point within `cell` of x lies in one
+// of the 27 cells around x's own.
+class PointGrid {
+ public:
+  PointGrid(const std::vector<Vec3>& points, double cell) : points_(points), cell_(cell) {
+    const std::size_t n = points.size();
+    sorted_.resize(n);
+    for (std::size_t q = 0; q < n; ++q) sorted_[q] = {key_of(cell_of(points[q])), static_cast<int>(q)};
+    std::sort(sorted_.begin(), sorted_.end());
+    for (std::size_t i = 0; i < n;) {
+      std::size_t j = i;
+      while (j < n && sorted_[j].first == sorted_[i].first) ++j;
+      range_.emplace(sorted_[i].first, std::pair<int, int>(static_cast<int>(i), static_cast<int>(j)));
+      i = j;
+    }
+  }
+  /// Calls visit(p) for every point p within `radius` (<= cell) of x.
+  template <class Visit>
+  void for_each_within(const Vec3& x, double radius, Visit&& visit) const {
+    const Eigen::Vector3i c = cell_of(x);
+    const double r2 = radius * radius;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = range_.find(key_of(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == range_.end()) continue;
+          for (int i = it->second.first; i < it->second.second; ++i) {
+            const int p = sorted_[i].second;
+            if ((points_[p] - x).squaredNorm() <= r2) visit(p);
+          }
+        }
+  }
+
+ private:
+  Eigen::Vector3i cell_of(const Vec3& x) const {
+    return Eigen::Vector3i(static_cast<int>(std::floor(x.x() / cell_)),
+                           static_cast<int>(std::floor(x.y() / cell_)),
+                           static_cast<int>(std::floor(x.z() / cell_)));
+  }
+  static std::uint64_t key_of(const Eigen::Vector3i& c) {
+    constexpr std::uint64_t bias = 1u << 20;  // cells within +-2^20 x cell of the origin
     return ((static_cast<std::uint64_t>(c.x() + bias) & 0x1fffff) << 42) |
            ((static_cast<std::uint64_t>(c.y() + bias) & 0x1fffff) << 21) |
            (static_cast<std::uint64_t>(c.z() + bias) & 0x1fffff);
-  };
-  std::vector<std::pair<std::uint64_t, int>> sorted(n);
-  for (std::size_t q = 0; q < n; ++q) sorted[q] = {key_of(cell_of(s.gauss_points[q])), static_cast<int>(q)};
-  std::sort(sorted.begin(), sorted.end());
-  std::unordered_map<std::uint64_t, std::pair<int, int>> range;  // cell -> [begin, end) in sorted
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i;
-    while (j < n && sorted[j].first == sorted[i].first) ++j;
-    range.emplace(sorted[i].first, std::pair<int, int>(static_cast<int>(i), static_cast<int>(j)));
-    i = j;
   }
+  const std::vector<Vec3>& points_;
+  double cell_;
+  std::vector<std::pair<std::uint64_t, int>> sorted_;
+  std::unordered_map<std::uint64_t, std::pair<int, int>> range_;  // cell -> [begin, end) in sorted_
+};
+
+}  // namespace
+
+std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, double* value_mpa,
+                                   const std::vector<char>& skip) {
+  const std::size_t n = s.gauss_points.size();
+  const PointGrid grid(s.gauss_points, radius);
   double best = -1;
   std::size_t best_q = 0;
-  const double r2 = radius * radius;
 #pragma omp parallel
   {
     double local_best = -1;
     std::size_t local_q = 0;
 #pragma omp for schedule(dynamic, 4096)
     for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(n); ++q) {
-      const Vec3& x = s.gauss_points[q];
-      const Eigen::Vector3i c = cell_of(x);
+      if (!skip.empty() && skip[q]) continue;
       double sum = 0, volume = 0;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            auto it = range.find(key_of(c + Eigen::Vector3i(dx, dy, dz)));
-            if (it == range.end()) continue;
-            for (int i = it->second.first; i < it->second.second; ++i) {
-              const int p = sorted[i].second;
-              if ((s.gauss_points[p] - x).squaredNorm() > r2) continue;
-              sum += s.von_mises_gauss[p] * s.gauss_volumes[p];
-              volume += s.gauss_volumes[p];
-            }
-          }
+      grid.for_each_within(s.gauss_points[q], radius, [&](int p) {
+        sum += s.von_mises_gauss[p] * s.gauss_volumes[p];
+        volume += s.gauss_volumes[p];
+      });
       const double mean = volume > 0 ? sum / volume : s.von_mises_gauss[q];
       if (mean > local_best) local_best = mean, local_q = static_cast<std::size_t>(q);
     }
 #pragma omp critical
     if (local_best > best || (local_best == best && local_q < best_q)) best = local_best, best_q = local_q;
   }
-  if (value_mpa) *value_mpa = best;
+  if (value_mpa) *value_mpa = std::max(best, 0.0);
   return best_q;
+}
+
+std::vector<char> within_distance(const std::vector<Vec3>& points, const std::vector<Vec3>& sources,
+                                  double distance_mm) {
+  std::vector<char> near(points.size(), 0);
+  if (sources.empty() || !(distance_mm > 0)) return near;
+  const PointGrid grid(sources, distance_mm);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(points.size()); ++q)
+    grid.for_each_within(points[q], distance_mm, [&](int) { near[q] = 1; });
+  return near;
 }
 
 ProbeResult probe(const TetMesh& m, const Material& mat, const ElasticSolution& s, const Vec3& x) {

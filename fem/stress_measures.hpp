@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fem/elasticity.hpp"
 
@@ -16,11 +17,18 @@ enum class SafetyBasis {
 };
 /// "gauss_peak" / "ball_average", and a sentence for reports.
 const char* safety_basis_name(SafetyBasis basis);
-std::string safety_basis_description(SafetyBasis basis, double radius_mm);
+std::string safety_basis_description(SafetyBasis basis, double radius_mm, double exclude_near_supports_mm = 0);
 
-/// Max over the Gauss points of the volume-weighted mean von Mises stress within `radius` of each one
-/// (a uniform hash grid of cell `radius`); returns the index of the Gauss point where it is largest.
-std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);
+/// Max over the Gauss points (those not marked in `skip`, when given) of the volume-weighted mean von
+/// Mises stress within `radius` of each one (a uniform hash grid of cell `radius`; the mean takes every
+/// Gauss point in the ball); returns the index of the Gauss point where it is largest (value 0 when all
+/// are skipped).
+std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa,
+                                   const std::vector<char>& skip = {});
+
+/// Per point: 1 if it lies within `distance_mm` of one of `sources` (a hash grid of cell distance_mm).
+std::vector<char> within_distance(const std::vector<Vec3>& points, const std::vector<Vec3>& sources,
+                                  double distance_mm);
 
 struct ProbeResult {
   Vec3 point;

@@ -99,7 +99,8 @@ Schema<FeaMeshSettings> fea_schema() {
            number<S>("hole_edge_mm", &S::hole_edge_mm, 0.0, 50.0),
            choice<S, fem::SafetyBasis>("safety_factor_basis", &S::safety_factor_basis, safety_basis_names(),
                                        safety_basis_explanation()),
-           number<S>("stress_average_radius_mm", &S::stress_average_radius_mm, 0.01, 100.0)},
+           number<S>("stress_average_radius_mm", &S::stress_average_radius_mm, 0.01, 100.0),
+           number<S>("exclude_near_supports_mm", &S::exclude_near_supports_mm, -1.0, 1000.0)},
           [](const S& s, const JsonReader&) {
             if (s.hole_edge_mm > 0 && !s.refine_surface)
               throw std::invalid_argument(

@@ -54,6 +54,13 @@ struct FeaMeshSettings {
   /// The stress the safety factor uses, and the averaging ball's radius (see fem::SafetyBasis).
   fem::SafetyBasis safety_factor_basis = fem::SafetyBasis::gauss_peak;
   double stress_average_radius_mm = 0.5;
+  /// Band next to the fixed rims left out of the safety factor (fem::AnalysisSpec); negative = three
+  /// wall thicknesses (solid.thickness_mm), the default.
+  double exclude_near_supports_mm = -1;
+  /// The band in mm for a wall of `thickness_mm`.
+  double support_band_mm(double thickness_mm) const {
+    return exclude_near_supports_mm < 0 ? 3.0 * thickness_mm : exclude_near_supports_mm;
+  }
 };
 
 struct DesignConfig {

@@ -179,6 +179,7 @@ Schema<Spec> mesh_schema() {
 
 Schema<Spec> stress_schema() {
   return {{number<Spec>("average_radius_mm", &Spec::stress_average_radius_mm, 0.01, 100.0),
+           number<Spec>("exclude_near_supports_mm", &Spec::exclude_near_supports_mm, 0.0, 1000.0),
            choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis,
                                           safety_basis_names(), safety_basis_explanation())}};
 }

@@ -52,6 +52,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
   spec.mesh.keep_surface = !config.fea.refine_surface;
   spec.safety_factor_basis = config.fea.safety_factor_basis;
   spec.stress_average_radius_mm = config.fea.stress_average_radius_mm;
+  spec.exclude_near_supports_mm = config.fea.support_band_mm(config.solid.thickness_mm);
   fem::Selector fixed;
   fixed.kind = fem::Selector::Kind::triangles;
   fixed.triangles = load.fixed_triangles;

@@ -75,7 +75,9 @@ struct OptimizeReport {
         f(s0.max_von_mises_averaged_mpa), f(s1.max_von_mises_averaged_mpa));
     row("max displacement (mm)", f(s0.max_displacement_mm, 3), f(s1.max_displacement_mm, 3));
     row("min safety factor (" +
-            fem::safety_basis_description(fea.safety_factor_basis, fea.stress_average_radius_mm) + ")",
+            fem::safety_basis_description(fea.safety_factor_basis, fea.stress_average_radius_mm,
+                                          std::max(fea.exclude_near_supports_mm, 0.0)) +
+            (fea.exclude_near_supports_mm < 0 ? ", beyond three wall thicknesses of the fixed rims" : "") + ")",
         f(s0.min_safety_factor), f(s1.min_safety_factor));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
@@ -214,8 +216,14 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   md += "| max displacement (mm) | " + f(r.max_displacement_mm, 3) + " at " + at(r.max_displacement_at) +
         " |\n";
   md += "| min safety factor (" +
-        fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm) + ") | " +
-        f(r.min_safety_factor) + " |\n";
+        fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm,
+                                      spec.exclude_near_supports_mm) +
+        ") | " + f(r.min_safety_factor) + " |\n";
+  if (spec.exclude_near_supports_mm > 0)
+    md += "| max von Mises within " + f(spec.exclude_near_supports_mm) +
+          " mm of the supports, Gauss points (MPa) | " + f(r.max_von_mises_near_supports_mpa) + " at " +
+          at(r.max_von_mises_near_supports_at) +
+          " (singular where a fixed face meets a free one; left out of the safety factor, Saint-Venant) |\n";
   md += "| mass (g) | " + f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) +
         " (about 1000 g for a plaster cast) |\n\n";
   md += "## Load case\n\n";

@@ -59,6 +59,44 @@ TEST_P(CompressedBlock, GivesTheUniaxialAnswer) {
 
 INSTANTIATE_TEST_SUITE_P(KeptAndRefinedSurface, CompressedBlock, ::testing::Bool());
 
+TEST(Analysis, TheSafetyFactorLeavesOutTheBandNextToTheSupports) {
+  // A 20 x 2 x 2 mm cantilever clamped at x = 0 under 0.1 MPa on its top: the bending stress is largest at
+  // the clamp, where the clamped face meets the free ones and the elastic stress is singular. Beyond a
+  // 6 mm band the peak is the beam's, 6 M / (b h^2) with M = p b (L - x)^2 / 2 at x = 6: 14.7 MPa.
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  box_surface(20, 2, 2, pts, tris);
+  AnalysisSpec spec;
+  spec.mesh = tetgen_params(1.0, false);
+  Selector clamp, top;
+  clamp.kind = top.kind = Selector::Kind::plane;
+  clamp.direction = Vec3::UnitX();
+  top.point = Vec3(0, 0, 2), top.direction = Vec3::UnitZ();
+  spec.fixed = {clamp};
+  spec.pressure = {{0.1, top}};
+  const AnalysisResult all = analyze_surface(pts, tris, spec);
+  EXPECT_DOUBLE_EQ(all.max_von_mises_gauss_away_mpa, all.max_von_mises_gauss_mpa);
+  EXPECT_EQ(all.max_von_mises_near_supports_mpa, 0.0);
+  EXPECT_NEAR(all.min_safety_factor, spec.material.yield_mpa / all.max_von_mises_gauss_mpa, 1e-12);
+
+  spec.exclude_near_supports_mm = 6.0;
+  const AnalysisResult away = analyze_surface(pts, tris, spec);
+  const double peak = all.max_von_mises_gauss_mpa;  // the same mesh and solution, up to summation order
+  EXPECT_NEAR(away.max_von_mises_gauss_mpa, peak, 1e-9 * peak);
+  EXPECT_NEAR(away.max_von_mises_near_supports_mpa, peak, 1e-9 * peak);
+  EXPECT_LT(away.max_von_mises_gauss_at.x(), 1.0);  // the overall peak: at the clamp
+  EXPECT_GE(away.max_von_mises_gauss_away_at.x(), 6.0);
+  const double beam = 6 * (0.1 * 2 * 14 * 14 / 2) / (2 * 2 * 2);
+  EXPECT_GT(away.max_von_mises_gauss_away_mpa, 0.7 * beam);
+  EXPECT_LT(away.max_von_mises_gauss_away_mpa, 1.05 * beam);
+  EXPECT_NEAR(away.min_safety_factor, spec.material.yield_mpa / away.max_von_mises_gauss_away_mpa, 1e-12);
+  EXPECT_LE(away.max_von_mises_averaged_away_mpa, away.max_von_mises_averaged_mpa);
+  EXPECT_GE(away.max_von_mises_averaged_away_at.x(), 6.0);
+
+  spec.exclude_near_supports_mm = -1;
+  EXPECT_THROW(analyze_surface(pts, tris, spec), std::invalid_argument);
+}
+
 TEST(Analysis, LocalSizesNeedARefinedSurface) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;

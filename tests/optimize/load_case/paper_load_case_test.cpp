@@ -52,6 +52,11 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   config.fea.safety_factor_basis = fem::SafetyBasis::ball_average;
   fem::AnalysisSpec local = design_analysis_spec(config, design);
   EXPECT_EQ(local.safety_factor_basis, fem::SafetyBasis::ball_average);
+  // The band next to the fixed rims left out of the safety factor: three walls by default, or as given.
+  EXPECT_DOUBLE_EQ(local.exclude_near_supports_mm, 3 * config.solid.thickness_mm);
+  config.fea.exclude_near_supports_mm = 0;
+  EXPECT_EQ(design_analysis_spec(config, design).exclude_near_supports_mm, 0.0);
+  config.fea.exclude_near_supports_mm = -1;
   local.element_nodes = 4;
   ASSERT_EQ(local.local_size.size(), 1u);
   ASSERT_EQ(local.local_size[0].faces.any.size(), design.load.loaded_holes.size());
