@@ -44,14 +44,30 @@ void separate_pinched_vertices(CgalMesh& mesh) {
     }
 }
 
+// The mesh in CGAL's form with each face's tag in a property map (faces CGAL adds get -1).
+CgalMesh tagged_cgal_mesh(const SurfaceMesh& mesh, const std::vector<int>& face_tag, FaceTagMap& tags) {
+  CgalMesh cgal = to_cgal(mesh);
+  tags = cgal.add_property_map<CgalMesh::Face_index, int>("f:tag", -1).first;
+  for (CgalMesh::Face_index f : cgal.faces()) tags[f] = face_tag[f.idx()];
+  return cgal;
+}
+
+// Back to the plain mesh, the tags following the faces (from_cgal compacts in face order, as this does).
+void take_tagged_cgal_mesh(const CgalMesh& cgal, const FaceTagMap& tags, SurfaceMesh& mesh,
+                           std::vector<int>& face_tag) {
+  mesh = from_cgal(cgal);
+  face_tag.clear();
+  face_tag.reserve(mesh.triangles.size());
+  for (CgalMesh::Face_index f : cgal.faces()) face_tag.push_back(tags[f]);
+}
+
 }  // namespace
 
 bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag) {
   if (face_tag.size() != mesh.triangles.size())
     throw std::invalid_argument("remove_self_overlaps needs one tag per triangle");
-  CgalMesh cgal = to_cgal(mesh);
-  FaceTagMap tags = cgal.add_property_map<CgalMesh::Face_index, int>("f:tag", -1).first;
-  for (CgalMesh::Face_index f : cgal.faces()) tags[f] = face_tag[f.idx()];
+  FaceTagMap tags;
+  CgalMesh cgal = tagged_cgal_mesh(mesh, face_tag, tags);
   int current = -1;
   TagInheritance visitor;
   visitor.tags = &tags;
@@ -66,21 +82,15 @@ bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag) {
     return false;
   }
   separate_pinched_vertices(cgal);
-  SurfaceMesh resolved = from_cgal(cgal);  // compacts in face order, as the loop below does
-  std::vector<int> resolved_tag;
-  resolved_tag.reserve(resolved.triangles.size());
-  for (CgalMesh::Face_index f : cgal.faces()) resolved_tag.push_back(tags[f]);
-  mesh = std::move(resolved);
-  face_tag = std::move(resolved_tag);
+  take_tagged_cgal_mesh(cgal, tags, mesh, face_tag);
   return true;
 }
 
 bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face_tag) {
   if (face_tag.size() != mesh.triangles.size())
     throw std::invalid_argument("repair_self_intersections_locally needs one tag per triangle");
-  CgalMesh cgal = to_cgal(mesh);
-  FaceTagMap tags = cgal.add_property_map<CgalMesh::Face_index, int>("f:tag", -1).first;
-  for (CgalMesh::Face_index f : cgal.faces()) tags[f] = face_tag[f.idx()];
+  FaceTagMap tags;
+  CgalMesh cgal = tagged_cgal_mesh(mesh, face_tag, tags);
   try {
     if (!CGAL::Polygon_mesh_processing::experimental::remove_self_intersections(
             cgal, CGAL::parameters::preserve_genus(true)))
@@ -103,12 +113,7 @@ bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face
       }
     }
   }
-  SurfaceMesh repaired = from_cgal(cgal);
-  std::vector<int> repaired_tag;
-  repaired_tag.reserve(repaired.triangles.size());
-  for (CgalMesh::Face_index f : cgal.faces()) repaired_tag.push_back(tags[f]);
-  mesh = std::move(repaired);
-  face_tag = std::move(repaired_tag);
+  take_tagged_cgal_mesh(cgal, tags, mesh, face_tag);
   return true;
 }
 
