@@ -209,7 +209,8 @@ void summarize(const AnalysisSpec& spec, AnalysisResult& r) {
   const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
   for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q) {
     const double vm = s.von_mises_gauss[q];
-    if (vm > r.max_von_mises_gauss_mpa) r.max_von_mises_gauss_mpa = vm, r.max_von_mises_gauss_at = s.gauss_points[q];
+    if (vm > r.max_von_mises_gauss_mpa)
+      r.max_von_mises_gauss_mpa = vm, r.max_von_mises_gauss_at = s.gauss_points[q];
     if (near[q] && vm > r.max_von_mises_near_supports_mpa)
       r.max_von_mises_near_supports_mpa = vm, r.max_von_mises_near_supports_at = s.gauss_points[q];
     if (!near[q] && vm > r.max_von_mises_gauss_away_mpa)

@@ -17,7 +17,8 @@ enum class SafetyBasis {
 };
 /// "gauss_peak" / "ball_average", and a sentence for reports.
 const char* safety_basis_name(SafetyBasis basis);
-std::string safety_basis_description(SafetyBasis basis, double radius_mm, double exclude_near_supports_mm = 0);
+std::string safety_basis_description(SafetyBasis basis, double radius_mm,
+                                     double exclude_near_supports_mm = 0);
 
 /// Max over the Gauss points (those not marked in `skip`, when given) of the volume-weighted mean von
 /// Mises stress within `radius` of each one (a uniform hash grid of cell `radius`; the mean takes every

@@ -1,6 +1,6 @@
-// The outer hull of a closed mesh that overlaps itself: where distant parts of a solid's boundary pass through
-// each other (an offset shell meeting itself in a crease sharper than the wall is thick), the solid they bound
-// is the union of the overlapping parts. Private to geometry/ (used by the solid stage).
+// The outer hull of a closed mesh that overlaps itself: where distant parts of a solid's boundary pass
+// through each other (an offset shell meeting itself in a crease sharper than the wall is thick), the solid
+// they bound is the union of the overlapping parts. Private to geometry/ (used by the solid stage).
 #pragma once
 
 #include <vector>

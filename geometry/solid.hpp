@@ -23,7 +23,7 @@ struct CastSolid {
   std::vector<int> wall_loop;        ///< per triangle: the surface boundary loop a wall face closes, else -1
   std::vector<bool> loop_is_rim;     ///< per boundary loop: lies on one of the flat rim planes
   SolidReport report;
-  int steps = 0;                ///< offset steps taken
+  int steps = 0;  ///< offset steps taken
   /// Triangle pairs of the stitched shells that passed through each other (a crease sharper than the wall
   /// is thick) and were resolved by the union of what they enclose, or by a local repair where the union
   /// is not defined; 0 when nothing overlapped.

@@ -326,7 +326,7 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
   auto even_out = [&](const SurfaceMesh& cut) {
     return !pattern.hole_rims.levels.empty() ? remesh_isotropic(cut, clean, pattern.hole_rims)
-                                         : remesh_isotropic(cut, clean);
+                                             : remesh_isotropic(cut, clean);
   };
   pattern.with_holes = even_out(cut_features(*cut_surface, hole_cuts, snap));
   pattern.with_holes_and_gap = gap ? even_out(cut_features(*cut_surface, cuts, snap)) : pattern.with_holes;

@@ -81,10 +81,11 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
                  result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds,
                  outdir.c_str(), outdir.c_str());
     if (result.solid.overlapping_pairs_resolved > 0)
-      std::fprintf(stderr,
-                   "note: the outer shell met itself at %zu triangle pairs (a crease sharper than the wall is "
-                   "thick); the cast is the union of the overlapping wall\n",
-                   result.solid.overlapping_pairs_resolved);
+      std::fprintf(
+          stderr,
+          "note: the outer shell met itself at %zu triangle pairs (a crease sharper than the wall is "
+          "thick); the cast is the union of the overlapping wall\n",
+          result.solid.overlapping_pairs_resolved);
     if (result.pattern)
       std::fprintf(
           stderr,

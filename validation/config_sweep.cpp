@@ -132,8 +132,8 @@ int main(int argc, char** argv) {
         if (r.solid.overlapping_pairs_resolved > 0 || r.fea_model.overlapping_pairs_resolved > 0) {
           ++resolved;
           if (verbose)
-            message = fmt::format("overlaps resolved: {} cast, {} fea model pairs", r.solid.overlapping_pairs_resolved,
-                                  r.fea_model.overlapping_pairs_resolved);
+            message = fmt::format("overlaps resolved: {} cast, {} fea model pairs",
+                                  r.solid.overlapping_pairs_resolved, r.fea_model.overlapping_pairs_resolved);
         }
       } catch (const std::invalid_argument& e) {
         outcome = "refused (exit 2)", message = e.what();
@@ -160,8 +160,9 @@ int main(int argc, char** argv) {
                 seconds, seconds / count);
     for (const auto& [o, n] : outcomes)
       std::printf("  %-18s %4d  (%.1f %%)\n", o.c_str(), n, 100.0 * n / count);
-    std::printf("  of the valid: %d (%.1f %%) with overlapping shells resolved (their union, or a local repair)\n", resolved,
-                100.0 * resolved / count);
+    std::printf(
+        "  of the valid: %d (%.1f %%) with overlapping shells resolved (their union, or a local repair)\n",
+        resolved, 100.0 * resolved / count);
     for (const auto& [m, n] : messages) std::printf("  %4d x %s\n", n, m.c_str());
     return 0;
   } catch (const std::exception& e) {

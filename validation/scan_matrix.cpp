@@ -40,8 +40,11 @@ Case along_axis(std::string name, std::filesystem::path scan, const Vec3& a, con
   const Vec3 axis = (b - a).normalized();
   Vec3 off = side - side.dot(axis) * axis;
   off.normalize();
-  return {std::move(name), std::move(scan), {Plane{a + f0 * (b - a), axis}, Plane{a + f1 * (b - a), -axis}},
-          a + 0.5 * (f0 + f1) * (b - a) + off, std::move(thickness)};
+  return {std::move(name),
+          std::move(scan),
+          {Plane{a + f0 * (b - a), axis}, Plane{a + f1 * (b - a), -axis}},
+          a + 0.5 * (f0 + f1) * (b - a) + off,
+          std::move(thickness)};
 }
 
 // The outermost scan vertex within 5 mm of the ray from the clip planes' midpoint through `toward`: a point
@@ -77,11 +80,14 @@ int main(int argc, char** argv) {
                                  {1.5, 2.0, 3.0, 4.0}));
     // MakeHuman lower leg: knee -> ankle (data README), 12 % to 85 % of it; marker in front of the shin.
     cases.push_back(along_axis("lowerleg_foot_coarse.stl", data / "lowerleg_foot_coarse.stl",
-                               Vec3(158.1, -369.5, 32.0), Vec3(219.6, -744.8, -0.9), 0.12, 0.85, Vec3::UnitZ(),
-                               {2.0, 3.0}));
+                               Vec3(158.1, -369.5, 32.0), Vec3(219.6, -744.8, -0.9), 0.12, 0.85,
+                               Vec3::UnitZ(), {2.0, 3.0}));
     for (int i = 3; i + 1 < argc; ++i)
       if (std::string(argv[i]) == "--bundled")
-        cases.push_back({"bundled forearm_hand_scan.stl", argv[++i], base.clip, *base.marker,
+        cases.push_back({"bundled forearm_hand_scan.stl",
+                         argv[++i],
+                         base.clip,
+                         *base.marker,
                          {1.5, 2.0, 2.5, 3.0, 3.5, 4.0}});
 
     std::printf("%-30s %5s %9s %6s %8s %7s %6s %8s %22s %7s %6s\n", "scan", "t mm", "triangles", "closed",
@@ -91,13 +97,15 @@ int main(int argc, char** argv) {
       orthocast::geometry::ImportParams import;
       import.unit_scale_to_mm = base.unit_scale_to_mm();
       const auto scan = orthocast::geometry::import_scan(c.scan, import);
-      const Vec3 marker = c.name.rfind("bundled", 0) == 0 ? c.marker : skin_point(scan.mesh, c.clip, c.marker);
-      std::printf("%s: clip {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, "
-                  "marker (%.2f, %.2f, %.2f) mm\n",
-                  c.name.c_str(), c.clip[0].point.x(), c.clip[0].point.y(), c.clip[0].point.z(), c.clip[0].normal.x(),
-                  c.clip[0].normal.y(), c.clip[0].normal.z(), c.clip[1].point.x(), c.clip[1].point.y(),
-                  c.clip[1].point.z(), c.clip[1].normal.x(), c.clip[1].normal.y(), c.clip[1].normal.z(), marker.x(),
-                  marker.y(), marker.z());
+      const Vec3 marker =
+          c.name.rfind("bundled", 0) == 0 ? c.marker : skin_point(scan.mesh, c.clip, c.marker);
+      std::printf(
+          "%s: clip {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, {(%.2f, %.2f, %.2f), n (%.4f, %.4f, %.4f)}, "
+          "marker (%.2f, %.2f, %.2f) mm\n",
+          c.name.c_str(), c.clip[0].point.x(), c.clip[0].point.y(), c.clip[0].point.z(), c.clip[0].normal.x(),
+          c.clip[0].normal.y(), c.clip[0].normal.z(), c.clip[1].point.x(), c.clip[1].point.y(),
+          c.clip[1].point.z(), c.clip[1].normal.x(), c.clip[1].normal.y(), c.clip[1].normal.z(), marker.x(),
+          marker.y(), marker.z());
       for (double t : c.thickness_mm) {
         DesignConfig config = base;
         config.clip = c.clip;
@@ -112,9 +120,10 @@ int main(int argc, char** argv) {
           for (const auto* solid : {&r.solid, &r.fea_model}) ok = ok && solid->report.valid();
           invalid += ok ? 0 : 1;
           const auto& q = r.solid.report;
-          row = fmt::format("{:<30} {:5.1f} {:9} {:>6} {:>8} {:>7} {:6} {:8} {:>22} {:7} {:6.1f}{}", c.name, t,
-                            q.triangles, q.closed ? "yes" : "NO", q.manifold ? "yes" : "NO",
-                            q.outward ? "yes" : "NO", q.self_intersections + r.fea_model.report.self_intersections,
+          row = fmt::format("{:<30} {:5.1f} {:9} {:>6} {:>8} {:>7} {:6} {:8} {:>22} {:7} {:6.1f}{}", c.name,
+                            t, q.triangles, q.closed ? "yes" : "NO", q.manifold ? "yes" : "NO",
+                            q.outward ? "yes" : "NO",
+                            q.self_intersections + r.fea_model.report.self_intersections,
                             r.solid.overlapping_pairs_resolved + r.fea_model.overlapping_pairs_resolved,
                             fmt::format("{:.2f}/{:.2f}/{:.2f}", r.solid.thickness_min_mm,
                                         r.solid.thickness_mean_mm, r.solid.thickness_max_mm),
@@ -127,9 +136,10 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
-    std::printf("\n%d invalid of the cases above (self-x: intersecting triangle pairs left in the cast and the FEA "
-                "model; resolved: pairs joined into the union of the wall)\n",
-                invalid);
+    std::printf(
+        "\n%d invalid of the cases above (self-x: intersecting triangle pairs left in the cast and the FEA "
+        "model; resolved: pairs joined into the union of the wall)\n",
+        invalid);
     return invalid == 0 ? 0 : 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "scan_matrix: %s\n", e.what());

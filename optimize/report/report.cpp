@@ -77,7 +77,8 @@ struct OptimizeReport {
     row("min safety factor (" +
             fem::safety_basis_description(fea.safety_factor_basis, fea.stress_average_radius_mm,
                                           std::max(fea.exclude_near_supports_mm, 0.0)) +
-            (fea.exclude_near_supports_mm < 0 ? ", beyond three wall thicknesses of the fixed rims" : "") + ")",
+            (fea.exclude_near_supports_mm < 0 ? ", beyond three wall thicknesses of the fixed rims" : "") +
+            ")",
         f(s0.min_safety_factor), f(s1.min_safety_factor));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +

@@ -23,8 +23,8 @@ struct SharedCase {
 
 void expect_clean_solid(const SharedCase& c) {
   const auto path = test::shared_data(c.scan);
-  DesignConfig config = load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) /
-                                           "tools/examples/forearm.json");
+  DesignConfig config =
+      load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm.json");
   config.clip = c.clip;
   config.marker = c.marker;
   config.solid.thickness_mm = c.thickness_mm;
