@@ -73,8 +73,11 @@ void check_ventilation(const VentilationParams& vp) {
         "ventilation.blank_angle_deg must be in [0, 180): it is the half-width of the blank strip");
   if (!(vp.hole_diameter_mm > 0)) throw std::invalid_argument("ventilation.hole_diameter_mm must be > 0");
   if (!(vp.row_spacing_mm > 0)) throw std::invalid_argument("ventilation.row_spacing_mm must be > 0");
-  if (vp.rim_segments < 6)
-    throw std::invalid_argument("ventilation.rim_segments must be at least 6 (edges round a hole's rim)");
+  if (vp.min_rim_edges < 3)
+    throw std::invalid_argument("ventilation.min_rim_edges must be at least 3 (edges round a hole's rim)");
+  if (vp.rim_segments < vp.min_rim_edges)
+    throw std::invalid_argument(
+        "ventilation.rim_segments must be at least ventilation.min_rim_edges (a refined rim is finer)");
   if (vp.row_spacing_mm < vp.hole_diameter_mm + vp.min_ligament_mm)
     throw std::invalid_argument(
         fmt::format("ventilation: rows {:.3g} mm apart leave no ligament between {:.3g} mm holes "
@@ -310,7 +313,8 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   const double rim_edge = M_PI * params.ventilation.hole_diameter_mm / params.ventilation.rim_segments;
   const SurfaceMesh* cut_surface = &surface;
   SurfaceMesh refined;
-  if (!pattern.holes.empty() && rim_edge < 0.8 * edge) {
+  const double rim_edges_now = M_PI * params.ventilation.hole_diameter_mm / edge;
+  if (!pattern.holes.empty() && rim_edges_now < params.ventilation.min_rim_edges && rim_edge < 0.8 * edge) {
     // The rim's edge within the hole and two of its edges beyond, then rings whose edges grow 1.6x each,
     // each two of its edges wide, up to the surface's: graded, so the triangles between stay well shaped.
     double radius = 0.5 * params.ventilation.hole_diameter_mm;

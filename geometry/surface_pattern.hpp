@@ -18,9 +18,11 @@ struct VentilationParams {
   double row_spacing_mm = 8.0;    ///< distance between the cutting planes along the centerline
   double blank_angle_deg = 25.0;  ///< θ of eq. (2): half-width of the blank strip around the marker
   double min_ligament_mm = 1.5;   ///< least material between a hole and a rim, the gap or another hole
-  /// Edges round each hole's rim: the surface within a hole and a ring around it is remeshed to
-  /// π d / rim_segments (when that is finer than the surface), so a hole is a round polygon and not the
-  /// triangle or square of the few surface edges it would otherwise cross.
+  /// A hole whose rim would span fewer than `min_rim_edges` of the surface's edges (a triangle or a square,
+  /// whose walls cross when offset) gets a finer surface round it before the cut: about `rim_segments` edges
+  /// round its rim, growing outward in graded rings. Holes the surface already resolves are left alone (a
+  /// finer rim everywhere would cost the optimizer's coarse model twice its unknowns).
+  int min_rim_edges = 4;
   int rim_segments = 8;
 };
 
@@ -102,7 +104,7 @@ struct SurfacePattern {
 };
 
 /// Plans holes and gap, drops holes that violate the ligament, refines the surface round the holes (see
-/// VentilationParams::rim_segments), cuts it (level-set booleans) and evens the cut surfaces out with a
+/// VentilationParams::min_rim_edges), cuts it (level-set booleans) and evens the cut surfaces out with a
 /// short remesh.
 /// @param ends the two end planes (rims), for the rim ligament check.
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,

@@ -166,22 +166,26 @@ TEST(SurfacePattern, BadParametersAreRefused) {
 }
 
 TEST(SurfacePattern, HolesSmallAgainstTheEdgesAreRoundPolygons) {
-  // 1.5 mm holes in a surface of ~1 mm edges would cut triangles and squares; the refinement round them
-  // gives each rim at least rim_segments edges, all on the hole's circle.
+  // 1.2 mm holes in a surface of ~1 mm edges would cut triangles and squares (fewer than min_rim_edges);
+  // the refinement round them gives each rim about rim_segments edges, all on the hole's circle.
   PatternParams p = params();
-  p.ventilation.hole_diameter_mm = 1.5;
+  p.ventilation.hole_diameter_mm = 1.2;
   p.ventilation.row_spacing_mm = 6;
   p.gap.enabled = false;
   const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, p);
   ASSERT_FALSE(pattern.hole_rims.levels.empty());
-  EXPECT_NEAR(pattern.hole_rims.levels.front().edge_mm, M_PI * 1.5 / p.ventilation.rim_segments, 1e-12);
+  EXPECT_NEAR(pattern.hole_rims.levels.front().edge_mm, M_PI * 1.2 / p.ventilation.rim_segments, 1e-12);
   const auto loops = boundary_loops(pattern.with_holes);
   ASSERT_EQ(loops.size(), 2 + pattern.holes.size());
-  for (const auto& loop : loops)  // the rims have ~126
-    EXPECT_GE(loop.size(), static_cast<std::size_t>(p.ventilation.rim_segments));
+  // About rim_segments edges (isotropic remeshing keeps edges within 4/5 ... 4/3 of its target); the rims
+  // have ~126.
+  for (const auto& loop : loops) EXPECT_GE(loop.size(), 3u * p.ventilation.rim_segments / 4);
   const CastSolid s = build_solid(pattern.with_holes, {3.0, 1.0, 3}, {kEnds.begin(), kEnds.end()});
   EXPECT_TRUE(s.report.valid()) << s.report.self_intersections << " self-intersections";
   EXPECT_EQ(s.report.genus, static_cast<int>(1 + pattern.holes.size()));
+  // Holes the surface resolves are left alone.
+  p.ventilation.hole_diameter_mm = 3.0;
+  EXPECT_TRUE(make_surface_pattern(tube(), axis(), kEnds, p).hole_rims.levels.empty());
 }
 
 }  // namespace
