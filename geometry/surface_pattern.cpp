@@ -282,6 +282,25 @@ void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, c
     }
 }
 
+// Where the surface (mean edge `edge`) leaves a hole's rim fewer than min_rim_edges edges: about
+// rim_segments edges at the rim, within the hole and two of its edges beyond, then rings whose edges grow
+// 1.6x each, each two of its edges wide, up to the surface's (graded, so the triangles between stay well
+// shaped). No levels where the surface resolves the holes.
+LocalEdgeLength round_hole_refinement(const std::vector<Hole>& holes, const VentilationParams& vp,
+                                      double edge) {
+  LocalEdgeLength rims;
+  const double rim_edge = M_PI * vp.hole_diameter_mm / vp.rim_segments;
+  if (holes.empty() || M_PI * vp.hole_diameter_mm / edge >= vp.min_rim_edges || rim_edge >= 0.8 * edge)
+    return rims;
+  double radius = 0.5 * vp.hole_diameter_mm;
+  for (double e = rim_edge; e < 0.8 * edge; e *= 1.6) {
+    radius += 2 * e;
+    rims.levels.push_back({radius, e});
+  }
+  for (const Hole& h : holes) rims.centers.push_back(h.centre);
+  return rims;
+}
+
 }  // namespace
 
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
@@ -306,34 +325,24 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   std::vector<const CutFeature*> hole_cuts;
   for (const auto& f : hole_features) hole_cuts.push_back(f.get());
   cuts.insert(cuts.end(), hole_cuts.begin(), hole_cuts.end());
+  const double edge = mean_edge_length(surface);
+  pattern.hole_rims = round_hole_refinement(pattern.holes, params.ventilation, edge);
+  const SurfaceMesh refined =
+      pattern.hole_rims.levels.empty()
+          ? SurfaceMesh{}
+          : remesh_isotropic(surface, {edge, 3}, pattern.hole_rims, /*only_finer=*/true);
+  const SurfaceMesh& cut_surface = pattern.hole_rims.levels.empty() ? surface : refined;
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
   // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
   // care of the slivers the exact cut leaves.
-  const double edge = mean_edge_length(surface);
-  const double rim_edge = M_PI * params.ventilation.hole_diameter_mm / params.ventilation.rim_segments;
-  const SurfaceMesh* cut_surface = &surface;
-  SurfaceMesh refined;
-  const double rim_edges_now = M_PI * params.ventilation.hole_diameter_mm / edge;
-  if (!pattern.holes.empty() && rim_edges_now < params.ventilation.min_rim_edges && rim_edge < 0.8 * edge) {
-    // The rim's edge within the hole and two of its edges beyond, then rings whose edges grow 1.6x each,
-    // each two of its edges wide, up to the surface's: graded, so the triangles between stay well shaped.
-    double radius = 0.5 * params.ventilation.hole_diameter_mm;
-    for (double e = rim_edge; e < 0.8 * edge; e *= 1.6) {
-      radius += 2 * e;
-      pattern.hole_rims.levels.push_back({radius, e});
-    }
-    for (const Hole& h : pattern.holes) pattern.hole_rims.centers.push_back(h.centre);
-    refined = remesh_isotropic(surface, {edge, 3}, pattern.hole_rims, /*only_finer=*/true);
-    cut_surface = &refined;
-  }
   const double snap = 1e-9 * edge;
   const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
   auto even_out = [&](const SurfaceMesh& cut) {
     return !pattern.hole_rims.levels.empty() ? remesh_isotropic(cut, clean, pattern.hole_rims)
                                              : remesh_isotropic(cut, clean);
   };
-  pattern.with_holes = even_out(cut_features(*cut_surface, hole_cuts, snap));
-  pattern.with_holes_and_gap = gap ? even_out(cut_features(*cut_surface, cuts, snap)) : pattern.with_holes;
+  pattern.with_holes = even_out(cut_features(cut_surface, hole_cuts, snap));
+  pattern.with_holes_and_gap = gap ? even_out(cut_features(cut_surface, cuts, snap)) : pattern.with_holes;
   return pattern;
 }
 
