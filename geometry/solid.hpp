@@ -39,7 +39,10 @@ struct CastSolid {
 /// (ARCHITECTURE.md). Boundary vertices on one of `flat_rims` move within that plane, so the end faces are
 /// flat annuli, and no vertex crosses a rim plane; other boundary vertices (hole and gap edges) move square
 /// to their edge, so hole and gap walls are square to the skin. Every boundary loop is stitched with a wall
-/// of quads (each loop pair a -> b, b' -> a'), which makes holes through-holes and closes the ends.
+/// of quads (each loop pair a -> b, b' -> a'), which makes holes through-holes and closes the ends. Where
+/// the stitched shells still pass through each other (a crease sharper than the wall is thick), the solid
+/// is replaced by the union of what they enclose, or locally repaired where that union is not defined
+/// (ARCHITECTURE.md); `overlapping_pairs_resolved` says so.
 /// @param flat_rims planes of the flat end rims; empty = the best-fit planes of the two longest loops.
 /// @pre surface is an oriented 2-manifold with boundary, normals pointing out of the limb.
 /// @throws std::invalid_argument for thickness <= 0 or step <= 0; the returned report says whether the
