@@ -217,7 +217,7 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
 
 // Offset and stitch (eq. 3), without the thickness measurement and the checks.
 CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
-                         const std::vector<Plane>& flat_rims_in, std::vector<Vec3>& outer_out) {
+                         const std::vector<Plane>& flat_rims_in) {
   if (!(params.thickness_mm > 0) || !std::isfinite(params.thickness_mm))
     throw std::invalid_argument("solid.thickness_mm must be > 0");
   if (!(params.step_mm > 0) || !std::isfinite(params.step_mm))
@@ -283,7 +283,6 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
         result.wall_loop.push_back(static_cast<int>(l));
       }
     }
-  outer_out = outer;
   return result;
 }
 
@@ -331,8 +330,7 @@ void join_overlapping_shells(CastSolid& solid) {
 
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
                       const std::vector<Plane>& flat_rims) {
-  std::vector<Vec3> outer;
-  CastSolid result = stitched_solid(surface, params, flat_rims, outer);
+  CastSolid result = stitched_solid(surface, params, flat_rims);
   result.report = inspect_solid(result.mesh);
   if (result.report.self_intersections > 0) join_overlapping_shells(result);
 
@@ -362,8 +360,7 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
 
 double solid_volume(const SurfaceMesh& surface, const SolidParams& params,
                     const std::vector<Plane>& flat_rims) {
-  std::vector<Vec3> outer;
-  return signed_volume(stitched_solid(surface, params, flat_rims, outer).mesh);
+  return signed_volume(stitched_solid(surface, params, flat_rims).mesh);
 }
 
 }  // namespace orthocast::geometry
