@@ -207,20 +207,22 @@ void summarize(const AnalysisSpec& spec, AnalysisResult& r) {
   for (int v : r.load.fixed_nodes) supports.push_back(r.mesh.nodes[v]);
   for (const RollerNode& v : r.load.roller_nodes) supports.push_back(r.mesh.nodes[v.node]);
   const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
+  const std::vector<double> averaged = averaged_von_mises(s, spec.stress_average_radius_mm);
   for (std::size_t q = 0; q < s.von_mises_gauss.size(); ++q) {
-    const double vm = s.von_mises_gauss[q];
-    if (vm > r.max_von_mises_gauss_mpa)
-      r.max_von_mises_gauss_mpa = vm, r.max_von_mises_gauss_at = s.gauss_points[q];
-    if (near[q] && vm > r.max_von_mises_near_supports_mpa)
-      r.max_von_mises_near_supports_mpa = vm, r.max_von_mises_near_supports_at = s.gauss_points[q];
-    if (!near[q] && vm > r.max_von_mises_gauss_away_mpa)
-      r.max_von_mises_gauss_away_mpa = vm, r.max_von_mises_gauss_away_at = s.gauss_points[q];
-  }
-  if (!s.gauss_points.empty()) {
-    std::size_t q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_mpa);
-    r.max_von_mises_averaged_at = s.gauss_points[q];
-    q = max_averaged_von_mises(s, spec.stress_average_radius_mm, &r.max_von_mises_averaged_away_mpa, near);
-    r.max_von_mises_averaged_away_at = s.gauss_points[q];
+    const double vm = s.von_mises_gauss[q], ball = averaged[q];
+    const Vec3& at = s.gauss_points[q];
+    if (vm > r.max_von_mises_gauss_mpa) r.max_von_mises_gauss_mpa = vm, r.max_von_mises_gauss_at = at;
+    if (ball > r.max_von_mises_averaged_mpa)
+      r.max_von_mises_averaged_mpa = ball, r.max_von_mises_averaged_at = at;
+    if (near[q]) {
+      if (vm > r.max_von_mises_near_supports_mpa)
+        r.max_von_mises_near_supports_mpa = vm, r.max_von_mises_near_supports_at = at;
+      continue;
+    }
+    if (vm > r.max_von_mises_gauss_away_mpa)
+      r.max_von_mises_gauss_away_mpa = vm, r.max_von_mises_gauss_away_at = at;
+    if (ball > r.max_von_mises_averaged_away_mpa)
+      r.max_von_mises_averaged_away_mpa = ball, r.max_von_mises_averaged_away_at = at;
   }
   const double basis_mpa = spec.safety_factor_basis == SafetyBasis::gauss_peak
                                ? r.max_von_mises_gauss_away_mpa

@@ -37,7 +37,7 @@ struct AnalysisSpec {
   double stress_average_radius_mm = 0.5;
   SafetyBasis safety_factor_basis = SafetyBasis::gauss_peak;
   /// Gauss points within this distance of a fixed or roller node are left out of the safety factor's
-  /// basis: where a constrained face meets a free one the elastic stress is singular, a artefact of the
+  /// basis: where a constrained face meets a free one the elastic stress is singular, an artefact of the
   /// idealised support; by Saint-Venant's principle the stress a few wall thicknesses away does not depend
   /// on how the support is modelled. Their own peak is reported apart. 0 = every Gauss point counts.
   double exclude_near_supports_mm = 0;

@@ -77,32 +77,27 @@ class PointGrid {
 
 }  // namespace
 
-std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, double* value_mpa,
-                                   const std::vector<char>& skip) {
+std::vector<double> averaged_von_mises(const ElasticSolution& s, double radius) {
   const std::size_t n = s.gauss_points.size();
   const PointGrid grid(s.gauss_points, radius);
-  double best = -1;
-  std::size_t best_q = 0;
-#pragma omp parallel
-  {
-    double local_best = -1;
-    std::size_t local_q = 0;
-#pragma omp for schedule(dynamic, 4096)
-    for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(n); ++q) {
-      if (!skip.empty() && skip[q]) continue;
-      double sum = 0, volume = 0;
-      grid.for_each_within(s.gauss_points[q], radius, [&](int p) {
-        sum += s.von_mises_gauss[p] * s.gauss_volumes[p];
-        volume += s.gauss_volumes[p];
-      });
-      const double mean = volume > 0 ? sum / volume : s.von_mises_gauss[q];
-      if (mean > local_best) local_best = mean, local_q = static_cast<std::size_t>(q);
-    }
-#pragma omp critical
-    if (local_best > best || (local_best == best && local_q < best_q)) best = local_best, best_q = local_q;
+  std::vector<double> averaged(n);
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(n); ++q) {
+    double sum = 0, volume = 0;
+    grid.for_each_within(s.gauss_points[q], radius, [&](int p) {
+      sum += s.von_mises_gauss[p] * s.gauss_volumes[p];
+      volume += s.gauss_volumes[p];
+    });
+    averaged[q] = volume > 0 ? sum / volume : s.von_mises_gauss[q];
   }
-  if (value_mpa) *value_mpa = std::max(best, 0.0);
-  return best_q;
+  return averaged;
+}
+
+std::size_t max_averaged_von_mises(const ElasticSolution& s, double radius, double* value_mpa) {
+  const std::vector<double> averaged = averaged_von_mises(s, radius);
+  const std::size_t q = std::max_element(averaged.begin(), averaged.end()) - averaged.begin();
+  if (value_mpa) *value_mpa = averaged.empty() ? 0 : averaged[q];
+  return averaged.empty() ? 0 : q;
 }
 
 std::vector<char> within_distance(const std::vector<Vec3>& points, const std::vector<Vec3>& sources,

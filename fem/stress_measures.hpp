@@ -20,12 +20,12 @@ const char* safety_basis_name(SafetyBasis basis);
 std::string safety_basis_description(SafetyBasis basis, double radius_mm,
                                      double exclude_near_supports_mm = 0);
 
-/// Max over the Gauss points (those not marked in `skip`, when given) of the volume-weighted mean von
-/// Mises stress within `radius` of each one (a uniform hash grid of cell `radius`; the mean takes every
-/// Gauss point in the ball); returns the index of the Gauss point where it is largest (value 0 when all
-/// are skipped).
-std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa,
-                                   const std::vector<char>& skip = {});
+/// Per Gauss point: the volume-weighted mean von Mises stress of the Gauss points within `radius` of it
+/// (a uniform hash grid of cell `radius`).
+std::vector<double> averaged_von_mises(const ElasticSolution& solution, double radius_mm);
+
+/// The largest of those means; returns the index of the Gauss point where it is (the first, on ties).
+std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);
 
 /// Per point: 1 if it lies within `distance_mm` of one of `sources` (a hash grid of cell distance_mm).
 std::vector<char> within_distance(const std::vector<Vec3>& points, const std::vector<Vec3>& sources,
