@@ -12,6 +12,7 @@ add_library(orthocast_fem
   selectors.cpp
   stress_measures.cpp
   tetgen_mesher.cpp
+  round_holes.cpp
   analysis.cpp
   results_io.cpp
 )

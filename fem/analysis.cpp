@@ -24,6 +24,9 @@ void check_spec(const AnalysisSpec& spec) {
   if (!spec.local_size.empty() && spec.mesh.keep_surface)
     throw std::invalid_argument(
         "local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
+  if (!spec.round_holes.empty() && spec.mesh.keep_surface)
+    throw std::invalid_argument(
+        "round holes need the surface split to the FE size: set mesh.surface to \"refine\"");
   for (const LocalSize& local : spec.local_size)
     if (!(local.max_edge_mm > 0)) throw std::invalid_argument("a local mesh size must be > 0 mm");
 }
@@ -50,13 +53,20 @@ SurfaceSelections select_on_surface(const std::vector<Vec3>& points, const std::
 // volume bound -a gives edges of about half its regular-tet edge). The split comes first because TetGen
 // does not split its input segments. Boundary faces are traced back to the input triangle they lie in.
 TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                    const AnalysisSpec& spec) {
+                                    const AnalysisSpec& spec, AnalysisResult& r) {
   if (spec.mesh.keep_surface) return tetrahedralize(points, triangles, spec.mesh);
   std::vector<double> point_edge_mm(points.size(), spec.mesh.max_edge_mm);
   for (const LocalSize& local : spec.local_size)
     for (int t : select_required(points, triangles, local.faces, "local mesh size"))
       for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
-  const SplitSurface split = split_surface_to_size(points, triangles, point_edge_mm);
+  SplitSurface split = split_surface_to_size(points, triangles, point_edge_mm);
+  if (!spec.round_holes.empty()) {
+    const HoleRounding rounding(points, triangles, spec.round_holes);
+    for (Vec3& p : split.points) p = rounding(p);
+    r.round_holes = rounding.rounded();
+    r.round_holes_skipped = rounding.skipped();
+    r.round_hole_max_gap_mm = rounding.max_gap_mm();
+  }
   TetgenParams params = spec.mesh;
   params.point_edge_mm = split.point_edge_mm;
   TetgenResult meshing = tetrahedralize(split.points, split.triangles, params);
@@ -171,8 +181,11 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
                          const SourceFaces& faces, AnalysisResult& r) {
   LoadCase lc;
   const int face_nodes = spec.element_nodes == 10 ? 6 : 3;  // corners and mid-sides
-  auto area = [&](int t) {
-    return triangle_area(points[triangles[t][0]], points[triangles[t][1]], points[triangles[t][2]]);
+  auto area = [&](int t) {  // of the faces that cover triangle t (moved where holes are rounded)
+    double a = 0;
+    for (const BoundaryFace* f : faces.of(t))
+      a += triangle_area(r.mesh.nodes[f->nodes[0]], r.mesh.nodes[f->nodes[1]], r.mesh.nodes[f->nodes[2]]);
+    return a;
   };
   std::vector<char> fixed_node(r.mesh.nodes.size(), 0);
   for (const auto& sel : selected.fixed)
@@ -241,7 +254,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   const SurfaceSelections selected = select_on_surface(points, triangles, spec);
 
   AnalysisResult r;
-  r.meshing = tetrahedralize_to_spec(points, triangles, spec);
+  r.meshing = tetrahedralize_to_spec(points, triangles, spec, r);
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
   std::vector<std::vector<Triangle>> pieces = pieces_by_source(r.meshing, triangles.size());

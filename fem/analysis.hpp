@@ -9,6 +9,7 @@
 
 #include "fem/elasticity.hpp"
 #include "fem/material.hpp"
+#include "fem/round_holes.hpp"
 #include "fem/selectors.hpp"
 #include "fem/stress_measures.hpp"
 #include "fem/tet_mesh.hpp"
@@ -32,6 +33,9 @@ struct AnalysisSpec {
   Material material;
   TetgenParams mesh;                  ///< (point_edge_mm is filled from local_size)
   std::vector<LocalSize> local_size;  ///< needs mesh.keep_surface = false
+  /// Holes whose walls the split surface puts on their round shape (fem/round_holes.hpp); needs
+  /// mesh.keep_surface = false. Supports, loads and local sizes are selected on the faceted input.
+  std::vector<RoundHole> round_holes;
   /// Radius of the sphere over which the von Mises stress is volume-averaged for the averaged peak: the
   /// pointwise peak at a sharp corner grows without bound under refinement, the average converges.
   double stress_average_radius_mm = 0.5;
@@ -53,8 +57,10 @@ struct AnalysisResult {
   std::vector<BoundaryFace> surface;  ///< boundary faces of `mesh`
   LoadCase load;                      ///< the load case on `mesh` (for the CalculiX export)
   ElasticSolution solution;
-  double loaded_area_mm2 = 0, fixed_area_mm2 = 0;
-  double pressure_force_n = 0;  ///< Σ |p| x area over the loaded faces (not the net force)
+  double loaded_area_mm2 = 0, fixed_area_mm2 = 0;  ///< of the mesh's boundary faces (rounded holes' too)
+  double pressure_force_n = 0;                   ///< Σ |p| x area over the loaded faces (not the net force)
+  int round_holes = 0, round_holes_skipped = 0;  ///< spec.round_holes rounded / left faceted (no room)
+  double round_hole_max_gap_mm = 0;              ///< largest move of a wall from its facets to its circle
   double max_displacement_mm = 0;
   Vec3 max_displacement_at = Vec3::Zero();
   double max_von_mises_gauss_mpa = 0, max_von_mises_nodal_mpa = 0;

@@ -63,6 +63,7 @@ add_executable(fem_tests
   fem/stress_measures_test.cpp
   fem/tetgen_mesher_test.cpp
   fem/analysis_test.cpp
+  fem/round_holes_test.cpp
   fem/results_io_test.cpp
 )
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

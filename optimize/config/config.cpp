@@ -97,7 +97,7 @@ Schema<FeaMeshSettings> fea_schema() {
   return {{number<S>("max_edge_mm", &S::max_edge_mm, 0.05, 50.0),
            choice<S, bool>("surface", &S::refine_surface, {{"keep", false}, {"refine", true}},
                            refine_surface_explanation()),
-           number<S>("hole_edge_mm", &S::hole_edge_mm, 0.0, 50.0),
+           number<S>("hole_edge_mm", &S::hole_edge_mm, 0.0, 50.0), boolean<S>("round_holes", &S::round_holes),
            choice<S, fem::SafetyBasis>("safety_factor_basis", &S::safety_factor_basis, safety_basis_names(),
                                        safety_basis_explanation()),
            number<S>("stress_average_radius_mm", &S::stress_average_radius_mm, 0.01, 100.0),

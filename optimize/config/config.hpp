@@ -51,6 +51,9 @@ struct FeaMeshSettings {
   /// > 0: target edge on and near the loaded holes' edges, where the peak stress sits (needs
   /// refine_surface); 0: no local refinement.
   double hole_edge_mm = 0;
+  /// With refine_surface: every hole's wall is mapped from its facets onto its circle as the surface is
+  /// split (fem/round_holes.hpp), so the FE model's holes are round to the FE size.
+  bool round_holes = true;
   /// The stress the safety factor uses, and the averaging ball's radius (see fem::SafetyBasis).
   fem::SafetyBasis safety_factor_basis = fem::SafetyBasis::gauss_peak;
   double stress_average_radius_mm = 0.5;

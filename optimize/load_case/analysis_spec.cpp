@@ -131,6 +131,18 @@ fem::LocalSize parse_local_size(const json& j, const std::string& path) {
   return local;
 }
 
+fem::RoundHole parse_round_hole(const json& j, const std::string& path) {
+  const JsonReader r(j, path);
+  r.allow_only({"center", "axis", "wall"});
+  if (!r.has("center") || !r.has("axis") || !r.has("wall"))
+    throw std::invalid_argument("'" + path + "' needs \"center\", \"axis\" and \"wall\"");
+  fem::RoundHole hole;
+  r.vec3("center", hole.centre);
+  r.vec3("axis", hole.axis, true);
+  hole.wall = parse_selector(r.at("wall"), path + ".wall");
+  return hole;
+}
+
 fem::PressureLoad parse_pressure(const json& j, const std::string& path) {
   const JsonReader r(j, path);
   r.allow_only({"mpa", "faces"});
@@ -167,6 +179,14 @@ Schema<Spec> mesh_schema() {
                [](const fem::LocalSize& l) {
                  return json{{"faces", selector_json(l.faces)}, {"max_edge_mm", l.max_edge_mm}};
                }),
+           list<fem::RoundHole>("round_holes", &Spec::round_holes,
+                                "{\"center\": [x, y, z], \"axis\": [x, y, z], \"wall\": SELECTOR}",
+                                parse_round_hole,
+                                [](const fem::RoundHole& h) {
+                                  return json{{"center", to_json(h.centre)},
+                                              {"axis", to_json(h.axis)},
+                                              {"wall", selector_json(h.wall)}};
+                                }),
            choice<Spec, int>("element", &Spec::element_nodes, {{"quadratic", 10}, {"linear", 4}},
                              "\"quadratic\" (10-node tets) or \"linear\" (4-node)")},
           [](const Spec& s, const JsonReader&) {
@@ -174,6 +194,10 @@ Schema<Spec> mesh_schema() {
               throw std::invalid_argument(
                   "'mesh.local' needs \"surface\": \"refine\" (with \"keep\" the surface triangles "
                   "cannot get finer)");
+            if (!s.round_holes.empty() && s.mesh.keep_surface)
+              throw std::invalid_argument(
+                  "'mesh.round_holes' needs \"surface\": \"refine\" (with \"keep\" the hole walls "
+                  "keep their facets)");
           }};
 }
 

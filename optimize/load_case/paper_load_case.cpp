@@ -41,6 +41,22 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     }
   }
   lc.total_force_n = config.load.pressure_mpa * lc.loaded_area_mm2;
+  // Each hole wall quad belongs to the hole whose axis it lies next to.
+  lc.hole_walls.resize(holes.size());
+  const double wall_reach = 0.5 * config.ventilation.hole_diameter_mm + config.solid.thickness_mm;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    if (fea.face_kind[f] != geometry::SolidFace::wall || fea.loop_is_rim[fea.wall_loop[f]]) continue;
+    const auto& t = fea.mesh.triangles[f];
+    const geometry::Vec3 c =
+        (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    for (std::size_t h = 0; h < holes.size(); ++h) {
+      const geometry::Vec3 d = c - holes[h].centre;
+      const double along = d.dot(holes[h].normal);
+      if (along < -0.5 || along > depth || (d - along * holes[h].normal).norm() > wall_reach) continue;
+      lc.hole_walls[h].push_back(static_cast<int>(f));
+      break;
+    }
+  }
   return lc;
 }
 
@@ -77,6 +93,17 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
     }
     if (!near_holes.any.empty()) spec.local_size = {{near_holes, config.fea.hole_edge_mm}};
   }
+  if (config.fea.refine_surface && config.fea.round_holes)
+    for (std::size_t h = 0; h < holes.size() && h < load.hole_walls.size(); ++h) {
+      if (load.hole_walls[h].empty()) continue;
+      fem::RoundHole round;
+      round.centre = holes[h].centre;
+      round.axis = holes[h].normal;
+      round.wall.kind = fem::Selector::Kind::triangles;
+      round.wall.triangles = load.hole_walls[h];
+      round.wall.label = "wall of hole " + std::to_string(h);
+      spec.round_holes.push_back(std::move(round));
+    }
   return spec;
 }
 

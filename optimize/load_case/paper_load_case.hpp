@@ -18,6 +18,7 @@ struct PaperLoadCase {
   std::vector<int> fixed_triangles;     ///< the end-rim walls
   std::vector<int> pressure_triangles;  ///< outer-shell triangles within ring_mm of a loaded hole's edge
   std::vector<int> loaded_holes;        ///< indices into the pattern's holes
+  std::vector<std::vector<int>> hole_walls;  ///< per pattern hole: its wall triangles in the fea model
   double loaded_area_mm2 = 0;
   double total_force_n = 0;  ///< pressure x loaded area
 };
@@ -29,7 +30,8 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea_model, const std::v
                               const geometry::Centerline& centerline, const DesignConfig& config);
 
 /// The load case as `orthocast analyze` takes it (loads.json): material, FE mesh as config.fea says
-/// (finer at the loaded holes' edges if hole_edge_mm > 0), the fixed rims and the pressure rings.
+/// (finer at the loaded holes' edges if hole_edge_mm > 0; with a refined surface and fea.round_holes every
+/// hole's wall mapped onto its circle), the fixed rims and the pressure rings.
 fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoadCase& load,
                                       const std::vector<geometry::Hole>& holes);
 

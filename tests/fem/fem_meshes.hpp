@@ -2,7 +2,9 @@
 // along its main diagonal (conforming across neighbours), mapped through any function of (i, j, k).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <random>
 #include <vector>
@@ -88,6 +90,61 @@ inline void box_surface(double a, double b, double c, std::vector<fem::Vec3>& pt
   for (auto& t : tris)
     for (int& v : t) v = remap[v];
   pts = unique;
+}
+
+/// A closed, outward plate [-L/2, L/2] x [-W/2, W/2] x [0, t] with a through hole: an N-gon of radius d/2
+/// with corners at angles 2πi/N about the z axis. Each corner i is joined by K quads to the i-th of N
+/// points evenly spaced along the outer rectangle from (L/2, 0), at (k / K)^2 of the way (finer near the
+/// hole): N must make the rectangle's corners
+/// among them (e.g. N = 8 for a square, N = 16 for L = 3 W). wall: the hole wall's triangle indices.
+struct HolePlate {
+  std::vector<fem::Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> wall;
+};
+inline HolePlate plate_with_hole(double L, double W, double t, double d, int N, int K) {
+  HolePlate plate;
+  const double perimeter = 2 * (L + W);
+  auto outer =
+      [&](int i) {  // the point a fraction i / N along the rectangle, from (L/2, 0) counter-clockwise
+        double s = perimeter * i / N;
+        const double legs[5] = {W / 2, L, W, L, W / 2};
+        const fem::Vec3 dirs[5] = {{0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}, {0, 1, 0}};
+        fem::Vec3 p(L / 2, 0, 0);
+        for (int leg = 0; leg < 5; ++leg) {
+          const double step = std::min(s, legs[leg]);
+          p += step * dirs[leg];
+          s -= step;
+        }
+        return p;
+      };
+  auto index = [&](int i, int k, int layer) { return ((i % N) * (K + 1) + k) * 2 + layer; };
+  for (int i = 0; i < N; ++i) {
+    const double a = 2 * 3.14159265358979323846 * i / N;
+    const fem::Vec3 hole(0.5 * d * std::cos(a), 0.5 * d * std::sin(a), 0), rim = outer(i);
+    for (int k = 0; k <= K; ++k)
+      for (int layer = 0; layer < 2; ++layer)
+        plate.points.push_back(hole + (rim - hole) * std::pow(double(k) / K, 2) + fem::Vec3(0, 0, layer * t));
+  }
+  auto& tris = plate.triangles;
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < K; ++k) {
+      const int A = index(i, k, 1), B = index(i + 1, k, 1), C = index(i + 1, k + 1, 1),
+                D = index(i, k + 1, 1);
+      tris.push_back({A, D, C}), tris.push_back({A, C, B});  // top, +z
+      const int a = index(i, k, 0), b = index(i + 1, k, 0), c = index(i + 1, k + 1, 0),
+                e = index(i, k + 1, 0);
+      tris.push_back({a, c, e}), tris.push_back({a, b, c});  // bottom, -z
+    }
+    const int a0 = index(i, 0, 0), b0 = index(i + 1, 0, 0), a1 = index(i, 0, 1), b1 = index(i + 1, 0, 1);
+    plate.wall.push_back(static_cast<int>(tris.size()));
+    tris.push_back({a0, a1, b1});
+    plate.wall.push_back(static_cast<int>(tris.size()));
+    tris.push_back({a0, b1, b0});  // hole wall, normal toward the axis
+    const int c0 = index(i, K, 0), d0 = index(i + 1, K, 0), c1 = index(i, K, 1), d1 = index(i + 1, K, 1);
+    tris.push_back({c0, d0, d1}), tris.push_back({c0, d1, c1});  // outer wall
+  }
+  return plate;
 }
 
 }  // namespace orthocast::test

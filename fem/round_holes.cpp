@@ -1,0 +1,164 @@
+#include "fem/round_holes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace orthocast::fem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+
+// 1 on the wall, 0 at x = 1, flat at both ends (smoothstep); |w'| <= 1.5.
+double falloff_weight(double x) {
+  if (x <= 0) return 1.0;
+  if (x >= 1) return 0.0;
+  return 1.0 - x * x * (3.0 - 2.0 * x);
+}
+
+}  // namespace
+
+// The polygon side the ray at `phi` crosses: its radius there, and (out) the round rim's.
+double HoleRounding::Rim::chord_radius(double phi, double* round_radius) const {
+  const std::size_t n = angle.size();
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(angle.begin(), angle.end(), phi) - angle.begin());
+  double a0, a1;
+  std::size_t j;
+  if (i == 0 || i == n) {  // between the last corner and the first, across ±π
+    i = n - 1, j = 0;
+    a0 = angle[i], a1 = angle[0] + 2 * kPi;
+    if (phi < angle[0]) phi += 2 * kPi;
+  } else {
+    --i, j = i + 1;
+    a0 = angle[i], a1 = angle[j];
+  }
+  const double s = (phi - a0) / (a1 - a0);
+  *round_radius = radius[i] + s * (radius[j] - radius[i]);
+  const double px = radius[i] * std::cos(a0), py = radius[i] * std::sin(a0);
+  const double dx = radius[j] * std::cos(a1) - px, dy = radius[j] * std::sin(a1) - py;
+  const double denom = cross2(std::cos(phi), std::sin(phi), dx, dy);
+  return std::abs(denom) < 1e-300 ? *round_radius : cross2(px, py, dx, dy) / denom;
+}
+
+HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                           const std::vector<RoundHole>& holes) {
+  for (std::size_t k = 0; k < holes.size(); ++k) {
+    const std::string name = "round hole " + std::to_string(k);
+    Hole hole;
+    hole.centre = holes[k].centre;
+    if (!(holes[k].axis.norm() > 0)) throw std::invalid_argument(name + ": its axis has zero length");
+    hole.axis = holes[k].axis.normalized();
+    hole.e1 = hole.axis.unitOrthogonal();
+    hole.e2 = hole.axis.cross(hole.e1);
+    std::set<int> corners;
+    for (int t : select_required(points, triangles, holes[k].wall, "round hole wall"))
+      corners.insert(triangles[t].begin(), triangles[t].end());
+    double lo = INFINITY, hi = -INFINITY;
+    for (int v : corners) {
+      const double h = (points[v] - hole.centre).dot(hole.axis);
+      lo = std::min(lo, h), hi = std::max(hi, h);
+    }
+    std::array<std::vector<std::pair<double, double>>, 2> polar;  // (angle, radius) per rim
+    std::array<double, 2> height_sum{0, 0};
+    for (int v : corners) {
+      const Vec3 d = points[v] - hole.centre;
+      const double h = d.dot(hole.axis);
+      const int rim = h < 0.5 * (lo + hi) ? 0 : 1;
+      const Vec3 q = d - h * hole.axis;
+      polar[rim].emplace_back(std::atan2(q.dot(hole.e2), q.dot(hole.e1)), q.norm());
+      height_sum[rim] += h;
+    }
+    double longest_side = 0;
+    for (int rim = 0; rim < 2; ++rim) {
+      auto& corners_polar = polar[rim];
+      std::sort(corners_polar.begin(), corners_polar.end());
+      const std::size_t n = corners_polar.size();
+      double widest_turn = n > 0 ? corners_polar[0].first + 2 * kPi - corners_polar[n - 1].first : 2 * kPi;
+      for (std::size_t i = 1; i < n; ++i)
+        widest_turn = std::max(widest_turn, corners_polar[i].first - corners_polar[i - 1].first);
+      const bool ring = n >= 3 && widest_turn < kPi &&
+                        std::all_of(corners_polar.begin(), corners_polar.end(),
+                                    [](const auto& c) { return c.second > 1e-9; });
+      if (!ring)
+        throw std::invalid_argument(name +
+                                    ": its wall is not a ring of corners around the axis on each rim "
+                                    "(check the hole's centre, axis and wall triangles)");
+      Rim& r = hole.rims[rim];
+      r.height = height_sum[rim] / n;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0 && corners_polar[i].first - r.angle.back() < 1e-12) continue;  // one corner per angle
+        r.angle.push_back(corners_polar[i].first);
+        r.radius.push_back(corners_polar[i].second);
+        hole.max_radius = std::max(hole.max_radius, corners_polar[i].second);
+      }
+      for (std::size_t i = 0; i < r.angle.size(); ++i) {
+        const std::size_t j = (i + 1) % r.angle.size();
+        const double ai = r.angle[i], aj = r.angle[j];
+        longest_side =
+            std::max(longest_side, std::hypot(r.radius[j] * std::cos(aj) - r.radius[i] * std::cos(ai),
+                                              r.radius[j] * std::sin(aj) - r.radius[i] * std::sin(ai)));
+      }
+    }
+    hole.falloff_mm = longest_side;
+    holes_.push_back(std::move(hole));
+  }
+  // Keep each hole's fall-off zone clear of its neighbours' so that every point moves for one hole at most.
+  for (std::size_t k = 0; k < holes_.size(); ++k)
+    for (std::size_t j = 0; j < holes_.size(); ++j) {
+      if (j == k) continue;
+      const double clearance =
+          (holes_[k].centre - holes_[j].centre).norm() - holes_[k].max_radius - holes_[j].max_radius;
+      holes_[k].falloff_mm = std::min(holes_[k].falloff_mm, 0.45 * std::max(clearance, 0.0));
+    }
+  for (Hole& hole : holes_) {
+    double gap = 0;  // largest at a side's middle
+    for (const Rim& r : hole.rims)
+      for (std::size_t i = 0; i < r.angle.size(); ++i) {
+        double mid = 0.5 * (r.angle[i] + (i + 1 < r.angle.size() ? r.angle[i + 1] : r.angle[0] + 2 * kPi));
+        if (mid >= kPi) mid -= 2 * kPi;
+        double round = 0;
+        const double chord = r.chord_radius(mid, &round);
+        gap = std::max(gap, round - chord);
+      }
+    if (!(1.5 * gap < hole.falloff_mm)) {  // no room for a one-to-one map: the hole stays faceted
+      hole.falloff_mm = 0;
+      ++skipped_;
+      continue;
+    }
+    max_gap_mm_ = std::max(max_gap_mm_, gap);
+  }
+}
+
+Vec3 HoleRounding::operator()(const Vec3& p) const {
+  for (const Hole& hole : holes_) {
+    if (hole.falloff_mm <= 0) continue;
+    const Vec3 d = p - hole.centre;
+    const double reach =
+        hole.max_radius + 2 * hole.falloff_mm + std::abs(hole.rims[1].height - hole.rims[0].height);
+    if (d.squaredNorm() > reach * reach) continue;
+    const double h = d.dot(hole.axis);
+    const Rim &lower = hole.rims[0], &upper = hole.rims[1];
+    if (h < lower.height - hole.falloff_mm || h > upper.height + hole.falloff_mm) continue;
+    const Vec3 q = d - h * hole.axis;
+    const double rho = q.norm();
+    if (rho < 1e-12) continue;
+    const double phi = std::atan2(q.dot(hole.e2), q.dot(hole.e1));
+    const double s = std::clamp((h - lower.height) / (upper.height - lower.height), 0.0, 1.0);
+    double round_lower = 0, round_upper = 0;
+    const double chord_lower = lower.chord_radius(phi, &round_lower);
+    const double chord_upper = upper.chord_radius(phi, &round_upper);
+    const double wall = (1 - s) * chord_lower + s * chord_upper;
+    const double gap = (1 - s) * (round_lower - chord_lower) + s * (round_upper - chord_upper);
+    const double x = (rho - wall) / hole.falloff_mm;
+    if (x >= 1) continue;
+    return p + gap * falloff_weight(x) / rho * q;
+  }
+  return p;
+}
+
+}  // namespace orthocast::fem
