@@ -21,9 +21,6 @@ void check_spec(const AnalysisSpec& spec) {
     throw std::invalid_argument("the stress averaging radius must be > 0 mm");
   if (!(spec.exclude_near_supports_mm >= 0) || !std::isfinite(spec.exclude_near_supports_mm))
     throw std::invalid_argument("stress.exclude_near_supports_mm must be >= 0 (0: no band is excluded)");
-  if (!spec.local_size.empty() && spec.mesh.keep_surface)
-    throw std::invalid_argument(
-        "local mesh sizes need the surface refined by TetGen: set mesh.surface to \"refine\"");
   if (!spec.round_holes.empty() && spec.mesh.keep_surface)
     throw std::invalid_argument(
         "round holes need the surface split to the FE size: set mesh.surface to \"refine\"");
@@ -54,8 +51,11 @@ SurfaceSelections select_on_surface(const std::vector<Vec3>& points, const std::
 // does not split its input segments. Boundary faces are traced back to the input triangle they lie in.
 TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                                     const AnalysisSpec& spec, AnalysisResult& r) {
-  if (spec.mesh.keep_surface) return tetrahedralize(points, triangles, spec.mesh);
-  std::vector<double> point_edge_mm(points.size(), spec.mesh.max_edge_mm);
+  if (spec.mesh.keep_surface && spec.local_size.empty()) return tetrahedralize(points, triangles, spec.mesh);
+  // A kept surface with local sizes (the hot-spot check of a kept-surface analysis) is split only there.
+  const double elsewhere_mm =
+      spec.mesh.keep_surface ? std::numeric_limits<double>::infinity() : spec.mesh.max_edge_mm;
+  std::vector<double> point_edge_mm(points.size(), elsewhere_mm);
   for (const LocalSize& local : spec.local_size)
     for (int t : select_required(points, triangles, local.faces, "local mesh size"))
       for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
@@ -69,6 +69,7 @@ TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::
   }
   TetgenParams params = spec.mesh;
   params.point_edge_mm = split.point_edge_mm;
+  for (double& e : params.point_edge_mm) e = std::min(e, spec.mesh.max_edge_mm);
   TetgenResult meshing = tetrahedralize(split.points, split.triangles, params);
   for (int& s : meshing.surface_source)
     if (s >= 0 && static_cast<std::size_t>(s) < split.source.size()) s = split.source[s];
@@ -272,6 +273,48 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   summarize(spec, r);
   r.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
+}
+
+}  // namespace orthocast::fem
+
+namespace orthocast::fem {
+
+HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                            const AnalysisSpec& spec, const AnalysisResult& first) {
+  const auto t_start = std::chrono::steady_clock::now();
+  HotSpotCheck check;
+  const bool gauss = spec.safety_factor_basis == SafetyBasis::gauss_peak;
+  check.at = gauss ? first.max_von_mises_gauss_away_at : first.max_von_mises_averaged_away_at;
+  // The element whose Gauss point is the hot spot: its mean corner edge.
+  const ElasticSolution& s = first.solution;
+  std::size_t hot = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t q = 0; q < s.gauss_points.size(); ++q) {
+    const double d = (s.gauss_points[q] - check.at).squaredNorm();
+    if (d < nearest) nearest = d, hot = q;
+  }
+  const int* e = first.mesh.element(hot / std::max(1, s.gauss_points_per_element));
+  static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
+  for (const auto& [a, b] : kEdges)
+    check.edge_mm += (first.mesh.nodes[e[a]] - first.mesh.nodes[e[b]]).norm() / 6;
+  check.refined_edge_mm = 0.5 * check.edge_mm;
+  check.radius_mm = std::max(4.0 * check.edge_mm, 1.0);
+
+  AnalysisSpec finer = spec;
+  Selector ball;
+  ball.kind = Selector::Kind::sphere;
+  ball.point = check.at;
+  ball.radius_mm = check.radius_mm;
+  ball.label = "hot spot";
+  finer.local_size.push_back({ball, check.refined_edge_mm});
+  const AnalysisResult second = analyze_surface(points, triangles, finer);
+  check.dofs = second.solution.dofs;
+  check.min_safety_factor = second.min_safety_factor;
+  check.basis_mpa = gauss ? second.max_von_mises_gauss_away_mpa : second.max_von_mises_averaged_away_mpa;
+  check.basis_at = gauss ? second.max_von_mises_gauss_away_at : second.max_von_mises_averaged_away_at;
+  check.safety_factor_change = std::abs(second.min_safety_factor - first.min_safety_factor);
+  check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return check;
 }
 
 }  // namespace orthocast::fem

@@ -31,8 +31,9 @@ struct LocalSize {
 
 struct AnalysisSpec {
   Material material;
-  TetgenParams mesh;                  ///< (point_edge_mm is filled from local_size)
-  std::vector<LocalSize> local_size;  ///< needs mesh.keep_surface = false
+  TetgenParams mesh;  ///< (point_edge_mm is filled from local_size)
+  /// With mesh.keep_surface the surface is split only on these faces (TetGen keeps the rest as it is).
+  std::vector<LocalSize> local_size;
   /// Holes whose walls the split surface puts on their round shape (fem/round_holes.hpp); needs
   /// mesh.keep_surface = false. Supports, loads and local sizes are selected on the faceted input.
   std::vector<RoundHole> round_holes;
@@ -46,6 +47,9 @@ struct AnalysisSpec {
   /// on how the support is modelled. Their own peak is reported apart. 0 = every Gauss point counts.
   double exclude_near_supports_mm = 0;
   int element_nodes = 10;  ///< 10 (quadratic, default) or 4 (linear, locks in bending: for comparisons)
+  /// Estimate the safety factor's discretisation error by a second solve with the mesh halved at the hot
+  /// spot (check_hot_spot); the callers that write reports run it when set.
+  bool hot_spot_check = true;
   std::vector<Selector> fixed, roller;
   std::vector<PressureLoad> pressure;
   std::vector<Vec3> probes;
@@ -80,10 +84,34 @@ struct AnalysisResult {
   double mesh_s = 0, total_s = 0;
 };
 
+/// The discretisation error of a safety factor: the same analysis with the element size halved in a ball
+/// around the stress the safety factor divides (its Gauss point), everything else as it was.
+struct HotSpotCheck {
+  Vec3 at = Vec3::Zero();        ///< the first analysis's hot spot (its basis peak)
+  double edge_mm = 0;            ///< mean edge of the element there
+  double refined_edge_mm = 0;    ///< target edge in the ball: edge_mm / 2
+  double radius_mm = 0;          ///< ball radius: 4 x edge_mm, at least 1 mm
+  std::size_t dofs = 0;          ///< of the second mesh
+  double min_safety_factor = 0;  ///< of the second mesh
+  double basis_mpa = 0;          ///< the stress it divides
+  Vec3 basis_at = Vec3::Zero();
+  /// |second - first safety factor|: the error bar. For a converging measure the finer result is the
+  /// better one and its own error is about this change divided by (2^p - 1), p the observed order (>= 1:
+  /// at most the change); the first result's error is larger (about 2^p / (2^p - 1) times the change).
+  double safety_factor_change = 0;
+  double seconds = 0;
+};
+
 /// Meshes the closed surface with TetGen, applies the load case and solves.
 /// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,
 ///         bad parameters; std::runtime_error if TetGen fails or crashes (its message).
 AnalysisResult analyze_surface(const std::vector<Vec3>& points,
                                const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
+
+/// Re-analyzes with the mesh halved at `first`'s hot spot (the surface split there, kept elsewhere when the
+/// spec keeps it; round holes rounded as the spec says) and compares the safety factors.
+/// @throws as analyze_surface.
+HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                            const AnalysisSpec& spec, const AnalysisResult& first);
 
 }  // namespace orthocast::fem

@@ -23,8 +23,8 @@ double falloff_weight(double x) {
 
 }  // namespace
 
-// The polygon side the ray at `phi` crosses: its radius there, and (out) the round rim's.
-double HoleRounding::Rim::chord_radius(double phi, double* round_radius) const {
+// The radius at which the ray at `phi` crosses the polygon.
+double HoleRounding::Rim::chord_radius(double phi) const {
   const std::size_t n = angle.size();
   std::size_t i = static_cast<std::size_t>(std::upper_bound(angle.begin(), angle.end(), phi) - angle.begin());
   double a0, a1;
@@ -37,12 +37,10 @@ double HoleRounding::Rim::chord_radius(double phi, double* round_radius) const {
     --i, j = i + 1;
     a0 = angle[i], a1 = angle[j];
   }
-  const double s = (phi - a0) / (a1 - a0);
-  *round_radius = radius[i] + s * (radius[j] - radius[i]);
   const double px = radius[i] * std::cos(a0), py = radius[i] * std::sin(a0);
   const double dx = radius[j] * std::cos(a1) - px, dy = radius[j] * std::sin(a1) - py;
   const double denom = cross2(std::cos(phi), std::sin(phi), dx, dy);
-  return std::abs(denom) < 1e-300 ? *round_radius : cross2(px, py, dx, dy) / denom;
+  return std::abs(denom) < 1e-300 ? radius[i] : cross2(px, py, dx, dy) / denom;
 }
 
 HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
@@ -53,6 +51,9 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     hole.centre = holes[k].centre;
     if (!(holes[k].axis.norm() > 0)) throw std::invalid_argument(name + ": its axis has zero length");
     hole.axis = holes[k].axis.normalized();
+    if (!(holes[k].radius_mm > 0) || !std::isfinite(holes[k].radius_mm))
+      throw std::invalid_argument(name + ": its radius must be > 0 mm");
+    hole.radius = holes[k].radius_mm;
     hole.e1 = hole.axis.unitOrthogonal();
     hole.e2 = hole.axis.cross(hole.e1);
     std::set<int> corners;
@@ -116,21 +117,22 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
       holes_[k].falloff_mm = std::min(holes_[k].falloff_mm, 0.45 * std::max(clearance, 0.0));
     }
   for (Hole& hole : holes_) {
-    double gap = 0;  // largest at a side's middle
+    double gap = 0;  // outward: largest at a corner or a side's middle
     for (const Rim& r : hole.rims)
       for (std::size_t i = 0; i < r.angle.size(); ++i) {
         double mid = 0.5 * (r.angle[i] + (i + 1 < r.angle.size() ? r.angle[i + 1] : r.angle[0] + 2 * kPi));
         if (mid >= kPi) mid -= 2 * kPi;
-        double round = 0;
-        const double chord = r.chord_radius(mid, &round);
-        gap = std::max(gap, round - chord);
+        gap = std::max({gap, hole.radius - r.chord_radius(mid), hole.radius - r.radius[i]});
       }
     if (!(1.5 * gap < hole.falloff_mm)) {  // no room for a one-to-one map: the hole stays faceted
       hole.falloff_mm = 0;
       ++skipped_;
       continue;
     }
-    max_gap_mm_ = std::max(max_gap_mm_, gap);
+    double inward = 0;
+    for (const Rim& r : hole.rims)
+      for (double rho : r.radius) inward = std::max(inward, rho - hole.radius);
+    max_gap_mm_ = std::max({max_gap_mm_, gap, inward});
   }
 }
 
@@ -149,11 +151,8 @@ Vec3 HoleRounding::operator()(const Vec3& p) const {
     if (rho < 1e-12) continue;
     const double phi = std::atan2(q.dot(hole.e2), q.dot(hole.e1));
     const double s = std::clamp((h - lower.height) / (upper.height - lower.height), 0.0, 1.0);
-    double round_lower = 0, round_upper = 0;
-    const double chord_lower = lower.chord_radius(phi, &round_lower);
-    const double chord_upper = upper.chord_radius(phi, &round_upper);
-    const double wall = (1 - s) * chord_lower + s * chord_upper;
-    const double gap = (1 - s) * (round_lower - chord_lower) + s * (round_upper - chord_upper);
+    const double wall = (1 - s) * lower.chord_radius(phi) + s * upper.chord_radius(phi);
+    const double gap = hole.radius - wall;
     const double x = (rho - wall) / hole.falloff_mm;
     if (x >= 1) continue;
     return p + gap * falloff_weight(x) / rho * q;

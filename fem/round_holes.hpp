@@ -1,11 +1,11 @@
 // Round holes in a faceted solid: the FE mesh's hole walls on the round wall through the facets' corners.
 //
 // A ventilation hole of the fea model is a prism with a few flat sides (as many as the surface remesh gives
-// its rim); each corner is a re-entrant edge where the elastic stress is singular, so the peak stress at a
-// hole diverges under mesh refinement. The printed hole is round. When the surface is split for a finer FE
-// mesh (mesh.surface "refine"), the points near a listed hole are mapped radially, about the hole's axis,
-// from the faceted wall onto the round one through the wall's own corners: the corners stay, the points
-// between them move out to the arc, and the shells around the hole follow with a smooth fall-off, so the
+// its rim), its corners not quite on the circle; each corner is a re-entrant edge where the elastic stress
+// is singular, so the peak stress at a hole diverges under mesh refinement. The designed hole is a cylinder
+// of the hole's radius about its axis (square to the skin). When the surface is split for a finer FE mesh
+// (mesh.surface "refine"), the points near a listed hole are mapped radially, about the hole's axis, from
+// the faceted wall onto that cylinder, and the shells around the hole follow with a smooth fall-off, so the
 // FE model's hole converges to the round hole as the mesh is refined.
 #pragma once
 
@@ -21,29 +21,28 @@ namespace orthocast::fem {
 struct RoundHole {
   Vec3 centre = Vec3::Zero();  ///< a point on the axis (the hole's centre on the inner skin)
   Vec3 axis = Vec3::UnitZ();   ///< the axis direction (across the shell)
+  double radius_mm = 0;        ///< the cylinder's radius
   Selector wall;               ///< the hole's wall triangles: quads from one rim loop to the other
 };
 
 /// The radial map of every listed hole. Per hole: the wall's corners split into two rim loops (below and
 /// above mid-height along the axis), each a polygon in polar coordinates (angle, radius) about the axis.
-/// The round rim through a loop's corners has its radius interpolated linearly in the angle between them
-/// (a circle when the corners lie on one); a point at angle φ and height h moves radially by the gap
-/// between the round rim and the polygon's side at φ (interpolated between the two rims by height), times
-/// a weight falling smoothly from 1 on the wall to 0 at a distance L from it (L: the longest side, less
-/// where another hole is near). The map is one-to-one along every ray while the gap stays below L / 1.5,
-/// which holds for any convex polygon of three or more sides with room around it; a hole without that
-/// room stays faceted (counted in skipped()).
+/// A point at angle φ and height h moves radially by the gap between the cylinder and the polygon's side
+/// at φ (interpolated between the two rims by height), times a weight falling smoothly from 1 on the wall
+/// to 0 at a distance L from it (L: the longest side, less where another hole is near). Along every ray
+/// the map is one-to-one while an outward gap stays below L / 1.5 (inward ones always are); a hole without
+/// that room stays faceted (counted in skipped()).
 class HoleRounding {
  public:
-  /// @throws std::invalid_argument if a hole's wall selects nothing or is not a ring of at least three
-  ///         corners around its axis on each rim (naming the hole).
+  /// @throws std::invalid_argument if a hole's radius is not > 0, its wall selects nothing or is not a
+  ///         ring of at least three corners around its axis on each rim (naming the hole).
   HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                const std::vector<RoundHole>& holes);
 
   /// The point moved onto the round holes (unchanged far from every hole).
   Vec3 operator()(const Vec3& p) const;
 
-  /// The largest radial gap between a rounded hole's faceted and round wall, mm.
+  /// The largest radial move of a rounded hole's wall from its facets onto its cylinder, mm.
   double max_gap_mm() const { return max_gap_mm_; }
   /// Holes left faceted: too close to a neighbour for a one-to-one map (gap >= L / 1.5).
   int skipped() const { return skipped_; }
@@ -53,10 +52,11 @@ class HoleRounding {
   struct Rim {
     std::vector<double> angle, radius;  ///< corners sorted by angle in [-π, π)
     double height = 0;                  ///< mean height of the corners along the axis
-    double chord_radius(double phi, double* round_radius) const;
+    double chord_radius(double phi) const;
   };
   struct Hole {
     Vec3 centre, axis, e1, e2;
+    double radius = 0;
     std::array<Rim, 2> rims;  ///< lower and upper along the axis
     double max_radius = 0, falloff_mm = 0;
   };

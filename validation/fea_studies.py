@@ -33,8 +33,9 @@ def peak_rss_mib(cmd, cwd=None):
     return wall, (int(m.group(1)) / 1024 if m else float('nan'))
 
 
-def design(out, remesh=None, holes=None, ring=None, gap=True):
+def design(out, remesh=None, holes=None, ring=None, gap=True, fea=None):
     cfg = json.load(open(CONFIG))
+    if fea: cfg['fea'].update(fea)
     cfg['gap']['enabled'] = gap  # the analysis uses fea_model.stl, where the gap is bonded anyway
     if remesh: cfg['remesh']['target_edge_mm'] = remesh
     if holes: cfg['load']['holes'] = holes if holes == 'all' else int(holes)
@@ -165,7 +166,9 @@ def observed_order(values, ratio):
 QUANTITIES = (('max_displacement_mm', 'max displacement (mm)'), ('compliance_nmm', 'compliance f.u (N mm)'),
               ('max_von_mises_averaged_mpa', 'max von Mises, 0.5 mm ball average (MPa)'),
               ('max_von_mises_gauss_mpa', 'max von Mises, Gauss points (MPa)'),
-              ('max_von_mises_nodal_mpa', 'max von Mises, nodal (MPa)'))
+              ('max_von_mises_nodal_mpa', 'max von Mises, nodal (MPa)'),
+              ('max_von_mises_gauss_away_from_supports_mpa', 'Gauss peak beyond the support band (MPa)'),
+              ('min_safety_factor', 'safety factor'))
 
 
 def run_sequence(out, loads, meshes, label):
@@ -173,8 +176,10 @@ def run_sequence(out, loads, meshes, label):
     print(f'| {label} | dofs | ' + ' | '.join(q[1] for q in QUANTITIES) + ' | s | peak MiB |')
     print('|---' * (len(QUANTITIES) + 4) + '|')
     rows = []
+    round_holes = loads['mesh'].get('round_holes')
+    loads.setdefault('stress', {})['hot_spot_check'] = False  # the sequence is the mesh check
     for key, mesh in meshes:
-        loads['mesh'] = mesh
+        loads['mesh'] = dict(mesh, round_holes=round_holes) if round_holes and mesh.get('surface') == 'refine' else mesh
         path = os.path.join(out, f'loads_{key}.json')
         json.dump(loads, open(path, 'w'))
         sub = os.path.join(out, key)
@@ -201,14 +206,17 @@ def print_orders(rows, ratio):
 def study_convergence(a):
     """Frozen geometry and load: one fea_model.stl, the FE mesh refined by TetGen within the same polyhedron."""
     out = tempfile.mkdtemp(prefix='orthocast_conv_')
-    d = design(out, remesh=a.remesh, holes=a.holes, gap=False)
+    d = design(out, remesh=a.remesh, holes=a.holes, gap=False,
+               fea=None if a.faceted else {'surface': 'refine', 'round_holes': True})
     loads = json.load(open(os.path.join(out, 'loads.json')))
     tris = read_stl_triangles(os.path.join(out, 'fea_model.stl'))
+    holes = 'faceted holes' if a.faceted else f'{len(loads["mesh"]["round_holes"])} holes rounded as the surface is split'
+
     loaded = loads['pressure'][0]['faces']['triangles']
     centre = [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
     print(f'# mesh convergence on the bundled cast, frozen geometry (surface remesh {a.remesh} mm, '
           f'{len(tris)} triangles) and load ({d["load"]["holes_loaded"]} hole ring(s), '
-          f'{d["load"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa); TetGen refines within the same polyhedron\n')
+          f'{d["load"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa); {holes}\n')
     h = a.edge or a.remesh
     if a.kind in ('global', 'both'):
         r = a.ratio
@@ -218,13 +226,14 @@ def study_convergence(a):
         if len(rows) >= 3: print_orders(rows, r)
         print()
     if a.kind in ('local', 'both'):
-        radius = d['config']['ventilation']['hole_diameter_mm'] / 2 + d['config']['load']['ring_mm'] + 2.0
+        radius = a.local_radius or d['config']['ventilation']['hole_diameter_mm'] / 2 + d['config']['load']['ring_mm'] + 2.0
         q = a.local_ratio
-        print(f'## local: {h} mm everywhere, target edge {h / 2} / {q:.4g}^k mm on the faces within {radius:.1f} mm of '
+        h0 = a.local_edge or h / 2
+        print(f'## local: {h} mm everywhere, target edge {h0} / {q:.4g}^k mm on the faces within {radius:.1f} mm of '
               f'the loaded ring\'s centre {[round(c, 2) for c in centre]}')
         sphere = {'sphere': {'center': centre, 'radius_mm': radius}}
-        rows = run_sequence(out, loads, [(f'local{h / 2 / q ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
-                                           'local': [{'faces': sphere, 'max_edge_mm': h / 2 / q ** k}]})
+        rows = run_sequence(out, loads, [(f'local{h0 / q ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
+                                           'local': [{'faces': sphere, 'max_edge_mm': h0 / q ** k}]})
                                           for k in range(a.levels)], 'local edge (mm)')
         if len(rows) >= 3: print_orders(rows, q)
     print(f'\nfiles in {out}')
@@ -287,6 +296,9 @@ def main():
     ap.add_argument('--ratio', type=float, default=2 ** (1 / 3), help='convergence: global refinement ratio')
     ap.add_argument('--edge', type=float, default=None, help='convergence: coarsest FE edge (default: --remesh)')
     ap.add_argument('--local-ratio', type=float, default=2.0, help='convergence: local refinement ratio')
+    ap.add_argument('--local-edge', type=float, help='convergence: the first local edge (default: half the edge)')
+    ap.add_argument('--local-radius', type=float, help='convergence: radius of the refined ball (default r + ring + 2)')
+    ap.add_argument('--faceted', action='store_true', help='convergence: leave the holes faceted (no round_holes)')
     a = ap.parse_args()
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')

@@ -133,12 +133,13 @@ fem::LocalSize parse_local_size(const json& j, const std::string& path) {
 
 fem::RoundHole parse_round_hole(const json& j, const std::string& path) {
   const JsonReader r(j, path);
-  r.allow_only({"center", "axis", "wall"});
-  if (!r.has("center") || !r.has("axis") || !r.has("wall"))
-    throw std::invalid_argument("'" + path + "' needs \"center\", \"axis\" and \"wall\"");
+  r.allow_only({"center", "axis", "radius_mm", "wall"});
+  if (!r.has("center") || !r.has("axis") || !r.has("radius_mm") || !r.has("wall"))
+    throw std::invalid_argument("'" + path + "' needs \"center\", \"axis\", \"radius_mm\" and \"wall\"");
   fem::RoundHole hole;
   r.vec3("center", hole.centre);
   r.vec3("axis", hole.axis, true);
+  r.number("radius_mm", hole.radius_mm, 1e-3, 1e4, true);
   hole.wall = parse_selector(r.at("wall"), path + ".wall");
   return hole;
 }
@@ -180,11 +181,13 @@ Schema<Spec> mesh_schema() {
                  return json{{"faces", selector_json(l.faces)}, {"max_edge_mm", l.max_edge_mm}};
                }),
            list<fem::RoundHole>("round_holes", &Spec::round_holes,
-                                "{\"center\": [x, y, z], \"axis\": [x, y, z], \"wall\": SELECTOR}",
+                                "{\"center\": [x, y, z], \"axis\": [x, y, z], \"radius_mm\": r, "
+                                "\"wall\": SELECTOR}",
                                 parse_round_hole,
                                 [](const fem::RoundHole& h) {
                                   return json{{"center", to_json(h.centre)},
                                               {"axis", to_json(h.axis)},
+                                              {"radius_mm", h.radius_mm},
                                               {"wall", selector_json(h.wall)}};
                                 }),
            choice<Spec, int>("element", &Spec::element_nodes, {{"quadratic", 10}, {"linear", 4}},
@@ -204,6 +207,7 @@ Schema<Spec> mesh_schema() {
 Schema<Spec> stress_schema() {
   return {{number<Spec>("average_radius_mm", &Spec::stress_average_radius_mm, 0.01, 100.0),
            number<Spec>("exclude_near_supports_mm", &Spec::exclude_near_supports_mm, 0.0, 1000.0),
+           boolean<Spec>("hot_spot_check", &Spec::hot_spot_check),
            choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis,
                                           safety_basis_names(), safety_basis_explanation())}};
 }

@@ -99,6 +99,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
       fem::RoundHole round;
       round.centre = holes[h].centre;
       round.axis = holes[h].normal;
+      round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
       round.wall.kind = fem::Selector::Kind::triangles;
       round.wall.triangles = load.hole_walls[h];
       round.wall.label = "wall of hole " + std::to_string(h);

@@ -75,6 +75,7 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
   a.surface_triangles = triangles.size();
   a.solid_volume_mm3 = report.volume_mm3;
   a.fea = fem::analyze_surface(solid.mesh.vertices, triangles, spec);
+  if (spec.hot_spot_check) a.hot_spot = fem::check_hot_spot(solid.mesh.vertices, triangles, spec, a.fea);
   return a;
 }
 
@@ -105,6 +106,26 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
                 {"fixed_nodes", r.load.fixed_nodes.size()},
                 {"roller_nodes", r.load.roller_nodes.size()}};
   j["results"] = results_json(spec, r);
+  j["results"]["round_holes"] = {{"rounded", r.round_holes},
+                                 {"left_faceted", r.round_holes_skipped},
+                                 {"max_move_mm", r.round_hole_max_gap_mm}};
+  if (a.hot_spot) {
+    const fem::HotSpotCheck& h = *a.hot_spot;
+    j["results"]["min_safety_factor_error"] = h.safety_factor_change;
+    j["hot_spot_check"] = {
+        {"method",
+         "the same analysis with the element size halved within radius_mm of the hot spot; "
+         "min_safety_factor_error = |its safety factor - this one's|"},
+        {"at", to_json(h.at)},
+        {"edge_mm", h.edge_mm},
+        {"refined_edge_mm", h.refined_edge_mm},
+        {"radius_mm", h.radius_mm},
+        {"dofs", h.dofs},
+        {"min_safety_factor", h.min_safety_factor},
+        {"basis_mpa", h.basis_mpa},
+        {"basis_at", to_json(h.basis_at)},
+        {"seconds", h.seconds}};
+  }
   nlohmann::json probes = nlohmann::json::array();
   for (const auto& p : r.probes)
     probes.push_back({{"point", to_json(p.point)},

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "fem/analysis.hpp"
@@ -10,12 +11,13 @@ namespace orthocast::optimize {
 
 struct SolidAnalysis {
   fem::AnalysisResult fea;
+  std::optional<fem::HotSpotCheck> hot_spot;  ///< the safety factor's error bar (spec.hot_spot_check)
   std::size_t surface_triangles = 0;
   double solid_volume_mm3 = 0;
 };
 
 /// Reads a closed solid (STL/OBJ/PLY/OFF), checks it (closed, manifold, no self-intersections) and analyzes
-/// it.
+/// it; with spec.hot_spot_check also at the mesh halved at the hot spot, for the safety factor's error.
 /// @throws std::invalid_argument for a bad file, an open or self-intersecting solid, or a bad load case;
 ///         std::runtime_error if TetGen fails.
 SolidAnalysis analyze_solid_file(const std::filesystem::path& solid, const fem::AnalysisSpec& spec);

@@ -219,7 +219,17 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   md += "| min safety factor (" +
         fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm,
                                       spec.exclude_near_supports_mm) +
-        ") | " + f(r.min_safety_factor) + " |\n";
+        ") | " + f(r.min_safety_factor) +
+        (a.hot_spot ? " ± " + f(a.hot_spot->safety_factor_change) + " (" + f(a.hot_spot->min_safety_factor) +
+                          " with the mesh halved to " + f(a.hot_spot->refined_edge_mm) + " mm within " +
+                          f(a.hot_spot->radius_mm, 1) + " mm of the hot spot, " +
+                          std::to_string(a.hot_spot->dofs) + " dofs)"
+                    : std::string(" (no mesh check: stress.hot_spot_check is off)")) +
+        " |\n";
+  if (r.round_holes > 0 || r.round_holes_skipped > 0)
+    md += "| holes rounded in the FE mesh | " + std::to_string(r.round_holes) + " (" +
+          std::to_string(r.round_holes_skipped) + " left faceted), walls moved up to " +
+          f(r.round_hole_max_gap_mm, 3) + " mm onto their circles |\n";
   if (spec.exclude_near_supports_mm > 0)
     md += "| max von Mises within " + f(spec.exclude_near_supports_mm) +
           " mm of the supports, Gauss points (MPa) | " + f(r.max_von_mises_near_supports_mpa) + " at " +

@@ -15,9 +15,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-RoundHole z_hole(const test::HolePlate& plate) {
+RoundHole z_hole(const test::HolePlate& plate, double radius_mm) {
   RoundHole hole;
   hole.axis = Vec3::UnitZ();
+  hole.radius_mm = radius_mm;
   hole.wall.kind = Selector::Kind::triangles;
   hole.wall.triangles = plate.wall;
   return hole;
@@ -25,9 +26,9 @@ RoundHole z_hole(const test::HolePlate& plate) {
 
 double radius(const Vec3& p) { return std::hypot(p.x(), p.y()); }
 
-TEST(HoleRounding, PutsTheWallOnTheCircleThroughItsCornersAndLeavesTheCornersAndFarPointsAlone) {
+TEST(HoleRounding, PutsTheWallOnItsCylinderAndLeavesCornersOnItAndFarPointsAlone) {
   const test::HolePlate plate = test::plate_with_hole(20, 20, 2, 6, 8, 3);  // an octagonal hole, r = 3
-  const HoleRounding rounding(plate.points, plate.triangles, {z_hole(plate)});
+  const HoleRounding rounding(plate.points, plate.triangles, {z_hole(plate, 3.0)});
   EXPECT_EQ(rounding.rounded(), 1);
   EXPECT_NEAR(rounding.max_gap_mm(), 3 * (1 - std::cos(kPi / 8)), 1e-9);
   for (const Vec3& p : plate.points) EXPECT_LT((rounding(p) - p).norm(), 1e-12);  // corners and far points
@@ -54,18 +55,39 @@ TEST(HoleRounding, PutsTheWallOnTheCircleThroughItsCornersAndLeavesTheCornersAnd
   }
 }
 
-TEST(HoleRounding, RefusesAWallThatIsNotARingAroundItsAxis) {
+TEST(HoleRounding, MovesCornersOffTheCircleOntoIt) {
+  test::HolePlate plate = test::plate_with_hole(20, 20, 2, 6, 8, 3);
+  for (int t : plate.wall)
+    for (int v : plate.triangles[t])
+      if (std::abs(radius(plate.points[v]) - 3) < 1e-9 &&
+          std::lround(std::atan2(plate.points[v].y(), plate.points[v].x()) / (kPi / 4)) % 2) {
+        plate.points[v].head<2>() *= 0.93;  // every other corner inside the circle
+      }
+  const HoleRounding rounding(plate.points, plate.triangles, {z_hole(plate, 3.0)});
+  EXPECT_GT(rounding.max_gap_mm(), 3 - 0.93 * 3);  // a side's middle is further in than its corners
+  EXPECT_LT(rounding.max_gap_mm(), 3 - 0.93 * 3 * std::cos(kPi / 8));
+  for (int t : plate.wall)
+    for (int v : plate.triangles[t]) {
+      EXPECT_NEAR(radius(rounding(plate.points[v])), 3.0, 1e-9);
+      const Vec3 mid = 0.5 * (plate.points[plate.triangles[t][0]] + plate.points[plate.triangles[t][1]]);
+      EXPECT_NEAR(radius(rounding(mid)), 3.0, 1e-9);
+    }
+}
+
+TEST(HoleRounding, RefusesAWallThatIsNotARingAroundItsAxisAndARadiusOfZero) {
   const test::HolePlate plate = test::plate_with_hole(20, 20, 2, 6, 8, 3);
-  RoundHole off_axis = z_hole(plate);
+  test::expect_invalid([&] { HoleRounding(plate.points, plate.triangles, {z_hole(plate, 0.0)}); },
+                       "round hole 0: its radius must be > 0 mm");
+  RoundHole off_axis = z_hole(plate, 3.0);
   off_axis.centre = Vec3(8, 0, 0);  // the wall is on one side of this axis
   test::expect_invalid([&] { HoleRounding(plate.points, plate.triangles, {off_axis}); },
                        "round hole 0: its wall is not a ring");
 }
 
-// A 4 mm hole in a 20 mm wide, 40 mm long, 1 mm thick plate under 1 MPa tension: Howland's / Peterson's (Pilkey,
-// Peterson's Stress Concentration Factors, chart 4.1) Kt_n = 3 - 3.14 (d/W) + 3.667 (d/W)^2 - 1.527 (d/W)^3
-// on the net section, so the peak hoop stress is Kt_n / (1 - d/W) MPa. ν = 0 makes the plane-stress answer
-// the exact 3D one (no thickness effect, and the clamped end constrains nothing). The hole is a 12-gon
+// A 4 mm hole in a 20 mm wide, 40 mm long, 1 mm thick plate under 1 MPa tension: Howland's / Peterson's
+// (Pilkey, Peterson's Stress Concentration Factors, chart 4.1) Kt_n = 3 - 3.14 (d/W) + 3.667 (d/W)^2 - 1.527
+// (d/W)^3 on the net section, so the peak hoop stress is Kt_n / (1 - d/W) MPa. ν = 0 makes the plane-stress
+// answer the exact 3D one (no thickness effect, and the clamped end constrains nothing). The hole is a 12-gon
 // rounded by the map as the surface is split, meshed at 0.5 mm; left faceted, the same mesh puts a singular
 // peak at its corners. The converged study is validation/kt_benchmark (within 2 %).
 TEST(HoleRounding, APlateWithARoundHoleInTensionGivesPetersonsKt) {
@@ -84,7 +106,7 @@ TEST(HoleRounding, APlateWithARoundHoleInTensionGivesPetersonsKt) {
   spec.fixed = {clamped};
   spec.pressure = {{-1.0, pulled}};
   spec.local_size = {{near_hole, 0.5}};
-  spec.round_holes = {z_hole(plate)};
+  spec.round_holes = {z_hole(plate, d / 2)};
   const AnalysisResult r = analyze_surface(plate.points, plate.triangles, spec);
   const double kt_net = 3 - 3.14 * q + 3.667 * q * q - 1.527 * q * q * q;
   const double peak = kt_net / (1 - q);
