@@ -61,8 +61,8 @@ TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::
       for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
   SplitSurface split = split_surface_to_size(points, triangles, point_edge_mm);
   if (!spec.round_holes.empty()) {
-    const HoleRounding rounding(points, triangles, spec.round_holes);
-    for (Vec3& p : split.points) p = rounding(p);
+    HoleRounding rounding(points, triangles, spec.round_holes);
+    rounding.apply(split.points, split.triangles);
     r.round_holes = rounding.rounded();
     r.round_holes_skipped = rounding.skipped();
     r.round_hole_max_gap_mm = rounding.max_gap_mm();

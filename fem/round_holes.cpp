@@ -108,6 +108,7 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     hole.falloff_mm = longest_side;
     holes_.push_back(std::move(hole));
   }
+  for (Hole& hole : holes_) hole.max_radius = std::max(hole.max_radius, hole.radius);
   // Keep each hole's fall-off zone clear of its neighbours' so that every point moves for one hole at most.
   for (std::size_t k = 0; k < holes_.size(); ++k)
     for (std::size_t j = 0; j < holes_.size(); ++j) {
@@ -136,8 +137,39 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
   }
 }
 
-Vec3 HoleRounding::operator()(const Vec3& p) const {
-  for (const Hole& hole : holes_) {
+Vec3 HoleRounding::operator()(const Vec3& p) const { return map(p, nullptr); }
+
+void HoleRounding::leave_faceted(int k) {
+  if (holes_[k].falloff_mm <= 0) return;
+  holes_[k].falloff_mm = 0;
+  ++skipped_;
+}
+
+void HoleRounding::apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles) {
+  for (;;) {
+    std::vector<Vec3> moved(points.size());
+    std::vector<int> mover(points.size(), -1);
+    for (std::size_t v = 0; v < points.size(); ++v) moved[v] = map(points[v], &mover[v]);
+    std::set<int> folding;
+    for (const auto& t : triangles) {
+      const Vec3 before = (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]);
+      const Vec3 after = (moved[t[1]] - moved[t[0]]).cross(moved[t[2]] - moved[t[0]]);
+      if (after.dot(before) > 0.5 * after.norm() * before.norm()) continue;  // turned by less than 60°
+      for (int v : t)
+        if (mover[v] >= 0) folding.insert(mover[v]);
+    }
+    if (folding.empty()) {
+      points.swap(moved);
+      return;
+    }
+    for (int k : folding) leave_faceted(k);
+  }
+}
+
+Vec3 HoleRounding::map(const Vec3& p, int* mover) const {
+  if (mover) *mover = -1;
+  for (std::size_t k = 0; k < holes_.size(); ++k) {
+    const Hole& hole = holes_[k];
     if (hole.falloff_mm <= 0) continue;
     const Vec3 d = p - hole.centre;
     const double reach =
@@ -155,6 +187,7 @@ Vec3 HoleRounding::operator()(const Vec3& p) const {
     const double gap = hole.radius - wall;
     const double x = (rho - wall) / hole.falloff_mm;
     if (x >= 1) continue;
+    if (mover) *mover = static_cast<int>(k);
     return p + gap * falloff_weight(x) / rho * q;
   }
   return p;

@@ -42,13 +42,23 @@ class HoleRounding {
   /// The point moved onto the round holes (unchanged far from every hole).
   Vec3 operator()(const Vec3& p) const;
 
+  /// Moves the points of a triangulated surface (`triangles` index them) onto the round holes. A hole
+  /// whose map would turn a triangle by more than 60° (a fold: a faceted rim's neighbour closer to it than
+  /// its move) is left faceted, and the others are mapped again.
+  void apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
+
+  /// Leaves hole k (in the order given) faceted.
+  void leave_faceted(int k);
+
   /// The largest radial move of a rounded hole's wall from its facets onto its cylinder, mm.
   double max_gap_mm() const { return max_gap_mm_; }
-  /// Holes left faceted: too close to a neighbour for a one-to-one map (gap >= L / 1.5).
+  /// Holes left faceted: too close to a neighbour for a one-to-one map (gap >= L / 1.5), or folding.
   int skipped() const { return skipped_; }
   int rounded() const { return static_cast<int>(holes_.size()) - skipped_; }
 
  private:
+  Vec3 map(const Vec3& p, int* mover) const;  ///< mover: the hole that moved p, or -1
+
   struct Rim {
     std::vector<double> angle, radius;  ///< corners sorted by angle in [-π, π)
     double height = 0;                  ///< mean height of the corners along the axis

@@ -301,6 +301,47 @@ LocalEdgeLength round_hole_refinement(const std::vector<Hole>& holes, const Vent
   return rims;
 }
 
+// The cut places a rim corner by linear interpolation of the sphere's distance along the crossed edge, and
+// the remesh after it collapses short rim edges onto chords: corners end up as far as a third of the
+// radius inside the circle (the hole smaller and lopsided). Each hole's rim corner goes back onto the circle
+// (radially about the hole's axis, keeping its angle and its height along the axis: the skin's sag over that
+// move is ~Δr r / R, a few hundredths of a mm); a hole whose move would turn one of its triangles by more
+// than 60° keeps its rim as cut.
+void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes, double radius_mm) {
+  std::vector<std::vector<int>> triangles_of(mesh.vertices.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int v : mesh.triangles[t]) triangles_of[v].push_back(static_cast<int>(t));
+  auto normal = [&](const Triangle& t, const std::vector<Vec3>& x) {
+    return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
+  };
+  for (const std::vector<int>& loop : boundary_loops(mesh)) {
+    Vec3 centroid = Vec3::Zero();
+    for (int v : loop) centroid += mesh.vertices[v];
+    centroid /= static_cast<double>(loop.size());
+    const Hole* hole = nullptr;
+    for (const Hole& h : holes)
+      if ((h.centre - centroid).norm() < 0.5 * radius_mm) hole = &h;
+    if (!hole) continue;  // an end rim (or the gap)
+    std::vector<Vec3> moved = mesh.vertices;
+    for (int v : loop) {
+      const Vec3 d = mesh.vertices[v] - hole->centre;
+      const double along = d.dot(hole->normal);
+      const Vec3 across = d - along * hole->normal;
+      if (across.norm() < 1e-9 * radius_mm) continue;
+      moved[v] = hole->centre + along * hole->normal + radius_mm / across.norm() * across;
+    }
+    bool folds = false;
+    for (int v : loop)
+      for (int t : triangles_of[v]) {
+        const Vec3 before = normal(mesh.triangles[t], mesh.vertices),
+                   after = normal(mesh.triangles[t], moved);
+        folds |= !(after.dot(before) > 0.5 * after.norm() * before.norm());
+      }
+    if (folds) continue;
+    for (int v : loop) mesh.vertices[v] = moved[v];
+  }
+}
+
 }  // namespace
 
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
@@ -341,8 +382,15 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
     return !pattern.hole_rims.levels.empty() ? remesh_isotropic(cut, clean, pattern.hole_rims)
                                              : remesh_isotropic(cut, clean);
   };
+  const double r = 0.5 * params.ventilation.hole_diameter_mm;
   pattern.with_holes = even_out(cut_features(cut_surface, hole_cuts, snap));
-  pattern.with_holes_and_gap = gap ? even_out(cut_features(cut_surface, cuts, snap)) : pattern.with_holes;
+  put_rims_on_circles(pattern.with_holes, pattern.holes, r);
+  if (gap) {
+    pattern.with_holes_and_gap = even_out(cut_features(cut_surface, cuts, snap));
+    put_rims_on_circles(pattern.with_holes_and_gap, pattern.holes, r);
+  } else {
+    pattern.with_holes_and_gap = pattern.with_holes;
+  }
   return pattern;
 }
 
