@@ -183,10 +183,24 @@ Vec3 HoleRounding::map(const Vec3& p, int* mover) const {
     if (rho < 1e-12) continue;
     const double phi = std::atan2(q.dot(hole.e2), q.dot(hole.e1));
     const double s = std::clamp((h - lower.height) / (upper.height - lower.height), 0.0, 1.0);
-    const double wall = (1 - s) * lower.chord_radius(phi) + s * upper.chord_radius(phi);
-    const double gap = hole.radius - wall;
+    auto wall_at = [&](double angle) {
+      return (1 - s) * lower.chord_radius(angle) + s * upper.chord_radius(angle);
+    };
+    const double wall = wall_at(phi);
     const double x = (rho - wall) / hole.falloff_mm;
     if (x >= 1) continue;
+    // The gap kinks along each corner's ray (the faceted wall's own kink); off the wall it is averaged over
+    // an arc as long as twice the distance from the wall, which rounds the kink off (a mesh finer than the
+    // move would fold across it) and still moves the wall itself exactly onto the cylinder.
+    const double half_window = std::max(rho - wall, 0.0) / rho;
+    double gap = 0;
+    constexpr int kSamples = 8;
+    for (int i = 0; i <= kSamples; ++i) {
+      double angle = phi + half_window * (2.0 * i / kSamples - 1);
+      if (angle >= kPi) angle -= 2 * kPi;
+      if (angle < -kPi) angle += 2 * kPi;
+      gap += (i == 0 || i == kSamples ? 0.5 : 1.0) * (hole.radius - wall_at(angle)) / kSamples;
+    }
     if (mover) *mover = static_cast<int>(k);
     return p + gap * falloff_weight(x) / rho * q;
   }

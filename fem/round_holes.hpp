@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <set>
 #include <vector>
 
 #include "fem/selectors.hpp"
@@ -28,8 +29,9 @@ struct RoundHole {
 /// The radial map of every listed hole. Per hole: the wall's corners split into two rim loops (below and
 /// above mid-height along the axis), each a polygon in polar coordinates (angle, radius) about the axis.
 /// A point at angle φ and height h moves radially by the gap between the cylinder and the polygon's side
-/// at φ (interpolated between the two rims by height), times a weight falling smoothly from 1 on the wall
-/// to 0 at a distance L from it (L: the longest side, less where another hole is near). Along every ray
+/// at φ (interpolated between the two rims by height; off the wall averaged over an arc twice the
+/// distance from it), times a weight falling smoothly from 1 on the wall to 0 at a distance L from it (L:
+/// the longest side, less where another hole is near). Along every ray
 /// the map is one-to-one while an outward gap stays below L / 1.5 (inward ones always are); a hole without
 /// that room stays faceted (counted in skipped()).
 class HoleRounding {
@@ -43,8 +45,7 @@ class HoleRounding {
   Vec3 operator()(const Vec3& p) const;
 
   /// Moves the points of a triangulated surface (`triangles` index them) onto the round holes. A hole
-  /// whose map would turn a triangle by more than 60° (a fold: a faceted rim's neighbour closer to it than
-  /// its move) is left faceted, and the others are mapped again.
+  /// whose map would turn a triangle by more than 60° is left faceted, and the others are mapped again.
   void apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
 
   /// Leaves hole k (in the order given) faceted.

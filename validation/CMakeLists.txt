@@ -4,3 +4,7 @@ add_executable(config_sweep config_sweep.cpp)
 target_link_libraries(config_sweep PRIVATE orthocast_optimize fmt::fmt)
 add_executable(scan_matrix scan_matrix.cpp)
 target_link_libraries(scan_matrix PRIVATE orthocast_optimize fmt::fmt)
+# Plate-with-a-hole benchmark (fem/ alone; the plate comes from the tests' mesh helpers).
+add_executable(kt_benchmark kt_benchmark.cpp)
+target_include_directories(kt_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(kt_benchmark PRIVATE orthocast_fem)

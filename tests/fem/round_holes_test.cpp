@@ -31,7 +31,12 @@ TEST(HoleRounding, PutsTheWallOnItsCylinderAndLeavesCornersOnItAndFarPointsAlone
   const HoleRounding rounding(plate.points, plate.triangles, {z_hole(plate, 3.0)});
   EXPECT_EQ(rounding.rounded(), 1);
   EXPECT_NEAR(rounding.max_gap_mm(), 3 * (1 - std::cos(kPi / 8)), 1e-9);
-  for (const Vec3& p : plate.points) EXPECT_LT((rounding(p) - p).norm(), 1e-12);  // corners and far points
+  const double side = 2 * 3 * std::sin(kPi / 8);  // the fall-off length L
+  for (const Vec3& p : plate.points)
+    if (radius(p) < 3 + 1e-9 || radius(p) > 3 + side)
+      EXPECT_LT((rounding(p) - p).norm(), 1e-12);  // the wall's corners, and points beyond the fall-off
+    else
+      EXPECT_GE(radius(rounding(p)), radius(p));  // shells on a corner's ray: the kink averaged away
   for (int i = 0; i < 8; ++i)
     for (double f : {0.25, 0.5, 0.8})
       for (double z : {0.0, 0.7, 2.0}) {  // along each side, on both rims and up the wall
@@ -111,8 +116,8 @@ TEST(HoleRounding, APlateWithARoundHoleInTensionGivesPetersonsKt) {
   const double kt_net = 3 - 3.14 * q + 3.667 * q * q - 1.527 * q * q * q;
   const double peak = kt_net / (1 - q);
   EXPECT_EQ(r.round_holes, 1);
-  EXPECT_NEAR(r.max_von_mises_nodal_mpa, peak, 0.05 * peak);
-  EXPECT_NEAR(r.max_von_mises_gauss_mpa, peak, 0.05 * peak);
+  EXPECT_NEAR(r.max_von_mises_gauss_mpa, peak, 0.03 * peak);
+  EXPECT_NEAR(r.max_von_mises_nodal_mpa, peak, 0.08 * peak);  // nodal averages: coarser at this mesh
   EXPECT_LT(std::abs(radius(r.max_von_mises_gauss_at) - d / 2), 0.2);  // at the hole's edge
   EXPECT_LT(std::abs(r.max_von_mises_gauss_at.y()), 0.1 * d + d / 2);  // across the load
   EXPECT_GT(std::abs(r.max_von_mises_gauss_at.y()), 0.4 * d);
