@@ -47,7 +47,7 @@ struct FeaMeshSettings {
   double max_edge_mm = 1.5;  ///< target tet edge
   /// false: the fea model's triangles are the FE boundary faces (the surface remesh sets the FE size
   /// at the surface); true: TetGen splits them in their planes (same geometry) to reach max_edge_mm.
-  bool refine_surface = false;
+  bool refine_surface = true;
   /// > 0: target edge on and near the loaded holes' edges, where the peak stress sits (needs
   /// refine_surface); 0: no local refinement.
   double hole_edge_mm = 0;

@@ -97,16 +97,28 @@ TEST(Analysis, TheSafetyFactorLeavesOutTheBandNextToTheSupports) {
   EXPECT_THROW(analyze_surface(pts, tris, spec), std::invalid_argument);
 }
 
-TEST(Analysis, LocalSizesNeedARefinedSurface) {
+TEST(Analysis, LocalSizesOnAKeptSurfaceSplitOnlyTheirFaces) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
   box_surface(10, 4, 2, pts, tris);
   AnalysisSpec spec;
-  Selector x0;
-  x0.kind = Selector::Kind::plane, x0.direction = Vec3::UnitX();
+  spec.element_nodes = 4;
+  Selector x0, xa;
+  x0.kind = xa.kind = Selector::Kind::plane;
+  x0.direction = xa.direction = Vec3::UnitX();
+  xa.point = Vec3(10, 0, 0);
   spec.fixed = {x0};
+  spec.pressure = {{1.0, xa}};
   spec.local_size = {{x0, 0.3}};
-  EXPECT_THROW(analyze_surface(pts, tris, spec), std::invalid_argument);
+  const AnalysisResult r = analyze_surface(pts, tris, spec);
+  EXPECT_EQ(r.load.pressure.size(), 8u);  // the loaded end's 8 triangles kept
+  std::size_t on_x0 = 0;
+  for (const BoundaryFace& f : r.surface)
+    on_x0 += std::abs(r.mesh.nodes[f.nodes[0]].x()) + std::abs(r.mesh.nodes[f.nodes[1]].x()) +
+                 std::abs(r.mesh.nodes[f.nodes[2]].x()) <
+             1e-12;
+  EXPECT_GT(on_x0, 8u * 16);  // the fixed end split to 0.3 mm
+  EXPECT_NEAR(r.loaded_area_mm2, 8.0, 1e-9);
 }
 
 TEST(Analysis, UniformRefinementKeepsTheGeometryAndTheLoad) {

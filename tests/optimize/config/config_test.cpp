@@ -81,9 +81,11 @@ TEST(Config, FeaMeshSettings) {
   EXPECT_TRUE(c.fea.refine_surface);
   EXPECT_DOUBLE_EQ(c.fea.hole_edge_mm, 0.5);
   EXPECT_EQ(design_config_json(parse_design_config(design_config_json(c))), design_config_json(c));
-  EXPECT_FALSE(parse_design_config(with("")).fea.refine_surface);  // default: the surface is the FE boundary
+  // Default: the surface split to the FE size, every hole rounded onto its cylinder as it is.
+  EXPECT_TRUE(parse_design_config(with("")).fea.refine_surface);
+  EXPECT_TRUE(parse_design_config(with("")).fea.round_holes);
   expect_error(with(R"("fea": {"surface": "fine"})"), "fea.surface");
-  expect_error(with(R"("fea": {"hole_edge_mm": 0.5})"), "needs \"surface\": \"refine\"");
+  expect_error(with(R"("fea": {"surface": "keep", "hole_edge_mm": 0.5})"), "needs \"surface\": \"refine\"");
   expect_error(with(R"("fea": {"surface": "refine", "hole_edge_mm": -1})"), "fea.hole_edge_mm");
   expect_error(with(R"("fea": {"safety_factor_basis": "average"})"), "fea.safety_factor_basis");
   const DesignConfig b = parse_design_config(

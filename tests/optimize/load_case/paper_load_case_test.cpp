@@ -44,7 +44,10 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   const std::vector<std::array<int, 3>> tris(design.fea_model.mesh.triangles.begin(),
                                              design.fea_model.mesh.triangles.end());
   config.fea.refine_surface = true;
+  EXPECT_EQ(design_analysis_spec(config, design).round_holes.size(), design.pattern->holes.size());
+  config.fea.round_holes = false;  // faceted holes: the same loaded area on every mesh
   fem::AnalysisSpec uniform = design_analysis_spec(config, design);
+  EXPECT_TRUE(uniform.round_holes.empty());
   uniform.element_nodes = 4;  // the mesh is what is tested: linear elements keep the test fast
   EXPECT_FALSE(uniform.mesh.keep_surface);
   EXPECT_TRUE(uniform.local_size.empty());

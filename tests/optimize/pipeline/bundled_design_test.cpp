@@ -28,21 +28,21 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   EXPECT_EQ(design.pattern->holes.size(), 190u);
   EXPECT_EQ(design.solid.report.genus, 190);
   EXPECT_EQ(design.fea_model.report.genus, 191);
-  EXPECT_NEAR(design.solid.report.volume_mm3, 65626.64, 1e-6 * 65626.64);  // mm³
-  EXPECT_NEAR(design.mass_g, 59.0640, 1e-6 * 59.0640);                     // PP, 0.90 g/cm³
-  EXPECT_NEAR(design.load.loaded_area_mm2, 22.7730, 1e-5 * 22.7730);
+  EXPECT_NEAR(design.solid.report.volume_mm3, 65395.28, 1e-6 * 65395.28);  // mm³
+  EXPECT_NEAR(design.mass_g, 58.8557, 1e-6 * 58.8557);                     // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.load.loaded_area_mm2, 21.7869, 1e-5 * 21.7869);
 
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
   const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
                                                   design.fea_model.mesh.triangles.end());
   const fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
-  EXPECT_EQ(fea.solution.dofs, 409911u);
+  EXPECT_EQ(fea.solution.dofs, 447858u);
   // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The
   // CLI's `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by
   // ~1e-4.)
-  EXPECT_NEAR(fea.max_displacement_mm, 0.819751, 1e-5 * 0.819751);
-  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 27.8124, 1e-5 * 27.8124);
-  EXPECT_NEAR(fea.min_safety_factor, 1.25843, 1e-5 * 1.25843);
+  EXPECT_NEAR(fea.max_displacement_mm, 0.829361, 1e-5 * 0.829361);
+  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 31.4657, 1e-5 * 31.4657);
+  EXPECT_NEAR(fea.min_safety_factor, 1.11232, 1e-5 * 1.11232);
   EXPECT_LT(fea.solution.equilibrium_error, 1e-9);
 }
 
