@@ -52,6 +52,19 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
         "no design in the ranges met the constraints at the full mesh: this is the closest design, "
         "not an optimum; binding constraint: " +
         r.optimum_full.binding;
+  if (r.best_hot_spot) {
+    const fem::HotSpotCheck& h = *r.best_hot_spot;
+    j["optimum"]["verified"] = {{"min_safety_factor", r.optimum_full.min_safety_factor},
+                                {"error", h.safety_factor_change},
+                                {"hot_spot_min_safety_factor", h.min_safety_factor},
+                                {"mesh",
+                                 {{"dofs", r.optimum_full.dofs},
+                                  {"hot_spot_dofs", h.dofs},
+                                  {"hot_spot_at", to_json(h.at)},
+                                  {"hot_spot_edge_mm", h.edge_mm},
+                                  {"hot_spot_refined_edge_mm", h.refined_edge_mm},
+                                  {"hot_spot_radius_mm", h.radius_mm}}}};
+  }
   j["evaluations"] = r.evaluations;
   j["wall_s"] = r.wall_s;
   j["algorithm"] = r.algorithm;

@@ -172,6 +172,7 @@ void write_best_design(const std::filesystem::path& best, const std::filesystem:
   write_design_outputs(best, scan, config, r.best_design, false);
   SolidAnalysis a;
   a.fea = r.best_fea;
+  a.hot_spot = r.best_hot_spot;
   a.surface_triangles = r.best_design.fea_model.mesh.triangles.size();
   a.solid_volume_mm3 = r.best_design.fea_model.report.volume_mm3;
   write_analysis_outputs(best, best / "fea_model.stl", design_analysis_spec(config, r.best_design), a, false);

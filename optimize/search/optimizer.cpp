@@ -9,6 +9,8 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
+#include "optimize/pipeline/design_outputs.hpp"
+
 namespace orthocast::optimize {
 namespace {
 
@@ -75,6 +77,7 @@ class Search {
     run_cobyla(start);
     result_.evaluations = n_;
     verify_at_full_mesh(start);
+    check_best_hot_spot();
     result_.wall_s = now_s() - t_start_;
     return std::move(result_);
   }
@@ -195,6 +198,22 @@ class Search {
       // The start itself is the lightest safe design found.
       result_.optimum_coarse = result_.start_coarse;
       result_.optimum_full = evaluator_.evaluate(start, true, &result_.best_design, &result_.best_fea);
+    }
+  }
+
+  // The error bar of the chosen design's safety factor (fem::check_hot_spot).
+  void check_best_hot_spot() {
+    if (!result_.optimum_full.valid_geometry) return;
+    say("checking the chosen design's safety factor at a mesh halved at its hot spot");
+    const DesignConfig config = evaluator_.config_for(result_.optimum_full.variables, true);
+    const std::vector<std::array<int, 3>> triangles(result_.best_design.fea_model.mesh.triangles.begin(),
+                                                    result_.best_design.fea_model.mesh.triangles.end());
+    try {
+      result_.best_hot_spot =
+          fem::check_hot_spot(result_.best_design.fea_model.mesh.vertices, triangles,
+                              design_analysis_spec(config, result_.best_design), result_.best_fea);
+    } catch (const std::exception& ex) {  // reported as missing, never a crash
+      say(std::string("the hot-spot check failed: ") + ex.what());
     }
   }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,12 @@ struct OptimizationResult {
   std::string stop_reason;
   DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design)
   fem::AnalysisResult best_fea;
+  /// best_fea re-solved with the mesh halved at its hot spot: the safety factor's error bar.
+  std::optional<fem::HotSpotCheck> best_hot_spot;
 };
 
-/// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA).
+/// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA). The chosen
+/// design's full-mesh analysis is checked at a mesh halved at its hot spot (best_hot_spot).
 /// @throws std::invalid_argument for bad settings (no marker, empty ranges) or an unusable start design.
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                                    const std::function<void(const std::string&)>& progress = {});
