@@ -101,19 +101,27 @@ def study_calculix(a):
 
 def study_table1(a):
     print('# Table 1 (paper) and orthocast on the bundled forearm cast: 2 mm PP, 3 mm holes, 3 MPa, rim walls fixed')
-    print(f'remesh {a.remesh} mm; "loaded" = rings of width ring_mm around the named holes\' edges on the outer surface\n')
-    print('| case | loaded area (mm2) | total force p*A (N) | max von Mises (MPa) | max displacement (mm) | min safety factor |'
-          ' 0.5 mm ball average (MPa) | safety factor on it |')
-    print('|---|---|---|---|---|---|---|---|')
-    print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | 0.15 | 3.44 | | |')
+    print(f'remesh {a.remesh} mm, FE {a.edge or 1.5} mm, holes round in the FE mesh, {a.hole_edge} mm at the loaded '
+          f'holes (not with all loaded); "loaded" = rings of width ring_mm around the named holes\' edges on the outer '
+          f'surface; safety factor = yield / Gauss peak beyond 3 walls of the rims, +- its change at the mesh halved '
+          f'at the hot spot\n')
+    print('| case | loaded area (mm2) | total force p*A (N) | max von Mises, Gauss (MPa) | beyond the support band (MPa) |'
+          ' max displacement (mm) | min safety factor | at the hot spot halved | 0.5 mm ball average (MPa) | dofs |')
+    print('|---|---|---|---|---|---|---|---|---|---|')
+    print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | | 0.15 | 3.44 | | | |')
     for holes, ring in [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]:
         out = tempfile.mkdtemp(prefix='orthocast_t1_')
-        d = design(out, remesh=a.remesh, holes=holes, ring=ring)
+        fea_cfg = {'max_edge_mm': a.edge or 1.5}
+        if holes != 'all' and a.hole_edge > 0: fea_cfg['hole_edge_mm'] = a.hole_edge
+        d = design(out, remesh=a.remesh, holes=holes, ring=ring, fea=fea_cfg)
         fea, _, _ = analyze(out)
         r = fea['results']
+        h = fea.get('hot_spot_check', {})
         print(f'| {holes} hole(s), ring {ring} mm | {d["load"]["loaded_area_mm2"]:.1f} | {d["load"]["total_force_n"]:.0f} | '
-              f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} | '
-              f'{r["max_von_mises_averaged_mpa"]:.2f} | {fea["load_case"]["material"]["yield_mpa"] / r["max_von_mises_averaged_mpa"]:.2f} |', flush=True)
+              f'{r["max_von_mises_gauss_mpa"]:.2f} | {r["max_von_mises_gauss_away_from_supports_mpa"]:.2f} | '
+              f'{r["max_displacement_mm"]:.4f} | {r["min_safety_factor"]:.2f} ± {r.get("min_safety_factor_error", float("nan")):.2f} | '
+              f'{h.get("min_safety_factor", float("nan")):.2f} ({h.get("refined_edge_mm", float("nan")):.2f} mm) | '
+              f'{r["max_von_mises_averaged_mpa"]:.2f} | {fea["mesh"]["dofs"]} |', flush=True)
 
 
 def study_refinement(a):
@@ -295,6 +303,7 @@ def main():
     ap.add_argument('--kind', choices=['global', 'local', 'both'], default='both', help='convergence: which refinement')
     ap.add_argument('--ratio', type=float, default=2 ** (1 / 3), help='convergence: global refinement ratio')
     ap.add_argument('--edge', type=float, default=None, help='convergence: coarsest FE edge (default: --remesh)')
+    ap.add_argument('--hole-edge', type=float, default=0.6, help='table1: FE edge at the loaded holes (0: none)')
     ap.add_argument('--local-ratio', type=float, default=2.0, help='convergence: local refinement ratio')
     ap.add_argument('--local-edge', type=float, help='convergence: the first local edge (default: half the edge)')
     ap.add_argument('--local-radius', type=float, help='convergence: radius of the refined ball (default r + ring + 2)')
