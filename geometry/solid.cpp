@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "geometry/cgal_types.hpp"
@@ -326,11 +327,124 @@ void join_overlapping_shells(CastSolid& solid) {
   }
 }
 
+// Each wall quad (a, b, b', a') of a listed hole spanning more than 2π / segments about its axis becomes
+// `pieces` quads: the inner corners on the circle at equal angles (heights interpolated), each outer corner
+// its inner one plus the offset interpolated between a -> a' and b -> b'; the inner- and outer-shell
+// triangles on the split edges become fans to their third corners. The arc bulges from the chord into
+// that triangle; an edge whose triangle is too narrow at its ends to hold the arc stays a chord.
+void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) {
+  if (rims.segments <= 0 || rims.centres.empty()) return;
+  SurfaceMesh& m = solid.mesh;
+  const int n = inner_count;
+  std::unordered_map<std::uint64_t, int> shell_triangle;  // edge -> the inner or outer triangle on it
+  std::size_t first_wall = m.triangles.size();
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    if (solid.face_kind[t] == SolidFace::wall) {
+      first_wall = std::min(first_wall, t);
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+      shell_triangle[edge_key(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = static_cast<int>(t);
+  }
+  // The hole each wall loop goes round (its inner corners' centroid within r / 2 of the hole's centre).
+  std::unordered_map<int, std::pair<Vec3, int>> loop_sum;
+  for (std::size_t f = first_wall; f < m.triangles.size(); f += 2) {
+    auto& [sum, count] = loop_sum.try_emplace(solid.wall_loop[f], Vec3::Zero(), 0).first->second;
+    sum += m.vertices[m.triangles[f][0]];
+    ++count;
+  }
+  std::unordered_map<int, int> hole_of_loop;
+  for (const auto& [loop, sc] : loop_sum)
+    for (std::size_t h = 0; h < rims.centres.size(); ++h)
+      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radius_mm) hole_of_loop[loop] = h;
+
+  std::vector<bool> replaced(m.triangles.size(), false);
+  std::vector<Triangle> added;
+  std::vector<SolidFace> added_kind;
+  std::vector<int> added_loop;
+  auto emit = [&](int a, int b, int c, SolidFace kind, int loop) {
+    added.push_back({a, b, c}), added_kind.push_back(kind), added_loop.push_back(loop);
+  };
+  // The arc from x to y leaves the chord at half the angle it turns; it stays inside the shell triangle on
+  // the edge (so the fan cannot reach a neighbour) when the triangle's angles at x and y are wider.
+  auto room_for_arc = [&](int x, int y, double half_turn) {
+    const Triangle& tri = m.triangles[shell_triangle.at(edge_key(x, y))];
+    const int apex = tri[0] != x && tri[0] != y ? tri[0] : tri[1] != x && tri[1] != y ? tri[1] : tri[2];
+    auto angle = [&](int at, int other) {
+      const Vec3 u = m.vertices[other] - m.vertices[at], w = m.vertices[apex] - m.vertices[at];
+      return std::atan2(u.cross(w).norm(), u.dot(w));
+    };
+    return std::min(angle(x, y), angle(y, x)) > 1.5 * half_turn;
+  };
+  // The shell triangle on edge (x, y) as a fan through `chain` (x ... y) to its third corner.
+  auto fan = [&](const std::vector<int>& chain) {
+    const int t = shell_triangle.at(edge_key(chain.front(), chain.back()));
+    const Triangle tri = m.triangles[t];
+    int k = 0;
+    while (!((tri[k] == chain.front() && tri[(k + 1) % 3] == chain.back()) ||
+             (tri[k] == chain.back() && tri[(k + 1) % 3] == chain.front())))
+      ++k;
+    const bool forward = tri[k] == chain.front();
+    const int apex = tri[(k + 2) % 3];
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+      forward ? emit(chain[i], chain[i + 1], apex, solid.face_kind[t], -1)
+              : emit(chain[i + 1], chain[i], apex, solid.face_kind[t], -1);
+    replaced[t] = true;
+  };
+  for (std::size_t f = first_wall; f + 1 < m.triangles.size(); f += 2) {
+    const auto hole = hole_of_loop.find(solid.wall_loop[f]);
+    if (hole == hole_of_loop.end()) continue;
+    const int a = m.triangles[f][0], b = m.triangles[f][1];  // the quad (a, b, b + n), (a, b + n, a + n)
+    const Vec3 c = rims.centres[hole->second], axis = rims.axes[hole->second].normalized();
+    const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    const Vec3 da = m.vertices[a] - c, db = m.vertices[b] - c;
+    const double angle_a = std::atan2(da.dot(e2), da.dot(e1));
+    const double turn = std::remainder(std::atan2(db.dot(e2), db.dot(e1)) - angle_a, 2 * M_PI);
+    const int pieces = static_cast<int>(std::ceil(std::abs(turn) / (2 * M_PI / rims.segments) - 1e-9));
+    if (pieces < 2 || !room_for_arc(a, b, 0.5 * std::abs(turn)) ||
+        !room_for_arc(a + n, b + n, 0.5 * std::abs(turn)))
+      continue;
+    const Vec3 offset_a = m.vertices[a + n] - m.vertices[a], offset_b = m.vertices[b + n] - m.vertices[b];
+    std::vector<int> inner{a}, outer{a + n};
+    for (int p = 1; p < pieces; ++p) {
+      const double s = static_cast<double>(p) / pieces, angle = angle_a + s * turn;
+      const Vec3 on_circle = c + ((1 - s) * da.dot(axis) + s * db.dot(axis)) * axis +
+                             rims.radius_mm * (std::cos(angle) * e1 + std::sin(angle) * e2);
+      m.vertices.push_back(on_circle);
+      inner.push_back(static_cast<int>(m.vertices.size()) - 1);
+      m.vertices.push_back(on_circle + (1 - s) * offset_a + s * offset_b);
+      outer.push_back(static_cast<int>(m.vertices.size()) - 1);
+    }
+    inner.push_back(b), outer.push_back(b + n);
+    for (std::size_t i = 0; i + 1 < inner.size(); ++i) {
+      emit(inner[i], inner[i + 1], outer[i + 1], SolidFace::wall, solid.wall_loop[f]);
+      emit(inner[i], outer[i + 1], outer[i], SolidFace::wall, solid.wall_loop[f]);
+    }
+    replaced[f] = replaced[f + 1] = true;
+    fan(inner);
+    fan(outer);
+  }
+  std::vector<Triangle> triangles;
+  std::vector<SolidFace> kinds;
+  std::vector<int> loops;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    if (!replaced[t])
+      triangles.push_back(m.triangles[t]), kinds.push_back(solid.face_kind[t]),
+          loops.push_back(solid.wall_loop[t]);
+  triangles.insert(triangles.end(), added.begin(), added.end());
+  kinds.insert(kinds.end(), added_kind.begin(), added_kind.end());
+  loops.insert(loops.end(), added_loop.begin(), added_loop.end());
+  m.triangles.swap(triangles);
+  solid.face_kind.swap(kinds);
+  solid.wall_loop.swap(loops);
+}
+
 }  // namespace
 
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
-                      const std::vector<Plane>& flat_rims) {
+                      const std::vector<Plane>& flat_rims, const RoundRims& round_rims) {
   CastSolid result = stitched_solid(surface, params, flat_rims);
+  split_hole_walls(result, round_rims, static_cast<int>(surface.vertices.size()));
   result.report = inspect_solid(result.mesh);
   if (result.report.self_intersections > 0) join_overlapping_shells(result);
 

@@ -14,6 +14,14 @@ struct SolidParams {
       3;  ///< passes of neighbour averaging of each step's offset directions (before untangling)
 };
 
+/// Holes whose walls build_solid splits after the offset so that each rim has at least `segments` corners on
+/// its circle (radius about the axis; the outer rim follows the offset): the printable cast's round holes.
+struct RoundRims {
+  std::vector<Vec3> centres, axes;  ///< per hole: a point on its axis (on the skin) and the axis
+  double radius_mm = 0;
+  int segments = 0;  ///< 0: no splitting
+};
+
 /// Which part of the solid a triangle belongs to.
 enum class SolidFace : int { inner = 0, outer = 1, wall = 2 };
 
@@ -44,11 +52,12 @@ struct CastSolid {
 /// is replaced by the union of what they enclose, or locally repaired where that union is not defined
 /// (ARCHITECTURE.md); `overlapping_pairs_resolved` says so.
 /// @param flat_rims planes of the flat end rims; empty = the best-fit planes of the two longest loops.
+/// @param round_rims holes whose walls are split onto their circles before the checks.
 /// @pre surface is an oriented 2-manifold with boundary, normals pointing out of the limb.
 /// @throws std::invalid_argument for thickness <= 0 or step <= 0; the returned report says whether the
 ///         solid is closed and free of self-intersections (the caller decides whether that is fatal).
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
-                      const std::vector<Plane>& flat_rims = {});
+                      const std::vector<Plane>& flat_rims = {}, const RoundRims& round_rims = {});
 
 /// The volume (mm³) of the solid build_solid would make, without measuring or checking it (a reference
 /// volume: the cast without its pattern, to report what the holes remove).

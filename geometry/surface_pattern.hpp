@@ -24,6 +24,9 @@ struct VentilationParams {
   /// finer rim everywhere would cost the optimizer's coarse model twice its unknowns).
   int min_rim_edges = 4;
   int rim_segments = 8;
+  /// The printable cast's hole walls are split after the offset so that each hole's rim has at least this
+  /// many corners, on its circle (the fea model keeps the surface's: the FE mesh rounds its holes itself).
+  int cast_rim_segments = 32;
 };
 
 struct GapParams {

@@ -57,7 +57,8 @@ Schema<geometry::VentilationParams> ventilation_schema() {
            number<S>("blank_angle_deg", &S::blank_angle_deg, 0.0, 179.999),
            number<S>("min_ligament_mm", &S::min_ligament_mm, 0.0, 50.0),
            integer<S>("min_rim_edges", &S::min_rim_edges, 3, 64),
-           integer<S>("rim_segments", &S::rim_segments, 3, 128)}};
+           integer<S>("rim_segments", &S::rim_segments, 3, 128),
+           integer<S>("cast_rim_segments", &S::cast_rim_segments, 3, 256)}};
 }
 
 Schema<geometry::GapParams> gap_schema() {

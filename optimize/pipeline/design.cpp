@@ -77,7 +77,15 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
     });
   }
   r.solid = clock.run("solid", [&] {
-    return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims);
+    geometry::RoundRims round;  // the printable cast's holes: round rims
+    if (r.pattern) {
+      for (const geometry::Hole& h : r.pattern->holes)
+        round.centres.push_back(h.centre), round.axes.push_back(h.normal);
+      round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
+      round.segments = config.ventilation.cast_rim_segments;
+    }
+    return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims,
+                                 round);
   });
   r.fea_model =
       r.pattern ? clock.run("fea model",

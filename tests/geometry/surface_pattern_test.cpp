@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "geometry/solid.hpp"
 #include "test_meshes.hpp"
@@ -186,6 +187,57 @@ TEST(SurfacePattern, HolesSmallAgainstTheEdgesAreRoundPolygons) {
   // Holes the surface resolves are left alone.
   p.ventilation.hole_diameter_mm = 3.0;
   EXPECT_TRUE(make_surface_pattern(tube(), axis(), kEnds, p).hole_rims.levels.empty());
+}
+
+TEST(SurfacePattern, HoleRimsLieOnTheirCirclesAndTheCastsHaveCastRimSegmentsCorners) {
+  PatternParams p = params();
+  p.ventilation.hole_diameter_mm = 4.0;  // rims of ~12 corners on the ~1 mm surface
+  const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, p);
+  const double r = 0.5 * p.ventilation.hole_diameter_mm;
+  auto hole_of = [&](const std::vector<int>& loop, const SurfaceMesh& m) -> const Hole* {
+    Vec3 c = Vec3::Zero();
+    for (int v : loop) c += m.vertices[v];
+    c /= static_cast<double>(loop.size());
+    for (const Hole& h : pattern.holes)
+      if ((h.centre - c).norm() < 0.5 * r) return &h;
+    return nullptr;
+  };
+  auto check = [&](const SurfaceMesh& m, std::size_t min_corners) {
+    int holes = 0;
+    for (const auto& loop : boundary_loops(m)) {
+      const Hole* h = hole_of(loop, m);
+      if (!h) continue;
+      ++holes;
+      EXPECT_GE(loop.size(), min_corners);
+      for (int v : loop) {  // radially about the hole's axis, r from it
+        const Vec3 d = m.vertices[v] - h->centre;
+        EXPECT_NEAR((d - d.dot(h->normal) * h->normal).norm(), r, 1e-9);
+      }
+    }
+    EXPECT_EQ(holes, static_cast<int>(pattern.holes.size()));
+  };
+  check(pattern.with_holes, 8);
+  check(pattern.with_holes_and_gap, 8);
+  // The printable cast: every hole's wall split to cast_rim_segments quads at least, corners on the circle.
+  RoundRims round;
+  for (const Hole& h : pattern.holes) round.centres.push_back(h.centre), round.axes.push_back(h.normal);
+  round.radius_mm = r;
+  round.segments = p.ventilation.cast_rim_segments;
+  const std::vector<Plane> rims(kEnds.begin(), kEnds.end());
+  const CastSolid cast = build_solid(pattern.with_holes_and_gap, {2.0, 1.0, 3}, rims, round);
+  EXPECT_TRUE(cast.report.valid()) << cast.report.self_intersections << " self-intersections";
+  EXPECT_EQ(cast.report.genus, static_cast<int>(pattern.holes.size()));
+  std::map<int, int> wall_faces;
+  for (std::size_t f = 0; f < cast.mesh.triangles.size(); ++f)
+    if (cast.face_kind[f] == SolidFace::wall && !cast.loop_is_rim[cast.wall_loop[f]])
+      ++wall_faces[cast.wall_loop[f]];
+  ASSERT_GE(wall_faces.size(), pattern.holes.size());
+  int round_walls = 0;
+  for (const auto& [loop, faces] : wall_faces) round_walls += faces >= 2 * p.ventilation.cast_rim_segments;
+  EXPECT_EQ(round_walls, static_cast<int>(pattern.holes.size())) << wall_faces.size() << " wall loops";
+  const CastSolid faceted = build_solid(pattern.with_holes_and_gap, {2.0, 1.0, 3}, rims);
+  EXPECT_NEAR(cast.report.volume_mm3, faceted.report.volume_mm3, 0.01 * faceted.report.volume_mm3);
+  EXPECT_LT(cast.report.volume_mm3, faceted.report.volume_mm3);  // round holes remove a little more
 }
 
 }  // namespace

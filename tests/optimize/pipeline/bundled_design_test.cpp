@@ -28,8 +28,8 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   EXPECT_EQ(design.pattern->holes.size(), 190u);
   EXPECT_EQ(design.solid.report.genus, 190);
   EXPECT_EQ(design.fea_model.report.genus, 191);
-  EXPECT_NEAR(design.solid.report.volume_mm3, 65395.28, 1e-6 * 65395.28);  // mm³
-  EXPECT_NEAR(design.mass_g, 58.8557, 1e-6 * 58.8557);                     // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.solid.report.volume_mm3, 65313.59, 1e-6 * 65313.59);  // mm³
+  EXPECT_NEAR(design.mass_g, 58.7822, 1e-6 * 58.7822);                     // PP, 0.90 g/cm³
   EXPECT_NEAR(design.load.loaded_area_mm2, 21.7869, 1e-5 * 21.7869);
 
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
