@@ -2,10 +2,12 @@
 """FEA studies on the bundled cast (units: mm, MPa, N, s, MiB). Standard library only.
 
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
-  fea_studies.py table1      [--remesh 1.5]               the paper's Table 1 beside ours, for several loaded areas
+  fea_studies.py table1      [--remesh 1.5] [--hole-edge 0.6]   the paper's Table 1 beside ours, several loaded areas
   fea_studies.py convergence [--remesh 2.5] [--edge H] [--levels 3] [--kind both] [--ratio 1.26] [--local-ratio 2]
-                                                          frozen geometry and load, TetGen refining globally / at the
-                                                          loaded hole: max displacement, compliance, stresses, orders
+                             [--local-edge H0] [--local-radius R] [--faceted]
+                                                          frozen geometry and load (holes round unless --faceted),
+                                                          TetGen refining globally / at the loaded hole: max
+                                                          displacement, compliance, stresses, orders
   fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
   fea_studies.py calibration [--remesh 2] [--coarse 2.5]   the optimizer's coarse vs full mesh at one design
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR

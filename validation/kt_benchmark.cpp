@@ -67,14 +67,14 @@ void print_order(const char* name, double f1, double f2, double f3, double refer
 
 int main(int argc, char** argv) {
   bool faceted = false;
-  int levels = 4;
+  int levels = 3;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--faceted")) {
       faceted = true;
     } else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc) {
       levels = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: kt_benchmark [--levels N (3-6, default 4)] [--faceted]\n");
+      std::fprintf(stderr, "usage: kt_benchmark [--levels N (3-6, default 3)] [--faceted]\n");
       return 2;
     }
   }
