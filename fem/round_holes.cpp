@@ -46,7 +46,7 @@ double HoleRounding::Rim::chord_radius(double phi) const {
 HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                            const std::vector<RoundHole>& holes) {
   for (std::size_t k = 0; k < holes.size(); ++k) {
-    const std::string name = "round hole " + std::to_string(k);
+    const std::string name = "round hole " + std::to_string(k);  // for errors
     Hole hole;
     hole.centre = holes[k].centre;
     if (!(holes[k].axis.norm() > 0)) throw std::invalid_argument(name + ": its axis has zero length");
@@ -75,20 +75,19 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
       height_sum[rim] += h;
     }
     double longest_side = 0;
-    for (int rim = 0; rim < 2; ++rim) {
+    bool ring = true;
+    for (int rim = 0; rim < 2 && ring; ++rim) {
       auto& corners_polar = polar[rim];
       std::sort(corners_polar.begin(), corners_polar.end());
       const std::size_t n = corners_polar.size();
       double widest_turn = n > 0 ? corners_polar[0].first + 2 * kPi - corners_polar[n - 1].first : 2 * kPi;
       for (std::size_t i = 1; i < n; ++i)
         widest_turn = std::max(widest_turn, corners_polar[i].first - corners_polar[i - 1].first);
-      const bool ring = n >= 3 && widest_turn < kPi &&
-                        std::all_of(corners_polar.begin(), corners_polar.end(),
-                                    [](const auto& c) { return c.second > 1e-9; });
-      if (!ring)
-        throw std::invalid_argument(name +
-                                    ": its wall is not a ring of corners around the axis on each rim "
-                                    "(check the hole's centre, axis and wall triangles)");
+      // No polygon round the axis to map from (too few corners, or all on one side): left faceted.
+      ring = n >= 3 && widest_turn < kPi &&
+             std::all_of(corners_polar.begin(), corners_polar.end(),
+                         [](const auto& c) { return c.second > 1e-9; });
+      if (!ring) break;
       Rim& r = hole.rims[rim];
       r.height = height_sum[rim] / n;
       for (std::size_t i = 0; i < n; ++i) {
@@ -105,7 +104,7 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
                                               r.radius[j] * std::sin(aj) - r.radius[i] * std::sin(ai)));
       }
     }
-    hole.falloff_mm = longest_side;
+    hole.falloff_mm = ring ? longest_side : 0;
     holes_.push_back(std::move(hole));
   }
   for (Hole& hole : holes_) hole.max_radius = std::max(hole.max_radius, hole.radius);

@@ -33,11 +33,12 @@ struct RoundHole {
 /// distance from it), times a weight falling smoothly from 1 on the wall to 0 at a distance L from it (L:
 /// the longest side, less where another hole is near). Along every ray
 /// the map is one-to-one while an outward gap stays below L / 1.5 (inward ones always are); a hole without
-/// that room stays faceted (counted in skipped()).
+/// that room, or whose wall is not a ring of three or more corners round its axis on each rim, stays
+/// faceted (counted in skipped()).
 class HoleRounding {
  public:
-  /// @throws std::invalid_argument if a hole's radius is not > 0, its wall selects nothing or is not a
-  ///         ring of at least three corners around its axis on each rim (naming the hole).
+  /// @throws std::invalid_argument if a hole's axis is zero, its radius not > 0 or its wall selects nothing
+  ///         (naming the hole).
   HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                const std::vector<RoundHole>& holes);
 
@@ -53,7 +54,8 @@ class HoleRounding {
 
   /// The largest radial move of a rounded hole's wall from its facets onto its cylinder, mm.
   double max_gap_mm() const { return max_gap_mm_; }
-  /// Holes left faceted: too close to a neighbour for a one-to-one map (gap >= L / 1.5), or folding.
+  /// Holes left faceted: no ring of corners round the axis, too close to a neighbour for a one-to-one map
+  /// (gap >= L / 1.5), or folding.
   int skipped() const { return skipped_; }
   int rounded() const { return static_cast<int>(holes_.size()) - skipped_; }
 

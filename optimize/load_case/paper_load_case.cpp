@@ -41,21 +41,25 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     }
   }
   lc.total_force_n = config.load.pressure_mpa * lc.loaded_area_mm2;
-  // Each hole wall quad belongs to the hole whose axis it lies next to.
+  // Each hole wall quad belongs to the hole whose axis it lies nearest (within 1.5 r + 0.5 mm of it: the
+  // outer rim leans out a little on a convex skin; neighbouring holes are d + ligament apart).
   lc.hole_walls.resize(holes.size());
-  const double wall_reach = 0.5 * config.ventilation.hole_diameter_mm + config.solid.thickness_mm;
+  const double r = 0.5 * config.ventilation.hole_diameter_mm, wall_reach = 1.5 * r + 0.5;
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::wall || fea.loop_is_rim[fea.wall_loop[f]]) continue;
     const auto& t = fea.mesh.triangles[f];
     const geometry::Vec3 c =
         (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    int nearest = -1;
+    double nearest_mm = wall_reach;
     for (std::size_t h = 0; h < holes.size(); ++h) {
       const geometry::Vec3 d = c - holes[h].centre;
       const double along = d.dot(holes[h].normal);
-      if (along < -0.5 || along > depth || (d - along * holes[h].normal).norm() > wall_reach) continue;
-      lc.hole_walls[h].push_back(static_cast<int>(f));
-      break;
+      const double across = (d - along * holes[h].normal).norm();
+      if (along < -0.5 || along > depth || across > nearest_mm) continue;
+      nearest = static_cast<int>(h), nearest_mm = across;
     }
+    if (nearest >= 0) lc.hole_walls[nearest].push_back(static_cast<int>(f));
   }
   return lc;
 }

@@ -79,14 +79,16 @@ TEST(HoleRounding, MovesCornersOffTheCircleOntoIt) {
     }
 }
 
-TEST(HoleRounding, RefusesAWallThatIsNotARingAroundItsAxisAndARadiusOfZero) {
+TEST(HoleRounding, RefusesARadiusOfZeroAndLeavesAWallThatIsNotARingRoundItsAxisFaceted) {
   const test::HolePlate plate = test::plate_with_hole(20, 20, 2, 6, 8, 3);
   test::expect_invalid([&] { HoleRounding(plate.points, plate.triangles, {z_hole(plate, 0.0)}); },
                        "round hole 0: its radius must be > 0 mm");
   RoundHole off_axis = z_hole(plate, 3.0);
   off_axis.centre = Vec3(8, 0, 0);  // the wall is on one side of this axis
-  test::expect_invalid([&] { HoleRounding(plate.points, plate.triangles, {off_axis}); },
-                       "round hole 0: its wall is not a ring");
+  const HoleRounding rounding(plate.points, plate.triangles, {off_axis});
+  EXPECT_EQ(rounding.rounded(), 0);
+  EXPECT_EQ(rounding.skipped(), 1);
+  for (const Vec3& p : plate.points) EXPECT_EQ(rounding(p), p);
 }
 
 // A 4 mm hole in a 20 mm wide, 40 mm long, 1 mm thick plate under 1 MPa tension: Howland's / Peterson's
@@ -117,7 +119,7 @@ TEST(HoleRounding, APlateWithARoundHoleInTensionGivesPetersonsKt) {
   const double peak = kt_net / (1 - q);
   EXPECT_EQ(r.round_holes, 1);
   EXPECT_NEAR(r.max_von_mises_gauss_mpa, peak, 0.03 * peak);
-  EXPECT_NEAR(r.max_von_mises_nodal_mpa, peak, 0.08 * peak);  // nodal averages: coarser at this mesh
+  EXPECT_NEAR(r.max_von_mises_nodal_mpa, peak, 0.08 * peak);           // nodal averages: coarser at this mesh
   EXPECT_LT(std::abs(radius(r.max_von_mises_gauss_at) - d / 2), 0.2);  // at the hole's edge
   EXPECT_LT(std::abs(r.max_von_mises_gauss_at.y()), 0.1 * d + d / 2);  // across the load
   EXPECT_GT(std::abs(r.max_von_mises_gauss_at.y()), 0.4 * d);

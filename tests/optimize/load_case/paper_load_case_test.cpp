@@ -37,6 +37,27 @@ TEST(PaperLoadCase, FixesTheRimWallsAndLoadsRingsAroundTheNearestHoles) {
   for (int t : load.pressure_triangles) EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::outer);
 }
 
+TEST(PaperLoadCase, GivesEachHoleItsOwnWall) {
+  DesignConfig config = tiny_config(0.5);
+  config.solid.thickness_mm = 3.5;  // thicker than the gap between neighbouring holes' walls
+  const DesignResult design = run_design(cylinder_scan(), config);
+  ASSERT_TRUE(design.pattern);
+  const auto& holes = design.pattern->holes;
+  ASSERT_EQ(design.load.hole_walls.size(), holes.size());
+  const auto& m = design.fea_model.mesh;
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    EXPECT_GE(design.load.hole_walls[h].size(), 6u);  // a quad per rim edge, three edges at least
+    for (int t : design.load.hole_walls[h]) {
+      EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::wall);
+      const geometry::Vec3 c =
+          (m.vertices[m.triangles[t][0]] + m.vertices[m.triangles[t][1]] + m.vertices[m.triangles[t][2]]) /
+          3.0;
+      for (std::size_t other = 0; other < holes.size(); ++other)  // nearer its own hole than any other
+        EXPECT_LE((c - holes[h].centre).norm(), (c - holes[other].centre).norm() + 1e-9);
+    }
+  }
+}
+
 TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   DesignConfig config = tiny_config(0.5);
   const DesignResult design = run_design(cylinder_scan(), config);
