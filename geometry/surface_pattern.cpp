@@ -367,7 +367,10 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
   for (const auto& f : hole_features) hole_cuts.push_back(f.get());
   cuts.insert(cuts.end(), hole_cuts.begin(), hole_cuts.end());
   const double edge = mean_edge_length(surface);
-  pattern.hole_rims = round_hole_refinement(pattern.holes, params.ventilation, edge);
+  // The rims get the edges of the remesh after the cut (its target, when coarser than the surface's mean
+  // edge): that is what decides whether a hole would be left a triangle or a square.
+  pattern.hole_rims =
+      round_hole_refinement(pattern.holes, params.ventilation, std::max(edge, params.remesh_edge_mm));
   const SurfaceMesh refined =
       pattern.hole_rims.levels.empty()
           ? SurfaceMesh{}

@@ -184,9 +184,12 @@ TEST(SurfacePattern, HolesSmallAgainstTheEdgesAreRoundPolygons) {
   const CastSolid s = build_solid(pattern.with_holes, {3.0, 1.0, 3}, {kEnds.begin(), kEnds.end()});
   EXPECT_TRUE(s.report.valid()) << s.report.self_intersections << " self-intersections";
   EXPECT_EQ(s.report.genus, static_cast<int>(1 + pattern.holes.size()));
-  // Holes the surface resolves are left alone.
+  // Holes the surface resolves are left alone - unless the remesh after the cut is coarser than the surface
+  // (its target decides the rims: 3 mm holes at 2.5 mm edges would keep three or four corners).
   p.ventilation.hole_diameter_mm = 3.0;
   EXPECT_TRUE(make_surface_pattern(tube(), axis(), kEnds, p).hole_rims.levels.empty());
+  p.remesh_edge_mm = 2.5;
+  EXPECT_FALSE(make_surface_pattern(tube(), axis(), kEnds, p).hole_rims.levels.empty());
 }
 
 TEST(SurfacePattern, HoleRimsLieOnTheirCirclesAndTheCastsHaveCastRimSegmentsCorners) {
