@@ -401,7 +401,9 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
     const double angle_a = std::atan2(da.dot(e2), da.dot(e1));
     const double turn = std::remainder(std::atan2(db.dot(e2), db.dot(e1)) - angle_a, 2 * M_PI);
     const int pieces = static_cast<int>(std::ceil(std::abs(turn) / (2 * M_PI / rims.segments) - 1e-9));
-    if (pieces < 2 || !room_for_arc(a, b, 0.5 * std::abs(turn)) ||
+    // A shell triangle with two rim edges (an ear at the rim) is fanned once: its other edge keeps its chord.
+    if (pieces < 2 || replaced[shell_triangle.at(edge_key(a, b))] ||
+        replaced[shell_triangle.at(edge_key(a + n, b + n))] || !room_for_arc(a, b, 0.5 * std::abs(turn)) ||
         !room_for_arc(a + n, b + n, 0.5 * std::abs(turn)))
       continue;
     const Vec3 offset_a = m.vertices[a + n] - m.vertices[a], offset_b = m.vertices[b + n] - m.vertices[b];
