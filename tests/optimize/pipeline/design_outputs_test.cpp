@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -23,7 +24,9 @@ class DesignOutputs : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete design_; }
   void SetUp() override {
-    out_ = fs::path(::testing::TempDir()) / "orthocast_design_outputs";
+    // One folder per test: ctest runs the tests of this suite in parallel processes.
+    out_ = fs::path(::testing::TempDir()) / (std::string("orthocast_design_outputs_") +
+                                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(out_);
   }
   void TearDown() override { fs::remove_all(out_); }
