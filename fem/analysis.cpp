@@ -21,7 +21,7 @@ void check_spec(const AnalysisSpec& spec) {
     throw std::invalid_argument("the stress averaging radius must be > 0 mm");
   if (!(spec.exclude_near_supports_mm >= 0) || !std::isfinite(spec.exclude_near_supports_mm))
     throw std::invalid_argument("stress.exclude_near_supports_mm must be >= 0 (0: no band is excluded)");
-  if (!spec.round_holes.empty() && spec.mesh.keep_surface)
+  if (!spec.round_holes.empty() && spec.mesh.keep_surface && spec.local_size.empty())
     throw std::invalid_argument(
         "round holes need the surface split to the FE size: set mesh.surface to \"refine\"");
   for (const LocalSize& local : spec.local_size)
@@ -198,12 +198,27 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
   for (std::size_t v = 0; v < fixed_node.size(); ++v)
     if (fixed_node[v]) lc.fixed_nodes.push_back(static_cast<int>(v));
   lc.roller_nodes = roller_nodes(points, triangles, selected.roller, faces, face_nodes, fixed_node);
-  for (std::size_t i = 0; i < selected.pressure.size(); ++i)
-    for (int t : selected.pressure[i]) {
-      for (const BoundaryFace* f : faces.of(t)) lc.pressure.push_back({*f, spec.pressure[i].mpa});
-      r.loaded_area_mm2 += area(t);
-      r.pressure_force_n += std::abs(spec.pressure[i].mpa) * area(t);
+  for (std::size_t i = 0; i < selected.pressure.size(); ++i) {
+    const PressureLoad& load = spec.pressure[i];
+    int region = -1;
+    if (!load.rings.empty()) {
+      region = static_cast<int>(lc.pressure_regions.size());
+      lc.pressure_regions.push_back(load.rings);
     }
+    for (int t : selected.pressure[i])
+      for (const BoundaryFace* f : faces.of(t)) {
+        const double a = region < 0 ? triangle_area(r.mesh.nodes[f->nodes[0]], r.mesh.nodes[f->nodes[1]],
+                                                    r.mesh.nodes[f->nodes[2]])
+                                    : area_inside_rings(r.mesh.nodes[f->nodes[0]], r.mesh.nodes[f->nodes[1]],
+                                                        r.mesh.nodes[f->nodes[2]], load.rings);
+        if (a == 0) continue;  // a candidate face outside every ring
+        lc.pressure.push_back({*f, load.mpa, region});
+        r.loaded_area_mm2 += a;
+        r.pressure_force_n += std::abs(load.mpa) * a;
+      }
+  }
+  if (!spec.pressure.empty() && lc.pressure.empty())
+    throw std::invalid_argument("the pressure's rings hold no part of its faces: check the rings' centres");
   return lc;
 }
 

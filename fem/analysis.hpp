@@ -20,6 +20,9 @@ namespace orthocast::fem {
 struct PressureLoad {
   double mpa = 0;  ///< positive pushes into the solid
   Selector faces;
+  /// Empty: on the whole selected faces. Else only on their parts inside one of these rings (the faces
+  /// are candidates: select every face a ring may reach).
+  std::vector<PressureRing> rings;
 };
 
 /// A finer target edge length on and near the selected surface triangles (their vertices get it in

@@ -91,16 +91,11 @@ DofMap setup_dofs(const TetMesh& mesh, const LoadCase& load) {
 // Consistent nodal forces of the pressure, f_a = ∫ N_a (-p n) dA; `applied` receives their sum.
 Eigen::VectorXd assemble_pressure_loads(const TetMesh& mesh, const LoadCase& load, Vec3* applied) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * mesh.nodes.size());
-  for (const PressureFace& pf : load.pressure) {
-    const auto& v = pf.face.nodes;
-    const Vec3 &x0 = mesh.nodes[v[0]], &x1 = mesh.nodes[v[1]], &x2 = mesh.nodes[v[2]];
-    const Vec3 area_normal = 0.5 * (x1 - x0).cross(x2 - x0);  // |.| = area, direction outward
-    const Vec3 force = -pf.pressure_mpa * area_normal;        // total force on the face, N
-    // On a flat 6-node triangle ∫ N_corner dA = 0 and ∫ N_mid dA = A/3: the load goes to the mid-sides.
-    const int first = mesh.nodes_per_element == 10 ? 3 : 0;
-    for (int k = first; k < first + 3; ++k) f.segment<3>(3 * v[k]) += force / 3.0;
-    *applied += force;
-  }
+  for (const PressureFace& pf : load.pressure)
+    pressure_face_forces(mesh, load, pf, [&](int node, const Vec3& force) {
+      f.segment<3>(3 * node) += force;
+      *applied += force;
+    });
   return f;
 }
 
@@ -284,6 +279,72 @@ void compute_reactions(const DofMap& map, const Eigen::VectorXd& internal, const
 }
 
 }  // namespace
+
+namespace {
+
+// Calls visit(barycentric (l0, l1, l2), weight) at the centroids of the n x n sub-triangles of a triangle;
+// the weights (each sub-triangle's share of the area) sum to 1.
+template <class Visit>
+void for_each_subtriangle_centroid(int n, const Visit& visit) {
+  const double w = 1.0 / (n * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      // upward sub-triangle (i, j), (i+1, j), (i, j+1) and, inside, the downward one
+      visit((i + 1.0 / 3) / n, (j + 1.0 / 3) / n, w);
+      if (i + j + 1 < n) visit((i + 2.0 / 3) / n, (j + 2.0 / 3) / n, w);
+    }
+}
+
+bool inside_any(const std::vector<PressureRing>& rings, const Vec3& x) {
+  for (const PressureRing& r : rings)
+    if (r.contains(x)) return true;
+  return false;
+}
+
+}  // namespace
+
+double area_inside_rings(const Vec3& a, const Vec3& b, const Vec3& c,
+                         const std::vector<PressureRing>& rings) {
+  const double area = 0.5 * (b - a).cross(c - a).norm();
+  double inside = 0;
+  for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
+    if (inside_any(rings, a + l1 * (b - a) + l2 * (c - a))) inside += w;
+  });
+  return inside * area;
+}
+
+double pressure_face_forces(const TetMesh& mesh, const LoadCase& load, const PressureFace& pf,
+                            const std::function<void(int node, const Vec3& force)>& add) {
+  const auto& v = pf.face.nodes;
+  const Vec3 &x0 = mesh.nodes[v[0]], &x1 = mesh.nodes[v[1]], &x2 = mesh.nodes[v[2]];
+  const Vec3 area_normal = 0.5 * (x1 - x0).cross(x2 - x0);  // |.| = area, direction outward
+  const Vec3 force = -pf.pressure_mpa * area_normal;        // total force on the whole face, N
+  const bool quadratic = mesh.nodes_per_element == 10;
+  if (pf.region < 0) {
+    // On a flat 6-node triangle ∫ N_corner dA = 0 and ∫ N_mid dA = A/3: the load goes to the mid-sides.
+    const int first = quadratic ? 3 : 0;
+    for (int k = first; k < first + 3; ++k) add(v[k], force / 3.0);
+    return area_normal.norm();
+  }
+  // Part of the face: ∫ N_a χ dA by the midpoint rule on sub-triangles (χ = 1 inside a ring). Face nodes
+  // are corners 0-2 and mid-sides 3 (0-1), 4 (1-2), 5 (2-0), as BoundaryFace orders them.
+  const std::vector<PressureRing>& rings = load.pressure_regions.at(pf.region);
+  double share[6] = {0, 0, 0, 0, 0, 0}, inside = 0;
+  for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
+    if (!inside_any(rings, x0 + l1 * (x1 - x0) + l2 * (x2 - x0))) return;
+    const double l0 = 1 - l1 - l2;
+    inside += w;
+    if (quadratic) {
+      share[0] += w * l0 * (2 * l0 - 1), share[1] += w * l1 * (2 * l1 - 1), share[2] += w * l2 * (2 * l2 - 1);
+      share[3] += w * 4 * l0 * l1, share[4] += w * 4 * l1 * l2, share[5] += w * 4 * l2 * l0;
+    } else {
+      share[0] += w * l0, share[1] += w * l1, share[2] += w * l2;
+    }
+  });
+  if (inside == 0) return 0;
+  for (int k = 0; k < (quadratic ? 6 : 3); ++k) add(v[k], share[k] * force);
+  return inside * area_normal.norm();
+}
 
 ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, const LoadCase& load,
                                  LinearSolver* solver) {

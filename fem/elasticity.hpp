@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,31 @@
 
 namespace orthocast::fem {
 
+/// A band round an axis where a pressure acts: inner_radius_mm <= distance from the axis <= outer_radius_mm
+/// and along_min_mm <= (x - centre)·axis <= along_max_mm. The paper's "area near a hole" is such a ring
+/// on the outer surface; a ring makes the loaded area exact whatever the mesh (a selection of whole faces
+/// makes it the faces' area).
+struct PressureRing {
+  Vec3 centre = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();  ///< unit
+  double inner_radius_mm = 0, outer_radius_mm = 0;
+  double along_min_mm = -1e9, along_max_mm = 1e9;
+  bool contains(const Vec3& x) const {
+    const Vec3 d = x - centre;
+    const double along = d.dot(axis);
+    const double across = (d - along * axis).norm();
+    return along >= along_min_mm && along <= along_max_mm && across >= inner_radius_mm &&
+           across <= outer_radius_mm;
+  }
+};
+
 /// One pressure-loaded boundary face. Positive pressure pushes into the solid (along the inward normal).
 struct PressureFace {
   BoundaryFace face;
   double pressure_mpa = 0;
+  /// Index into LoadCase::pressure_regions: the pressure acts only on the part of the face inside one of
+  /// those rings; -1: on the whole face.
+  int region = -1;
 };
 
 /// A node whose displacement along `normal` is zero (symmetry / roller support).
@@ -32,7 +54,20 @@ struct LoadCase {
   std::vector<int> fixed_nodes;          ///< all three displacement components zero
   std::vector<RollerNode> roller_nodes;  ///< one component zero
   std::vector<PressureFace> pressure;
+  std::vector<std::vector<PressureRing>> pressure_regions;  ///< see PressureFace::region
 };
+
+/// Sub-triangles per side with which a face partly in a ring is integrated (midpoint rule on each: the
+/// loaded area to about 1 % of a ring 0.5 mm wide on faces of 0.6 mm).
+constexpr int kPressureRingSubdivision = 16;
+
+/// The consistent nodal forces f_a = ∫ N_a (-p n) dA of a pressure face (over its part inside the region's
+/// rings when it has one), passed to `add(node, force)`; returns the loaded area, mm². Flat faces.
+double pressure_face_forces(const TetMesh& mesh, const LoadCase& load, const PressureFace& face,
+                            const std::function<void(int node, const Vec3& force)>& add);
+
+/// The part of the triangle (a, b, c) inside any of the rings, mm² (the same quadrature).
+double area_inside_rings(const Vec3& a, const Vec3& b, const Vec3& c, const std::vector<PressureRing>& rings);
 
 struct ElasticSolution {
   Eigen::VectorXd displacement;         ///< 3 x #N, mm (node-major: ux0, uy0, uz0, ux1, ...)

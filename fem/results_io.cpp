@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <ostream>
 
 namespace orthocast::fem {
@@ -87,10 +88,32 @@ void write_calculix_deck(std::ostream& out, const TetMesh& mesh, const Material&
     if (std::abs(std::abs(r.normal[k]) - 1.0) < 1e-9)
       out << r.node + 1 << ", " << k + 1 << ", " << k + 1 << ", 0.\n";
   }
-  if (!load.pressure.empty()) {
+  // Whole faces as face pressures (CalculiX integrates them itself); faces loaded in part (rings) as the
+  // consistent nodal forces orthocast integrates, which CalculiX cannot express as a face load.
+  bool any_whole = false;
+  std::map<int, Vec3> ring_forces;
+  for (const PressureFace& p : load.pressure) {
+    if (p.region < 0) {
+      any_whole = true;
+      continue;
+    }
+    pressure_face_forces(mesh, load, p, [&](int node, const Vec3& f) {
+      auto [it, inserted] = ring_forces.emplace(node, Vec3::Zero());
+      it->second += f;
+    });
+  }
+  if (any_whole) {
     out << "*DLOAD\n";
     for (const PressureFace& p : load.pressure)
-      out << p.face.element + 1 << ", P" << p.face.local_face << ", " << p.pressure_mpa << '\n';
+      if (p.region < 0)
+        out << p.face.element + 1 << ", P" << p.face.local_face << ", " << p.pressure_mpa << '\n';
+  }
+  if (!ring_forces.empty()) {
+    out << "*CLOAD\n";
+    out.precision(17);
+    for (const auto& [node, f] : ring_forces)
+      for (int k = 0; k < 3; ++k)
+        if (f[k] != 0) out << node + 1 << ", " << k + 1 << ", " << f[k] << '\n';
   }
   out << "*NODE PRINT, NSET=NALL\nU\n*EL PRINT, ELSET=EALL\nS\n*NODE FILE\nU\n*EL FILE\nS\n*END STEP\n";
 }

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -129,6 +131,14 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
   return 0;
 }
 
+// Ctrl-C during `optimize`: the search stops at its next evaluation and writes the best verified design.
+// A signal handler can only reach a flag with static storage; a second Ctrl-C kills as usual.
+std::atomic<bool> optimize_interrupted{false};
+extern "C" void on_sigint(int) {
+  optimize_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
 // Exit code 5: the search found no design that meets the constraints (outputs report the closest one).
 int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
                          bool quiet, bool largest_component) {
@@ -137,9 +147,14 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
   import.unit_scale_to_mm = config.unit_scale_to_mm();
   import.keep_largest_component = largest_component;
   const auto imported = orthocast::geometry::import_scan(scan, import);
-  const auto result = orthocast::optimize::optimize_design(imported, config, [&](const std::string& line) {
-    if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
-  });
+  std::signal(SIGINT, on_sigint);
+  const auto result = orthocast::optimize::optimize_design(
+      imported, config,
+      [&](const std::string& line) {
+        if (!quiet) std::fprintf(stderr, "%s\n", line.c_str());
+      },
+      &optimize_interrupted);
+  std::signal(SIGINT, SIG_DFL);
   orthocast::optimize::write_optimization_outputs(outdir, scan, config, result);
   const auto& o = result.optimum_full;
   if (!quiet) {

@@ -8,3 +8,6 @@ target_link_libraries(scan_matrix PRIVATE orthocast_optimize fmt::fmt)
 add_executable(kt_benchmark kt_benchmark.cpp)
 target_include_directories(kt_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(kt_benchmark PRIVATE orthocast_fem)
+# The optimizer's evaluation: evaluations per minute, stage shares, patch vs whole cast.
+add_executable(search_benchmark search_benchmark.cpp)
+target_link_libraries(search_benchmark PRIVATE orthocast_optimize fmt::fmt)

@@ -2,7 +2,8 @@
 """FEA studies on the bundled cast (units: mm, MPa, N, s, MiB). Standard library only.
 
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
-  fea_studies.py table1      [--remesh 1.5] [--hole-edge 0.6]   the paper's Table 1 beside ours, several loaded areas
+  fea_studies.py table1      [--remesh 1.5] [--hole-edge 0.6] [--rows 2,3]
+                                                          the paper's Table 1 beside ours, several loaded areas
   fea_studies.py convergence [--remesh 2.5] [--edge H] [--levels 3] [--kind both] [--ratio 1.26] [--local-ratio 2]
                              [--local-edge H0] [--local-radius R] [--faceted]
                                                           frozen geometry and load (holes round unless --faceted),
@@ -111,7 +112,8 @@ def study_table1(a):
           ' max displacement (mm) | min safety factor | at the hot spot halved | 0.5 mm ball average (MPa) | dofs |')
     print('|---|---|---|---|---|---|---|---|---|---|')
     print('| paper, Table 1 (ANSYS) | not given | not given | 10.2 | | 0.15 | 3.44 | | | |')
-    for holes, ring in [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]:
+    rows = [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]
+    for holes, ring in (rows[int(k)] for k in a.rows.split(',')) if a.rows else rows:
         out = tempfile.mkdtemp(prefix='orthocast_t1_')
         fea_cfg = {'max_edge_mm': a.edge or 1.5}
         if holes != 'all' and a.hole_edge > 0: fea_cfg['hole_edge_mm'] = a.hole_edge
@@ -299,6 +301,7 @@ def main():
     ap.add_argument('--coarse', type=float, default=2.5, help='calibration: coarse surface remesh (mm)')
     ap.add_argument('--hole-edge', type=float, default=0.6, help='calibration, table1: FE edge at the loaded holes (mm; 0: none)')
     ap.add_argument('--levels', type=int, default=2)
+    ap.add_argument('--rows', default='', help='table1: comma-separated row indices to run (0-4; default all)')
     ap.add_argument('outdir', nargs='?', default='.')
     ap.add_argument('--remesh', type=float, default=1.5)
     ap.add_argument('--holes', default='1')

@@ -153,7 +153,8 @@ Schema<OptimizeSettings> optimize_schema() {
            number<S>("max_displacement_mm", &S::max_displacement_mm, 0.0, 1e3, true),
            integer<S>("max_evaluations", &S::max_evaluations, 1, 100000),
            number<S>("time_limit_s", &S::time_limit_s, 0.0, 1e7, true),
-           number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0)}};
+           number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0),
+           number<S>("search_patch_radius_mm", &S::search_patch_radius_mm, 0.0, 1000.0)}};
 }
 
 // The two raw clip planes, normals into the kept part, facing each other.

@@ -40,6 +40,9 @@ struct OptimizeSettings {
   double time_limit_s = 1800;
   double coarse_max_edge_mm =
       3.0;  ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
+  /// > 0: the search analyses the fea model within this radius of the loaded holes, the cut clamped
+  /// (search_patch.hpp; needs load.holes > 0); 0: the whole cast.
+  double search_patch_radius_mm = 30.0;
 };
 
 /// How the paper's load case is meshed (loads.json's "mesh").

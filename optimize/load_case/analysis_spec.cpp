@@ -144,14 +144,55 @@ fem::RoundHole parse_round_hole(const json& j, const std::string& path) {
   return hole;
 }
 
+fem::PressureRing parse_pressure_ring(const json& j, const std::string& path) {
+  const JsonReader r(j, path);
+  r.allow_only({"center", "axis", "inner_radius_mm", "outer_radius_mm", "along_mm"});
+  if (!r.has("center") || !r.has("axis") || !r.has("outer_radius_mm"))
+    throw std::invalid_argument("'" + path + "' needs \"center\", \"axis\" and \"outer_radius_mm\"");
+  fem::PressureRing ring;
+  r.vec3("center", ring.centre);
+  r.vec3("axis", ring.axis, true);
+  ring.axis.normalize();
+  r.number("inner_radius_mm", ring.inner_radius_mm, 0.0, 1e4);
+  r.number("outer_radius_mm", ring.outer_radius_mm, 0.0, 1e4, true);
+  if (ring.outer_radius_mm <= ring.inner_radius_mm)
+    throw std::invalid_argument("'" + path + ".outer_radius_mm' must exceed inner_radius_mm");
+  if (r.has("along_mm")) {
+    const json& a = r.at("along_mm");
+    if (!a.is_array() || a.size() != 2 || !a[0].is_number() || !a[1].is_number() ||
+        !(a[0].get<double>() < a[1].get<double>()))
+      throw std::invalid_argument("'" + path +
+                                  ".along_mm' must be [min, max] with min < max (mm along the axis)");
+    ring.along_min_mm = a[0].get<double>(), ring.along_max_mm = a[1].get<double>();
+  }
+  return ring;
+}
+
+json pressure_ring_json(const fem::PressureRing& ring) {
+  return json{{"center", to_json(ring.centre)},
+              {"axis", to_json(ring.axis)},
+              {"inner_radius_mm", ring.inner_radius_mm},
+              {"outer_radius_mm", ring.outer_radius_mm},
+              {"along_mm", json::array({ring.along_min_mm, ring.along_max_mm})}};
+}
+
 fem::PressureLoad parse_pressure(const json& j, const std::string& path) {
   const JsonReader r(j, path);
-  r.allow_only({"mpa", "faces"});
+  r.allow_only({"mpa", "faces", "rings"});
   if (!r.has("mpa") || !r.has("faces"))
     throw std::invalid_argument("'" + path + "' needs \"mpa\" and \"faces\"");
   fem::PressureLoad load;
   r.number("mpa", load.mpa, -1e4, 1e4);
   load.faces = parse_selector(r.at("faces"), path + ".faces");
+  if (r.has("rings")) {
+    const json& rings = r.at("rings");
+    if (!rings.is_array())
+      throw std::invalid_argument("'" + path +
+                                  ".rings' must be an array of {\"center\", \"axis\", "
+                                  "\"inner_radius_mm\", \"outer_radius_mm\", \"along_mm\"}");
+    for (std::size_t i = 0; i < rings.size(); ++i)
+      load.rings.push_back(parse_pressure_ring(rings[i], path + ".rings[" + std::to_string(i) + "]"));
+  }
   return load;
 }
 
@@ -230,7 +271,13 @@ const Schema<Spec>& analysis_spec_schema() {
        list<fem::PressureLoad>("pressure", &Spec::pressure, "{\"mpa\": p, \"faces\": SELECTOR}",
                                parse_pressure,
                                [](const fem::PressureLoad& p) {
-                                 return json{{"mpa", p.mpa}, {"faces", selector_json(p.faces)}};
+                                 json j{{"mpa", p.mpa}, {"faces", selector_json(p.faces)}};
+                                 if (!p.rings.empty()) {
+                                   j["rings"] = json::array();
+                                   for (const fem::PressureRing& ring : p.rings)
+                                     j["rings"].push_back(pressure_ring_json(ring));
+                                 }
+                                 return j;
                                }),
        list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
                        [](const fem::Vec3& p) { return to_json(p); })},

@@ -4,12 +4,8 @@
 
 namespace orthocast::optimize {
 
-PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<geometry::Hole>& holes,
-                              const geometry::Centerline& cl, const DesignConfig& config) {
-  PaperLoadCase lc;
-  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f)
-    if (fea.face_kind[f] == geometry::SolidFace::wall && fea.loop_is_rim[fea.wall_loop[f]])
-      lc.fixed_triangles.push_back(static_cast<int>(f));
+std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes, const geometry::Centerline& cl,
+                                     const DesignConfig& config) {
   std::vector<int> order(holes.size());
   for (std::size_t i = 0; i < holes.size(); ++i) order[i] = static_cast<int>(i);
   if (config.load.holes > 0) {
@@ -21,21 +17,44 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     });
     order.resize(std::min<std::size_t>(order.size(), config.load.holes));
   }
+  return order;
+}
+
+PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<geometry::Hole>& holes,
+                              const geometry::Centerline& cl, const DesignConfig& config) {
+  PaperLoadCase lc;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f)
+    if (fea.face_kind[f] == geometry::SolidFace::wall && fea.loop_is_rim[fea.wall_loop[f]])
+      lc.fixed_triangles.push_back(static_cast<int>(f));
+  const std::vector<int> order = loaded_hole_indices(holes, cl, config);
   lc.loaded_holes = order;
-  const double reach = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm;
+  // The loaded area: on the outer shell, within ring_mm of each loaded hole's edge (fem::PressureRing;
+  // exact whatever the mesh). Candidates: outer faces that reach into a ring.
+  const double r_hole = 0.5 * config.ventilation.hole_diameter_mm;
   const double depth = config.solid.thickness_mm + 1.0;
+  for (int h : order) {
+    fem::PressureRing ring;
+    ring.centre = holes[h].centre;
+    ring.axis = holes[h].normal.normalized();
+    ring.inner_radius_mm = 0;  // the hole itself holds no outer-shell faces
+    ring.outer_radius_mm = r_hole + config.load.ring_mm;
+    ring.along_min_mm = -0.5, ring.along_max_mm = depth;
+    lc.rings.push_back(ring);
+  }
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::outer) continue;
     const auto& t = fea.mesh.triangles[f];
-    const geometry::Vec3 c =
-        (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
-    for (int h : order) {
-      const geometry::Vec3 d = c - holes[h].centre;
-      const double along = d.dot(holes[h].normal);
-      if (along < -0.5 || along > depth) continue;
-      if ((d - along * holes[h].normal).norm() <= reach) {
+    const geometry::Vec3 &a = fea.mesh.vertices[t[0]], &b = fea.mesh.vertices[t[1]],
+                         &c = fea.mesh.vertices[t[2]];
+    const geometry::Vec3 centroid = (a + b + c) / 3.0;
+    const double size = std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()});
+    for (const fem::PressureRing& ring : lc.rings) {
+      const geometry::Vec3 d = centroid - ring.centre;
+      const double along = d.dot(ring.axis);
+      if (along < ring.along_min_mm - size || along > ring.along_max_mm + size) continue;
+      if ((d - along * ring.axis).norm() <= ring.outer_radius_mm + size) {
         lc.pressure_triangles.push_back(static_cast<int>(f));
-        lc.loaded_area_mm2 += geometry::triangle_area(fea.mesh, t);
+        lc.loaded_area_mm2 += fem::area_inside_rings(a, b, c, lc.rings);
         break;
       }
     }
@@ -44,7 +63,7 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   // Each hole wall quad belongs to the hole whose axis it lies nearest (within 1.5 r + 0.5 mm of it: the
   // outer rim leans out a little on a convex skin; neighbouring holes are d + ligament apart).
   lc.hole_walls.resize(holes.size());
-  const double r = 0.5 * config.ventilation.hole_diameter_mm, wall_reach = 1.5 * r + 0.5;
+  const double r = r_hole, wall_reach = 1.5 * r + 0.5;
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::wall || fea.loop_is_rim[fea.wall_loop[f]]) continue;
     const auto& t = fea.mesh.triangles[f];
@@ -82,7 +101,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
   loaded.kind = fem::Selector::Kind::triangles;
   loaded.triangles = load.pressure_triangles;
   loaded.label = "hole rings";
-  spec.pressure = {{config.load.pressure_mpa, loaded}};
+  spec.pressure = {{config.load.pressure_mpa, loaded, load.rings}};
   if (config.fea.hole_edge_mm > 0) {
     // A ball around each loaded hole reaching past its ring: the peak stress sits at the hole's edge.
     fem::Selector near_holes;

@@ -15,13 +15,19 @@ namespace orthocast::optimize {
 
 /// The load case on a design's fea model, as triangle indices of that model.
 struct PaperLoadCase {
-  std::vector<int> fixed_triangles;     ///< the end-rim walls
-  std::vector<int> pressure_triangles;  ///< outer-shell triangles within ring_mm of a loaded hole's edge
-  std::vector<int> loaded_holes;        ///< indices into the pattern's holes
+  std::vector<int> fixed_triangles;      ///< the end-rim walls
+  std::vector<int> pressure_triangles;   ///< outer-shell triangles reaching into a ring (candidates)
+  std::vector<fem::PressureRing> rings;  ///< per loaded hole: the outer surface within ring_mm of its edge
+  std::vector<int> loaded_holes;         ///< indices into the pattern's holes
   std::vector<std::vector<int>> hole_walls;  ///< per pattern hole: its wall triangles in the fea model
-  double loaded_area_mm2 = 0;
-  double total_force_n = 0;  ///< pressure x loaded area
+  double loaded_area_mm2 = 0;                ///< inside the rings, on the fea model's triangles
+  double total_force_n = 0;                  ///< pressure x loaded area
 };
+
+/// The holes the load case loads: the `config.load.holes` nearest `config.load.center` (default: the
+/// middle of the centerline), nearest first, or all.
+std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes,
+                                     const geometry::Centerline& centerline, const DesignConfig& config);
 
 /// Rings of outer-shell triangles around the loaded holes (centroid within r + ring_mm of the hole axis and
 /// within a thickness of the hole centre along it), the `config.load.holes` holes nearest

@@ -65,16 +65,7 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
 void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
   const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
   if (config.marker && (config.ventilation.enabled || config.gap.enabled)) {
-    r.pattern = clock.run("surface pattern", [&] {
-      geometry::PatternParams p;
-      p.marker = *config.marker * config.unit_scale_to_mm();
-      p.margin_mm = config.margin_mm;
-      p.rim_band_mm = config.flare.band_mm;
-      p.remesh_edge_mm = config.remesh.target_edge_mm;
-      p.ventilation = config.ventilation;
-      p.gap = config.gap;
-      return geometry::make_surface_pattern(r.remeshed, r.fine_clip.centerline, {rims[0], rims[1]}, p);
-    });
+    r.pattern = clock.run("surface pattern", [&] { return design_pattern(r, config); });
   }
   r.solid = clock.run("solid", [&] {
     geometry::RoundRims round;  // the printable cast's holes: round rims
@@ -105,6 +96,19 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
 }
 
 }  // namespace
+
+geometry::SurfacePattern design_pattern(const DesignResult& prepared, const DesignConfig& config) {
+  if (!config.marker) throw std::invalid_argument("a surface pattern needs a \"marker\" in the config");
+  geometry::PatternParams p;
+  p.marker = *config.marker * config.unit_scale_to_mm();
+  p.margin_mm = config.margin_mm;
+  p.rim_band_mm = config.flare.band_mm;
+  p.remesh_edge_mm = config.remesh.target_edge_mm;
+  p.ventilation = config.ventilation;
+  p.gap = config.gap;
+  return geometry::make_surface_pattern(prepared.remeshed, prepared.fine_clip.centerline,
+                                        {prepared.fine_clip.ends.first, prepared.fine_clip.ends.second}, p);
+}
 
 void require_valid_solid(const DesignResult& r) {
   for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {

@@ -66,6 +66,10 @@ DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConf
 DesignResult complete_design(DesignResult prepared, const DesignConfig& config,
                              const DesignObserver& observer = {});
 
+/// The surface pattern stage alone on a prepared design (what an optimizer's search varies first).
+/// @throws std::invalid_argument without a marker.
+geometry::SurfacePattern design_pattern(const DesignResult& prepared, const DesignConfig& config);
+
 /// Runs the stages after import on an already imported scan (mm). `timings` starts empty.
 DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                         const DesignObserver& observer = {});

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "optimize/load_case/search_patch.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 
 namespace orthocast::optimize {
@@ -15,6 +16,15 @@ double now_s() {
 }
 
 }  // namespace
+
+void apply_limits(DesignEvaluation& e, const OptimizeSettings& o) {
+  const double g_sf = 1.0 - e.min_safety_factor / o.min_safety_factor;     // <= 0 when safe
+  const double g_u = e.max_displacement_mm / o.max_displacement_mm - 1.0;  // <= 0 when stiff enough
+  e.constraint = std::max(g_sf, g_u);
+  e.violation = std::max(0.0, e.constraint);
+  e.feasible = e.violation == 0;
+  e.binding = g_sf >= g_u ? "min_safety_factor" : "max_displacement_mm";
+}
 
 DesignEvaluator::DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config)
     : scan_(scan), base_(config) {}
@@ -39,12 +49,67 @@ const DesignEvaluation* DesignEvaluator::cached(const DesignPoint& point, bool f
   return it == cache_.end() ? nullptr : &it->second;
 }
 
+const DesignResult& DesignEvaluator::prepared(const DesignConfig& config, bool full_mesh) {
+  auto it = prepared_.find(full_mesh);
+  if (it == prepared_.end()) it = prepared_.emplace(full_mesh, prepare_design(scan_, config)).first;
+  return it->second;
+}
+
+void DesignEvaluator::set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const {
+  e.min_safety_factor = fea.min_safety_factor;
+  e.max_displacement_mm = fea.max_displacement_mm;
+  e.max_von_mises_mpa = fea.max_von_mises_gauss_mpa;
+  e.max_von_mises_averaged_mpa = fea.max_von_mises_averaged_mpa;
+  e.dofs = fea.solution.dofs;
+  apply_limits(e, base_.optimize);
+  e.stage_seconds.insert(e.stage_seconds.end(), {{"fe mesh", fea.mesh_s},
+                                                 {"fe assemble", fea.solution.assemble_s},
+                                                 {"fe solve", fea.solution.solve_s},
+                                                 {"fe recover", fea.solution.recover_s}});
+}
+
+void DesignEvaluator::analyze_patch(const DesignConfig& config, DesignEvaluation& e) {
+  const DesignResult& design = prepared(config, false);
+  const std::array<geometry::Plane, 2> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
+  auto timed = [&](const char* stage, auto&& body) {
+    const double t0 = now_s();
+    auto value = body();
+    e.stage_seconds.emplace_back(stage, now_s() - t0);
+    return value;
+  };
+  const geometry::SurfacePattern pattern =
+      timed("surface pattern", [&] { return design_pattern(design, config); });
+  if (pattern.holes.empty())
+    throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
+  // The printed cast's mass from the offset volume of its surface (holes and gap cut): what build_solid
+  // encloses, without building and checking the printable solid.
+  e.mass_g =
+      timed("cast volume",
+            [&] {
+              return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, {rims[0], rims[1]});
+            }) *
+      config.material.density_g_cm3 / 1000.0;
+  const SearchPatch patch = timed("patch solid", [&] {
+    return search_patch(pattern, design.fine_clip.centerline, rims, config,
+                        config.optimize.search_patch_radius_mm);
+  });
+  e.valid_geometry = true;
+  fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, pattern.holes);
+  spec.hot_spot_check = false;
+  const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
+                                                  patch.solid.mesh.triangles.end());
+  set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec));
+  e.model = "patch";
+}
+
 void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e,
                               DesignResult* keep_design, fem::AnalysisResult* keep_fea) {
-  auto prepared = prepared_.find(full_mesh);
-  if (prepared == prepared_.end())
-    prepared = prepared_.emplace(full_mesh, prepare_design(scan_, config)).first;
-  DesignResult design = complete_design(prepared->second, config);
+  if (!full_mesh && !keep_design && !keep_fea && config.optimize.search_patch_radius_mm > 0 &&
+      config.load.holes > 0)
+    return analyze_patch(config, e);
+  const double t0 = now_s();
+  DesignResult design = complete_design(prepared(config, full_mesh), config);
+  e.stage_seconds.emplace_back("design", now_s() - t0);
   // The full-mesh check demands a printable cast; the coarse search only needs a clean FEA model
   // (TetGen's input) - a coarse cast's few folded triangles at the gap change its mass by far less than
   // the search's resolution.
@@ -63,18 +128,8 @@ void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, Design
   std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
                                             design.fea_model.mesh.triangles.end());
   fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
-  e.min_safety_factor = fea.min_safety_factor;
-  e.max_displacement_mm = fea.max_displacement_mm;
-  e.max_von_mises_mpa = fea.max_von_mises_gauss_mpa;
-  e.max_von_mises_averaged_mpa = fea.max_von_mises_averaged_mpa;
-  e.dofs = fea.solution.dofs;
-  const OptimizeSettings& o = base_.optimize;
-  const double g_sf = 1.0 - e.min_safety_factor / o.min_safety_factor;     // <= 0 when safe
-  const double g_u = e.max_displacement_mm / o.max_displacement_mm - 1.0;  // <= 0 when stiff enough
-  e.constraint = std::max(g_sf, g_u);
-  e.violation = std::max(0.0, e.constraint);
-  e.feasible = e.violation == 0;
-  e.binding = g_sf >= g_u ? "min_safety_factor" : "max_displacement_mm";
+  set_constraints(e, fea);
+  e.model = "whole cast";
   if (keep_design) *keep_design = std::move(design);
   if (keep_fea) *keep_fea = std::move(fea);
 }

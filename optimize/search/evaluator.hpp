@@ -1,6 +1,8 @@
 // One design of the search, evaluated: the pattern, the solids, TetGen and the FEM under the paper's load
 // case, at the search (coarse) or the check (full) mesh size; the pre-pattern stages once per mesh size,
-// and every evaluation cached by its rounded design point.
+// and every evaluation cached by its rounded design point. The search's evaluation builds only what its
+// objective and constraints need: the pattern, the cast's volume (no printable solid) and the FE model of
+// a patch round the loaded holes (optimize.search_patch_radius_mm; search_patch.hpp).
 #pragma once
 
 #include <map>
@@ -33,7 +35,18 @@ struct DesignEvaluation {
   double violation = 0;   ///< largest relative constraint violation (0 when feasible)
   double seconds = 0;
   std::size_t dofs = 0;
+  /// Where the evaluation's time went, in order: the design stages, then the FE phases (mesh, assemble,
+  /// solve, recover).
+  std::vector<std::pair<std::string, double>> stage_seconds;
+  /// The FE model: "patch" (the search's ball round the loaded holes, search_patch.hpp) or "whole cast".
+  std::string model;
+  /// The factor the search multiplied a patch's safety factor by (whole cast / patch at its latest
+  /// calibration; the displacement has its own); 1 for a whole-cast analysis.
+  double model_correction = 1;
 };
+
+/// Sets e's constraint, violation, feasible and binding from its safety factor and displacement.
+void apply_limits(DesignEvaluation& e, const OptimizeSettings& limits);
 
 /// The objective and constraint value of a design whose geometry is invalid: worse than any real design
 /// (relative masses and constraints are O(1)), and finite, as COBYLA needs.
@@ -54,6 +67,11 @@ class DesignEvaluator {
   std::size_t cache_hits() const { return hits_; }
   /// The cached evaluation of the point, if there is one.
   const DesignEvaluation* cached(const DesignPoint& point, bool full_mesh) const;
+  /// The cached search evaluation of a point evaluated before.
+  /// @throws std::out_of_range when it was not.
+  const DesignEvaluation& cached_raw(const DesignPoint& point) const {
+    return cache_.at(cache_key(point, false));
+  }
 
  private:
   using CacheKey = std::pair<bool, std::vector<long>>;
@@ -61,6 +79,11 @@ class DesignEvaluator {
   // The constraints and the mass of a design that the pipeline built (throws for invalid geometry).
   void analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e, DesignResult* keep_design,
                fem::AnalysisResult* keep_fea);
+  // The search's evaluation on a patch: the pattern, the mass from the cast's offset volume, the patch's FE.
+  void analyze_patch(const DesignConfig& config, DesignEvaluation& e);
+  const DesignResult& prepared(const DesignConfig& config, bool full_mesh);
+  // Safety factor, displacement and the constraint value from an analysis.
+  void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;
 
   const geometry::ImportedScan& scan_;
   DesignConfig base_;

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "optimize/pipeline/design_outputs.hpp"
@@ -56,28 +58,59 @@ std::string stop_reason(nlopt::result r) {
   }
 }
 
-// The search's state: the evaluator, the history, the budget, and the progress lines.
+// The search's state: the evaluator, the model correction, the history, the budget, the progress lines.
+//
+// Strategy (ARCHITECTURE.md, "Search"): COBYLA on the cheap search model (a patch of the cast round the
+// loaded holes, search_patch.hpp), its safety factor and displacement scaled by their whole-cast / patch
+// ratios at the latest whole-cast analysis (first the start's: a one-point multi-fidelity correction, as
+// the patch's clamped cut is a little stiffer than the cast it stands for). The lightest design the search
+// calls feasible is verified on the whole cast at the check mesh; if it fails, the ratios are
+// recalibrated at it and the search goes on from there, until one verifies or the budget is spent.
 class Search {
  public:
   Search(const geometry::ImportedScan& scan, const DesignConfig& config,
-         const std::function<void(const std::string&)>& progress)
+         const std::function<void(const std::string&)>& progress, const std::atomic<bool>* interrupt)
       : config_(config),
         o_(config.optimize),
         evaluator_(scan, config),
         progress_(progress),
+        interrupt_(interrupt),
         t_start_(now_s()) {}
 
   OptimizationResult run() {
     const DesignPoint start =
         decode(encode(design_point_of(config_), o_), o_);  // clamped and rounded as every evaluation
-    result_.start_coarse = evaluator_.evaluate(start, false);
-    record(result_.start_coarse);
+    result_.start_coarse = evaluate_search(start);
     if (!result_.start_coarse.valid_geometry)
       throw std::invalid_argument("the start design is not valid: " + result_.start_coarse.invalid_reason);
-    run_cobyla(start);
+    say("analysing the start design on the whole cast at the check mesh (calibrates the search model)");
+    verify(start, result_.start_coarse, result_.start_full);
+    calibrate(result_.start_coarse, result_.start_full);
+    result_.history.front() = corrected(result_.start_coarse);
+    result_.start_coarse = result_.history.front();
+
+    DesignPoint from = start;
+    std::vector<DesignPoint> rejected;
+    while (!budget_spent() && !interrupted()) {
+      run_cobyla(from);
+      const DesignEvaluation* candidate = lightest_unverified(rejected);
+      if (!candidate || interrupted()) break;
+      const DesignEvaluation coarse = *candidate;
+      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast",
+                      describe(coarse.variables), coarse.mass_g, coarse.min_safety_factor));
+      DesignEvaluation full;
+      verify(coarse.variables, coarse, full);
+      if (full.feasible) break;
+      rejected.push_back(coarse.variables);
+      if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
+      from = coarse.variables;
+      say(fmt::format("not verified (SF {:.3g}); the search goes on with the model recalibrated there",
+                      full.min_safety_factor));
+    }
     result_.evaluations = n_;
-    verify_at_full_mesh(start);
-    check_best_hot_spot();
+    if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
+    choose_optimum();
+    if (!interrupted()) check_best_hot_spot();
     result_.wall_s = now_s() - t_start_;
     return std::move(result_);
   }
@@ -86,13 +119,45 @@ class Search {
   void say(const std::string& line) const {
     if (progress_) progress_(line);
   }
+  bool interrupted() const { return interrupt_ && interrupt_->load(); }
+  bool budget_spent() const { return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s; }
+
+  // The patch's answer scaled to the whole cast's (model_correction); whole-cast answers pass unchanged.
+  DesignEvaluation corrected(DesignEvaluation e) const {
+    if (e.model != "patch" || !e.valid_geometry) return e;
+    e.model_correction = sf_scale_;
+    e.min_safety_factor *= sf_scale_;
+    e.max_von_mises_mpa /= sf_scale_;
+    e.max_von_mises_averaged_mpa /= sf_scale_;
+    e.max_displacement_mm *= u_scale_;
+    apply_limits(e, o_);
+    return e;
+  }
+
+  // `search`: the patch's own (uncorrected) answer at the design `whole` analysed.
+  void calibrate(const DesignEvaluation& search, const DesignEvaluation& whole) {
+    if (search.model != "patch" || !search.valid_geometry || !whole.valid_geometry) return;
+    if (search.min_safety_factor > 0) sf_scale_ = whole.min_safety_factor / search.min_safety_factor;
+    if (search.max_displacement_mm > 0) u_scale_ = whole.max_displacement_mm / search.max_displacement_mm;
+    say(
+        fmt::format("search model calibrated at {}: safety factor x {:.3f}, displacement x {:.3f} "
+                    "(whole cast / patch)",
+                    describe(search.variables), sf_scale_, u_scale_));
+  }
+
+  // A search evaluation (cached), corrected and, when new, recorded with a progress line.
+  DesignEvaluation evaluate_search(const DesignPoint& p) {
+    const std::size_t hits = evaluator_.cache_hits();
+    DesignEvaluation e = corrected(evaluator_.evaluate(p, false));
+    if (evaluator_.cache_hits() == hits) record(e);
+    return e;
+  }
 
   void record(const DesignEvaluation& e) {
     result_.history.push_back(e);
     ++n_;
+    search_s_ += e.seconds;
     if (e.feasible) best_mass_ = std::min(best_mass_, e.mass_g);
-    const double elapsed = now_s() - t_start_;
-    const double eta = elapsed / n_ * std::max(0, o_.max_evaluations - n_);
     std::string line = fmt::format("evaluation {}/{}: {} -> ", n_, o_.max_evaluations, describe(e.variables));
     if (!e.valid_geometry)
       line += "invalid (" + e.invalid_reason.substr(0, 80) + ")";
@@ -101,26 +166,31 @@ class Search {
                           e.max_displacement_mm, e.feasible ? "feasible" : "infeasible");
     line += "; best " +
             (std::isfinite(best_mass_) ? fmt::format("{:.4g} g", best_mass_) : std::string("none feasible")) +
-            fmt::format("; ETA {:.3g} s", eta);
+            fmt::format("; ETA {:.0f} s", eta_s());
     say(line);
+  }
+
+  // The remaining search evaluations at their mean cost, one verification and the hot-spot check (about
+  // twice a whole-cast analysis) - before the first whole-cast analysis, ten search evaluations each.
+  double eta_s() const {
+    const double per = n_ ? search_s_ / n_ : 0;
+    const double whole = whole_s_ > 0 ? whole_s_ : 10 * per;
+    const double search_left = std::min(per * std::max(0, o_.max_evaluations - n_),
+                                        std::max(0.0, o_.time_limit_s - (now_s() - t_start_)));
+    return search_left + (whole_s_ > 0 ? 1 : 2) * whole + 1.2 * whole;
   }
 
   // Each NLopt call of objective or constraint evaluates (cached) at the rounded variables; the budget
   // counts distinct designs analysed, and the search is stopped from inside once it is spent.
   DesignEvaluation evaluate_at(const std::vector<double>& x) {
     const DesignPoint p = decode(x, o_);
-    const std::size_t hits = evaluator_.cache_hits();
-    const bool spent = n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s;
-    DesignEvaluation e = evaluator_.evaluate(p, false);
-    if (evaluator_.cache_hits() == hits) {
-      if (spent) throw nlopt::forced_stop();
-      record(e);
-    }
-    return e;
+    if (interrupted()) throw nlopt::forced_stop();
+    if (budget_spent() && !evaluator_.cached(p, false)) throw nlopt::forced_stop();
+    return evaluate_search(p);
   }
 
-  void run_cobyla(const DesignPoint& start) {
-    const unsigned n = static_cast<unsigned>(start.size());
+  void run_cobyla(const DesignPoint& from) {
+    const unsigned n = static_cast<unsigned>(from.size());
     nlopt::opt opt(nlopt::LN_COBYLA, n);
     opt.set_lower_bounds(std::vector<double>(n, 0.0));
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -140,10 +210,9 @@ class Search {
         this, 1e-4);
     opt.set_maxeval(
         std::max(1, o_.max_evaluations * 5));  // a safety net: repeats of rounded designs are free
-    opt.set_maxtime(o_.time_limit_s);
     opt.set_xtol_abs(1.0 / 200);
-    opt.set_initial_step(std::vector<double>(n, 0.2));
-    std::vector<double> x = encode(start, o_);
+    opt.set_initial_step(std::vector<double>(n, from == design_point_of(config_) ? 0.2 : 0.1));
+    std::vector<double> x = encode(from, o_);
     double f = 0;
     nlopt::result status = nlopt::FAILURE;
     try {
@@ -152,53 +221,56 @@ class Search {
       status = nlopt::FORCED_STOP;
     } catch (const std::exception& ex) {
       result_.stop_reason = std::string("nlopt stopped: ") + ex.what();
+      return;
     }
-    if (result_.stop_reason.empty()) result_.stop_reason = stop_reason(status);
+    result_.stop_reason = stop_reason(status);
     if (status == nlopt::FORCED_STOP)
       result_.stop_reason = n_ >= o_.max_evaluations ? "max_evaluations reached" : "time_limit_s reached";
   }
 
-  // Re-check at the full mesh: the start, then feasible coarse designs from the lightest, until one holds;
-  // with none, the design closest to feasibility (never labelled optimal).
-  void verify_at_full_mesh(const DesignPoint& start) {
-    say("re-analysing the start design at the full mesh size");
-    result_.start_full = evaluator_.evaluate(start, true);
-    std::vector<DesignEvaluation> candidates;
-    for (const DesignEvaluation& e : result_.history)
-      if (e.feasible) candidates.push_back(e);
-    std::sort(candidates.begin(), candidates.end(),
-              [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
-    for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
-      if (const DesignEvaluation* known = evaluator_.cached(candidates[i].variables, true);
-          known && !known->feasible)
-        continue;  // already found unsafe at the full mesh (the start, typically)
-      say(fmt::format("re-analysing candidate {} ({:.4g} g coarse) at the full mesh size", i + 1,
-                      candidates[i].mass_g));
-      DesignResult design;
-      fem::AnalysisResult fea;
-      const DesignEvaluation full = evaluator_.evaluate(candidates[i].variables, true, &design, &fea);
-      if (full.feasible) {
-        result_.optimum_coarse = candidates[i];
-        result_.optimum_full = full;
-        result_.found_feasible = true;
-        result_.best_design = std::move(design);
-        result_.best_fea = std::move(fea);
-        break;
-      }
+  // The lightest design the (current) corrected search model calls feasible, not yet rejected.
+  const DesignEvaluation* lightest_unverified(const std::vector<DesignPoint>& rejected) {
+    const DesignEvaluation* best = nullptr;
+    for (DesignEvaluation& e : result_.history) {
+      e = corrected(evaluator_.cached_raw(e.variables));
+      if (!e.feasible || std::find(rejected.begin(), rejected.end(), e.variables) != rejected.end()) continue;
+      if (evaluator_.cached(e.variables, true)) continue;  // verified already (the start)
+      if (!best || e.mass_g < best->mass_g) best = &e;
     }
-    if (!result_.found_feasible) {
-      const DesignEvaluation* closest = &result_.history.front();
-      for (const DesignEvaluation& e : result_.history)
-        if (e.violation < closest->violation) closest = &e;
-      result_.optimum_coarse = *closest;
-      say("no feasible design found; re-analysing the closest one at the full mesh size");
-      result_.optimum_full =
-          evaluator_.evaluate(closest->variables, true, &result_.best_design, &result_.best_fea);
-    } else if (result_.start_full.feasible && result_.start_full.mass_g <= result_.optimum_full.mass_g) {
-      // The start itself is the lightest safe design found.
-      result_.optimum_coarse = result_.start_coarse;
-      result_.optimum_full = evaluator_.evaluate(start, true, &result_.best_design, &result_.best_fea);
+    return best;
+  }
+
+  // The whole-cast analysis at the check mesh; the lightest verified design's outputs are kept.
+  void verify(const DesignPoint& p, const DesignEvaluation& search, DesignEvaluation& full) {
+    DesignResult design;
+    fem::AnalysisResult fea;
+    full = evaluator_.evaluate(p, true, &design, &fea);
+    whole_s_ = full.seconds;
+    verified_.push_back({search, full});
+    if (full.feasible && (!best_verified_ || full.mass_g < best_verified_->second.mass_g)) {
+      best_verified_ = verified_.back();
+      result_.best_design = std::move(design);
+      result_.best_fea = std::move(fea);
+    } else if (!best_verified_ && (!closest_ || full.violation < closest_->second.violation)) {
+      closest_ = verified_.back();
+      closest_design_ = std::move(design);
+      closest_fea_ = std::move(fea);
     }
+  }
+
+  // The lightest verified design; with none, the whole-cast-analysed design closest to feasibility (never
+  // labelled optimal).
+  void choose_optimum() {
+    if (best_verified_) {
+      result_.found_feasible = true;
+      result_.optimum_coarse = best_verified_->first;
+      result_.optimum_full = best_verified_->second;
+      return;
+    }
+    result_.optimum_coarse = closest_->first;
+    result_.optimum_full = closest_->second;
+    result_.best_design = std::move(closest_design_);
+    result_.best_fea = std::move(closest_fea_);
   }
 
   // The error bar of the chosen design's safety factor (fem::check_hot_spot).
@@ -221,21 +293,30 @@ class Search {
   const OptimizeSettings& o_;
   DesignEvaluator evaluator_;
   const std::function<void(const std::string&)>& progress_;
+  const std::atomic<bool>* interrupt_;
   const double t_start_;
   OptimizationResult result_;
   int n_ = 0;
+  double search_s_ = 0, whole_s_ = 0;
   double best_mass_ = std::numeric_limits<double>::infinity();
   double mass_scale_ = 1;
+  double sf_scale_ = 1, u_scale_ = 1;
+  using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
+  std::vector<Verified> verified_;
+  std::optional<Verified> best_verified_, closest_;
+  DesignResult closest_design_;
+  fem::AnalysisResult closest_fea_;
 };
 
 }  // namespace
 
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
-                                   const std::function<void(const std::string&)>& progress) {
+                                   const std::function<void(const std::string&)>& progress,
+                                   const std::atomic<bool>* interrupt) {
   if (!config.marker)
     throw std::invalid_argument("optimize needs a \"marker\" in the config: without it there are no holes");
   if (!config.ventilation.enabled) throw std::invalid_argument("optimize needs ventilation.enabled = true");
-  return Search(scan, config, progress).run();
+  return Search(scan, config, progress, interrupt).run();
 }
 
 }  // namespace orthocast::optimize

@@ -1,9 +1,11 @@
 // `orthocast optimize`: the lightest cast that stays safe. NLopt (COBYLA, derivative-free, constrained)
 // tunes the design variables (design_variables(): hole diameter, holes per row, wall thickness) on the
-// search mesh; the start and the lightest search-feasible designs are re-analysed at the full mesh size
-// so that the coarse search cannot pass off an unsafe design.
+// search model (a patch of the cast round the loaded holes, calibrated against the whole cast); the start
+// and the lightest search-feasible design are analysed on the whole cast at the check mesh, and only a
+// design that passes there is called the optimum.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -34,7 +36,10 @@ struct OptimizationResult {
 /// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA). The chosen
 /// design's full-mesh analysis is checked at a mesh halved at its hot spot (best_hot_spot).
 /// @throws std::invalid_argument for bad settings (no marker, empty ranges) or an unusable start design.
+/// `interrupt` (set from a SIGINT handler, say) stops the search at the next evaluation; the result is then
+/// the best design verified so far (the start's whole-cast analysis at least), without the hot-spot check.
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
-                                   const std::function<void(const std::string&)>& progress = {});
+                                   const std::function<void(const std::string&)>& progress = {},
+                                   const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace orthocast::optimize

@@ -171,3 +171,43 @@ TEST(Analysis, ASelectorThatSelectsNothingIsNamed) {
 
 }  // namespace
 }  // namespace orthocast::fem
+
+namespace orthocast::fem {
+namespace {
+
+// A ring pressure (the paper's "area near a hole") on the top of a block: the loaded area and the force
+// are the ring's, pi (R^2 - r^2) p, whatever the mesh; a whole-face pressure would load the faces' area.
+TEST(RingPressure, LoadsTheRingsAreaOnEveryMesh) {
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  test::box_surface(12, 12, 2, pts, tris);
+  Selector bottom, top;
+  bottom.kind = top.kind = Selector::Kind::plane;
+  bottom.direction = top.direction = Vec3::UnitZ();
+  top.point = Vec3(0, 0, 2);
+  PressureRing ring;
+  ring.centre = Vec3(6, 6, 0);
+  ring.axis = Vec3::UnitZ();
+  ring.inner_radius_mm = 1.5, ring.outer_radius_mm = 3.0;
+  ring.along_min_mm = 1.5, ring.along_max_mm = 2.5;
+  const double exact = M_PI * (3.0 * 3.0 - 1.5 * 1.5);
+  std::vector<double> displacement;
+  for (double edge : {1.2, 0.6}) {
+    AnalysisSpec spec;
+    spec.mesh.max_edge_mm = edge;
+    spec.mesh.keep_surface = false;
+    spec.fixed = {bottom};
+    spec.pressure = {{3.0, top, {ring}}};
+    const AnalysisResult r = analyze_surface(pts, tris, spec);
+    EXPECT_NEAR(r.loaded_area_mm2, exact, 0.01 * exact) << edge;
+    EXPECT_NEAR(r.solution.applied_force.z(), -3.0 * r.loaded_area_mm2, 1e-9 * exact) << edge;
+    EXPECT_NEAR(r.solution.applied_force.x(), 0.0, 1e-9);
+    EXPECT_LT(r.solution.equilibrium_error, 1e-9);
+    displacement.push_back(r.max_displacement_mm);
+  }
+  // The two meshes carry the same load: their answers differ by the discretisation only.
+  EXPECT_NEAR(displacement[1], displacement[0], 0.02 * displacement[0]);
+}
+
+}  // namespace
+}  // namespace orthocast::fem

@@ -1,0 +1,121 @@
+// The optimizer's evaluation, measured (units: s, g, MPa, mm). Usage:
+//   search_benchmark SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...]
+// Evaluates N designs of the search (the config's start and its neighbours in hole diameter) as
+// `orthocast optimize` does, and prints evaluations per minute and each stage's share of an evaluation.
+// With --radii, the start design is also analysed on search patches of those radii and on the whole cast
+// (radius 0) at the same FE settings: how faithful the patch's safety factor is, and what it saves.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geometry/scan_import.hpp"
+#include "optimize/config/config.hpp"
+#include "optimize/search/evaluator.hpp"
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace orthocast;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...]\n", argv[0]);
+    return 1;
+  }
+  int evaluations = 5;
+  std::vector<double> radii;
+  for (int i = 3; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--evaluations") evaluations = std::max(1, std::atoi(argv[i + 1]));
+    if (flag == "--radii") {
+      std::stringstream list(argv[i + 1]);
+      for (std::string item; std::getline(list, item, ',');) radii.push_back(std::stod(item));
+    }
+  }
+  try {
+    const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
+    geometry::ImportParams import;
+    import.unit_scale_to_mm = config.unit_scale_to_mm();
+    const geometry::ImportedScan scan = geometry::import_scan(argv[1], import);
+    const optimize::DesignPoint start = optimize::design_point_of(config);
+
+    optimize::DesignEvaluator evaluator(scan, config);
+    const auto t0 = std::chrono::steady_clock::now();
+    evaluator.evaluate(start, false);  // the stages before the pattern, once, and the first design
+    const double prepare_and_first =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<optimize::DesignEvaluation> runs;
+    for (int k = 0; k < evaluations; ++k) {
+      optimize::DesignPoint p = start;
+      p[0] += 0.05 * (k + 1) * (k % 2 ? -1 : 1);  // distinct designs: hole diameter +-0.05 mm steps
+      runs.push_back(evaluator.evaluate(optimize::rounded(p), false));
+    }
+    std::map<std::string, std::vector<double>> stage;
+    std::vector<std::string> order;
+    std::vector<double> totals;
+    for (const auto& e : runs) {
+      if (!e.valid_geometry)
+        fmt::print("{}: invalid: {}\n", optimize::describe(e.variables), e.invalid_reason);
+      else
+        fmt::print("{}: {:.2f} g, SF {:.3f}, Gauss peak {:.2f} MPa, u {:.4f} mm, {} dofs, {:.1f} s\n",
+                   optimize::describe(e.variables), e.mass_g, e.min_safety_factor, e.max_von_mises_mpa,
+                   e.max_displacement_mm, e.dofs, e.seconds);
+      for (const auto& [name, s] : e.stage_seconds) {
+        if (!stage.count(name)) order.push_back(name);
+        stage[name].push_back(s);
+      }
+      totals.push_back(e.seconds);
+    }
+    const double per = median(totals);
+    fmt::print(
+        "search evaluation on {} ({} model, {} evaluations after a first of {:.1f} s with the "
+        "pre-pattern stages)\n",
+        argv[1], runs.front().model, runs.size(), prepare_and_first);
+    fmt::print("{:<16} {:>9} {:>7}\n", "stage", "median s", "share");
+    for (const auto& name : order)
+      fmt::print("{:<16} {:>9.3f} {:>6.1f}%\n", name, median(stage[name]), 100 * median(stage[name]) / per);
+    fmt::print("{:<16} {:>9.3f} {:>6.1f}%\n", "evaluation", per, 100.0);
+    fmt::print("evaluations per minute: {:.1f}; dofs {}; SF {:.3f} .. {:.3f}\n", 60.0 / per,
+               runs.front().dofs,
+               std::min_element(runs.begin(), runs.end(),
+                                [](auto& a, auto& b) { return a.min_safety_factor < b.min_safety_factor; })
+                   ->min_safety_factor,
+               std::max_element(runs.begin(), runs.end(), [](auto& a, auto& b) {
+                 return a.min_safety_factor < b.min_safety_factor;
+               })->min_safety_factor);
+    if (!radii.empty()) {
+      fmt::print("\nstart design {} on patches and on the whole cast (radius 0), search FE settings\n",
+                 optimize::describe(start));
+      fmt::print(
+          "| patch radius (mm) | dofs | min safety factor | Gauss peak (MPa) | max displacement (mm) | "
+          "mass (g) | seconds |\n|---|---|---|---|---|---|---|\n");
+      for (double r : radii) {
+        optimize::DesignConfig c = config;
+        c.optimize.search_patch_radius_mm = r;
+        optimize::DesignEvaluator one(scan, c);
+        const optimize::DesignEvaluation e = one.evaluate(start, false);
+        if (!e.valid_geometry) {
+          fmt::print("| {:g} | invalid: {} |\n", r, e.invalid_reason);
+          continue;
+        }
+        fmt::print("| {:g} | {} | {:.4f} | {:.3f} | {:.4f} | {:.2f} | {:.1f} |\n", r, e.dofs,
+                   e.min_safety_factor, e.max_von_mises_mpa, e.max_displacement_mm, e.mass_g, e.seconds);
+        std::fflush(stdout);
+      }
+    }
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "search_benchmark: error: %s\n", ex.what());
+    return 1;
+  }
+}
