@@ -1,21 +1,26 @@
 // The optimizer's evaluation, measured (units: s, g, MPa, mm). Usage:
-//   search_benchmark SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...]
+//   search_benchmark SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...] [--dump DIR]
 // Evaluates N designs of the search (the config's start and its neighbours in hole diameter) as
 // `orthocast optimize` does, and prints evaluations per minute and each stage's share of an evaluation.
 // With --radii, the start design is also analysed on search patches of those radii and on the whole cast
 // (radius 0) at the same FE settings: how faithful the patch's safety factor is, and what it saves.
+// --dump writes each evaluated design's patch solid (STL) and prints its facts.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "geometry/mesh_io.hpp"
 #include "geometry/scan_import.hpp"
 #include "optimize/config/config.hpp"
+#include "optimize/load_case/search_patch.hpp"
+#include "optimize/pipeline/design.hpp"
 #include "optimize/search/evaluator.hpp"
 
 namespace {
@@ -35,9 +40,11 @@ int main(int argc, char** argv) {
   }
   int evaluations = 5;
   std::vector<double> radii;
+  std::string dump;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--evaluations") evaluations = std::max(1, std::atoi(argv[i + 1]));
+    if (flag == "--dump") dump = argv[i + 1];
     if (flag == "--radii") {
       std::stringstream list(argv[i + 1]);
       for (std::string item; std::getline(list, item, ',');) radii.push_back(std::stod(item));
@@ -94,6 +101,33 @@ int main(int argc, char** argv) {
                std::max_element(runs.begin(), runs.end(), [](auto& a, auto& b) {
                  return a.min_safety_factor < b.min_safety_factor;
                })->min_safety_factor);
+    if (!dump.empty()) {
+      // The patches of the evaluated designs, for a look (f3d) and their facts.
+      std::filesystem::create_directories(dump);
+      const optimize::DesignConfig base = evaluator.config_for(start, false);
+      const optimize::DesignResult prepared = optimize::prepare_design(scan, base);
+      for (const auto& e : runs) {
+        const optimize::DesignConfig c = optimize::with_design_point(base, e.variables);
+        const geometry::SurfacePattern pattern = optimize::design_pattern(prepared, c);
+        try {
+          const optimize::SearchPatch patch =
+              optimize::search_patch(pattern, prepared.fine_clip.centerline,
+                                     {prepared.fine_clip.ends.first, prepared.fine_clip.ends.second}, c,
+                                     c.optimize.search_patch_radius_mm);
+          const std::string name = fmt::format("{}/patch_d{:.2f}_m{:.0f}_t{:.2f}.stl", dump, e.variables[0],
+                                               e.variables[1], e.variables[2]);
+          geometry::write_stl(name, patch.solid.mesh);
+          fmt::print(
+              "{}: radius {:.2f} mm round {} loaded hole(s), {} triangles, genus {}, cut wall "
+              "{} triangles, loaded area {:.3f} mm2 -> {}\n",
+              optimize::describe(e.variables), patch.radius_mm, patch.centres.size(),
+              patch.solid.mesh.triangles.size(), patch.solid.report.genus, patch.cut_wall_triangles,
+              patch.load.loaded_area_mm2, name);
+        } catch (const std::exception& ex) {
+          fmt::print("{}: no patch: {}\n", optimize::describe(e.variables), ex.what());
+        }
+      }
+    }
     if (!radii.empty()) {
       fmt::print("\nstart design {} on patches and on the whole cast (radius 0), search FE settings\n",
                  optimize::describe(start));

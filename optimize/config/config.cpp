@@ -154,7 +154,8 @@ Schema<OptimizeSettings> optimize_schema() {
            integer<S>("max_evaluations", &S::max_evaluations, 1, 100000),
            number<S>("time_limit_s", &S::time_limit_s, 0.0, 1e7, true),
            number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0),
-           number<S>("search_patch_radius_mm", &S::search_patch_radius_mm, 0.0, 1000.0)}};
+           number<S>("search_patch_radius_mm", &S::search_patch_radius_mm, 0.0, 1000.0),
+           number<S>("check_hole_edge_mm", &S::check_hole_edge_mm, 0.0, 10.0)}};
 }
 
 // The two raw clip planes, normals into the kept part, facing each other.

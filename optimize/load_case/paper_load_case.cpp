@@ -36,7 +36,7 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     fem::PressureRing ring;
     ring.centre = holes[h].centre;
     ring.axis = holes[h].normal.normalized();
-    ring.inner_radius_mm = 0;  // the hole itself holds no outer-shell faces
+    ring.inner_radius_mm = r_hole;  // from the designed edge, where the fea model's facets fall short of it
     ring.outer_radius_mm = r_hole + config.load.ring_mm;
     ring.along_min_mm = -0.5, ring.along_max_mm = depth;
     lc.rings.push_back(ring);

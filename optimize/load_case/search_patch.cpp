@@ -1,6 +1,7 @@
 #include "optimize/load_case/search_patch.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -21,28 +22,29 @@ SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geome
   if (loaded.empty()) throw std::invalid_argument("the design has no holes to load");
   SearchPatch patch;
   patch.radius_mm = radius_mm;
-  for (int h : loaded) patch.centre += pattern.holes[h].centre;
-  patch.centre /= static_cast<double>(loaded.size());
-  const geometry::Vec3 c = patch.centre;
+  for (int h : loaded) patch.centres.push_back(pattern.holes[h].centre);
+  const auto distance = [&](const geometry::Vec3& x) {  // to the nearest loaded hole
+    double d = std::numeric_limits<double>::infinity();
+    for (const geometry::Vec3& c : patch.centres) d = std::min(d, (x - c).norm());
+    return d;
+  };
 
-  // No snapping beyond round-off (as the pattern's cuts): a vertex snapped onto the sphere where it grazes a
-  // hole's edge would pinch the patch's boundary.
-  const double snap = 1e-9 * geometry::mean_edge_length(pattern.with_holes);
+  // Vertices within a tenth of an edge of the sphere are cut through: no near-duplicate points on the cut
+  // for TetGen. (Where that pinches the boundary at a hole's edge, search_patch tries a larger sphere.)
+  const double snap = 0.1 * geometry::mean_edge_length(pattern.with_holes);
   geometry::SurfaceMesh ball = geometry::cut_where_negative(
-      pattern.with_holes, [&](const geometry::Vec3& x) { return radius_mm - (x - c).norm(); }, snap);
-  // Only the piece round the loaded holes: a ball on a curved cast can also catch a far fold of it.
+      pattern.with_holes, [&](const geometry::Vec3& x) { return radius_mm - distance(x); }, snap);
+  // Only the pieces round the loaded holes: a ball on a curved cast can also catch a far fold of it.
   int count = 0;
   const std::vector<int> component = geometry::triangle_components(ball, &count);
   if (count == 0) throw std::runtime_error("the search patch is empty");
   if (count > 1) {
-    int nearest = 0;
-    double nearest_mm = 1e300;
-    for (std::size_t f = 0; f < ball.triangles.size(); ++f) {
-      const double d = (ball.vertices[ball.triangles[f][0]] - c).norm();
-      if (d < nearest_mm) nearest_mm = d, nearest = component[f];
-    }
+    const double near_mm = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm + 1.0;
+    std::vector<bool> loaded_component(count, false);
+    for (std::size_t f = 0; f < ball.triangles.size(); ++f)
+      if (distance(ball.vertices[ball.triangles[f][0]]) < near_mm) loaded_component[component[f]] = true;
     std::vector<bool> keep(ball.triangles.size());
-    for (std::size_t f = 0; f < keep.size(); ++f) keep[f] = component[f] == nearest;
+    for (std::size_t f = 0; f < keep.size(); ++f) keep[f] = loaded_component[component[f]];
     ball = geometry::extract_triangles(ball, keep);
   }
   patch.solid = geometry::build_solid(ball, config.solid, {rims[0], rims[1]});
@@ -58,7 +60,7 @@ SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geome
   for (std::size_t f = 0; f < s.mesh.triangles.size(); ++f) {
     if (s.face_kind[f] != geometry::SolidFace::wall || s.loop_is_rim[s.wall_loop[f]]) continue;
     for (int v : s.mesh.triangles[f])
-      loop_reach[s.wall_loop[f]] = std::max(loop_reach[s.wall_loop[f]], (s.mesh.vertices[v] - c).norm());
+      loop_reach[s.wall_loop[f]] = std::max(loop_reach[s.wall_loop[f]], distance(s.mesh.vertices[v]));
   }
   for (std::size_t f = 0; f < s.mesh.triangles.size(); ++f) {
     if (s.face_kind[f] != geometry::SolidFace::wall || s.loop_is_rim[s.wall_loop[f]]) continue;

@@ -34,6 +34,8 @@ DesignConfig DesignEvaluator::config_for(const DesignPoint& point, bool full_mes
   if (!full_mesh) {
     c.remesh.target_edge_mm = base_.optimize.coarse_max_edge_mm;
     c.fea.max_edge_mm = base_.optimize.coarse_max_edge_mm;
+  } else if (base_.optimize.check_hole_edge_mm > 0) {
+    c.fea.hole_edge_mm = base_.optimize.check_hole_edge_mm;
   }
   return c;
 }
@@ -89,16 +91,27 @@ void DesignEvaluator::analyze_patch(const DesignConfig& config, DesignEvaluation
               return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, {rims[0], rims[1]});
             }) *
       config.material.density_g_cm3 / 1000.0;
-  const SearchPatch patch = timed("patch solid", [&] {
-    return search_patch(pattern, design.fine_clip.centerline, rims, config,
-                        config.optimize.search_patch_radius_mm);
-  });
-  e.valid_geometry = true;
-  fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, pattern.holes);
-  spec.hot_spot_check = false;
-  const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
-                                                  patch.solid.mesh.triangles.end());
-  set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec));
+  // TetGen can still refuse a cut (a near-degenerate triangle where the sphere grazes a vertex): a sphere
+  // a little larger cuts elsewhere.
+  const double radius_mm = config.optimize.search_patch_radius_mm;
+  const std::size_t stages_before = e.stage_seconds.size();
+  for (int attempt = 0;; ++attempt) {
+    try {
+      const SearchPatch patch = timed("patch solid", [&] {
+        return search_patch(pattern, design.fine_clip.centerline, rims, config, radius_mm + 1.7 * attempt);
+      });
+      e.valid_geometry = true;
+      fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, pattern.holes);
+      spec.hot_spot_check = false;
+      const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
+                                                      patch.solid.mesh.triangles.end());
+      set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec));
+      break;
+    } catch (const std::runtime_error&) {
+      if (attempt == 2) throw;
+      e.stage_seconds.resize(stages_before);  // the failed attempt's time stays in the total only
+    }
+  }
   e.model = "patch";
 }
 

@@ -91,8 +91,8 @@ class Search {
 
     DesignPoint from = start;
     std::vector<DesignPoint> rejected;
-    while (!budget_spent() && !interrupted()) {
-      run_cobyla(from);
+    for (int verification = 1; !interrupted(); ++verification) {
+      search_from(from);
       const DesignEvaluation* candidate = lightest_unverified(rejected);
       if (!candidate || interrupted()) break;
       const DesignEvaluation coarse = *candidate;
@@ -100,7 +100,7 @@ class Search {
                       describe(coarse.variables), coarse.mass_g, coarse.min_safety_factor));
       DesignEvaluation full;
       verify(coarse.variables, coarse, full);
-      if (full.feasible) break;
+      if (full.feasible || verification == kMaxVerifications) break;
       rejected.push_back(coarse.variables);
       if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
       from = coarse.variables;
@@ -108,6 +108,8 @@ class Search {
                       full.min_safety_factor));
     }
     result_.evaluations = n_;
+    if (n_ >= o_.max_evaluations) result_.stop_reason = "max_evaluations reached";
+    if (now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
     if (!interrupted()) check_best_hot_spot();
@@ -130,7 +132,13 @@ class Search {
     e.max_von_mises_mpa /= sf_scale_;
     e.max_von_mises_averaged_mpa /= sf_scale_;
     e.max_displacement_mm *= u_scale_;
-    apply_limits(e, o_);
+    // The search asks a little more than the limit (kSearchMargin): the correction is measured at one
+    // design and drifts by a few per cent across the range, and a candidate that fails its whole-cast
+    // verification costs ten search evaluations.
+    OptimizeSettings search_limits = o_;
+    search_limits.min_safety_factor *= 1 + kSearchMargin;
+    search_limits.max_displacement_mm /= 1 + kSearchMargin;
+    apply_limits(e, search_limits);
     return e;
   }
 
@@ -143,6 +151,12 @@ class Search {
         fmt::format("search model calibrated at {}: safety factor x {:.3f}, displacement x {:.3f} "
                     "(whole cast / patch)",
                     describe(search.variables), sf_scale_, u_scale_));
+    best_mass_ = std::numeric_limits<double>::infinity();  // the search's best, in the recalibrated model
+    for (DesignEvaluation& e : result_.history) {
+      if (e.model != "patch") continue;
+      e = corrected(evaluator_.cached_raw(e.variables));
+      if (e.feasible) best_mass_ = std::min(best_mass_, e.mass_g);
+    }
   }
 
   // A search evaluation (cached), corrected and, when new, recorded with a progress line.
@@ -187,6 +201,43 @@ class Search {
     if (interrupted()) throw nlopt::forced_stop();
     if (budget_spent() && !evaluator_.cached(p, false)) throw nlopt::forced_stop();
     return evaluate_search(p);
+  }
+
+  // COBYLA from `from`, then from the restart seeds while the budget lasts: COBYLA is local and stops
+  // when its trust region shrinks below the variables' resolution, typically in 15-25 evaluations.
+  void search_from(const DesignPoint& from) {
+    run_cobyla(from);
+    if (seeds_.empty()) seeds_ = restart_seeds();
+    while (!seeds_.empty() && !budget_spent() && !interrupted()) {
+      const DesignPoint seed = seeds_.back();
+      seeds_.pop_back();
+      say("restarting the search from " + describe(seed));
+      run_cobyla(seed);
+    }
+  }
+
+  // The corners of the hole-diameter x holes-per-row range (a fifth in from each bound) and its centre,
+  // each with the thickness at which the best design found so far would just meet the safety factor if
+  // it scaled as t^2 (a plate in bending): the structure of the problem - mass falls with d and m and
+  // rises with t, the safety factor the reverse - puts the optimum on the constraint, anywhere in (d, m).
+  std::vector<DesignPoint> restart_seeds() const {
+    const DesignEvaluation* ref = &result_.start_coarse;
+    for (const DesignEvaluation& e : result_.history)
+      if (e.feasible && e.mass_g < ref->mass_g) ref = &e;
+    const std::size_t t_index = design_variables().size() - 1;  // thickness: the table's last row
+    double t = ref->variables[t_index];
+    if (ref->valid_geometry && ref->min_safety_factor > 0)
+      t *= std::sqrt(o_.min_safety_factor / ref->min_safety_factor);
+    std::vector<DesignPoint> seeds;
+    for (const auto& [fd, fm] :
+         std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.2, 0.8}, {0.8, 0.2}, {0.2, 0.2}, {0.8, 0.8}}) {
+      std::vector<double> x = encode(ref->variables, o_);
+      x[0] = fd, x[1] = fm;
+      DesignPoint p = decode(x, o_);
+      p[t_index] = t;
+      seeds.push_back(decode(encode(p, o_), o_));
+    }
+    return seeds;  // used from the back: the (0.8, 0.8) corner, the lightest, first
   }
 
   void run_cobyla(const DesignPoint& from) {
@@ -303,6 +354,9 @@ class Search {
   double sf_scale_ = 1, u_scale_ = 1;
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
+  std::vector<DesignPoint> seeds_;
+  static constexpr int kMaxVerifications = 3;
+  static constexpr double kSearchMargin = 0.03;
   std::optional<Verified> best_verified_, closest_;
   DesignResult closest_design_;
   fem::AnalysisResult closest_fea_;

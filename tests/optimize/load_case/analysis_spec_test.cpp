@@ -16,7 +16,9 @@ const char* kBlock = R"({
   "stress": {"average_radius_mm": 0.3, "safety_factor_basis": "ball_average"},
   "fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}, "tolerance_mm": 0.05}],
   "roller": [{"cylinder": {"point": [0, 0, 0], "axis": [0, 0, 1], "radius_mm": 5}}],
-  "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]}}],
+  "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]},
+                "rings": [{"center": [1, 2, 3], "axis": [0, 0, 2], "inner_radius_mm": 1.5, "outer_radius_mm": 2,
+                           "along_mm": [-0.5, 3]}]}],
   "probes": [[1, 1, 1]]
 })";
 
@@ -43,6 +45,10 @@ TEST(AnalysisSpec, ReadsEverySection) {
   ASSERT_EQ(s.pressure.size(), 1u);
   EXPECT_EQ(s.pressure[0].faces.any.size(), 2u);
   EXPECT_EQ(s.pressure[0].faces.any[1].triangles, (std::vector<int>{3, 4}));
+  ASSERT_EQ(s.pressure[0].rings.size(), 1u);  // the loaded area: within the ring only
+  EXPECT_EQ(s.pressure[0].rings[0].axis, fem::Vec3(0, 0, 1));
+  EXPECT_EQ(s.pressure[0].rings[0].outer_radius_mm, 2.0);
+  EXPECT_EQ(s.pressure[0].rings[0].along_max_mm, 3.0);
   ASSERT_EQ(s.probes.size(), 1u);
 }
 
@@ -66,6 +72,10 @@ TEST(AnalysisSpec, BadInputIsNamed) {
   expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1}]})", "'pressure[0]' needs \"mpa\" and \"faces\"");
   expect_error("{" + fixed + R"(, "pressure": [{"mpa": 1, "faces": {"cone": {}}}]})",
                "'pressure[0].faces' must be one of");
+  expect_error("{" + fixed +
+                   R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [0]}, "rings": [{"center": [0, 0, 0],
+                   "axis": [0, 0, 1], "inner_radius_mm": 2, "outer_radius_mm": 1}]}]})",
+               "'pressure[0].rings[0].outer_radius_mm' must exceed inner_radius_mm");
   expect_error("{" + fixed + R"(, "probes": [[1, 2]]})", "'probes[0]' must be an array of three numbers");
   expect_error(R"({"fixed": [{"triangles": 5}]})", "'fixed[0].triangles' must be an array");
   expect_error(R"({"fixed": [{"triangles": [4294967297]}]})", "must hold triangle indices");

@@ -30,8 +30,8 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   EXPECT_EQ(design.fea_model.report.genus, 191);
   EXPECT_NEAR(design.solid.report.volume_mm3, 65313.59, 1e-6 * 65313.59);  // mm³
   EXPECT_NEAR(design.mass_g, 58.7822, 1e-6 * 58.7822);                     // PP, 0.90 g/cm³
-  // The rings' area on the fea model's triangles (its holes still faceted: a little more than the FE's).
-  EXPECT_NEAR(design.load.loaded_area_mm2, 23.11998, 1e-5 * 23.11998);
+  // The rings' area (r to r + ring_mm from each loaded hole's axis) on the fea model's triangles.
+  EXPECT_NEAR(design.load.loaded_area_mm2, 21.26164, 1e-5 * 21.26164);
 
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
   const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
@@ -41,9 +41,9 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The
   // CLI's `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by
   // ~1e-4.)
-  EXPECT_NEAR(fea.max_displacement_mm, 0.853577, 1e-5 * 0.853577);
-  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 32.7393, 1e-5 * 32.7393);
-  EXPECT_NEAR(fea.min_safety_factor, 1.06905, 1e-5 * 1.06905);
+  EXPECT_NEAR(fea.max_displacement_mm, 0.778388, 1e-5 * 0.778388);
+  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 29.2152, 1e-5 * 29.2152);
+  EXPECT_NEAR(fea.min_safety_factor, 1.19801, 1e-5 * 1.19801);
   EXPECT_LT(fea.solution.equilibrium_error, 1e-9);
 }
 

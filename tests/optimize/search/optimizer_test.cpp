@@ -41,6 +41,31 @@ TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
   EXPECT_NE(json.find("\"is_feasible_optimum\": true"), std::string::npos);
 }
 
+// Ctrl-C: the search stops at its next evaluation and the answer is the best verified design so far - here
+// the start, verified on the whole cast before the search began.
+TEST(Optimizer, StopsWhenInterruptedWithTheBestVerifiedDesign) {
+  const DesignConfig config = tiny_config(0.5);
+  const std::atomic<bool> interrupt{true};
+  const OptimizationResult r = optimize_design(cylinder_scan(), config, {}, &interrupt);
+  EXPECT_EQ(r.evaluations, 1);
+  EXPECT_NE(r.stop_reason.find("interrupted"), std::string::npos);
+  ASSERT_TRUE(r.found_feasible);
+  EXPECT_EQ(r.optimum_full.variables, r.start_full.variables);
+  EXPECT_EQ(r.optimum_full.model, "whole cast");
+  EXPECT_FALSE(r.best_hot_spot);
+}
+
+// The search runs on the patch, corrected to the whole cast at the start; the start's search answer then
+// equals its whole-cast answer.
+TEST(Optimizer, CalibratesThePatchAgainstTheWholeCastAtTheStart) {
+  const DesignConfig config = tiny_config(0.5);
+  const OptimizationResult r = optimize_design(cylinder_scan(), config);
+  EXPECT_EQ(r.start_coarse.model, "patch");
+  EXPECT_NE(r.start_coarse.model_correction, 1.0);
+  EXPECT_NEAR(r.start_coarse.min_safety_factor, r.start_full.min_safety_factor,
+              1e-9 * r.start_full.min_safety_factor);
+}
+
 TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {
   const geometry::ImportedScan scan = cylinder_scan();
   DesignConfig config = tiny_config(1000.0);
