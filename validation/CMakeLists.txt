@@ -11,3 +11,7 @@ target_link_libraries(kt_benchmark PRIVATE orthocast_fem)
 # The optimizer's evaluation: evaluations per minute, stage shares, patch vs whole cast.
 add_executable(search_benchmark search_benchmark.cpp)
 target_link_libraries(search_benchmark PRIVATE orthocast_optimize fmt::fmt)
+# The search strategy against an exhaustive grid on the same search model (the tests' tiny case, or a scan).
+add_executable(search_vs_grid search_vs_grid.cpp)
+target_include_directories(search_vs_grid PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(search_vs_grid PRIVATE orthocast_optimize fmt::fmt)

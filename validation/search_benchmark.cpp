@@ -1,9 +1,12 @@
 // The optimizer's evaluation, measured (units: s, g, MPa, mm). Usage:
-//   search_benchmark SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...] [--dump DIR]
+//   search_benchmark SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...] [--points "d,m,t;..."]
+//                    [--check 1] [--dump DIR]
 // Evaluates N designs of the search (the config's start and its neighbours in hole diameter) as
 // `orthocast optimize` does, and prints evaluations per minute and each stage's share of an evaluation.
-// With --radii, the start design is also analysed on search patches of those radii and on the whole cast
-// (radius 0) at the same FE settings: how faithful the patch's safety factor is, and what it saves.
+// With --radii, the start design (or each of --points) is also analysed on search patches of those radii
+// and on the whole cast (radius 0) at the same FE settings, and with --check 1 on the whole cast at the
+// check mesh: how faithful the patch's safety factor is, how much its whole-cast ratio drifts across
+// designs, and what it saves.
 // --dump writes each evaluated design's patch solid (STL) and prints its facts.
 #include <fmt/format.h>
 
@@ -12,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,16 +39,31 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   using namespace orthocast;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s SCAN CONFIG.json [--evaluations N] [--radii R1,R2,...] [--points \"d,m,t;...\"] "
+                 "[--check 1] [--dump DIR]\n",
+                 argv[0]);
     return 1;
   }
   int evaluations = 5;
   std::vector<double> radii;
   std::string dump;
+  bool check = false;
+  std::vector<orthocast::optimize::DesignPoint> points;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--evaluations") evaluations = std::max(1, std::atoi(argv[i + 1]));
     if (flag == "--dump") dump = argv[i + 1];
+    if (flag == "--check") check = std::string(argv[i + 1]) == "1";
+    if (flag == "--points") {
+      std::stringstream list(argv[i + 1]);
+      for (std::string item; std::getline(list, item, ';');) {
+        std::stringstream values(item);
+        orthocast::optimize::DesignPoint p;
+        for (std::string v; std::getline(values, v, ',');) p.push_back(std::stod(v));
+        points.push_back(p);
+      }
+    }
     if (flag == "--radii") {
       std::stringstream list(argv[i + 1]);
       for (std::string item; std::getline(list, item, ',');) radii.push_back(std::stod(item));
@@ -129,23 +148,43 @@ int main(int argc, char** argv) {
       }
     }
     if (!radii.empty()) {
-      fmt::print("\nstart design {} on patches and on the whole cast (radius 0), search FE settings\n",
-                 optimize::describe(start));
-      fmt::print(
-          "| patch radius (mm) | dofs | min safety factor | Gauss peak (MPa) | max displacement (mm) | "
-          "mass (g) | seconds |\n|---|---|---|---|---|---|---|\n");
+      // Per design: the patch at each radius (0: the whole cast) at the search's FE settings, and, with
+      // --check, the whole cast at the check mesh the optimizer calibrates against (ratio = check / patch).
+      if (points.empty()) points.push_back(start);
+      std::vector<std::unique_ptr<optimize::DesignEvaluator>> by_radius;
       for (double r : radii) {
         optimize::DesignConfig c = config;
         c.optimize.search_patch_radius_mm = r;
-        optimize::DesignEvaluator one(scan, c);
-        const optimize::DesignEvaluation e = one.evaluate(start, false);
-        if (!e.valid_geometry) {
-          fmt::print("| {:g} | invalid: {} |\n", r, e.invalid_reason);
-          continue;
+        by_radius.push_back(std::make_unique<optimize::DesignEvaluator>(scan, c));
+      }
+      fmt::print(
+          "\n| design | model | dofs | min safety factor | Gauss peak (MPa) | max displacement (mm) | "
+          "mass (g) | seconds | SF ratio check / this |\n|---|---|---|---|---|---|---|---|---|\n");
+      for (const optimize::DesignPoint& p : points) {
+        std::vector<optimize::DesignEvaluation> rows;
+        std::vector<std::string> names;
+        for (std::size_t k = 0; k < radii.size(); ++k) {
+          rows.push_back(by_radius[k]->evaluate(optimize::rounded(p), false));
+          names.push_back(radii[k] > 0 ? fmt::format("patch {:g} mm", radii[k]) : "whole cast, search mesh");
         }
-        fmt::print("| {:g} | {} | {:.4f} | {:.3f} | {:.4f} | {:.2f} | {:.1f} |\n", r, e.dofs,
-                   e.min_safety_factor, e.max_von_mises_mpa, e.max_displacement_mm, e.mass_g, e.seconds);
-        std::fflush(stdout);
+        if (check) {
+          rows.push_back(by_radius[0]->evaluate(optimize::rounded(p), true));
+          names.push_back("whole cast, check mesh");
+        }
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+          const optimize::DesignEvaluation& e = rows[k];
+          if (!e.valid_geometry) {
+            fmt::print("| {} | {} | invalid: {} |\n", optimize::describe(p), names[k], e.invalid_reason);
+            continue;
+          }
+          fmt::print("| {} | {} | {} | {:.4f} | {:.3f} | {:.4f} | {:.2f} | {:.1f} | {} |\n",
+                     optimize::describe(p), names[k], e.dofs, e.min_safety_factor, e.max_von_mises_mpa,
+                     e.max_displacement_mm, e.mass_g, e.seconds,
+                     check && rows.back().valid_geometry
+                         ? fmt::format("{:.3f}", rows.back().min_safety_factor / e.min_safety_factor)
+                         : std::string());
+          std::fflush(stdout);
+        }
       }
     }
   } catch (const std::exception& ex) {

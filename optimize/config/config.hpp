@@ -42,7 +42,7 @@ struct OptimizeSettings {
       3.0;  ///< surface edge (and tet size) of the search; the optimum is re-checked at remesh.target_edge_mm
   /// > 0: the search analyses the fea model within this radius of the loaded holes, the cut clamped
   /// (search_patch.hpp; needs load.holes > 0); 0: the whole cast.
-  double search_patch_radius_mm = 25.0;
+  double search_patch_radius_mm = 20.0;
   /// > 0: the FE edge at the loaded holes of the whole-cast check (finer than the search's
   /// fea.hole_edge_mm, so that the verified safety factor is the converged one); 0: fea.hole_edge_mm.
   double check_hole_edge_mm = 0.0;

@@ -79,7 +79,12 @@ struct OptimizeReport {
                                           std::max(fea.exclude_near_supports_mm, 0.0)) +
             (fea.exclude_near_supports_mm < 0 ? ", beyond three wall thicknesses of the fixed rims" : "") +
             ")",
-        f(s0.min_safety_factor), f(s1.min_safety_factor));
+        f(s0.min_safety_factor),
+        f(s1.min_safety_factor) +
+            (r.best_hot_spot ? " ± " + f(r.best_hot_spot->safety_factor_change) + " (" +
+                                   f(r.best_hot_spot->min_safety_factor) + " with the mesh halved to " +
+                                   f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot)"
+                             : std::string()));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
           ", max displacement <= " + f(config.optimize.max_displacement_mm) +
@@ -127,12 +132,19 @@ struct OptimizeReport {
           std::to_string(fea.mesh.element_count()) + " quadratic tetrahedra (C3D10), " +
           std::to_string(fea.solution.dofs) + " dofs; TetGen `" + fea.meshing.switches +
           "`; equilibrium error " + sci(fea.solution.equilibrium_error) + "\n";
-    md += "- search mesh: surface edge " + f(config.optimize.coarse_max_edge_mm) +
-          " mm; full mesh: " + f(config.remesh.target_edge_mm) +
-          " mm. Coarse vs full at the optimum: safety factor " + f(r.optimum_coarse.min_safety_factor) +
-          " vs " + f(r.optimum_full.min_safety_factor) + ", displacement " +
-          f(r.optimum_coarse.max_displacement_mm, 3) + " vs " + f(r.optimum_full.max_displacement_mm, 3) +
-          " mm\n\n";
+    const OptimizeSettings& o = config.optimize;
+    md += "- search model: " +
+          (o.search_patch_radius_mm > 0 && config.load.holes > 0
+               ? "the fea model within " + f(o.search_patch_radius_mm, 0) +
+                     " mm of the loaded holes, the cut clamped, its safety factor scaled by the whole cast's "
+                     "ratio (" +
+                     f(r.optimum_coarse.model_correction, 3) + " at the optimum's calibration)"
+               : std::string("the whole cast")) +
+          ", surface edge " + f(o.coarse_max_edge_mm) + " mm; check: the whole cast, surface edge " +
+          f(config.remesh.target_edge_mm) + " mm. Search vs check at the optimum: safety factor " +
+          f(r.optimum_coarse.min_safety_factor) + " vs " + f(r.optimum_full.min_safety_factor) +
+          ", displacement " + f(r.optimum_coarse.max_displacement_mm, 3) + " vs " +
+          f(r.optimum_full.max_displacement_mm, 3) + " mm\n\n";
     return md;
   }
 
@@ -148,10 +160,12 @@ struct OptimizeReport {
     md += "- " + std::to_string(r.evaluations) + " evaluations, stop: " + r.stop_reason + ", wall time " +
           f(r.wall_s, 0) + " s\n";
     md +=
-        "- the coarse search mesh resolves the stress at the hole edges less sharply than the full mesh "
-        "(start: " +
-        f(r.start_coarse.max_von_mises_mpa) + " MPa coarse vs " + f(r.start_full.max_von_mises_mpa) +
-        " MPa full); coarse-feasible designs are therefore re-checked at the full mesh, lightest first\n\n";
+        "- COBYLA from the start design, then from restart seeds (corners and centre of the hole diameter x "
+        "holes per row range, at the thickness a t^2 scaling predicts) until the budget; the search asks " +
+        f(100 * kSearchSafetyMargin, 0) +
+        " % more than the limits of its corrected model. The lightest search-feasible design is verified on "
+        "the whole cast (the next is tried if it fails, with the correction re-measured); the answer is the "
+        "lightest verified design, the start included.\n\n";
     md += "![mass and safety factor over the evaluations](history.svg)\n";
     return md;
   }

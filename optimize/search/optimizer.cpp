@@ -132,12 +132,10 @@ class Search {
     e.max_von_mises_mpa /= sf_scale_;
     e.max_von_mises_averaged_mpa /= sf_scale_;
     e.max_displacement_mm *= u_scale_;
-    // The search asks a little more than the limit (kSearchMargin): the correction is measured at one
-    // design and drifts by a few per cent across the range, and a candidate that fails its whole-cast
-    // verification costs ten search evaluations.
+    // The search asks a little more than the limits (kSearchSafetyMargin).
     OptimizeSettings search_limits = o_;
-    search_limits.min_safety_factor *= 1 + kSearchMargin;
-    search_limits.max_displacement_mm /= 1 + kSearchMargin;
+    search_limits.min_safety_factor *= 1 + kSearchSafetyMargin;
+    search_limits.max_displacement_mm /= 1 + kSearchSafetyMargin;
     apply_limits(e, search_limits);
     return e;
   }
@@ -356,7 +354,6 @@ class Search {
   std::vector<Verified> verified_;
   std::vector<DesignPoint> seeds_;
   static constexpr int kMaxVerifications = 3;
-  static constexpr double kSearchMargin = 0.03;
   std::optional<Verified> best_verified_, closest_;
   DesignResult closest_design_;
   fem::AnalysisResult closest_fea_;

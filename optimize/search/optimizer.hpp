@@ -19,6 +19,11 @@
 
 namespace orthocast::optimize {
 
+/// How much more than the limits the search asks of its (corrected) search model: the correction is
+/// measured at one design and drifts by a few per cent across the range (validation/README.md), and a
+/// candidate that fails its whole-cast verification costs ten search evaluations.
+constexpr double kSearchSafetyMargin = 0.03;
+
 struct OptimizationResult {
   DesignEvaluation start_coarse, start_full, optimum_coarse, optimum_full;
   bool found_feasible = false;            ///< a design feasible at the full mesh was found

@@ -1,0 +1,96 @@
+// The search strategy against an exhaustive grid, on the same search model (units: mm, g). Usage:
+//   search_vs_grid SCAN CONFIG.json [--d-step MM]      a scan and an optimize config
+//   search_vs_grid --tiny [--d-step MM]                the tests' clipped cylinder and tiny config
+// Runs `optimize_design`, then, with the search model calibrated as the optimizer calibrated it at its start
+// (the whole-cast / patch safety-factor ratio), sweeps every hole diameter (step --d-step, default 0.25 mm)
+// and every holes-per-row count, bisecting the thickness (at the search's 0.05 mm resolution) for the
+// thinnest wall that meets the search's limit: the grid's lightest design. Prints both answers, their
+// masses and the evaluations each needed.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "optimize/optimize_fixtures.hpp"
+#include "optimize/search/evaluator.hpp"
+#include "optimize/search/optimizer.hpp"
+
+int main(int argc, char** argv) {
+  using namespace orthocast;
+  const bool tiny = argc >= 2 && std::string(argv[1]) == "--tiny";
+  if (!tiny && argc < 3) {
+    std::fprintf(stderr, "usage: %s SCAN CONFIG.json [--d-step MM] | --tiny [--d-step MM]\n", argv[0]);
+    return 1;
+  }
+  double d_step = 0.25;
+  for (int i = tiny ? 2 : 3; i + 1 < argc; i += 2)
+    if (std::string(argv[i]) == "--d-step") d_step = std::stod(argv[i + 1]);
+  try {
+    optimize::DesignConfig config;
+    geometry::ImportedScan scan;
+    if (tiny) {
+      scan = test::cylinder_scan();
+      config = test::tiny_config(1.0);
+      config.optimize.max_evaluations = 30;
+    } else {
+      config = optimize::load_design_config(argv[2]);
+      geometry::ImportParams import;
+      import.unit_scale_to_mm = config.unit_scale_to_mm();
+      scan = geometry::import_scan(argv[1], import);
+    }
+    const optimize::OptimizeSettings& o = config.optimize;
+    const optimize::OptimizationResult r = optimize::optimize_design(scan, config);
+    const double k = r.start_coarse.model_correction;  // whole cast / patch at the start
+    const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
+    fmt::print(
+        "search: {} evaluations, {}; lightest search-feasible {} -> {:.2f} g; verified optimum {} -> "
+        "{:.2f} g, SF {:.3f} (whole cast){}\n",
+        r.evaluations, r.stop_reason, optimize::describe(r.optimum_coarse.variables), r.optimum_coarse.mass_g,
+        optimize::describe(r.optimum_full.variables), r.optimum_full.mass_g, r.optimum_full.min_safety_factor,
+        r.found_feasible ? "" : " (NOT feasible)");
+    fmt::print("grid: search model x {:.4f} (the start's calibration), SF >= {:.3f}, d step {:g} mm\n", k,
+               target, d_step);
+
+    optimize::DesignEvaluator evaluator(scan, config);
+    const auto& [d_lo, d_hi] = o.ranges.at("hole_diameter_mm");
+    const auto& [m_lo, m_hi] = o.ranges.at("holes_per_row");
+    const auto& [t_lo, t_hi] = o.ranges.at("thickness_mm");
+    const int t_steps = static_cast<int>(std::lround((t_hi - t_lo) * 20));
+    int evaluations = 0;
+    double best_mass = INFINITY;
+    optimize::DesignPoint best;
+    auto feasible = [&](const optimize::DesignPoint& p, double* mass) {
+      const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
+      ++evaluations;
+      *mass = e.mass_g;
+      return e.valid_geometry && k * e.min_safety_factor >= target;
+    };
+    for (double d = d_lo; d <= d_hi + 1e-9; d += d_step)
+      for (long m = std::lround(m_lo); m <= std::lround(m_hi); ++m) {
+        double mass = 0;
+        if (!feasible({d, double(m), t_hi}, &mass)) continue;  // not even the thickest wall holds
+        int lo = -1, hi = t_steps;  // index hi feasible; lo infeasible (or below the range)
+        double hi_mass = mass;
+        while (hi - lo > 1) {
+          const int mid = (lo + hi) / 2;
+          if (feasible({d, double(m), t_lo + mid * 0.05}, &mass))
+            hi = mid, hi_mass = mass;
+          else
+            lo = mid;
+        }
+        if (hi_mass < best_mass) best_mass = hi_mass, best = {d, double(m), t_lo + hi * 0.05};
+      }
+    if (best.empty()) {
+      fmt::print("grid: no design meets the limit\n");
+      return 0;
+    }
+    fmt::print("grid: lightest {} -> {:.2f} g after {} evaluations\n", optimize::describe(best), best_mass,
+               evaluations);
+    fmt::print("search / grid mass: {:.4f} (search-feasible answers on the same model)\n",
+               r.optimum_coarse.mass_g / best_mass);
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "search_vs_grid: error: %s\n", ex.what());
+    return 1;
+  }
+}
