@@ -8,6 +8,7 @@
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/report/stress_pictures.hpp"
+#include "optimize/search/evaluator.hpp"
 #include "optimize/version.hpp"
 
 namespace orthocast::optimize {
@@ -200,7 +201,7 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   std::error_code ec;
   std::filesystem::create_directories(best, ec);
   if (ec) throw std::runtime_error("cannot create '" + best.string() + "': " + ec.message());
-  const DesignConfig best_config = with_design_point(config, r.optimum_full.variables);
+  const DesignConfig best_config = evaluation_config(config, r.optimum_full.variables, true);
   const bool have_design = r.optimum_full.valid_geometry;
   if (have_design) write_best_design(best, scan, best_config, r);
   const std::string opt = optimum_json(config, r), csv = history_csv(r),

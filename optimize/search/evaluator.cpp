@@ -29,15 +29,19 @@ void apply_limits(DesignEvaluation& e, const OptimizeSettings& o) {
 DesignEvaluator::DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config)
     : scan_(scan), base_(config) {}
 
-DesignConfig DesignEvaluator::config_for(const DesignPoint& point, bool full_mesh) const {
-  DesignConfig c = with_design_point(base_, point);
-  if (!full_mesh) {
-    c.remesh.target_edge_mm = base_.optimize.coarse_max_edge_mm;
-    c.fea.max_edge_mm = base_.optimize.coarse_max_edge_mm;
-  } else if (base_.optimize.check_hole_edge_mm > 0) {
-    c.fea.hole_edge_mm = base_.optimize.check_hole_edge_mm;
+DesignConfig evaluation_config(const DesignConfig& base, const DesignPoint& point, bool check) {
+  DesignConfig c = with_design_point(base, point);
+  if (!check) {
+    c.remesh.target_edge_mm = base.optimize.coarse_max_edge_mm;
+    c.fea.max_edge_mm = base.optimize.coarse_max_edge_mm;
+  } else if (base.optimize.check_hole_edge_mm > 0) {
+    c.fea.hole_edge_mm = base.optimize.check_hole_edge_mm;
   }
   return c;
+}
+
+DesignConfig DesignEvaluator::config_for(const DesignPoint& point, bool full_mesh) const {
+  return evaluation_config(base_, point, full_mesh);
 }
 
 DesignEvaluator::CacheKey DesignEvaluator::cache_key(const DesignPoint& point, bool full_mesh) {

@@ -45,6 +45,11 @@ struct DesignEvaluation {
   double model_correction = 1;
 };
 
+/// The config a design point is analysed with: the search's (surface and FE at
+/// optimize.coarse_max_edge_mm) or the check's (the config's sizes, optimize.check_hole_edge_mm at the
+/// loaded holes when set) - also the one best/loads.json carries.
+DesignConfig evaluation_config(const DesignConfig& base, const DesignPoint& point, bool check);
+
 /// Sets e's constraint, violation, feasible and binding from its safety factor and displacement.
 void apply_limits(DesignEvaluation& e, const OptimizeSettings& limits);
 

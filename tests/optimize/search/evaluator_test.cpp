@@ -39,5 +39,25 @@ TEST(Evaluator, InvalidGeometryIsInfeasibleWithAReasonNeverACrash) {
   EXPECT_DOUBLE_EQ(e.constraint, kInvalidDesignPenalty);
 }
 
+// The search analyses at the coarse sizes; the check (and best/loads.json) at the config's, with the finer
+// FE edge at the loaded holes when optimize.check_hole_edge_mm is set.
+TEST(Evaluator, SearchAndCheckConfigsDifferOnlyInTheirMeshes) {
+  DesignConfig config = test::tiny_config(0.5);
+  config.remesh.target_edge_mm = 2.0;
+  config.fea.hole_edge_mm = 0.4;
+  config.optimize.coarse_max_edge_mm = 3.0;
+  config.optimize.check_hole_edge_mm = 0.3;
+  const DesignPoint p = {3.5, 6, 2.25};
+  const DesignConfig search = evaluation_config(config, p, false), check = evaluation_config(config, p, true);
+  EXPECT_EQ(design_point_of(search), p);
+  EXPECT_EQ(design_point_of(check), p);
+  EXPECT_EQ(search.remesh.target_edge_mm, 3.0);
+  EXPECT_EQ(search.fea.hole_edge_mm, 0.4);
+  EXPECT_EQ(check.remesh.target_edge_mm, 2.0);
+  EXPECT_EQ(check.fea.hole_edge_mm, 0.3);
+  config.optimize.check_hole_edge_mm = 0;
+  EXPECT_EQ(evaluation_config(config, p, true).fea.hole_edge_mm, 0.4);
+}
+
 }  // namespace
 }  // namespace orthocast::optimize
