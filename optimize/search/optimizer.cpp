@@ -109,6 +109,7 @@ class Search {
     }
     result_.evaluations = n_;
     if (n_ >= o_.max_evaluations) result_.stop_reason = "max_evaluations reached";
+    // (else the last COBYLA run's reason: its own convergence, or the budget it was given)
     if (now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
@@ -122,7 +123,11 @@ class Search {
     if (progress_) progress_(line);
   }
   bool interrupted() const { return interrupt_ && interrupt_->load(); }
-  bool budget_spent() const { return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s; }
+  // COBYLA's share of the budget: the rest is kept for polish_thickness.
+  int kept_for_polish() const { return std::min(6, o_.max_evaluations / 5); }
+  bool search_budget_spent() const {
+    return n_ >= o_.max_evaluations - kept_for_polish() || now_s() - t_start_ > o_.time_limit_s;
+  }
 
   // The patch's answer scaled to the whole cast's (model_correction); whole-cast answers pass unchanged.
   DesignEvaluation corrected(DesignEvaluation e) const {
@@ -197,7 +202,7 @@ class Search {
   DesignEvaluation evaluate_at(const std::vector<double>& x) {
     const DesignPoint p = decode(x, o_);
     if (interrupted()) throw nlopt::forced_stop();
-    if (budget_spent() && !evaluator_.cached(p, false)) throw nlopt::forced_stop();
+    if (search_budget_spent() && !evaluator_.cached(p, false)) throw nlopt::forced_stop();
     return evaluate_search(p);
   }
 
@@ -206,11 +211,55 @@ class Search {
   void search_from(const DesignPoint& from) {
     run_cobyla(from);
     if (seeds_.empty()) seeds_ = restart_seeds();
-    while (!seeds_.empty() && !budget_spent() && !interrupted()) {
+    while (!seeds_.empty() && !search_budget_spent() && !interrupted()) {
       const DesignPoint seed = seeds_.back();
       seeds_.pop_back();
       say("restarting the search from " + describe(seed));
       run_cobyla(seed);
+    }
+    polish_thickness();
+  }
+
+  // COBYLA's answers keep some slack in the safety factor (it stops when its steps shrink, not on the
+  // constraint): for the lightest search-feasible designs of distinct (d, m), thin the wall to where the
+  // safety factor meets the search's limit - first as if it scaled as t^2, then by the secant through the
+  // feasible and the infeasible wall - within the evaluations kept back for it.
+  void polish_thickness() {
+    const std::size_t t_index = design_variables().size() - 1;
+    const double per_unit = design_variables()[t_index].per_unit;
+    const double target = o_.min_safety_factor * (1 + kSearchSafetyMargin);
+    std::vector<DesignEvaluation> candidates;
+    for (const DesignEvaluation& e : result_.history)
+      if (e.feasible) candidates.push_back(e);
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
+    std::vector<DesignPoint> polished;  // (d, m) pairs done
+    for (const DesignEvaluation& start : candidates) {
+      if (polished.size() == 2 || n_ >= o_.max_evaluations || interrupted()) break;
+      DesignPoint dm = start.variables;
+      dm[t_index] = 0;
+      if (std::find(polished.begin(), polished.end(), dm) != polished.end()) continue;
+      polished.push_back(dm);
+      DesignEvaluation feasible = start;
+      std::optional<DesignEvaluation> infeasible;
+      for (int step = 0; step < 3 && n_ < o_.max_evaluations && !interrupted(); ++step) {
+        const double t1 = feasible.variables[t_index], sf1 = feasible.min_safety_factor;
+        if (sf1 <= target * 1.005) break;  // on the limit already
+        double p = 2;                      // SF ~ t^p: plate bending first, then the secant's exponent
+        if (infeasible && infeasible->valid_geometry && infeasible->min_safety_factor > 0)
+          p = std::log(sf1 / infeasible->min_safety_factor) / std::log(t1 / infeasible->variables[t_index]);
+        if (!(p > 0.5) || !std::isfinite(p)) break;
+        DesignPoint next = feasible.variables;
+        next[t_index] = std::ceil(t1 * std::pow(target / sf1, 1 / p) * per_unit - 1e-9) / per_unit;
+        next = decode(encode(next, o_), o_);
+        if (next[t_index] >= t1 || evaluator_.cached(next, false)) break;
+        say("thinning the wall of " + describe(feasible.variables) + " to the limit");
+        const DesignEvaluation e = evaluate_search(next);
+        if (e.feasible)
+          feasible = e;
+        else
+          infeasible = e;
+      }
     }
   }
 
@@ -274,7 +323,10 @@ class Search {
     }
     result_.stop_reason = stop_reason(status);
     if (status == nlopt::FORCED_STOP)
-      result_.stop_reason = n_ >= o_.max_evaluations ? "max_evaluations reached" : "time_limit_s reached";
+      result_.stop_reason = now_s() - t_start_ > o_.time_limit_s
+                                ? "time_limit_s reached"
+                                : "max_evaluations reached (the last " + std::to_string(kept_for_polish()) +
+                                      " kept for thinning the walls of the lightest designs)";
   }
 
   // The lightest design the (current) corrected search model calls feasible, not yet rejected.
