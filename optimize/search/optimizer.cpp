@@ -124,7 +124,7 @@ class Search {
   }
   bool interrupted() const { return interrupt_ && interrupt_->load(); }
   // COBYLA's share of the budget: the rest is kept for polish_thickness.
-  int kept_for_polish() const { return std::min(6, o_.max_evaluations / 5); }
+  int kept_for_polish() const { return polished_ ? 0 : std::min(6, o_.max_evaluations / 5); }
   bool search_budget_spent() const {
     return n_ >= o_.max_evaluations - kept_for_polish() || now_s() - t_start_ > o_.time_limit_s;
   }
@@ -218,6 +218,14 @@ class Search {
       run_cobyla(seed);
     }
     polish_thickness();
+    // What the thinning did not need goes to the seeds left.
+    polished_ = true;
+    while (!seeds_.empty() && !search_budget_spent() && !interrupted()) {
+      const DesignPoint seed = seeds_.back();
+      seeds_.pop_back();
+      say("restarting the search from " + describe(seed));
+      run_cobyla(seed);
+    }
   }
 
   // COBYLA's answers keep some slack in the safety factor (it stops when its steps shrink, not on the
@@ -323,10 +331,8 @@ class Search {
     }
     result_.stop_reason = stop_reason(status);
     if (status == nlopt::FORCED_STOP)
-      result_.stop_reason = now_s() - t_start_ > o_.time_limit_s
-                                ? "time_limit_s reached"
-                                : "max_evaluations reached (the last " + std::to_string(kept_for_polish()) +
-                                      " kept for thinning the walls of the lightest designs)";
+      result_.stop_reason =
+          now_s() - t_start_ > o_.time_limit_s ? "time_limit_s reached" : "max_evaluations reached";
   }
 
   // The lightest design the (current) corrected search model calls feasible, not yet rejected.
@@ -405,6 +411,7 @@ class Search {
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
   std::vector<DesignPoint> seeds_;
+  bool polished_ = false;  // the walls have been thinned: the evaluations kept for it are free
   static constexpr int kMaxVerifications = 3;
   std::optional<Verified> best_verified_, closest_;
   DesignResult closest_design_;
