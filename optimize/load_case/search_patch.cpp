@@ -14,10 +14,6 @@ namespace {
 SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geometry::Centerline& centerline,
                             const std::array<geometry::Plane, 2>& rims, const DesignConfig& config,
                             double radius_mm) {
-  if (config.load.holes <= 0)
-    throw std::invalid_argument(
-        "a search patch needs a local load (load.holes > 0); with all holes loaded "
-        "analyse the whole cast");
   const std::vector<int> loaded = loaded_hole_indices(pattern.holes, centerline, config);
   if (loaded.empty()) throw std::invalid_argument("the design has no holes to load");
   SearchPatch patch;
@@ -80,6 +76,10 @@ SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geome
 SearchPatch search_patch(const geometry::SurfacePattern& pattern, const geometry::Centerline& centerline,
                          const std::array<geometry::Plane, 2>& rims, const DesignConfig& config,
                          double radius_mm) {
+  if (config.load.holes <= 0)
+    throw std::invalid_argument(
+        "a search patch needs a local load (load.holes > 0); with all holes loaded "
+        "analyse the whole cast");
   // A sphere through a hole's edge can still leave a boundary that touches itself; a sphere a little larger
   // misses that edge.
   const double step_mm = 0.37 * config.ventilation.hole_diameter_mm + 0.5;
