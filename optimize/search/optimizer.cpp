@@ -85,8 +85,7 @@ class Search {
       throw std::invalid_argument("the start design is not valid: " + result_.start_coarse.invalid_reason);
     say("analysing the start design on the whole cast at the check mesh (calibrates the search model)");
     verify(start, result_.start_coarse, result_.start_full);
-    calibrate(result_.start_coarse, result_.start_full);
-    result_.history.front() = corrected(result_.start_coarse);
+    calibrate(result_.start_coarse, result_.start_full);  // also corrects the history, the start's included
     result_.start_coarse = result_.history.front();
 
     DesignPoint from = start;
@@ -211,15 +210,15 @@ class Search {
   void search_from(const DesignPoint& from) {
     run_cobyla(from);
     if (seeds_.empty()) seeds_ = restart_seeds();
-    while (!seeds_.empty() && !search_budget_spent() && !interrupted()) {
-      const DesignPoint seed = seeds_.back();
-      seeds_.pop_back();
-      say("restarting the search from " + describe(seed));
-      run_cobyla(seed);
-    }
+    run_seeds();
     polish_thickness();
     // What the thinning did not need goes to the seeds left.
     polished_ = true;
+    run_seeds();
+  }
+
+  // COBYLA from each seed left while the search's budget lasts.
+  void run_seeds() {
     while (!seeds_.empty() && !search_budget_spent() && !interrupted()) {
       const DesignPoint seed = seeds_.back();
       seeds_.pop_back();
