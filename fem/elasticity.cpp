@@ -295,9 +295,28 @@ void for_each_subtriangle_centroid(int n, const Visit& visit) {
     }
 }
 
-bool inside_any(const std::vector<PressureRing>& rings, const Vec3& x) {
-  for (const PressureRing& r : rings)
-    if (r.contains(x)) return true;
+// The rings that can hold a point of triangle (a, b, c): its bounding sphere about the centroid meets the
+// ring's solid (a cylindrical shell cut to [along_min, along_max]). Candidate faces are tested against a
+// load's every ring (all holes of the paper's case), so the quadrature below runs on these few only.
+std::vector<const PressureRing*> rings_reaching(const Vec3& a, const Vec3& b, const Vec3& c,
+                                                const std::vector<PressureRing>& rings) {
+  const Vec3 centroid = (a + b + c) / 3.0;
+  const double size = std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()});
+  std::vector<const PressureRing*> near;
+  for (const PressureRing& r : rings) {
+    const Vec3 d = centroid - r.centre;
+    const double along = d.dot(r.axis);
+    if (along < r.along_min_mm - size || along > r.along_max_mm + size) continue;
+    const double across = (d - along * r.axis).norm();
+    if (across > r.outer_radius_mm + size || across < r.inner_radius_mm - size) continue;
+    near.push_back(&r);
+  }
+  return near;
+}
+
+bool inside_any(const std::vector<const PressureRing*>& rings, const Vec3& x) {
+  for (const PressureRing* r : rings)
+    if (r->contains(x)) return true;
   return false;
 }
 
@@ -305,10 +324,12 @@ bool inside_any(const std::vector<PressureRing>& rings, const Vec3& x) {
 
 double area_inside_rings(const Vec3& a, const Vec3& b, const Vec3& c,
                          const std::vector<PressureRing>& rings) {
+  const std::vector<const PressureRing*> near = rings_reaching(a, b, c, rings);
+  if (near.empty()) return 0;
   const double area = 0.5 * (b - a).cross(c - a).norm();
   double inside = 0;
   for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
-    if (inside_any(rings, a + l1 * (b - a) + l2 * (c - a))) inside += w;
+    if (inside_any(near, a + l1 * (b - a) + l2 * (c - a))) inside += w;
   });
   return inside * area;
 }
@@ -328,7 +349,9 @@ double pressure_face_forces(const TetMesh& mesh, const LoadCase& load, const Pre
   }
   // Part of the face: ∫ N_a χ dA by the midpoint rule on sub-triangles (χ = 1 inside a ring). Face nodes
   // are corners 0-2 and mid-sides 3 (0-1), 4 (1-2), 5 (2-0), as BoundaryFace orders them.
-  const std::vector<PressureRing>& rings = load.pressure_regions.at(pf.region);
+  const std::vector<const PressureRing*> rings =
+      rings_reaching(x0, x1, x2, load.pressure_regions.at(pf.region));
+  if (rings.empty()) return 0;
   double share[6] = {0, 0, 0, 0, 0, 0}, inside = 0;
   for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
     if (!inside_any(rings, x0 + l1 * (x1 - x0) + l2 * (x2 - x0))) return;

@@ -47,11 +47,9 @@ SurfaceMesh remesh_isotropic(const SurfaceMesh& input, const RemeshParams& param
                         boost::make_function_output_iterator(
                             [&](CgalMesh::Halfedge_index h) { border.push_back(mesh.edge(h)); }));
   PMP::split_long_edges(border, params.target_edge_mm, mesh);
-  for (int it = 0; it < params.iterations; ++it) {
-    PMP::isotropic_remeshing(faces(mesh), params.target_edge_mm, mesh,
-                             CGAL::parameters::number_of_iterations(1));
-    if (progress) progress(static_cast<double>(it + 1) / params.iterations);
-  }
+  PMP::isotropic_remeshing(faces(mesh), params.target_edge_mm, mesh,
+                           CGAL::parameters::number_of_iterations(params.iterations));
+  if (progress) progress(1.0);
   mesh.collect_garbage();
   return from_cgal(mesh);
 }

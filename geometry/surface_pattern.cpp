@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "geometry/cgal_types.hpp"
+#include "geometry/concurrent.hpp"
 #include "geometry/cut_feature.hpp"
 #include "geometry/polyline.hpp"
 #include "geometry/shortest_path.hpp"
@@ -344,7 +345,7 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes, doub
 
 }  // namespace
 
-SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
+SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params) {
   SurfacePattern pattern;
   const bool holes = params.ventilation.enabled, gap = params.gap.enabled;
@@ -360,40 +361,56 @@ SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline
     gap_feature.push_back(std::make_unique<SweptTube>(
         extended_past_rims(pattern.gap.path, params.gap.width_mm), 0.5 * params.gap.width_mm));
   }
-  std::vector<const CutFeature*> cuts;
-  for (const auto& f : gap_feature) cuts.push_back(f.get());
-  if (holes) place_holes(surface, ends, params.ventilation, params.rim_band_mm, cuts, pattern, hole_features);
-  std::vector<const CutFeature*> hole_cuts;
-  for (const auto& f : hole_features) hole_cuts.push_back(f.get());
-  cuts.insert(cuts.end(), hole_cuts.begin(), hole_cuts.end());
+  std::vector<const CutFeature*> keep_clear_of;
+  for (const auto& f : gap_feature) keep_clear_of.push_back(f.get());
+  if (holes)
+    place_holes(surface, ends, params.ventilation, params.rim_band_mm, keep_clear_of, pattern, hole_features);
   const double edge = mean_edge_length(surface);
   // The rims get the edges of the remesh after the cut (its target, when coarser than the surface's mean
   // edge): that is what decides whether a hole would be left a triangle or a square.
   pattern.hole_rims =
       round_hole_refinement(pattern.holes, params.ventilation, std::max(edge, params.remesh_edge_mm));
-  const SurfaceMesh refined =
-      pattern.hole_rims.levels.empty()
-          ? SurfaceMesh{}
-          : remesh_isotropic(surface, {edge, 3}, pattern.hole_rims, /*only_finer=*/true);
-  const SurfaceMesh& cut_surface = pattern.hole_rims.levels.empty() ? surface : refined;
+  if (!pattern.hole_rims.levels.empty())
+    pattern.refined = remesh_isotropic(surface, {edge, 3}, pattern.hole_rims, /*only_finer=*/true);
+  return pattern;
+}
+
+SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern& plan,
+                                const PatternParams& params, PatternCut which) {
+  const bool refined = !plan.hole_rims.levels.empty();
+  const SurfaceMesh& cut_surface = refined ? plan.refined : surface;
+  const double edge = mean_edge_length(surface);
+  const double r = 0.5 * params.ventilation.hole_diameter_mm;
+  CutFeatures features;
+  if (which == PatternCut::holes_and_gap && params.gap.enabled)
+    features.push_back(std::make_unique<SweptTube>(extended_past_rims(plan.gap.path, params.gap.width_mm),
+                                                   0.5 * params.gap.width_mm));
+  for (const Hole& h : plan.holes) features.push_back(std::make_unique<SphereHole>(h.centre, r));
+  std::vector<const CutFeature*> cuts;
+  for (const auto& f : features) cuts.push_back(f.get());
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
   // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
   // care of the slivers the exact cut leaves.
   const double snap = 1e-9 * edge;
   const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
-  auto even_out = [&](const SurfaceMesh& cut) {
-    return !pattern.hole_rims.levels.empty() ? remesh_isotropic(cut, clean, pattern.hole_rims)
-                                             : remesh_isotropic(cut, clean);
-  };
-  const double r = 0.5 * params.ventilation.hole_diameter_mm;
-  pattern.with_holes = even_out(cut_features(cut_surface, hole_cuts, snap));
-  put_rims_on_circles(pattern.with_holes, pattern.holes, r);
-  if (gap) {
-    pattern.with_holes_and_gap = even_out(cut_features(cut_surface, cuts, snap));
-    put_rims_on_circles(pattern.with_holes_and_gap, pattern.holes, r);
-  } else {
-    pattern.with_holes_and_gap = pattern.with_holes;
-  }
+  const SurfaceMesh cut = cut_features(cut_surface, cuts, snap);
+  SurfaceMesh out = refined ? remesh_isotropic(cut, clean, plan.hole_rims) : remesh_isotropic(cut, clean);
+  put_rims_on_circles(out, plan.holes, r);
+  return out;
+}
+
+SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
+                                    const std::array<Plane, 2>& ends, const PatternParams& params) {
+  SurfacePattern pattern = plan_surface_pattern(surface, centerline, ends, params);
+  // The fea model's surface (holes) and the cast's (holes and gap) are independent cuts of one surface.
+  std::vector<std::function<void()>> cuts = {
+      [&] { pattern.with_holes = cut_surface_pattern(surface, pattern, params, PatternCut::holes); }};
+  if (params.gap.enabled)
+    cuts.push_back([&] {
+      pattern.with_holes_and_gap = cut_surface_pattern(surface, pattern, params, PatternCut::holes_and_gap);
+    });
+  run_concurrently(cuts);
+  if (!params.gap.enabled) pattern.with_holes_and_gap = pattern.with_holes;
   return pattern;
 }
 

@@ -104,12 +104,28 @@ struct SurfacePattern {
   /// Where the surface was refined for round hole rims (no levels: nowhere); the remesh after the cut keeps
   /// these edge lengths there.
   LocalEdgeLength hole_rims;
+  /// The surface the cuts are made in when hole_rims has levels (the input refined there); else empty and
+  /// the cuts are made in the input itself.
+  SurfaceMesh refined;
 };
 
-/// Plans holes and gap, drops holes that violate the ligament, refines the surface round the holes (see
-/// VentilationParams::min_rim_edges), cuts it (level-set booleans) and evens the cut surfaces out with a
-/// short remesh.
+/// Which of the pattern's two cut surfaces.
+enum class PatternCut { holes, holes_and_gap };
+
+/// The pattern without its cut surfaces: plans holes and gap, drops holes that violate the ligament, and
+/// refines the surface round the holes (see VentilationParams::min_rim_edges). with_holes and
+/// with_holes_and_gap stay empty (cut_surface_pattern makes them).
 /// @param ends the two end planes (rims), for the rim ligament check.
+SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
+                                    const std::array<Plane, 2>& ends, const PatternParams& params);
+
+/// One of a planned pattern's cut surfaces: the holes (and the gap) cut from the surface (level-set
+/// booleans), evened out by a short remesh, the hole rims put back on their circles. The two cuts are
+/// independent and may run at once.
+SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern& plan,
+                                const PatternParams& params, PatternCut which);
+
+/// plan_surface_pattern and both cuts (made at once).
 SurfacePattern make_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params);
 

@@ -27,4 +27,4 @@ add_library(orthocast_optimize
 target_include_directories(orthocast_optimize PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(orthocast_optimize PRIVATE ORTHOCAST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(orthocast_optimize PUBLIC orthocast_geometry orthocast_fem
-                      PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt fmt::fmt PkgConfig::MD4C_HTML)
+                      PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt fmt::fmt PkgConfig::MD4C_HTML OpenMP::OpenMP_CXX)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -31,12 +32,14 @@ int main(int argc, char** argv) {
     const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
     std::map<std::string, std::vector<double>> times;
     std::vector<std::string> order;
+    std::set<std::string> concurrent;
     std::vector<double> totals;
     optimize::DesignResult last;
     for (int r = 0; r < repeat; ++r) {
       last = optimize::run_design(argv[1], config, {});
       for (const auto& t : last.timings) {
         if (!times.count(t.stage)) order.push_back(t.stage);
+        if (t.concurrent_part) concurrent.insert(t.stage);
         times[t.stage].push_back(t.seconds);
       }
       totals.push_back(last.total_seconds);
@@ -48,12 +51,15 @@ int main(int argc, char** argv) {
     const double total = median(totals);
     std::printf("design benchmark: %s (%zu triangles), %d run(s), median wall time per stage\n", argv[1],
                 last.input.triangles, repeat);
-    std::printf("%-12s %10s %8s\n", "stage", "seconds", "share");
+    std::printf("%-20s %10s %8s\n", "stage", "seconds", "share");
     for (const auto& name : order) {
       const double s = median(times[name]);
-      std::printf("%-12s %10.3f %7.1f%%\n", name.c_str(), s, 100.0 * s / total);
+      if (concurrent.count(name))  // a part of the stage above, run at once with its other parts
+        std::printf("  %-28s %10.3f (concurrent)\n", name.c_str(), s);
+      else
+        std::printf("%-20s %10.3f %7.1f%%\n", name.c_str(), s, 100.0 * s / total);
     }
-    std::printf("%-12s %10.3f %7.1f%%\n", "total", total, 100.0);
+    std::printf("%-20s %10.3f %7.1f%%\n", "total", total, 100.0);
     const auto& s = last.solid.report;
     std::printf(
         "solid: %zu triangles, closed %d, manifold %d, self-intersections %zu (overlaps resolved: %zu cast, "

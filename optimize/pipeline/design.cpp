@@ -3,18 +3,20 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <functional>
 #include <stdexcept>
+#include <utility>
 
+#include "geometry/concurrent.hpp"
 #include "geometry/flare.hpp"
 #include "geometry/remesh.hpp"
 
 namespace orthocast::optimize {
 namespace {
 
-// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid, [fea model, reference
-// solid]
+// import, raw clip, centerline, fine clip, flare, remesh, [surface pattern], solid(s)
 int stage_count(const DesignConfig& c) {
-  return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 10 : 7;
+  return c.marker && (c.ventilation.enabled || c.gap.enabled) ? 8 : 7;
 }
 
 class StageClock {
@@ -32,6 +34,23 @@ class StageClock {
     return value;
   }
   void skip_to(int index) { index_ = index; }
+
+  /// One stage made of independent parts run at once (geometry::run_concurrently). The stage's wall time
+  /// goes into the total; each part's own time is recorded beside it as "stage: part" (not added).
+  void run_concurrently(const char* name,
+                        const std::vector<std::pair<const char*, std::function<void()>>>& parts) {
+    if (observer_.on_stage) observer_.on_stage(name, ++index_, count_);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::function<void()>> tasks;
+    for (const auto& part : parts) tasks.push_back(part.second);
+    std::vector<double> part_seconds;
+    geometry::run_concurrently(tasks, &part_seconds);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result_.timings.push_back({name, s, false});
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      result_.timings.push_back({fmt::format("{}: {}", name, parts[i].first), part_seconds[i], true});
+    result_.total_seconds += s;
+  }
 
  private:
   DesignResult& result_;
@@ -61,43 +80,7 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
       "remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
 }
 
-// The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
-void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
-  const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
-  if (config.marker && (config.ventilation.enabled || config.gap.enabled)) {
-    r.pattern = clock.run("surface pattern", [&] { return design_pattern(r, config); });
-  }
-  r.solid = clock.run("solid", [&] {
-    geometry::RoundRims round;  // the printable cast's holes: round rims
-    if (r.pattern) {
-      for (const geometry::Hole& h : r.pattern->holes)
-        round.centres.push_back(h.centre), round.axes.push_back(h.normal);
-      round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
-      round.segments = config.ventilation.cast_rim_segments;
-    }
-    return geometry::build_solid(r.pattern ? r.pattern->with_holes_and_gap : r.remeshed, config.solid, rims,
-                                 round);
-  });
-  r.fea_model =
-      r.pattern ? clock.run("fea model",
-                            [&] { return geometry::build_solid(r.pattern->with_holes, config.solid, rims); })
-                : r.solid;
-  r.mass_g =
-      r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
-  if (r.pattern) {
-    // The same cast without holes or gap: the reference for the volume the pattern removes.
-    r.unpatterned_volume_mm3 =
-        clock.run("reference solid", [&] { return geometry::solid_volume(r.remeshed, config.solid, rims); });
-    r.load = paper_load_case(r.fea_model, r.pattern->holes, r.fine_clip.centerline, config);
-  } else {
-    r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
-  }
-  r.solid_mass_g = r.unpatterned_volume_mm3 * config.material.density_g_cm3 / 1000.0;
-}
-
-}  // namespace
-
-geometry::SurfacePattern design_pattern(const DesignResult& prepared, const DesignConfig& config) {
+geometry::PatternParams pattern_params(const DesignConfig& config) {
   if (!config.marker) throw std::invalid_argument("a surface pattern needs a \"marker\" in the config");
   geometry::PatternParams p;
   p.marker = *config.marker * config.unit_scale_to_mm();
@@ -106,8 +89,64 @@ geometry::SurfacePattern design_pattern(const DesignResult& prepared, const Desi
   p.remesh_edge_mm = config.remesh.target_edge_mm;
   p.ventilation = config.ventilation;
   p.gap = config.gap;
+  return p;
+}
+
+// The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
+void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
+  const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
+  geometry::RoundRims round;  // the printable cast's holes: round rims
+  if (!(config.marker && (config.ventilation.enabled || config.gap.enabled))) {
+    r.solid =
+        clock.run("solid", [&] { return geometry::build_solid(r.remeshed, config.solid, rims, round); });
+    r.fea_model = r.solid;
+    r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
+  } else {
+    const geometry::PatternParams params = pattern_params(config);
+    r.pattern = clock.run("surface pattern", [&] {
+      return geometry::plan_surface_pattern(r.remeshed, r.fine_clip.centerline,
+                                            {r.fine_clip.ends.first, r.fine_clip.ends.second}, params);
+    });
+    geometry::SurfacePattern& pattern = *r.pattern;
+    for (const geometry::Hole& h : pattern.holes)
+      round.centres.push_back(h.centre), round.axes.push_back(h.normal);
+    round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
+    round.segments = config.ventilation.cast_rim_segments;
+    // Two independent chains from the planned pattern (its cut, then the solid from it) and the reference
+    // solid: built at once.
+    clock.run_concurrently(
+        "cuts and solids",
+        {{"cast",
+          [&] {
+            pattern.with_holes_and_gap =
+                config.gap.enabled
+                    ? geometry::cut_surface_pattern(r.remeshed, pattern, params,
+                                                    geometry::PatternCut::holes_and_gap)
+                    : geometry::cut_surface_pattern(r.remeshed, pattern, params, geometry::PatternCut::holes);
+            r.solid = geometry::build_solid(pattern.with_holes_and_gap, config.solid, rims, round);
+          }},
+         {"fea model",
+          [&] {
+            pattern.with_holes =
+                geometry::cut_surface_pattern(r.remeshed, pattern, params, geometry::PatternCut::holes);
+            r.fea_model = geometry::build_solid(pattern.with_holes, config.solid, rims);
+          }},
+         // the same cast without holes or gap: the reference for the volume the pattern removes
+         {"reference",
+          [&] { r.unpatterned_volume_mm3 = geometry::solid_volume(r.remeshed, config.solid, rims); }}});
+    r.load = paper_load_case(r.fea_model, pattern.holes, r.fine_clip.centerline, config);
+  }
+  r.mass_g =
+      r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
+  r.solid_mass_g = r.unpatterned_volume_mm3 * config.material.density_g_cm3 / 1000.0;
+}
+
+}  // namespace
+
+geometry::SurfacePattern design_pattern(const DesignResult& prepared, const DesignConfig& config) {
   return geometry::make_surface_pattern(prepared.remeshed, prepared.fine_clip.centerline,
-                                        {prepared.fine_clip.ends.first, prepared.fine_clip.ends.second}, p);
+                                        {prepared.fine_clip.ends.first, prepared.fine_clip.ends.second},
+                                        pattern_params(config));
 }
 
 void require_valid_solid(const DesignResult& r) {

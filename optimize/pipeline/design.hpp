@@ -30,6 +30,7 @@ struct DesignObserver {
 struct StageTiming {
   std::string stage;
   double seconds = 0;
+  bool concurrent_part = false;  ///< a part of the stage before it, run at once with its other parts
 };
 
 struct DesignResult {
