@@ -103,6 +103,9 @@ struct HotSpotCheck {
   /// at most the change); the first result's error is larger (about 2^p / (2^p - 1) times the change).
   double safety_factor_change = 0;
   double seconds = 0;
+  /// How the check was made when not by check_hot_spot on the analysed model itself (empty then): callers
+  /// that estimate it on a part of the model say so here, and the writers print it.
+  std::string method;
 };
 
 /// Meshes the closed surface with TetGen, applies the load case and solves.

@@ -19,6 +19,7 @@ add_library(orthocast_optimize
   search/design_variables.cpp
   search/evaluator.cpp
   search/optimizer.cpp
+  search/response_surface.cpp
   report/optimization_files.cpp
   report/markdown_html.cpp
   report/stress_pictures.cpp

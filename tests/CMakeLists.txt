@@ -45,6 +45,7 @@ orthocast_test(optimize_tests
   optimize/search/design_variables_test.cpp
   optimize/search/evaluator_test.cpp
   optimize/search/optimizer_test.cpp
+  optimize/search/response_surface_test.cpp
   optimize/report/optimization_files_test.cpp
   optimize/report/markdown_html_test.cpp
   optimize/report/stress_pictures_test.cpp

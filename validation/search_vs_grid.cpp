@@ -1,6 +1,8 @@
 // The search strategy against an exhaustive grid, on the same search model (units: mm, g). Usage:
 //   search_vs_grid SCAN CONFIG.json [--d-step MM]      a scan and an optimize config
 //   search_vs_grid --tiny [--d-step MM]                the tests' clipped cylinder and tiny config
+// --verbose prints the search's progress lines; --search-only stops after the search; --points "d,m,t;..."
+// prints the search model's answers at those points instead.
 // Runs `optimize_design`, then, with the search model calibrated as the optimizer calibrated it at its start
 // (the whole-cast / patch safety-factor ratio), sweeps every hole diameter (step --d-step, default 0.25 mm)
 // and every holes-per-row count, bisecting the thickness (at the search's 0.05 mm resolution) for the
@@ -9,7 +11,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "optimize/optimize_fixtures.hpp"
@@ -24,8 +28,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   double d_step = 0.25;
-  for (int i = tiny ? 2 : 3; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--d-step") d_step = std::stod(argv[i + 1]);
+  bool verbose = false, search_only = false;
+  std::string points;  // "d,m,t;d,m,t": print the search model at these points and stop
+  for (int i = tiny ? 2 : 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--d-step" && i + 1 < argc) d_step = std::stod(argv[++i]);
+    if (a == "--verbose") verbose = true;
+    if (a == "--search-only") search_only = true;
+    if (a == "--points" && i + 1 < argc) points = argv[++i];
+  }
   try {
     optimize::DesignConfig config;
     geometry::ImportedScan scan;
@@ -40,7 +51,29 @@ int main(int argc, char** argv) {
       scan = geometry::import_scan(argv[1], import);
     }
     const optimize::OptimizeSettings& o = config.optimize;
-    const optimize::OptimizationResult r = optimize::optimize_design(scan, config);
+    if (!points.empty()) {
+      optimize::DesignEvaluator evaluator(scan, config);
+      std::size_t at = 0;
+      while (at < points.size()) {
+        const std::size_t end = std::min(points.find(';', at), points.size());
+        optimize::DesignPoint p;
+        std::size_t q = at;
+        while (q < end) {
+          const std::size_t comma = std::min(points.find(',', q), end);
+          p.push_back(std::stod(points.substr(q, comma - q)));
+          q = comma + 1;
+        }
+        const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
+        fmt::print("{}: {:.3f} g, SF {:.4f} (patch, uncorrected), u {:.4f} mm{}\n", optimize::describe(e.variables),
+                   e.mass_g, e.min_safety_factor, e.max_displacement_mm, e.valid_geometry ? "" : " INVALID");
+        at = end + 1;
+      }
+      return 0;
+    }
+    const optimize::OptimizationResult r = optimize::optimize_design(
+        scan, config, verbose ? [](const std::string& line) { fmt::print("  {}\n", line); }
+                              : std::function<void(const std::string&)>{});
+    if (search_only) return 0;
     const double k = r.start_coarse.model_correction;  // whole cast / patch at the start
     const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
     fmt::print(

@@ -114,8 +114,10 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
     j["results"]["min_safety_factor_error"] = h.safety_factor_change;
     j["hot_spot_check"] = {
         {"method",
-         "the same analysis with the element size halved within radius_mm of the hot spot; "
-         "min_safety_factor_error = |its safety factor - this one's|"},
+         (h.method.empty() ? std::string("the same analysis with the element size halved within radius_mm "
+                                         "of the hot spot")
+                           : h.method) +
+             "; min_safety_factor_error = |its safety factor - this one's|"},
         {"at", to_json(h.at)},
         {"edge_mm", h.edge_mm},
         {"refined_edge_mm", h.refined_edge_mm},

@@ -64,6 +64,7 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                   {"hot_spot_edge_mm", h.edge_mm},
                                   {"hot_spot_refined_edge_mm", h.refined_edge_mm},
                                   {"hot_spot_radius_mm", h.radius_mm}}}};
+    if (!h.method.empty()) j["optimum"]["verified"]["method"] = h.method;
   }
   j["evaluations"] = r.evaluations;
   j["wall_s"] = r.wall_s;

@@ -82,10 +82,14 @@ struct OptimizeReport {
             ")",
         f(s0.min_safety_factor),
         f(s1.min_safety_factor) +
-            (r.best_hot_spot ? " ± " + f(r.best_hot_spot->safety_factor_change) + " (" +
-                                   f(r.best_hot_spot->min_safety_factor) + " with the mesh halved to " +
-                                   f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot)"
-                             : std::string()));
+            (r.best_hot_spot
+                 ? " ± " + f(r.best_hot_spot->safety_factor_change) + " (" +
+                       f(r.best_hot_spot->min_safety_factor) + " with the mesh halved to " +
+                       f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot" +
+                       (r.best_hot_spot->method.empty() ? ""
+                                                        : ", measured on a patch round the loaded holes") +
+                       ")"
+                 : std::string()));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
           ", max displacement <= " + f(config.optimize.max_displacement_mm) +
@@ -161,8 +165,12 @@ struct OptimizeReport {
     md += "- " + std::to_string(r.evaluations) + " evaluations, stop: " + r.stop_reason + ", wall time " +
           f(r.wall_s, 0) + " s\n";
     md +=
-        "- COBYLA from the start design, then from restart seeds (corners and centre of the hole diameter x "
-        "holes per row range, at the thickness a t^2 scaling predicts) until the budget; the search asks " +
+        "- Trust-region response surface: the safety factor and displacement fitted as powers of the wall "
+        "whose prefactors and exponents vary with hole diameter and count, the mass as the wall times an "
+        "area the holes reduce; NLopt's COBYLA finds the lightest design the fits call safe inside the "
+        "trust region, the search model evaluates it, the region grows after a lighter feasible design and "
+        "shrinks otherwise; once converged, the walls of the lightest designs are thinned a step and the "
+        "budget left explores the least-known (d, m). The search asks " +
         f(100 * kSearchSafetyMargin, 0) +
         " % more than the limits of its corrected model. The lightest search-feasible design is verified on "
         "the whole cast (the next is tried if it fails, with the correction re-measured); the answer is the "

@@ -7,11 +7,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <optional>
 #include <stdexcept>
 
+#include "optimize/load_case/search_patch.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/search/response_surface.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -20,52 +21,15 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The search runs on x in [0, 1]^n (each variable scaled to its range): COBYLA's trust region is isotropic.
-DesignPoint decode(const std::vector<double>& x, const OptimizeSettings& o) {
-  DesignPoint p;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const auto& [lo, hi] = o.ranges.at(design_variables()[i].name);
-    p.push_back(lo + x[i] * (hi - lo));
-  }
-  return rounded(p);
-}
-
-std::vector<double> encode(const DesignPoint& p, const OptimizeSettings& o) {
-  std::vector<double> x;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto& [lo, hi] = o.ranges.at(design_variables()[i].name);
-    x.push_back(std::clamp((p[i] - lo) / (hi - lo), 0.0, 1.0));
-  }
-  return x;
-}
-
-std::string stop_reason(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS:
-      return "success";
-    case nlopt::STOPVAL_REACHED:
-      return "stopval reached";
-    case nlopt::FTOL_REACHED:
-      return "ftol reached";
-    case nlopt::XTOL_REACHED:
-      return "xtol reached (the design stopped changing)";
-    case nlopt::MAXEVAL_REACHED:
-      return "max_evaluations reached";
-    case nlopt::MAXTIME_REACHED:
-      return "time_limit_s reached";
-    default:
-      return "nlopt result " + std::to_string(static_cast<int>(r));
-  }
-}
-
 // The search's state: the evaluator, the model correction, the history, the budget, the progress lines.
 //
-// Strategy (ARCHITECTURE.md, "Search"): COBYLA on the cheap search model (a patch of the cast round the
-// loaded holes, search_patch.hpp), its safety factor and displacement scaled by their whole-cast / patch
-// ratios at the latest whole-cast analysis (first the start's: a one-point multi-fidelity correction, as
-// the patch's clamped cut is a little stiffer than the cast it stands for). The lightest design the search
-// calls feasible is verified on the whole cast at the check mesh; if it fails, the ratios are
-// recalibrated at it and the search goes on from there, until one verifies or the budget is spent.
+// Strategy (ARCHITECTURE.md, "Search"): a trust-region response-surface search (response_surface.hpp) on the
+// cheap search model (a patch of the cast round the loaded holes, search_patch.hpp), its safety factor and
+// displacement scaled by their whole-cast / patch ratios at the latest whole-cast analysis (first the
+// start's: a one-point multi-fidelity correction, as the patch's clamped cut is a little stiffer than the
+// cast it stands for). The lightest design the search calls feasible is verified on the whole cast at the
+// check mesh; if it fails, the ratios are recalibrated at it and the search goes on from there, until one
+// verifies or the budget is spent.
 class Search {
  public:
   Search(const geometry::ImportedScan& scan, const DesignConfig& config,
@@ -75,7 +39,11 @@ class Search {
         evaluator_(scan, config),
         progress_(progress),
         interrupt_(interrupt),
-        t_start_(now_s()) {}
+        t_start_(now_s()),
+        strategy_(o_,
+                  {o_.min_safety_factor * (1 + kSearchSafetyMargin),
+                   o_.max_displacement_mm / (1 + kSearchSafetyMargin)},
+                  [this](const DesignPoint& p) { return evaluate_search(p); }) {}
 
   OptimizationResult run() {
     const DesignPoint start =
@@ -88,10 +56,10 @@ class Search {
     calibrate(result_.start_coarse, result_.start_full);  // also corrects the history, the start's included
     result_.start_coarse = result_.history.front();
 
-    DesignPoint from = start;
     std::vector<DesignPoint> rejected;
+    const auto more = [this] { return !search_budget_spent() && !interrupted(); };
     for (int verification = 1; !interrupted(); ++verification) {
-      search_from(from);
+      converged_ = !strategy_.run(start, more);
       const DesignEvaluation* candidate = lightest_unverified(rejected);
       if (!candidate || interrupted()) break;
       const DesignEvaluation coarse = *candidate;
@@ -102,14 +70,16 @@ class Search {
       if (full.feasible || verification == kMaxVerifications) break;
       rejected.push_back(coarse.variables);
       if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
-      from = coarse.variables;
+      strategy_.reopen();
       say(fmt::format("not verified (SF {:.3g}); the search goes on with the model recalibrated there",
                       full.min_safety_factor));
     }
     result_.evaluations = n_;
-    if (n_ >= o_.max_evaluations) result_.stop_reason = "max_evaluations reached";
-    // (else the last COBYLA run's reason: its own convergence, or the budget it was given)
-    if (now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
+    result_.stop_reason = converged_ ? "converged, nothing left to explore" : "max_evaluations reached";
+    if (!converged_ && now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
+    if (strategy_.converged_after() > 0 && !converged_)
+      result_.stop_reason +=
+          fmt::format(" (converged after {} designs; the rest explored)", strategy_.converged_after());
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
     if (!interrupted()) check_best_hot_spot();
@@ -122,10 +92,8 @@ class Search {
     if (progress_) progress_(line);
   }
   bool interrupted() const { return interrupt_ && interrupt_->load(); }
-  // COBYLA's share of the budget: the rest is kept for polish_thickness.
-  int kept_for_polish() const { return polished_ ? 0 : std::min(6, o_.max_evaluations / 5); }
   bool search_budget_spent() const {
-    return n_ >= o_.max_evaluations - kept_for_polish() || now_s() - t_start_ > o_.time_limit_s;
+    return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s;
   }
 
   // The patch's answer scaled to the whole cast's (model_correction); whole-cast answers pass unchanged.
@@ -196,144 +164,6 @@ class Search {
     return search_left + (whole_s_ > 0 ? 1 : 2) * whole + 1.2 * whole;
   }
 
-  // Each NLopt call of objective or constraint evaluates (cached) at the rounded variables; the budget
-  // counts distinct designs analysed, and the search is stopped from inside once it is spent.
-  DesignEvaluation evaluate_at(const std::vector<double>& x) {
-    const DesignPoint p = decode(x, o_);
-    if (interrupted()) throw nlopt::forced_stop();
-    if (search_budget_spent() && !evaluator_.cached(p, false)) throw nlopt::forced_stop();
-    return evaluate_search(p);
-  }
-
-  // COBYLA from `from`, then from the restart seeds while the budget lasts: COBYLA is local and stops
-  // when its trust region shrinks below the variables' resolution, typically in 15-25 evaluations.
-  void search_from(const DesignPoint& from) {
-    run_cobyla(from);
-    if (seeds_.empty()) seeds_ = restart_seeds();
-    run_seeds();
-    polish_thickness();
-    // What the thinning did not need goes to the seeds left.
-    polished_ = true;
-    run_seeds();
-  }
-
-  // COBYLA from each seed left while the search's budget lasts.
-  void run_seeds() {
-    while (!seeds_.empty() && !search_budget_spent() && !interrupted()) {
-      const DesignPoint seed = seeds_.back();
-      seeds_.pop_back();
-      say("restarting the search from " + describe(seed));
-      run_cobyla(seed);
-    }
-  }
-
-  // COBYLA's answers keep some slack in the safety factor (it stops when its steps shrink, not on the
-  // constraint): for the lightest search-feasible designs of distinct (d, m), thin the wall to where the
-  // safety factor meets the search's limit - first as if it scaled as t^2, then by the secant through the
-  // feasible and the infeasible wall - within the evaluations kept back for it.
-  void polish_thickness() {
-    const std::size_t t_index = design_variables().size() - 1;
-    const double per_unit = design_variables()[t_index].per_unit;
-    const double target = o_.min_safety_factor * (1 + kSearchSafetyMargin);
-    std::vector<DesignEvaluation> candidates;
-    for (const DesignEvaluation& e : result_.history)
-      if (e.feasible) candidates.push_back(e);
-    std::sort(candidates.begin(), candidates.end(),
-              [](const auto& a, const auto& b) { return a.mass_g < b.mass_g; });
-    std::vector<DesignPoint> polished;  // (d, m) pairs done
-    for (const DesignEvaluation& start : candidates) {
-      if (polished.size() == 2 || n_ >= o_.max_evaluations || interrupted()) break;
-      DesignPoint dm = start.variables;
-      dm[t_index] = 0;
-      if (std::find(polished.begin(), polished.end(), dm) != polished.end()) continue;
-      polished.push_back(dm);
-      DesignEvaluation feasible = start;
-      std::optional<DesignEvaluation> infeasible;
-      for (int step = 0; step < 3 && n_ < o_.max_evaluations && !interrupted(); ++step) {
-        const double t1 = feasible.variables[t_index], sf1 = feasible.min_safety_factor;
-        if (sf1 <= target * 1.005) break;  // on the limit already
-        double p = 2;                      // SF ~ t^p: plate bending first, then the secant's exponent
-        if (infeasible && infeasible->valid_geometry && infeasible->min_safety_factor > 0)
-          p = std::log(sf1 / infeasible->min_safety_factor) / std::log(t1 / infeasible->variables[t_index]);
-        if (!(p > 0.5) || !std::isfinite(p)) break;
-        DesignPoint next = feasible.variables;
-        next[t_index] = std::ceil(t1 * std::pow(target / sf1, 1 / p) * per_unit - 1e-9) / per_unit;
-        next = decode(encode(next, o_), o_);
-        if (next[t_index] >= t1 || evaluator_.cached(next, false)) break;
-        say("thinning the wall of " + describe(feasible.variables) + " to the limit");
-        const DesignEvaluation e = evaluate_search(next);
-        if (e.feasible)
-          feasible = e;
-        else
-          infeasible = e;
-      }
-    }
-  }
-
-  // The corners of the hole-diameter x holes-per-row range (a fifth in from each bound) and its centre,
-  // each with the thickness at which the best design found so far would just meet the safety factor if
-  // it scaled as t^2 (a plate in bending): the structure of the problem - mass falls with d and m and
-  // rises with t, the safety factor the reverse - puts the optimum on the constraint, anywhere in (d, m).
-  std::vector<DesignPoint> restart_seeds() const {
-    const DesignEvaluation* ref = &result_.start_coarse;
-    for (const DesignEvaluation& e : result_.history)
-      if (e.feasible && e.mass_g < ref->mass_g) ref = &e;
-    const std::size_t t_index = design_variables().size() - 1;  // thickness: the table's last row
-    double t = ref->variables[t_index];
-    if (ref->valid_geometry && ref->min_safety_factor > 0)
-      t *= std::sqrt(o_.min_safety_factor / ref->min_safety_factor);
-    std::vector<DesignPoint> seeds;
-    for (const auto& [fd, fm] :
-         std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.2, 0.8}, {0.8, 0.2}, {0.2, 0.2}, {0.8, 0.8}}) {
-      std::vector<double> x = encode(ref->variables, o_);
-      x[0] = fd, x[1] = fm;
-      DesignPoint p = decode(x, o_);
-      p[t_index] = t;
-      seeds.push_back(decode(encode(p, o_), o_));
-    }
-    return seeds;  // used from the back: the (0.8, 0.8) corner, the lightest, first
-  }
-
-  void run_cobyla(const DesignPoint& from) {
-    const unsigned n = static_cast<unsigned>(from.size());
-    nlopt::opt opt(nlopt::LN_COBYLA, n);
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    // Masses are O(10-100 g): scale by the start's mass so the objective is O(1) like the constraints.
-    mass_scale_ = std::max(1.0, result_.start_coarse.mass_g);
-    opt.set_min_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* self) {
-          auto* s = static_cast<Search*>(self);
-          const DesignEvaluation e = s->evaluate_at(x);
-          return e.valid_geometry ? e.mass_g / s->mass_scale_ : kInvalidDesignPenalty;
-        },
-        this);
-    opt.add_inequality_constraint(
-        [](const std::vector<double>& x, std::vector<double>&, void* self) {
-          return static_cast<Search*>(self)->evaluate_at(x).constraint;
-        },
-        this, 1e-4);
-    opt.set_maxeval(
-        std::max(1, o_.max_evaluations * 5));  // a safety net: repeats of rounded designs are free
-    opt.set_xtol_abs(1.0 / 200);
-    opt.set_initial_step(std::vector<double>(n, from == design_point_of(config_) ? 0.2 : 0.1));
-    std::vector<double> x = encode(from, o_);
-    double f = 0;
-    nlopt::result status = nlopt::FAILURE;
-    try {
-      status = opt.optimize(x, f);
-    } catch (const nlopt::forced_stop&) {
-      status = nlopt::FORCED_STOP;
-    } catch (const std::exception& ex) {
-      result_.stop_reason = std::string("nlopt stopped: ") + ex.what();
-      return;
-    }
-    result_.stop_reason = stop_reason(status);
-    if (status == nlopt::FORCED_STOP)
-      result_.stop_reason =
-          now_s() - t_start_ > o_.time_limit_s ? "time_limit_s reached" : "max_evaluations reached";
-  }
-
   // The lightest design the (current) corrected search model calls feasible, not yet rejected.
   const DesignEvaluation* lightest_unverified(const std::vector<DesignPoint>& rejected) {
     const DesignEvaluation* best = nullptr;
@@ -379,19 +209,70 @@ class Search {
     result_.best_fea = std::move(closest_fea_);
   }
 
-  // The error bar of the chosen design's safety factor (fem::check_hot_spot).
+  // The error bar of the chosen design's safety factor (fem::check_hot_spot): on the search patch cut
+  // from the checked cast when its hot spot is there (hot_spot_on_patch), else on the whole cast.
   void check_best_hot_spot() {
     if (!result_.optimum_full.valid_geometry) return;
     say("checking the chosen design's safety factor at a mesh halved at its hot spot");
     const DesignConfig config = evaluator_.config_for(result_.optimum_full.variables, true);
-    const std::vector<std::array<int, 3>> triangles(result_.best_design.fea_model.mesh.triangles.begin(),
-                                                    result_.best_design.fea_model.mesh.triangles.end());
+    const DesignResult& design = result_.best_design;
     try {
-      result_.best_hot_spot =
-          fem::check_hot_spot(result_.best_design.fea_model.mesh.vertices, triangles,
-                              design_analysis_spec(config, result_.best_design), result_.best_fea);
+      if ((result_.best_hot_spot = hot_spot_on_patch(config))) {
+        say(
+            fmt::format("hot-spot check on the search patch (the cast's hot spot is at its loaded hole): SF "
+                        "{:.3g} -> {:.3g}",
+                        result_.optimum_full.min_safety_factor, result_.best_hot_spot->min_safety_factor));
+        return;
+      }
+      const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
+                                                      design.fea_model.mesh.triangles.end());
+      result_.best_hot_spot = fem::check_hot_spot(design.fea_model.mesh.vertices, triangles,
+                                                  design_analysis_spec(config, design), result_.best_fea);
     } catch (const std::exception& ex) {  // reported as missing, never a crash
       say(std::string("the hot-spot check failed: ") + ex.what());
+    }
+  }
+
+  // The hot-spot check on the search patch cut from the checked cast (its surface and FE sizes; a tenth of
+  // the unknowns), when the cast's hot spot is the patch's: halving the mesh there changes the patch's
+  // safety factor by the relative amount it changes the cast's (the change is local to the hot spot, and
+  // the patch's own bias, its calibration ratio, cancels in the ratio). None when the hot spot is elsewhere
+  // or the patch cannot be made: the whole cast is checked then.
+  std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& config) const {
+    const DesignResult& design = result_.best_design;
+    const fem::AnalysisResult& whole = result_.best_fea;
+    const double radius = config.optimize.search_patch_radius_mm;
+    if (!(radius > 0) || config.load.holes <= 0 || !design.pattern) return std::nullopt;
+    const bool gauss = config.fea.safety_factor_basis == fem::SafetyBasis::gauss_peak;
+    auto hot_spot = [&](const fem::AnalysisResult& a) {
+      return gauss ? a.max_von_mises_gauss_away_at : a.max_von_mises_averaged_away_at;
+    };
+    try {
+      const SearchPatch patch =
+          search_patch(*design.pattern, design.fine_clip.centerline,
+                       {design.fine_clip.ends.first, design.fine_clip.ends.second}, config, radius);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const geometry::Vec3& c : patch.centres) nearest = std::min(nearest, (c - hot_spot(whole)).norm());
+      if (nearest > 0.5 * radius) return std::nullopt;
+      fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, design.pattern->holes);
+      const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
+                                                      patch.solid.mesh.triangles.end());
+      const fem::AnalysisResult first = fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec);
+      if ((hot_spot(first) - hot_spot(whole)).norm() > 1.0) return std::nullopt;  // not the same hot spot
+      fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);
+      const double ratio = check.min_safety_factor / first.min_safety_factor;
+      check.min_safety_factor = whole.min_safety_factor * ratio;
+      check.basis_mpa =
+          (gauss ? whole.max_von_mises_gauss_away_mpa : whole.max_von_mises_averaged_away_mpa) / ratio;
+      check.safety_factor_change = std::abs(check.min_safety_factor - whole.min_safety_factor);
+      check.method = fmt::format(
+          "on the {:g} mm patch round the loaded holes cut from this cast (same surface and FE sizes), its "
+          "mesh halved within radius_mm of the hot spot; the patch's relative change of the safety factor "
+          "applied to this one's (the change is local to the hot spot)",
+          radius);
+      return check;
+    } catch (const std::exception&) {
+      return std::nullopt;
     }
   }
 
@@ -405,12 +286,11 @@ class Search {
   int n_ = 0;
   double search_s_ = 0, whole_s_ = 0;
   double best_mass_ = std::numeric_limits<double>::infinity();
-  double mass_scale_ = 1;
   double sf_scale_ = 1, u_scale_ = 1;
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
-  std::vector<DesignPoint> seeds_;
-  bool polished_ = false;  // the walls have been thinned: the evaluations kept for it are free
+  ResponseSurfaceSearch strategy_;
+  bool converged_ = false;
   static constexpr int kMaxVerifications = 3;
   std::optional<Verified> best_verified_, closest_;
   DesignResult closest_design_;

@@ -1,8 +1,9 @@
-// `orthocast optimize`: the lightest cast that stays safe. NLopt (COBYLA, derivative-free, constrained)
-// tunes the design variables (design_variables(): hole diameter, holes per row, wall thickness) on the
-// search model (a patch of the cast round the loaded holes, calibrated against the whole cast); the start
-// and the lightest search-feasible design are analysed on the whole cast at the check mesh, and only a
-// design that passes there is called the optimum.
+// `orthocast optimize`: the lightest cast that stays safe. A trust-region response-surface search
+// (response_surface.hpp: fitted power laws in the wall, NLopt's COBYLA on the fitted models) tunes the design
+// variables (design_variables(): hole diameter, holes per row, wall thickness) on the search model (a patch
+// of the cast round the loaded holes, calibrated against the whole cast); the start and the lightest
+// search-feasible design are analysed on the whole cast at the check mesh, and only a design that passes
+// there is called the optimum.
 #pragma once
 
 #include <atomic>
@@ -30,7 +31,7 @@ struct OptimizationResult {
   std::vector<DesignEvaluation> history;  ///< every coarse evaluation in order (cache hits included once)
   int evaluations = 0;
   double wall_s = 0;
-  std::string algorithm = "NLopt LN_COBYLA";
+  std::string algorithm = "trust-region response surface (NLopt LN_COBYLA on the fitted models)";
   std::string stop_reason;
   DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design)
   fem::AnalysisResult best_fea;

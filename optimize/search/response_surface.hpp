@@ -1,0 +1,108 @@
+// The search strategy of `orthocast optimize`: a trust-region response-surface method built on the problem's
+// structure (ARCHITECTURE.md, "Search").
+//
+// A cast's safety factor and displacement follow powers of its wall (a shell in bending: SF ~ t^p with p near
+// 2, u ~ t^-q), with prefactors and exponents that vary smoothly with the hole diameter d and the holes per
+// row m; its mass is the wall times an area the holes reduce (~ m d^2). So the search fits, by weighted least
+// squares over every design evaluated,
+//   ln SF = c(d, m) + e(d, m) ln t,   ln u likewise   (c quadratic, e linear in d and m, once the points
+//   allow), mass / t = a0 + a1 t + a2 m d^2 + a3 m d + a4 d + a5 m,
+// weighted towards the trust region's centre (the lightest feasible design so far), and solves the cheap
+// problem "least predicted mass with the predicted limits met" inside the trust region - for each integer m
+// there, NLopt's COBYLA over (d, t). Its answer is evaluated on the real model; the region grows after a
+// lighter feasible design and shrinks otherwise. The thickness comes out of the fitted power law, so after
+// the first few evaluations every design sits near the limit, where the optimum is.
+#pragma once
+
+#include <algorithm>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimize/config/config.hpp"
+#include "optimize/search/design_variables.hpp"
+#include "optimize/search/evaluator.hpp"
+
+namespace orthocast::optimize {
+
+/// The search space as [0, 1]^n, each variable scaled to its range in `o`.
+std::vector<double> encode(const DesignPoint& p, const OptimizeSettings& o);
+/// The design point at x, clamped to the ranges and rounded to the variables' resolution.
+DesignPoint decode(const std::vector<double>& x, const OptimizeSettings& o);
+
+/// The limits the search's designs must meet (the corrected search model's: the optimizer's margin included).
+struct SearchLimits {
+  double min_safety_factor = 3;
+  double max_displacement_mm = 4.9;
+};
+
+/// The fitted models at one (d, m): ln SF = sf_at + sf_slope ln t, ln u = u_at + u_slope ln t, and the mass.
+struct SurfacePrediction {
+  double sf_at = 0, sf_slope = 0, u_at = 0, u_slope = 0;
+  double mass_per_mm = 0, mass_per_mm2 = 0;  ///< mass = t (mass_per_mm + mass_per_mm2 t), g
+  double safety_factor(double t) const;
+  double displacement_mm(double t) const;
+  double mass_g(double t) const { return t * (mass_per_mm + mass_per_mm2 * t); }
+};
+
+class ResponseSurfaceSearch {
+ public:
+  /// The search model's answer at a rounded design point (cached by the caller: repeats are free; the answer
+  /// may change between calls when the caller recalibrates its model, and every fit asks afresh).
+  using Evaluate = std::function<DesignEvaluation(const DesignPoint&)>;
+
+  ResponseSurfaceSearch(const OptimizeSettings& o, SearchLimits limits, Evaluate evaluate);
+
+  /// Evaluates `start` and the initial design (the start's (d, m) and four others at the thickness the
+  /// start's safety factor asks for), then one proposal after another while `more()` is true. Returns false
+  /// once converged: the trust region at its smallest, no lighter feasible design proposed in three tries,
+  /// and no lighter one a step thinner in wall for the three lightest feasible (d, m). May be called again
+  /// (after a recalibration of the caller's model) to go on from its state.
+  bool run(const DesignPoint& start, const std::function<bool()>& more);
+  /// After the caller's model changed (a recalibration): the search may go on although it had converged.
+  void reopen() {
+    failures_ = 0;
+    radius_ = std::max(radius_, 0.125);
+  }
+
+  /// The lightest design evaluated that the current model calls feasible.
+  std::optional<DesignEvaluation> best() const;
+  /// The fitted models at (d, m) (only meaningful after enough valid points: fitted() true).
+  SurfacePrediction predict(double d, double m) const;
+  bool fitted() const { return fitted_; }
+  double trust_radius() const { return radius_; }
+  /// The number of designs evaluated when the search first converged (0: not yet); the budget after it
+  /// explores (run()).
+  int converged_after() const { return converged_after_; }
+  const std::vector<DesignPoint>& evaluated() const { return points_; }
+
+ private:
+  std::vector<DesignEvaluation> answers() const;
+  void fit(const std::vector<DesignEvaluation>& answers, const DesignPoint& centre);
+  // The thinnest wall at which the fitted power laws meet both limits (infinity: none, or an unphysical fit).
+  double thinnest_wall(const SurfacePrediction& p) const;
+  static bool dominated_by_invalid(const DesignPoint& p, const std::vector<DesignEvaluation>& answers);
+  // The (d, m) farthest from every evaluated design, at the model's wall (none: nothing left to explore).
+  std::optional<DesignPoint> explore(const std::vector<DesignEvaluation>& answers) const;
+  // One step thinner wall for the lightest feasible designs of distinct (d, m), if not evaluated yet.
+  std::optional<DesignPoint> thinner(const std::vector<DesignEvaluation>& answers) const;
+  std::optional<DesignPoint> propose(const std::vector<DesignEvaluation>& answers,
+                                     const DesignPoint& centre) const;
+  DesignEvaluation evaluate(const DesignPoint& p);
+
+  const OptimizeSettings& o_;
+  SearchLimits limits_;
+  Evaluate evaluate_;
+  std::vector<DesignPoint> points_;  // every design asked for, in order
+  bool started_ = false;
+  double radius_ = 0.5;  // trust region half-width in [0, 1] units of d and m
+  int failures_ = 0;     // proposals in a row that found no lighter feasible design
+  int converged_after_ = 0;
+  bool fitted_ = false;
+  // Fitted coefficients (feature vectors in response_surface.cpp) and the fit's residual (ln SF).
+  std::vector<double> sf_c_, sf_e_, u_c_, u_e_, mass_;
+  double sf_residual_ = 0;
+};
+
+}  // namespace orthocast::optimize

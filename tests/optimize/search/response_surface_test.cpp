@@ -1,0 +1,124 @@
+// The search strategy on cheap analytic stand-ins for the search model, against the exhaustive grid of the
+// same stand-in (every d at the 0.05 mm resolution, every m, the thinnest feasible wall at 0.05 mm).
+#include "optimize/search/response_surface.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace orthocast::optimize {
+namespace {
+
+// A cast-like problem: SF ~ t^1.4, falling as the holes of a row leave less ligament (d m against the
+// loop's length); mass = t (A - k m d^2) (holes remove area). Its grid optimum is on d's upper bound with m
+// inside its range (d 5, m 13, t 2.05 mm). `scatter` adds a deterministic ripple of that relative size, like
+// the search mesh's few per cent between neighbouring designs.
+struct StandIn {
+  double scatter = 0;
+  double safety_factor(const DesignPoint& p) const {
+    const double d = p[0], m = p[1], t = p[2];
+    const double smooth = 2.2 * std::pow(t, 1.4) * (1 - d * m / 130);
+    return smooth * (1 + scatter * std::sin(37 * d + 11 * m + 53 * t));
+  }
+  double mass_g(const DesignPoint& p) const { return p[2] * (60 - 0.08 * p[1] * p[0] * p[0]); }
+};
+
+OptimizeSettings settings() {
+  OptimizeSettings o;
+  o.ranges = {{"hole_diameter_mm", {2, 5}}, {"holes_per_row", {6, 16}}, {"thickness_mm", {1.5, 6}}};
+  o.min_safety_factor = 3;
+  o.max_displacement_mm = 1e9;
+  return o;
+}
+
+struct Counted {
+  StandIn model;
+  OptimizeSettings o = settings();
+  std::map<DesignPoint, DesignEvaluation> seen;
+  DesignEvaluation operator()(const DesignPoint& p) {
+    if (auto it = seen.find(p); it != seen.end()) return it->second;
+    DesignEvaluation e;
+    e.variables = p;
+    e.valid_geometry = true;
+    e.mass_g = model.mass_g(p);
+    e.min_safety_factor = model.safety_factor(p);
+    e.max_displacement_mm = 1.0 / std::pow(p[2], 3);
+    apply_limits(e, o);
+    return seen[p] = e;
+  }
+};
+
+double grid_optimum(const StandIn& model, const OptimizeSettings& o, DesignPoint* at) {
+  double best = INFINITY;
+  for (int i = 0; i <= 60; ++i)
+    for (int m = 6; m <= 16; ++m)
+      for (int k = 0; k <= 90; ++k) {
+        const DesignPoint p = rounded({2 + 0.05 * i, double(m), 1.5 + 0.05 * k});
+        if (model.safety_factor(p) < o.min_safety_factor) continue;
+        if (model.mass_g(p) < best) best = model.mass_g(p), *at = p;
+        break;  // the thinnest feasible wall of this (d, m)
+      }
+  return best;
+}
+
+double search_optimum(Counted& problem, int budget, int* used) {
+  ResponseSurfaceSearch search(problem.o, {problem.o.min_safety_factor, problem.o.max_displacement_mm},
+                               std::ref(problem));
+  search.run({3, 10, 2}, [&] { return static_cast<int>(problem.seen.size()) < budget; });
+  *used = static_cast<int>(problem.seen.size());
+  const std::optional<DesignEvaluation> best = search.best();
+  EXPECT_TRUE(best.has_value());
+  return best ? best->mass_g : INFINITY;
+}
+
+TEST(ResponseSurfaceSearch, FindsTheGridsLightestFeasibleDesignOnASmoothModel) {
+  Counted problem;
+  DesignPoint grid_at;
+  const double grid = grid_optimum(problem.model, problem.o, &grid_at);
+  int used = 0;
+  const double found = search_optimum(problem, 40, &used);
+  EXPECT_LE(used, 40);
+  EXPECT_LT(found, 1.01 * grid) << "grid optimum " << describe(grid_at) << " " << grid << " g";
+  std::printf("smooth: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
+              describe(grid_at).c_str(), found, used);
+}
+
+TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
+  Counted problem;
+  problem.model.scatter = 0.02;
+  DesignPoint grid_at;
+  const double grid = grid_optimum(problem.model, problem.o, &grid_at);
+  int used = 0;
+  const double found = search_optimum(problem, 40, &used);
+  // The grid picks the luckiest of ~670 ripples; 40 evaluations cannot, and the answer's safety factor is
+  // real.
+  EXPECT_LT(found, 1.04 * grid) << "grid optimum " << describe(grid_at) << " " << grid << " g";
+  std::printf("scatter: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
+              describe(grid_at).c_str(), found, used);
+}
+
+TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
+  Counted problem;
+  // Designs with d >= 4 and m >= 12 have no room for their ligaments.
+  auto invalid = [](const DesignPoint& p) { return p[0] >= 4 && p[1] >= 12; };
+  auto evaluate = [&](const DesignPoint& p) {
+    DesignEvaluation e = problem(p);
+    if (invalid(p)) e.valid_geometry = false, e.feasible = false;
+    return e;
+  };
+  ResponseSurfaceSearch search(problem.o, {3, 1e9}, evaluate);
+  search.run({3, 10, 2}, [&] { return problem.seen.size() < 30; });
+  ASSERT_TRUE(search.best());
+  EXPECT_TRUE(search.best()->feasible);
+  EXPECT_FALSE(invalid(search.best()->variables));
+  // An invalid design excludes every (d, m) beyond it; the search may still ask a few others in the region
+  // (smaller d or m than the invalid ones it has seen).
+  int asked_there = 0;
+  for (const auto& [p, e] : problem.seen) asked_there += invalid(p) ? 1 : 0;
+  EXPECT_LE(asked_there, 4);
+}
+
+}  // namespace
+}  // namespace orthocast::optimize
