@@ -4,14 +4,14 @@
 // --verbose prints the search's progress lines; --search-only stops after the search; --points "d,m,t;..."
 // prints the search model's answers at those points instead.
 // Runs `optimize_design`, then, with the search model calibrated as the optimizer calibrated it at its start
-// (the whole-cast / patch safety-factor ratio), sweeps every hole diameter (step --d-step, default 0.25 mm)
-// and every holes-per-row count, bisecting the thickness (at the search's 0.05 mm resolution) for the
-// thinnest wall that meets the search's limit: the grid's lightest design. Prints both answers, their
-// masses and the evaluations each needed.
+// (the whole-cast / patch safety-factor ratio) and again as at its end (after recalibrations), sweeps every
+// hole diameter (step --d-step, default 0.25 mm) and every holes-per-row count, bisecting the thickness (at
+// the search's 0.05 mm resolution) for the thinnest wall that meets the search's limit: the grid's lightest
+// design. Prints, per calibration, the grid's and the search's lightest feasible design on that model.
 #include <fmt/format.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -64,26 +64,27 @@ int main(int argc, char** argv) {
           q = comma + 1;
         }
         const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
-        fmt::print("{}: {:.3f} g, SF {:.4f} (patch, uncorrected), u {:.4f} mm{}\n", optimize::describe(e.variables),
-                   e.mass_g, e.min_safety_factor, e.max_displacement_mm, e.valid_geometry ? "" : " INVALID");
+        fmt::print("{}: {:.3f} g, SF {:.4f} (patch, uncorrected), u {:.4f} mm{}\n",
+                   optimize::describe(e.variables), e.mass_g, e.min_safety_factor, e.max_displacement_mm,
+                   e.valid_geometry ? "" : " INVALID");
         at = end + 1;
       }
       return 0;
     }
-    const optimize::OptimizationResult r = optimize::optimize_design(
-        scan, config, verbose ? [](const std::string& line) { fmt::print("  {}\n", line); }
-                              : std::function<void(const std::string&)>{});
+    const optimize::OptimizationResult r =
+        optimize::optimize_design(scan, config,
+                                  verbose ? [](const std::string& line) { fmt::print("  {}\n", line); }
+                                          : std::function<void(const std::string&)>{});
+    if (r.best_hot_spot)
+      fmt::print("hot-spot check of the optimum: SF {:.4f} -> {:.4f} ({})\n",
+                 r.optimum_full.min_safety_factor, r.best_hot_spot->min_safety_factor,
+                 r.best_hot_spot->method.empty() ? "on the whole cast" : "on the search patch");
     if (search_only) return 0;
-    const double k = r.start_coarse.model_correction;  // whole cast / patch at the start
     const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
-    fmt::print(
-        "search: {} evaluations, {}; lightest search-feasible {} -> {:.2f} g; verified optimum {} -> "
-        "{:.2f} g, SF {:.3f} (whole cast){}\n",
-        r.evaluations, r.stop_reason, optimize::describe(r.optimum_coarse.variables), r.optimum_coarse.mass_g,
-        optimize::describe(r.optimum_full.variables), r.optimum_full.mass_g, r.optimum_full.min_safety_factor,
-        r.found_feasible ? "" : " (NOT feasible)");
-    fmt::print("grid: search model x {:.4f} (the start's calibration), SF >= {:.3f}, d step {:g} mm\n", k,
-               target, d_step);
+    fmt::print("search: {} evaluations, {}; verified optimum {} -> {:.2f} g, SF {:.3f} (whole cast){}\n",
+               r.evaluations, r.stop_reason, optimize::describe(r.optimum_full.variables),
+               r.optimum_full.mass_g, r.optimum_full.min_safety_factor,
+               r.found_feasible ? "" : " (NOT feasible)");
 
     optimize::DesignEvaluator evaluator(scan, config);
     const auto& [d_lo, d_hi] = o.ranges.at("hole_diameter_mm");
@@ -91,37 +92,55 @@ int main(int argc, char** argv) {
     const auto& [t_lo, t_hi] = o.ranges.at("thickness_mm");
     const int t_steps = static_cast<int>(std::lround((t_hi - t_lo) * 20));
     int evaluations = 0;
-    double best_mass = INFINITY;
-    optimize::DesignPoint best;
-    auto feasible = [&](const optimize::DesignPoint& p, double* mass) {
-      const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
-      ++evaluations;
-      *mass = e.mass_g;
-      return e.valid_geometry && k * e.min_safety_factor >= target;
-    };
-    for (double d = d_lo; d <= d_hi + 1e-9; d += d_step)
-      for (long m = std::lround(m_lo); m <= std::lround(m_hi); ++m) {
-        double mass = 0;
-        if (!feasible({d, double(m), t_hi}, &mass)) continue;  // not even the thickest wall holds
-        int lo = -1, hi = t_steps;  // index hi feasible; lo infeasible (or below the range)
-        double hi_mass = mass;
-        while (hi - lo > 1) {
-          const int mid = (lo + hi) / 2;
-          if (feasible({d, double(m), t_lo + mid * 0.05}, &mass))
-            hi = mid, hi_mass = mass;
-          else
-            lo = mid;
+    // The grid's lightest design and the search's, both on the search model scaled by k (a calibration the
+    // search used): the history keeps each answer's raw patch value as SF / model_correction.
+    auto compare = [&](double k, const char* which) {
+      double best_mass = INFINITY;
+      optimize::DesignPoint best;
+      auto feasible = [&](const optimize::DesignPoint& p, double* mass) {
+        const std::size_t hits = evaluator.cache_hits();
+        const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
+        evaluations += evaluator.cache_hits() == hits ? 1 : 0;
+        *mass = e.mass_g;
+        return e.valid_geometry && k * e.min_safety_factor >= target;
+      };
+      for (double d = d_lo; d <= d_hi + 1e-9; d += d_step)
+        for (long m = std::lround(m_lo); m <= std::lround(m_hi); ++m) {
+          double mass = 0;
+          if (!feasible({d, double(m), t_hi}, &mass)) continue;  // not even the thickest wall holds
+          int lo = -1, hi = t_steps;  // index hi feasible; lo infeasible (or below the range)
+          double hi_mass = mass;
+          while (hi - lo > 1) {
+            const int mid = (lo + hi) / 2;
+            if (feasible({d, double(m), t_lo + mid * 0.05}, &mass))
+              hi = mid, hi_mass = mass;
+            else
+              lo = mid;
+          }
+          if (hi_mass < best_mass) best_mass = hi_mass, best = {d, double(m), t_lo + hi * 0.05};
         }
-        if (hi_mass < best_mass) best_mass = hi_mass, best = {d, double(m), t_lo + hi * 0.05};
+      double search_mass = INFINITY;
+      optimize::DesignPoint search_at;
+      for (const optimize::DesignEvaluation& e : r.history)
+        if (e.valid_geometry && e.model_correction > 0 &&
+            k * e.min_safety_factor / e.model_correction >= target && e.mass_g < search_mass)
+          search_mass = e.mass_g, search_at = e.variables;
+      if (best.empty()) {
+        fmt::print("{} calibration x {:.4f}: no grid design meets SF >= {:.3f}\n", which, k, target);
+        return;
       }
-    if (best.empty()) {
-      fmt::print("grid: no design meets the limit\n");
-      return 0;
-    }
-    fmt::print("grid: lightest {} -> {:.2f} g after {} evaluations\n", optimize::describe(best), best_mass,
-               evaluations);
-    fmt::print("search / grid mass: {:.4f} (search-feasible answers on the same model)\n",
-               r.optimum_coarse.mass_g / best_mass);
+      fmt::print(
+          "{} calibration x {:.4f} (SF >= {:.3f}, d step {:g} mm): grid {} -> {:.2f} g after {} evaluations "
+          "so far; "
+          "search {} -> {:.2f} g; search / grid {:.4f}\n",
+          which, k, target, d_step, optimize::describe(best), best_mass, evaluations,
+          search_at.empty() ? std::string("none") : optimize::describe(search_at), search_mass,
+          search_mass / best_mass);
+    };
+    const double k_start = r.start_coarse.model_correction;  // whole cast / patch at the start
+    compare(k_start, "start's");
+    const double k_final = r.history.empty() ? k_start : r.history.back().model_correction;
+    if (std::abs(k_final - k_start) > 1e-9) compare(k_final, "final");
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "search_vs_grid: error: %s\n", ex.what());
     return 1;

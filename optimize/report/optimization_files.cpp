@@ -64,6 +64,8 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                   {"hot_spot_edge_mm", h.edge_mm},
                                   {"hot_spot_refined_edge_mm", h.refined_edge_mm},
                                   {"hot_spot_radius_mm", h.radius_mm}}}};
+    // The verification's answer is the one with the check mesh halved at the hot spot.
+    j["optimum"]["verified"]["check_mesh_min_safety_factor"] = r.best_fea.min_safety_factor;
     if (!h.method.empty()) j["optimum"]["verified"]["method"] = h.method;
   }
   j["evaluations"] = r.evaluations;

@@ -82,14 +82,13 @@ struct OptimizeReport {
             ")",
         f(s0.min_safety_factor),
         f(s1.min_safety_factor) +
-            (r.best_hot_spot
-                 ? " ± " + f(r.best_hot_spot->safety_factor_change) + " (" +
-                       f(r.best_hot_spot->min_safety_factor) + " with the mesh halved to " +
+            (!r.best_hot_spot
+                 ? std::string()
+                 : " ± " + f(r.best_hot_spot->safety_factor_change) + " (with the check mesh halved to " +
                        f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot" +
                        (r.best_hot_spot->method.empty() ? ""
                                                         : ", measured on a patch round the loaded holes") +
-                       ")"
-                 : std::string()));
+                       "; " + f(r.best_fea.min_safety_factor) + " at the check mesh)"));
     row("feasible at the full mesh", s0.feasible ? "yes" : "no", s1.feasible ? "yes" : "no");
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
           ", max displacement <= " + f(config.optimize.max_displacement_mm) +

@@ -82,7 +82,7 @@ class Search {
           fmt::format(" (converged after {} designs; the rest explored)", strategy_.converged_after());
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
-    if (!interrupted()) check_best_hot_spot();
+    check_best_hot_spot();
     result_.wall_s = now_s() - t_start_;
     return std::move(result_);
   }
@@ -154,14 +154,15 @@ class Search {
     say(line);
   }
 
-  // The remaining search evaluations at their mean cost, one verification and the hot-spot check (about
-  // twice a whole-cast analysis) - before the first whole-cast analysis, ten search evaluations each.
+  // The remaining search evaluations at their mean cost and one verification (the last whole-cast analysis
+  // with its hot-spot check, a little longer for the lighter design's finer holes) - before the first,
+  // fifteen search evaluations each for the start's and the candidate's.
   double eta_s() const {
     const double per = n_ ? search_s_ / n_ : 0;
-    const double whole = whole_s_ > 0 ? whole_s_ : 10 * per;
+    const double whole = whole_s_ > 0 ? 1.3 * whole_s_ : 15 * per;
     const double search_left = std::min(per * std::max(0, o_.max_evaluations - n_),
                                         std::max(0.0, o_.time_limit_s - (now_s() - t_start_)));
-    return search_left + (whole_s_ > 0 ? 1 : 2) * whole + 1.2 * whole;
+    return search_left + (whole_s_ > 0 ? 1 : 2) * whole;
   }
 
   // The lightest design the (current) corrected search model calls feasible, not yet rejected.
@@ -181,6 +182,7 @@ class Search {
     DesignResult design;
     fem::AnalysisResult fea;
     full = evaluator_.evaluate(p, true, &design, &fea);
+    if (full.valid_geometry) at_halved_hot_spot(p, design, fea, full);
     whole_s_ = full.seconds;
     verified_.push_back({search, full});
     if (full.feasible && (!best_verified_ || full.mass_g < best_verified_->second.mass_g)) {
@@ -192,6 +194,36 @@ class Search {
       closest_design_ = std::move(design);
       closest_fea_ = std::move(fea);
     }
+  }
+
+  // The verified safety factor is the one at the check mesh halved at its hot spot (the finer, better
+  // answer; the check mesh's own can be 5-15 % off where the holes are small against its edges), measured on
+  // the search patch of the checked cast when the hot spot is at a loaded hole (hot_spot_on_patch, a tenth
+  // of the cost), else on the whole cast; the change is the error bar.
+  void at_halved_hot_spot(const DesignPoint& p, const DesignResult& design, const fem::AnalysisResult& fea,
+                          DesignEvaluation& full) {
+    const DesignConfig config = evaluator_.config_for(p, true);
+    std::optional<fem::HotSpotCheck> h = hot_spot_on_patch(config, design, fea);
+    try {
+      if (!h) {
+        const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
+                                                        design.fea_model.mesh.triangles.end());
+        h = fem::check_hot_spot(design.fea_model.mesh.vertices, triangles,
+                                design_analysis_spec(config, design), fea);
+      }
+    } catch (const std::exception& ex) {  // the check mesh's answer stands, without an error bar
+      say(std::string("the hot-spot check failed: ") + ex.what());
+      return;
+    }
+    const double ratio = h->min_safety_factor / full.min_safety_factor;
+    say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at the hot spot ({})",
+                    describe(p), full.min_safety_factor, h->min_safety_factor,
+                    h->method.empty() ? "whole cast" : "on the search patch"));
+    full.min_safety_factor = h->min_safety_factor;
+    full.max_von_mises_mpa /= ratio;
+    full.seconds += h->seconds;
+    apply_limits(full, o_);
+    hot_spots_.emplace_back(p, *h);
   }
 
   // The lightest verified design; with none, the whole-cast-analysed design closest to feasibility (never
@@ -209,28 +241,10 @@ class Search {
     result_.best_fea = std::move(closest_fea_);
   }
 
-  // The error bar of the chosen design's safety factor (fem::check_hot_spot): on the search patch cut
-  // from the checked cast when its hot spot is there (hot_spot_on_patch), else on the whole cast.
+  // The error bar of the chosen design's safety factor: its verification's hot-spot check.
   void check_best_hot_spot() {
-    if (!result_.optimum_full.valid_geometry) return;
-    say("checking the chosen design's safety factor at a mesh halved at its hot spot");
-    const DesignConfig config = evaluator_.config_for(result_.optimum_full.variables, true);
-    const DesignResult& design = result_.best_design;
-    try {
-      if ((result_.best_hot_spot = hot_spot_on_patch(config))) {
-        say(
-            fmt::format("hot-spot check on the search patch (the cast's hot spot is at its loaded hole): SF "
-                        "{:.3g} -> {:.3g}",
-                        result_.optimum_full.min_safety_factor, result_.best_hot_spot->min_safety_factor));
-        return;
-      }
-      const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
-                                                      design.fea_model.mesh.triangles.end());
-      result_.best_hot_spot = fem::check_hot_spot(design.fea_model.mesh.vertices, triangles,
-                                                  design_analysis_spec(config, design), result_.best_fea);
-    } catch (const std::exception& ex) {  // reported as missing, never a crash
-      say(std::string("the hot-spot check failed: ") + ex.what());
-    }
+    for (const auto& [p, h] : hot_spots_)
+      if (p == result_.optimum_full.variables) result_.best_hot_spot = h;
   }
 
   // The hot-spot check on the search patch cut from the checked cast (its surface and FE sizes; a tenth of
@@ -238,9 +252,8 @@ class Search {
   // safety factor by the relative amount it changes the cast's (the change is local to the hot spot, and
   // the patch's own bias, its calibration ratio, cancels in the ratio). None when the hot spot is elsewhere
   // or the patch cannot be made: the whole cast is checked then.
-  std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& config) const {
-    const DesignResult& design = result_.best_design;
-    const fem::AnalysisResult& whole = result_.best_fea;
+  std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& config, const DesignResult& design,
+                                                     const fem::AnalysisResult& whole) const {
     const double radius = config.optimize.search_patch_radius_mm;
     if (!(radius > 0) || config.load.holes <= 0 || !design.pattern) return std::nullopt;
     const bool gauss = config.fea.safety_factor_basis == fem::SafetyBasis::gauss_peak;
@@ -290,6 +303,7 @@ class Search {
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
   ResponseSurfaceSearch strategy_;
+  std::vector<std::pair<DesignPoint, fem::HotSpotCheck>> hot_spots_;  // of the verified designs, on the patch
   bool converged_ = false;
   static constexpr int kMaxVerifications = 3;
   std::optional<Verified> best_verified_, closest_;

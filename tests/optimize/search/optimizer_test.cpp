@@ -39,6 +39,13 @@ TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
   const std::string json = optimum_json(config, r);
   EXPECT_NE(json.find("\"evaluations\": " + std::to_string(r.evaluations)), std::string::npos);
   EXPECT_NE(json.find("\"is_feasible_optimum\": true"), std::string::npos);
+  // The verified safety factor is the one with the check mesh halved at its hot spot, and the check mesh's
+  // own is kept beside it.
+  ASSERT_TRUE(r.best_hot_spot);
+  EXPECT_DOUBLE_EQ(r.optimum_full.min_safety_factor, r.best_hot_spot->min_safety_factor);
+  EXPECT_NEAR(r.best_hot_spot->safety_factor_change,
+              std::abs(r.best_fea.min_safety_factor - r.optimum_full.min_safety_factor), 1e-12);
+  EXPECT_NE(json.find("\"check_mesh_min_safety_factor\""), std::string::npos);
 }
 
 // Ctrl-C: the search stops at its next evaluation and the answer is the best verified design so far - here
@@ -52,7 +59,7 @@ TEST(Optimizer, StopsWhenInterruptedWithTheBestVerifiedDesign) {
   ASSERT_TRUE(r.found_feasible);
   EXPECT_EQ(r.optimum_full.variables, r.start_full.variables);
   EXPECT_EQ(r.optimum_full.model, "whole cast");
-  EXPECT_FALSE(r.best_hot_spot);
+  EXPECT_TRUE(r.best_hot_spot);  // its verification's error bar
 }
 
 // The search runs on the patch, corrected to the whole cast at the start; the start's search answer then
