@@ -26,6 +26,8 @@ namespace orthocast::optimize {
 constexpr double kSearchSafetyMargin = 0.03;
 
 struct OptimizationResult {
+  /// The full (whole-cast) results carry the safety factor with the check mesh halved at the hot spot
+  /// (best_fea: the check mesh's own analysis).
   DesignEvaluation start_coarse, start_full, optimum_coarse, optimum_full;
   bool found_feasible = false;            ///< a design feasible at the full mesh was found
   std::vector<DesignEvaluation> history;  ///< every coarse evaluation in order (cache hits included once)
@@ -35,15 +37,16 @@ struct OptimizationResult {
   std::string stop_reason;
   DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design)
   fem::AnalysisResult best_fea;
-  /// best_fea re-solved with the mesh halved at its hot spot: the safety factor's error bar.
+  /// best_fea re-solved with the mesh halved at its hot spot (on the search patch when its `method` says so):
+  /// optimum_full's safety factor, and its change from best_fea's the error bar.
   std::optional<fem::HotSpotCheck> best_hot_spot;
 };
 
-/// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA). The chosen
-/// design's full-mesh analysis is checked at a mesh halved at its hot spot (best_hot_spot).
+/// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA). Each verified
+/// design's full-mesh analysis is checked at a mesh halved at its hot spot (best_hot_spot for the chosen).
 /// @throws std::invalid_argument for bad settings (no marker, empty ranges) or an unusable start design.
 /// `interrupt` (set from a SIGINT handler, say) stops the search at the next evaluation; the result is then
-/// the best design verified so far (the start's whole-cast analysis at least), without the hot-spot check.
+/// the best design verified so far (the start's whole-cast analysis at least).
 OptimizationResult optimize_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                                    const std::function<void(const std::string&)>& progress = {},
                                    const std::atomic<bool>* interrupt = nullptr);
