@@ -240,8 +240,6 @@ std::optional<DesignPoint> ResponseSurfaceSearch::propose(const std::vector<Desi
   const double t_res = 1.0 / design_variables()[kT].per_unit, d_res = 1.0 / design_variables()[kD].per_unit;
   const double sf_target = limits_.min_safety_factor * std::exp(std::min(sf_residual_, kMaxTargetBias));
   const double u_target = limits_.max_displacement_mm;
-  auto wall_for = [&](const SurfacePrediction& p) { return thinnest_wall(p); };
-  auto dominated = [&](const DesignPoint& p) { return dominated_by_invalid(p, answers); };
   const double d_span = (d_hi - d_lo) * radius_;
   const double m_span = std::max(radius_ * (m_hi - m_lo), 1.0);
   const double dc = centre[kD], mc = centre[kM];
@@ -289,11 +287,12 @@ std::optional<DesignPoint> ResponseSurfaceSearch::propose(const std::vector<Desi
     for (const double d : {std::floor(x[0] / d_res) * d_res, std::ceil(x[0] / d_res) * d_res}) {
       if (d < lo - 1e-9 || d > hi + 1e-9) continue;
       const SurfacePrediction p = predict(d, static_cast<double>(m));
-      const double wall = wall_for(p);
+      const double wall = thinnest_wall(p);
       if (!(wall <= t_hi)) continue;
       const double t = std::max(t_lo, std::ceil(wall / t_res - 1e-6) * t_res);
       const DesignPoint candidate = rounded({d, static_cast<double>(m), t});
-      if (std::find(points_.begin(), points_.end(), candidate) != points_.end() || dominated(candidate))
+      if (std::find(points_.begin(), points_.end(), candidate) != points_.end() ||
+          dominated_by_invalid(candidate, answers))
         continue;
       const double mass = p.mass_g(t);
       if (mass < best_mass) best_mass = mass, best = candidate;
