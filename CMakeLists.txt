@@ -26,7 +26,9 @@ find_package(CGAL REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(fmt REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Aggregates are initialised partly on purpose (schema tables, load specs: the members left out keep their
+# defaults), which -Wextra's missing-field-initializers would flag everywhere.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 add_subdirectory(geometry)
 add_subdirectory(fem)

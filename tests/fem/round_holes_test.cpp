@@ -56,7 +56,9 @@ TEST(HoleRounding, PutsTheWallOnItsCylinderAndLeavesCornersOnItAndFarPointsAlone
     const double moved = radius(rounding(p));
     EXPECT_GT(moved, last);
     last = moved;
-    if (rho > 3 + 2 * 3 * std::sin(kPi / 8)) EXPECT_NEAR(moved, rho, 1e-12);  // beyond a side's length
+    if (rho > 3 + 2 * 3 * std::sin(kPi / 8)) {
+      EXPECT_NEAR(moved, rho, 1e-12);  // beyond a side's length
+    }
   }
 }
 

@@ -72,7 +72,9 @@ TEST(Solid, ShellsMeetingInACreaseSharperThanTheWallAreJoinedIntoTheirUnion) {
   ASSERT_EQ(s.face_kind.size(), s.mesh.triangles.size());
   ASSERT_EQ(s.wall_loop.size(), s.mesh.triangles.size());
   for (std::size_t f = 0; f < s.face_kind.size(); ++f)
-    if (s.face_kind[f] == SolidFace::wall) ASSERT_GE(s.wall_loop[f], 0);
+    if (s.face_kind[f] == SolidFace::wall) {
+      ASSERT_GE(s.wall_loop[f], 0);
+    }
 }
 
 TEST(Solid, IsPoseInvariant) {

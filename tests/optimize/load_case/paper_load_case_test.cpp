@@ -25,9 +25,10 @@ TEST(PaperLoadCase, FixesTheRimWallsAndLoadsRingsAroundTheNearestHoles) {
     farthest_loaded = std::max(farthest_loaded, (design.pattern->holes[h].centre - middle).norm());
   for (std::size_t h = 0; h < design.pattern->holes.size(); ++h)
     if (std::find(load.loaded_holes.begin(), load.loaded_holes.end(), static_cast<int>(h)) ==
-        load.loaded_holes.end())
+        load.loaded_holes.end()) {
       EXPECT_GE((design.pattern->holes[h].centre - middle).norm(),
                 farthest_loaded - 1e-9);  // the nearest are loaded
+    }
   for (int t : load.fixed_triangles) EXPECT_EQ(design.fea_model.face_kind[t], geometry::SolidFace::wall);
   // Each ring is at most the annulus between r and r + ring_mm, on the outer shell.
   const double r = 0.5 * config.ventilation.hole_diameter_mm, R = r + config.load.ring_mm;

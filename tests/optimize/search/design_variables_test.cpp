@@ -36,7 +36,9 @@ TEST(DesignVariables, ConfigRangesDefaultToTheTableAndEchoAsTheConfigSaysThem) {
       R"({"clip": [{"point": [0,0,5], "normal": [0,0,1]}, {"point": [0,0,75], "normal": [0,0,-1]}],
           "optimize": {"variables": {"holes_per_row": [6, 9]}}})");
   for (const DesignVariable& v : design_variables())
-    if (std::string(v.name) != "holes_per_row") EXPECT_EQ(c.optimize.ranges.at(v.name), v.defaults) << v.name;
+    if (std::string(v.name) != "holes_per_row") {
+      EXPECT_EQ(c.optimize.ranges.at(v.name), v.defaults) << v.name;
+    }
   EXPECT_EQ(c.optimize.ranges.at("holes_per_row"), (std::array<double, 2>{6, 9}));
   EXPECT_NE(design_config_json(c).find("\"holes_per_row\": [\n        6,\n        9\n      ]"),
             std::string::npos)
