@@ -260,6 +260,11 @@ std::vector<Vec3> extended_past_rims(std::vector<Vec3> path, double width_mm) {
   return path;
 }
 
+// The gap's cut feature: a tube of the gap's width along its path, extended past both rims.
+std::unique_ptr<CutFeature> gap_tube(const GapPath& gap, const GapParams& params) {
+  return std::make_unique<SweptTube>(extended_past_rims(gap.path, params.width_mm), 0.5 * params.width_mm);
+}
+
 // Keeps the planned hole centres that leave min_ligament_mm of material to every feature already kept (the
 // gap, earlier holes) and to both rims beyond their band (the flare's); counts the others as dropped.
 void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, const VentilationParams& vp,
@@ -358,8 +363,7 @@ SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline
     Vec3 reference = params.marker - pattern.layout.marker_foot;
     reference -= reference.dot(pattern.layout.axis) * pattern.layout.axis;
     pattern.gap = plan_gap(surface, alphas, centerline, reference.normalized());
-    gap_feature.push_back(std::make_unique<SweptTube>(
-        extended_past_rims(pattern.gap.path, params.gap.width_mm), 0.5 * params.gap.width_mm));
+    gap_feature.push_back(gap_tube(pattern.gap, params.gap));
   }
   std::vector<const CutFeature*> keep_clear_of;
   for (const auto& f : gap_feature) keep_clear_of.push_back(f.get());
@@ -383,8 +387,7 @@ SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern
   const double r = 0.5 * params.ventilation.hole_diameter_mm;
   CutFeatures features;
   if (which == PatternCut::holes_and_gap && params.gap.enabled)
-    features.push_back(std::make_unique<SweptTube>(extended_past_rims(plan.gap.path, params.gap.width_mm),
-                                                   0.5 * params.gap.width_mm));
+    features.push_back(gap_tube(plan.gap, params.gap));
   for (const Hole& h : plan.holes) features.push_back(std::make_unique<SphereHole>(h.centre, r));
   std::vector<const CutFeature*> cuts;
   for (const auto& f : features) cuts.push_back(f.get());

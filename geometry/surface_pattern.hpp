@@ -119,9 +119,9 @@ enum class PatternCut { holes, holes_and_gap };
 SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params);
 
-/// One of a planned pattern's cut surfaces: the holes (and the gap) cut from the surface (level-set
-/// booleans), evened out by a short remesh, the hole rims put back on their circles. The two cuts are
-/// independent and may run at once.
+/// One of a planned pattern's cut surfaces: the holes (and the gap, when enabled) cut from the surface
+/// (level-set booleans), evened out by a short remesh, the hole rims put back on their circles. The two cuts
+/// are independent and may run at once.
 SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern& plan,
                                 const PatternParams& params, PatternCut which);
 

@@ -76,9 +76,11 @@ int main(int argc, char** argv) {
                                   verbose ? [](const std::string& line) { fmt::print("  {}\n", line); }
                                           : std::function<void(const std::string&)>{});
     if (r.best_hot_spot)
-      fmt::print("hot-spot check of the optimum: SF {:.4f} -> {:.4f} ({})\n",
-                 r.optimum_full.min_safety_factor, r.best_hot_spot->min_safety_factor,
-                 r.best_hot_spot->method.empty() ? "on the whole cast" : "on the search patch");
+      fmt::print(
+          "hot-spot check of the optimum: SF {:.4f} at the check mesh -> {:.4f} halved at its hot spot "
+          "({})\n",
+          r.best_fea.min_safety_factor, r.best_hot_spot->min_safety_factor,
+          r.best_hot_spot->method.empty() ? "on the whole cast" : "on the search patch");
     if (search_only) return 0;
     const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
     fmt::print("search: {} evaluations, {}; verified optimum {} -> {:.2f} g, SF {:.3f} (whole cast){}\n",

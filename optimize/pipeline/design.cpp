@@ -118,11 +118,8 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
         "cuts and solids",
         {{"cast",
           [&] {
-            pattern.with_holes_and_gap =
-                config.gap.enabled
-                    ? geometry::cut_surface_pattern(r.remeshed, pattern, params,
-                                                    geometry::PatternCut::holes_and_gap)
-                    : geometry::cut_surface_pattern(r.remeshed, pattern, params, geometry::PatternCut::holes);
+            pattern.with_holes_and_gap = geometry::cut_surface_pattern(r.remeshed, pattern, params,
+                                                                       geometry::PatternCut::holes_and_gap);
             r.solid = geometry::build_solid(pattern.with_holes_and_gap, config.solid, rims, round);
           }},
          {"fea model",

@@ -70,7 +70,8 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
     throw std::invalid_argument("'" + path.string() + "' self-intersects (" +
                                 std::to_string(report.self_intersections) +
                                 " triangle pairs); TetGen needs a clean surface - repair it first");
-  std::vector<std::array<int, 3>> triangles(solid.mesh.triangles.begin(), solid.mesh.triangles.end());
+  const std::vector<std::array<int, 3>>& triangles =
+      solid.mesh.triangles;  // geometry::Triangle = std::array<int, 3>
   SolidAnalysis a;
   a.surface_triangles = triangles.size();
   a.solid_volume_mm3 = report.volume_mm3;

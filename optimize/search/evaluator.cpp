@@ -107,9 +107,7 @@ void DesignEvaluator::analyze_patch(const DesignConfig& config, DesignEvaluation
       e.valid_geometry = true;
       fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, pattern.holes);
       spec.hot_spot_check = false;
-      const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
-                                                      patch.solid.mesh.triangles.end());
-      set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec));
+      set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, patch.solid.mesh.triangles, spec));
       break;
     } catch (const std::runtime_error&) {
       if (attempt == 2) throw;
@@ -142,9 +140,8 @@ void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, Design
   e.valid_geometry = true;
   e.mass_g = design.mass_g;
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
-  std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
-                                            design.fea_model.mesh.triangles.end());
-  fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
+  fem::AnalysisResult fea =
+      fem::analyze_surface(design.fea_model.mesh.vertices, design.fea_model.mesh.triangles, spec);
   set_constraints(e, fea);
   e.model = "whole cast";
   if (keep_design) *keep_design = std::move(design);

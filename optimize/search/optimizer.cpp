@@ -206,9 +206,7 @@ class Search {
     std::optional<fem::HotSpotCheck> h = hot_spot_on_patch(config, design, fea);
     try {
       if (!h) {
-        const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
-                                                        design.fea_model.mesh.triangles.end());
-        h = fem::check_hot_spot(design.fea_model.mesh.vertices, triangles,
+        h = fem::check_hot_spot(design.fea_model.mesh.vertices, design.fea_model.mesh.triangles,
                                 design_analysis_spec(config, design), fea);
       }
     } catch (const std::exception& ex) {  // the check mesh's answer stands, without an error bar
@@ -268,8 +266,7 @@ class Search {
       for (const geometry::Vec3& c : patch.centres) nearest = std::min(nearest, (c - hot_spot(whole)).norm());
       if (nearest > 0.5 * radius) return std::nullopt;
       fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, design.pattern->holes);
-      const std::vector<std::array<int, 3>> triangles(patch.solid.mesh.triangles.begin(),
-                                                      patch.solid.mesh.triangles.end());
+      const auto& triangles = patch.solid.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
       const fem::AnalysisResult first = fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec);
       if ((hot_spot(first) - hot_spot(whole)).norm() > 1.0) return std::nullopt;  // not the same hot spot
       fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlopt.hpp>
 #include <stdexcept>
+#include <tuple>
 
 namespace orthocast::optimize {
 namespace {
@@ -129,12 +130,13 @@ void ResponseSurfaceSearch::fit(const std::vector<DesignEvaluation>& answers, co
       valid.push_back(&e);
   fitted_ = valid.size() >= 2;
   if (!fitted_) return;
-  const auto [c_level, e_level] = levels_for(valid.size());
+  std::tie(c_level_, e_level_) = levels_for(valid.size());
+  mass_level_ = valid.size() >= 6 ? 2 : valid.size() >= 4 ? 1 : 0;
+  const int c_level = c_level_, e_level = e_level_, mass_level = mass_level_;
   const double uc = scaled(o_, kD, centre[kD]), vc = scaled(o_, kM, centre[kM]);
   std::vector<std::vector<double>> rows;
   std::vector<double> w, ln_sf, ln_u, mass_rows_b;
   std::vector<std::vector<double>> mass_rows;
-  const int mass_level = valid.size() >= 6 ? 2 : valid.size() >= 4 ? 1 : 0;
   for (const DesignEvaluation* e : valid) {
     const double u = scaled(o_, kD, e->variables[kD]), v = scaled(o_, kM, e->variables[kM]);
     const double lt = std::log(e->variables[kT]);
@@ -176,25 +178,28 @@ SurfacePrediction ResponseSurfaceSearch::predict(double d, double m) const {
   SurfacePrediction p;
   if (!fitted_) return p;
   const double u = scaled(o_, kD, d), v = scaled(o_, kM, m);
-  const int c_level = sf_c_.size() >= 6 ? 2 : sf_c_.size() >= 3 ? 1 : 0;
-  const int e_level = sf_e_.size() >= 3 ? 1 : 0;
-  p.sf_at = dot(sf_c_, poly(u, v, c_level)), p.sf_slope = dot(sf_e_, poly(u, v, e_level));
-  p.u_at = dot(u_c_, poly(u, v, c_level)), p.u_slope = dot(u_e_, poly(u, v, e_level));
+  p.sf_at = dot(sf_c_, poly(u, v, c_level_)), p.sf_slope = dot(sf_e_, poly(u, v, e_level_));
+  p.u_at = dot(u_c_, poly(u, v, c_level_)), p.u_slope = dot(u_e_, poly(u, v, e_level_));
   // mass / t is linear in t: evaluate the features at t = 0 and t = 1 for the two coefficients.
-  const int mass_level = mass_.size() >= 6 ? 2 : mass_.size() >= 4 ? 1 : 0;
-  const double at0 = dot(mass_, mass_features(d, m, 0.0, mass_level));
-  const double at1 = dot(mass_, mass_features(d, m, 1.0, mass_level));
+  const double at0 = dot(mass_, mass_features(d, m, 0.0, mass_level_));
+  const double at1 = dot(mass_, mass_features(d, m, 1.0, mass_level_));
   p.mass_per_mm = at0, p.mass_per_mm2 = at1 - at0;
   return p;
 }
 
-double ResponseSurfaceSearch::thinnest_wall(const SurfacePrediction& p) const {
-  const double sf_target = limits_.min_safety_factor * std::exp(std::min(sf_residual_, kMaxTargetBias));
+double ResponseSurfaceSearch::safety_target() const {
+  return limits_.min_safety_factor * std::exp(std::min(sf_residual_, kMaxTargetBias));
+}
+
+std::optional<double> ResponseSurfaceSearch::thinnest_wall(const SurfacePrediction& p) const {
+  if (!(p.sf_slope > 0.2)) return std::nullopt;  // an unphysical fit
   double lt = std::log(range_of(o_, kT, 0));
-  if (!(p.sf_slope > 0.2)) return std::numeric_limits<double>::infinity();  // an unphysical fit
-  lt = std::max(lt, (std::log(sf_target) - p.sf_at) / p.sf_slope);
+  lt = std::max(lt, (std::log(safety_target()) - p.sf_at) / p.sf_slope);
   if (p.u_slope < -0.2) lt = std::max(lt, (std::log(limits_.max_displacement_mm) - p.u_at) / p.u_slope);
-  return std::exp(lt);
+  const double t_res = 1.0 / design_variables()[kT].per_unit;
+  const double t = std::ceil(std::exp(lt) / t_res - 1e-6) * t_res;
+  if (t > range_of(o_, kT, 1) + 1e-9) return std::nullopt;
+  return std::max(range_of(o_, kT, 0), t);
 }
 
 // Invalid geometry does not come back with more of the same: a point whose d and m are both at least an
@@ -209,19 +214,16 @@ bool ResponseSurfaceSearch::dominated_by_invalid(const DesignPoint& p,
 
 std::optional<DesignPoint> ResponseSurfaceSearch::explore(
     const std::vector<DesignEvaluation>& answers) const {
-  const double d_lo = range_of(o_, kD, 0), d_hi = range_of(o_, kD, 1), t_lo = range_of(o_, kT, 0),
-               t_hi = range_of(o_, kT, 1);
+  const double d_lo = range_of(o_, kD, 0), d_hi = range_of(o_, kD, 1);
   const long m_lo = std::lround(range_of(o_, kM, 0)), m_hi = std::lround(range_of(o_, kM, 1));
-  const double t_res = 1.0 / design_variables()[kT].per_unit;
   std::optional<DesignPoint> best;
   double best_gap = 0;
   for (int i = 0; i <= 8; ++i)
     for (long m = m_lo; m <= m_hi; ++m) {
       const double d = d_lo + i * (d_hi - d_lo) / 8;
-      const double wall = thinnest_wall(predict(d, static_cast<double>(m)));
-      if (!(wall <= t_hi)) continue;
-      const DesignPoint p =
-          rounded({d, static_cast<double>(m), std::max(t_lo, std::ceil(wall / t_res - 1e-6) * t_res)});
+      const std::optional<double> wall = thinnest_wall(predict(d, static_cast<double>(m)));
+      if (!wall) continue;
+      const DesignPoint p = rounded({d, static_cast<double>(m), *wall});
       if (dominated_by_invalid(p, answers)) continue;
       double gap = std::numeric_limits<double>::infinity();
       for (const DesignPoint& q : points_)
@@ -238,8 +240,7 @@ std::optional<DesignPoint> ResponseSurfaceSearch::propose(const std::vector<Desi
   const double t_lo = range_of(o_, kT, 0), t_hi = range_of(o_, kT, 1);
   const long m_lo = std::lround(range_of(o_, kM, 0)), m_hi = std::lround(range_of(o_, kM, 1));
   const double t_res = 1.0 / design_variables()[kT].per_unit, d_res = 1.0 / design_variables()[kD].per_unit;
-  const double sf_target = limits_.min_safety_factor * std::exp(std::min(sf_residual_, kMaxTargetBias));
-  const double u_target = limits_.max_displacement_mm;
+  const double sf_target = safety_target(), u_target = limits_.max_displacement_mm;
   const double d_span = (d_hi - d_lo) * radius_;
   const double m_span = std::max(radius_ * (m_hi - m_lo), 1.0);
   const double dc = centre[kD], mc = centre[kM];
@@ -287,14 +288,13 @@ std::optional<DesignPoint> ResponseSurfaceSearch::propose(const std::vector<Desi
     for (const double d : {std::floor(x[0] / d_res) * d_res, std::ceil(x[0] / d_res) * d_res}) {
       if (d < lo - 1e-9 || d > hi + 1e-9) continue;
       const SurfacePrediction p = predict(d, static_cast<double>(m));
-      const double wall = thinnest_wall(p);
-      if (!(wall <= t_hi)) continue;
-      const double t = std::max(t_lo, std::ceil(wall / t_res - 1e-6) * t_res);
-      const DesignPoint candidate = rounded({d, static_cast<double>(m), t});
+      const std::optional<double> t = thinnest_wall(p);
+      if (!t) continue;
+      const DesignPoint candidate = rounded({d, static_cast<double>(m), *t});
       if (std::find(points_.begin(), points_.end(), candidate) != points_.end() ||
           dominated_by_invalid(candidate, answers))
         continue;
-      const double mass = p.mass_g(t);
+      const double mass = p.mass_g(*t);
       if (mass < best_mass) best_mass = mass, best = candidate;
     }
   }

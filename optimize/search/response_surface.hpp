@@ -68,20 +68,20 @@ class ResponseSurfaceSearch {
 
   /// The lightest design evaluated that the current model calls feasible.
   std::optional<DesignEvaluation> best() const;
-  /// The fitted models at (d, m) (only meaningful after enough valid points: fitted() true).
-  SurfacePrediction predict(double d, double m) const;
-  bool fitted() const { return fitted_; }
-  double trust_radius() const { return radius_; }
   /// The number of designs evaluated when the search first converged (0: not yet); the budget after it
   /// explores (run()).
   int converged_after() const { return converged_after_; }
-  const std::vector<DesignPoint>& evaluated() const { return points_; }
 
  private:
   std::vector<DesignEvaluation> answers() const;
   void fit(const std::vector<DesignEvaluation>& answers, const DesignPoint& centre);
-  // The thinnest wall at which the fitted power laws meet both limits (infinity: none, or an unphysical fit).
-  double thinnest_wall(const SurfacePrediction& p) const;
+  // The fitted models at (d, m) (zero before the first fit).
+  SurfacePrediction predict(double d, double m) const;
+  // The safety factor proposals aim at: the limit, raised by the fit's residual up to kMaxTargetBias.
+  double safety_target() const;
+  // The thinnest wall, rounded up to the resolution, at which the fitted power laws meet both limits (none:
+  // not within the range, or an unphysical fit).
+  std::optional<double> thinnest_wall(const SurfacePrediction& p) const;
   static bool dominated_by_invalid(const DesignPoint& p, const std::vector<DesignEvaluation>& answers);
   // The (d, m) farthest from every evaluated design, at the model's wall (none: nothing left to explore).
   std::optional<DesignPoint> explore(const std::vector<DesignEvaluation>& answers) const;
@@ -100,6 +100,7 @@ class ResponseSurfaceSearch {
   int failures_ = 0;     // proposals in a row that found no lighter feasible design
   int converged_after_ = 0;
   bool fitted_ = false;
+  int c_level_ = 0, e_level_ = 0, mass_level_ = 0;  // the fit's feature sets (poly, mass_features)
   // Fitted coefficients (feature vectors in response_surface.cpp) and the fit's residual (ln SF).
   std::vector<double> sf_c_, sf_e_, u_c_, u_e_, mass_;
   double sf_residual_ = 0;
