@@ -160,7 +160,7 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
   }
   json timings;
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
-  timings["total"] = r.total_seconds;  // wall time: a stage's concurrent parts ("solids: cast", ...) overlap
+  timings["total"] = r.total_seconds;  // wall time: a stage's concurrent parts ("cuts and solids: cast", ...) overlap
   j["timings_s"] = timings;
   return j.dump(2);
 }
