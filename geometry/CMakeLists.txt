@@ -16,6 +16,7 @@ add_library(orthocast_geometry
   mesh_checks.cpp
   level_set_cut.cpp
   surface_pattern.cpp
+  print_pose.cpp
 )
 target_include_directories(orthocast_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthocast_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX fmt::fmt)

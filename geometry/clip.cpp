@@ -62,18 +62,24 @@ void check_plane(const char* name, const Plane& p, const SurfaceMesh& scan) {
 
 }  // namespace
 
-TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in,
-                   const std::optional<Vec3>& near) {
+void check_clip_planes(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in) {
   Plane a = a_in, b = b_in;
   if (a.normal.norm() > 0) a.normal.normalize();
   if (b.normal.norm() > 0) b.normal.normalize();
   check_plane("first", a, scan);
   check_plane("second", b, scan);
-
   if (a.signed_distance(b.point) <= 0 || b.signed_distance(a.point) <= 0)
     throw std::invalid_argument(
         "the two clip planes leave no room between them: each normal must point from its "
         "plane towards the other plane");
+}
+
+TubeClip clip_tube(const SurfaceMesh& scan, const Plane& a_in, const Plane& b_in,
+                   const std::optional<Vec3>& near) {
+  check_clip_planes(scan, a_in, b_in);
+  Plane a = a_in, b = b_in;
+  a.normal.normalize();
+  b.normal.normalize();
   SurfaceMesh band = drop_outside(scan, a, b);
   if (band.triangles.empty())
     throw std::invalid_argument(

@@ -13,6 +13,11 @@ struct TubeClip {
   int boundary_loops = 0;    ///< boundary loops of the kept piece (2 for a clean tube)
 };
 
+/// The checks clip_tube makes of its planes, alone (stage 0 makes them on the whole scan before it keeps
+/// only the region between the planes).
+/// @throws std::invalid_argument if a plane is not finite, misses the scan, or the planes face apart.
+void check_clip_planes(const SurfaceMesh& scan, const Plane& a, const Plane& b);
+
 /// Clips `scan` to the slab between planes `a` and `b` (each normal points into the kept part) and keeps
 /// one connected piece: the one nearest `near` when given (the fine clip keeps the piece that holds
 /// the centerline), otherwise the largest piece that reaches both planes.

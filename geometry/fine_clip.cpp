@@ -1,5 +1,8 @@
 #include "geometry/fine_clip.hpp"
 
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -53,6 +56,27 @@ double first_clear(const Arc& arc, double start, double step, int dir, int count
   return s;
 }
 
+// The fine tube's border must be its two rims: a boundary vertex off both end planes belongs to an
+// opening of the scan inside the cast region (a hole too large for the scan repair to fill, or the scan's
+// own open end reaching between the planes), and the cast would have a hole there.
+void require_only_rims(const TubeClip& tube, const EndPlanes& ends) {
+  const double tol = 1e-6 * std::max(1.0, bounding_box(tube.mesh).extent().maxCoeff());
+  Eigen::AlignedBox3d opening;
+  for (const std::vector<int>& loop : boundary_loops(tube.mesh))
+    for (int v : loop) {
+      const Vec3& p = tube.mesh.vertices[v];
+      if (std::abs(ends.first.signed_distance(p)) > tol && std::abs(ends.second.signed_distance(p)) > tol)
+        opening.extend(p);
+    }
+  if (opening.isEmpty()) return;
+  const Vec3 c = opening.center();
+  throw std::invalid_argument(fmt::format(
+      "the scan has an opening {:.0f} mm across at ({:.1f}, {:.1f}, {:.1f}) mm inside the cast region; fill "
+      "it "
+      "in the scan (or raise scan.max_hole_mm to fill it on import), or move the clip planes off it",
+      opening.diagonal().norm(), c.x(), c.y(), c.z()));
+}
+
 }  // namespace
 
 FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerline& centerline,
@@ -97,6 +121,7 @@ FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerlin
   result.trimmed_mm[1] = arc.length() - s_last;
   const Vec3 middle = result.centerline.points[result.centerline.points.size() / 2];
   result.tube = clip_tube(scan, result.ends.first, result.ends.second, middle);
+  require_only_rims(result.tube, result.ends);
   return result;
 }
 

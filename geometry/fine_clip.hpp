@@ -27,7 +27,8 @@ struct FineClip {
 /// Then clips the unclipped `scan` with the two planes, keeping the piece nearest the centerline's middle.
 /// @param raw the raw clip whose two longest boundary loops are the raw rims.
 /// @throws std::invalid_argument if no perpendicular plane fits inside the raw region (a raw cut so
-///         oblique that the tube is shorter than its own diameter).
+///         oblique that the tube is shorter than its own diameter), or if the fine tube has an opening
+///         besides its two rims (named with its size and centre).
 FineClip fine_clip(const SurfaceMesh& scan, const TubeClip& raw, const Centerline& centerline,
                    const FineClipParams& params);
 

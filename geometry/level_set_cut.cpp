@@ -1,12 +1,96 @@
 #include "geometry/level_set_cut.hpp"
 
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
 namespace orthocast::geometry {
+namespace {
 
-SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
+// The triangle (a, b, c) with the points on its split edges (-1: not split), as triangles of the same
+// orientation: one split edge gives two, two give three, three give four (red-green refinement).
+void subdivide(const Triangle& t, const std::array<int, 3>& split, std::vector<Triangle>& out) {
+  int count = 0;
+  for (int m : split) count += m >= 0;
+  if (count == 0) {
+    out.push_back(t);
+    return;
+  }
+  // Rotate so that edge 0 (t[0] -> t[1]) is split and, with two splits, edge 1 (t[1] -> t[2]) is the other.
+  int r = 0;
+  if (count == 1)
+    while (split[r] < 0) ++r;
+  else if (count == 2)
+    while (!(split[r] >= 0 && split[(r + 1) % 3] >= 0)) ++r;
+  const int a = t[r], b = t[(r + 1) % 3], c = t[(r + 2) % 3];
+  const int ab = split[r], bc = split[(r + 1) % 3], ca = split[(r + 2) % 3];
+  if (count == 1) {
+    out.push_back({a, ab, c});
+    out.push_back({ab, b, c});
+  } else if (count == 2) {
+    out.push_back({ab, b, bc});
+    out.push_back({a, ab, bc});
+    out.push_back({a, bc, c});
+  } else {
+    out.push_back({a, ab, ca});
+    out.push_back({ab, b, bc});
+    out.push_back({ca, bc, c});
+    out.push_back({ab, bc, ca});
+  }
+}
+
+}  // namespace
+
+SurfaceMesh split_hidden_crossings(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
+                                   int max_rounds) {
+  SurfaceMesh out = mesh;
+  for (int round = 0; round < max_rounds; ++round) {
+    std::vector<double> value(out.vertices.size());
+    for (std::size_t v = 0; v < out.vertices.size(); ++v) value[v] = f(out.vertices[v]);
+    std::unordered_map<std::uint64_t, int> split_point;
+    const std::size_t old_vertices = out.vertices.size();
+    auto hidden_crossing = [&](int a, int b) -> int {
+      const auto it = split_point.find(edge_key(a, b));
+      if (it != split_point.end()) return it->second;
+      int point = -1;
+      const bool a_kept = value[a] >= 0;
+      if (a_kept == (value[b] >= 0)) {
+        // Three samples find a feature that enters and leaves within the edge; the one deepest on the
+        // other side becomes the new vertex. A crossing shallower than a tenth of the edge (a chord grazing
+        // a hole's circle) is left: the cut's polygon already follows the feature to that depth, and a split
+        // there would only add a sliver.
+        const double threshold = 0.1 * (out.vertices[b] - out.vertices[a]).norm();
+        double deepest = threshold;
+        Vec3 at;
+        for (double s : {0.25, 0.5, 0.75}) {
+          const Vec3 x = out.vertices[a] + s * (out.vertices[b] - out.vertices[a]);
+          const double fx = f(x), depth = a_kept ? -fx : fx;
+          if (depth > deepest) deepest = depth, at = x;
+        }
+        if (deepest > threshold) {
+          point = static_cast<int>(out.vertices.size());
+          out.vertices.push_back(at);
+        }
+      }
+      split_point.emplace(edge_key(a, b), point);
+      return point;
+    };
+    std::vector<Triangle> triangles;
+    triangles.reserve(out.triangles.size());
+    for (const Triangle& t : out.triangles)
+      subdivide(t, {hidden_crossing(t[0], t[1]), hidden_crossing(t[1], t[2]), hidden_crossing(t[2], t[0])},
+                triangles);
+    out.triangles = std::move(triangles);
+    if (out.vertices.size() == old_vertices) break;
+  }
+  return out;
+}
+
+SurfaceMesh cut_where_negative(const SurfaceMesh& mesh_in, const std::function<double(const Vec3&)>& f,
                                double snap_mm) {
+  // An edge longer than the feature is wide can have both ends outside it (a 2 mm gap under 2.5 mm edges):
+  // the cut would leave a bridge across the gap. Such edges are split first.
+  const SurfaceMesh mesh = split_hidden_crossings(mesh_in, f, 4);
   SurfaceMesh out;
   out.vertices = mesh.vertices;
   std::vector<double> value(mesh.vertices.size());

@@ -1,19 +1,35 @@
 #include "geometry/scan_import.hpp"
 
+#include <CGAL/Polygon_mesh_processing/border.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "geometry/cgal_types.hpp"
+#include "geometry/clip.hpp"
+#include "geometry/remesh.hpp"
 
 namespace orthocast::geometry {
 namespace {
 
-// The soup as triangles in mm: polygons fanned, degenerate triangles dropped (counted).
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Polygons = std::vector<std::vector<std::size_t>>;
+
+// The soup as triangles in mm: polygons fanned, triangles repeating a vertex dropped (counted).
 SurfaceMesh triangulate_soup(const PolygonSoup& soup, double unit_scale_to_mm, ImportStats& stats) {
   SurfaceMesh mesh;
   mesh.vertices.reserve(soup.points.size());
@@ -28,7 +44,7 @@ SurfaceMesh triangulate_soup(const PolygonSoup& soup, double unit_scale_to_mm, I
     for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
       const Triangle t{poly[0], poly[k], poly[k + 1]};
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-        ++stats.triangles_dropped_degenerate;
+        ++stats.repairs.triangles_dropped_degenerate;
         continue;
       }
       mesh.triangles.push_back(t);
@@ -37,45 +53,6 @@ SurfaceMesh triangulate_soup(const PolygonSoup& soup, double unit_scale_to_mm, I
   if (mesh.triangles.empty())
     throw std::invalid_argument("the scan has no usable triangles; export it as a triangle mesh");
   return mesh;
-}
-
-// One connected piece: the only one, or (when allowed) the largest; unused points dropped.
-SurfaceMesh single_component(const SurfaceMesh& mesh, bool keep_largest, ImportStats& stats) {
-  int ncomp = 0;
-  const std::vector<int> comp = triangle_components(mesh, &ncomp);
-  stats.components_found = ncomp;
-  if (ncomp <= 1) return extract_triangles(mesh, std::vector<bool>(mesh.triangles.size(), true));
-  std::vector<std::size_t> size(ncomp, 0);
-  for (int c : comp) ++size[c];
-  const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
-  if (!keep_largest)
-    throw std::invalid_argument(
-        "the scan has " + std::to_string(ncomp) + " separate pieces (largest " +
-        std::to_string(size[largest]) + " of " + std::to_string(mesh.triangles.size()) +
-        " triangles); clean it, or pass --largest-component to keep the largest only");
-  std::vector<bool> keep(comp.size());
-  for (std::size_t f = 0; f < comp.size(); ++f) keep[f] = comp[f] == largest;
-  stats.triangles_dropped_components = mesh.triangles.size() - size[largest];
-  return extract_triangles(mesh, keep);
-}
-
-// Consistent orientation (every interior edge used once in each direction), by CGAL's soup orientation.
-void orient_consistently(SurfaceMesh& mesh, ImportStats& stats) {
-  std::vector<Point3> pts;
-  pts.reserve(mesh.vertices.size());
-  for (const Vec3& p : mesh.vertices) pts.push_back(to_point(p));
-  std::vector<std::vector<std::size_t>> polys;
-  polys.reserve(mesh.triangles.size());
-  for (const Triangle& t : mesh.triangles)
-    polys.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
-  const bool orientable = CGAL::Polygon_mesh_processing::orient_polygon_soup(pts, polys);
-  if (!orientable || pts.size() != mesh.vertices.size())
-    throw std::invalid_argument(
-        "the scan is not an orientable manifold surface (pinched vertices or a Moebius "
-        "band); repair it (e.g. meshfix) first");
-  for (std::size_t f = 0; f < polys.size(); ++f)
-    mesh.triangles[f] = {int(polys[f][0]), int(polys[f][1]), int(polys[f][2])};
-  stats.orientation_repaired = true;
 }
 
 // A limb spans 100-2000 mm: anything else is a scan in another unit.
@@ -94,18 +71,214 @@ void check_extent(const ImportParams& params, ImportStats& stats, const SurfaceM
                     extent));
 }
 
-// Outward: with the open ends closed by fans, the enclosed volume must be positive.
-void orient_outward(SurfaceMesh& mesh, ImportStats& stats) {
-  SurfaceMesh capped = mesh;
-  const std::vector<Vec3> centroids = cap_boundary_loops(capped);
-  stats.boundary_loops = static_cast<int>(centroids.size());
-  if (signed_volume(capped) < 0) {
-    reverse_orientation(mesh);
-    stats.orientation_flipped_outward = true;
+// How far `p` lies outside the region's slab expanded by its margin (> 0: beyond it).
+double beyond_region(const ScanRegion& region, const Vec3& p) {
+  return -std::min(region.first.signed_distance(p), region.second.signed_distance(p)) - region.margin_mm;
+}
+
+// The triangles with a vertex inside the expanded slab: nothing else can reach the clip stages.
+SurfaceMesh crop_to_region(const SurfaceMesh& mesh, const ScanRegion& region) {
+  std::vector<bool> keep(mesh.triangles.size(), false);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int v : mesh.triangles[f]) keep[f] = keep[f] || beyond_region(region, mesh.vertices[v]) < 0;
+  SurfaceMesh cropped = extract_triangles(mesh, keep);
+  if (cropped.triangles.empty())
+    throw std::invalid_argument(
+        "the two clip planes leave nothing of the scan between them; place both planes across the limb, "
+        "each normal pointing towards the other plane");
+  return cropped;
+}
+
+Vec3 polygon_normal(const std::vector<Point3>& points, const std::vector<std::size_t>& poly) {
+  const Vec3 a = to_vec(points[poly[0]]), b = to_vec(points[poly[1]]), c = to_vec(points[poly[2]]);
+  return (b - a).cross(c - a);
+}
+
+// The soup made an oriented 2-manifold: duplicate points merged, degenerate and duplicate triangles
+// dropped, pinched vertices and non-manifold edges split (orient_polygon_soup duplicates their points),
+// every triangle turned to agree with its neighbours.
+CgalMesh repair_soup(const SurfaceMesh& mesh, ScanRepairs& repairs) {
+  std::vector<Point3> points;
+  points.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) points.push_back(to_point(p));
+  Polygons polygons;
+  polygons.reserve(mesh.triangles.size());
+  for (const Triangle& t : mesh.triangles)
+    polygons.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+
+  const std::size_t points_before = points.size(), polygons_before = polygons.size();
+  PMP::repair_polygon_soup(points, polygons);
+  repairs.points_merged += points_before - points.size();  // the input has no unused points
+  repairs.triangles_dropped_degenerate += polygons_before - polygons.size();
+
+  std::vector<Vec3> normals(polygons.size());
+  for (std::size_t f = 0; f < polygons.size(); ++f) normals[f] = polygon_normal(points, polygons[f]);
+  const std::size_t points_oriented = points.size();
+  PMP::orient_polygon_soup(points, polygons);
+  repairs.vertices_split_non_manifold += points.size() - points_oriented;
+  for (std::size_t f = 0; f < polygons.size(); ++f)
+    if (normals[f].dot(polygon_normal(points, polygons[f])) < 0) ++repairs.triangles_flipped;
+
+  CgalMesh out;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, out);
+  repairs.vertices_split_non_manifold += PMP::duplicate_non_manifold_vertices(out);
+  return out;
+}
+
+// Zero-area triangles collapsed away, then needles and caps (CGAL's almost-degenerate repair: edge collapses
+// and flips), counted before the repair.
+void remove_degenerate_triangles(CgalMesh& mesh, const ScanRepairParams& params, ScanRepairs& repairs) {
+  const std::size_t before = mesh.number_of_faces();
+  PMP::remove_degenerate_faces(mesh);
+  repairs.triangles_dropped_degenerate += before - mesh.number_of_faces();
+  const double cap_cos = std::cos(params.cap_angle_deg * std::numbers::pi / 180.0);
+  std::size_t bad = 0;
+  for (CgalMesh::Face_index f : mesh.faces())
+    if (PMP::is_needle_triangle_face(f, mesh, params.needle_ratio) != CgalMesh::null_halfedge() ||
+        PMP::is_cap_triangle_face(f, mesh, cap_cos) != CgalMesh::null_halfedge())
+      ++bad;
+  if (bad == 0) return;
+  // Collapse only edges shorter than a tenth of the mean edge: the repair never coarsens the skin.
+  double length_sum = 0;
+  for (CgalMesh::Edge_index e : mesh.edges()) length_sum += PMP::edge_length(e, mesh);
+  const double collapse_below = 0.1 * length_sum / std::max<std::size_t>(1, mesh.number_of_edges());
+  PMP::experimental::remove_almost_degenerate_faces(mesh, cap_cos, params.needle_ratio, collapse_below);
+  mesh.collect_garbage();
+  repairs.needles_and_caps_removed += bad;
+}
+
+// Pieces much smaller than the largest (scanner noise, a stray finger tip) are dropped; the clip then keeps
+// the tube that reaches both planes among the rest.
+void drop_islands(CgalMesh& mesh, const ScanRepairParams& params, ImportStats& stats) {
+  auto component = mesh.add_property_map<CgalMesh::Face_index, std::size_t>("f:component", 0).first;
+  const std::size_t count = PMP::connected_components(mesh, component);
+  stats.components_found = static_cast<int>(count);
+  if (count <= 1) return;
+  std::vector<double> area(count, 0.0);
+  std::vector<std::size_t> faces(count, 0);
+  for (CgalMesh::Face_index f : mesh.faces()) {
+    area[component[f]] += PMP::face_area(f, mesh);
+    ++faces[component[f]];
+  }
+  const double largest = *std::max_element(area.begin(), area.end());
+  std::vector<std::size_t> islands;
+  for (std::size_t c = 0; c < count; ++c)
+    if (area[c] < params.island_area_fraction * largest) {
+      islands.push_back(c);
+      stats.repairs.island_triangles_removed += faces[c];
+    }
+  stats.repairs.islands_removed = static_cast<int>(islands.size());
+  if (!islands.empty()) PMP::remove_connected_components(mesh, islands, component);
+  mesh.remove_property_map(component);
+  mesh.collect_garbage();
+}
+
+// Holes up to max_hole_mm are filled and faired (Liepa's triangulate, refine and fair): a missing patch of
+// skin would be a missing patch of cast. The crop's own border and larger openings are left (the scan's
+// open ends: the clip stages cut them off or name them).
+void fill_small_holes(CgalMesh& mesh, const std::optional<ScanRegion>& region, const ScanRepairParams& params,
+                      ScanRepairs& repairs) {
+  std::vector<CgalMesh::Halfedge_index> cycles;
+  PMP::extract_boundary_cycles(mesh, std::back_inserter(cycles));
+  for (CgalMesh::Halfedge_index h : cycles) {
+    Eigen::AlignedBox3d box;
+    bool on_crop_border = false, inside_slab = false;
+    for (CgalMesh::Halfedge_index e : CGAL::halfedges_around_face(h, mesh)) {
+      const Vec3 p = to_vec(mesh.point(mesh.target(e)));
+      box.extend(p);
+      if (region) {
+        on_crop_border = on_crop_border || beyond_region(*region, p) >= -1e-9;
+        inside_slab =
+            inside_slab || (region->first.signed_distance(p) > 0 && region->second.signed_distance(p) > 0);
+      }
+    }
+    if (on_crop_border) continue;
+    const double size = box.diagonal().norm();
+    if (size > params.max_hole_mm) {
+      if (!region || inside_slab) ++repairs.holes_left_open;
+      continue;
+    }
+    std::vector<CgalMesh::Face_index> patch;
+    std::vector<CgalMesh::Vertex_index> added;
+    PMP::triangulate_refine_and_fair_hole(mesh, h, std::back_inserter(patch), std::back_inserter(added));
+    if (patch.empty()) {
+      ++repairs.holes_left_open;
+      continue;
+    }
+    ++repairs.holes_filled;
+    repairs.largest_hole_filled_mm = std::max(repairs.largest_hole_filled_mm, size);
   }
 }
 
+// Outward: each piece, its open ends closed by fans, must enclose a positive volume.
+void orient_outward(SurfaceMesh& mesh, ImportStats& stats) {
+  int count = 0;
+  const std::vector<int> component = triangle_components(mesh, &count);
+  for (int c = 0; c < count; ++c) {
+    std::vector<bool> keep(mesh.triangles.size());
+    for (std::size_t f = 0; f < keep.size(); ++f) keep[f] = component[f] == c;
+    SurfaceMesh piece = extract_triangles(mesh, keep);
+    cap_boundary_loops(piece);
+    if (signed_volume(piece) >= 0) continue;
+    for (std::size_t f = 0; f < keep.size(); ++f)
+      if (keep[f]) std::swap(mesh.triangles[f][1], mesh.triangles[f][2]);
+    stats.repairs.orientation_flipped_outward = true;
+  }
+}
+
+// Taubin smoothing, after refining a coarse scan so that its facets have vertices to move. The distance
+// moved is measured along the vertex normal of the surface before smoothing (to first order, the distance
+// from the smoothed skin to the scanned one; tangential sliding is not a change of shape).
+void smooth_skin(SurfaceMesh& mesh, const ScanSmoothingParams& params, ImportStats& stats) {
+  if (params.steps <= 0) return;
+  if (stats.mean_edge_mm > params.refine_edge_mm) {
+    mesh = remesh_isotropic(mesh, {params.refine_edge_mm, 3});
+    stats.smoothing.refined_to_edge_mm = params.refine_edge_mm;
+  }
+  const std::vector<Vec3> before = mesh.vertices;
+  const std::vector<Vec3> normals = vertex_normals(mesh);
+  taubin_smooth(mesh, params.steps);
+  stats.smoothing.steps = params.steps;
+  double sum = 0, max = 0;
+  for (std::size_t v = 0; v < before.size(); ++v) {
+    const double d = std::abs((mesh.vertices[v] - before[v]).dot(normals[v]));
+    sum += d;
+    max = std::max(max, d);
+  }
+  stats.smoothing.moved_max_mm = max;
+  stats.smoothing.moved_mean_mm = before.empty() ? 0 : sum / double(before.size());
+}
+
 }  // namespace
+
+void taubin_smooth(SurfaceMesh& mesh, int steps) {
+  const std::vector<std::vector<int>> neighbours = vertex_neighbours(mesh);
+  std::vector<bool> fixed(mesh.vertices.size(), false);
+  for (const std::vector<int>& loop : boundary_loops(mesh))
+    for (int v : loop) fixed[v] = true;
+  std::vector<Vec3> next(mesh.vertices.size());
+  const auto pass = [&](double factor) {
+    const int n = static_cast<int>(mesh.vertices.size());
+#pragma omp parallel for schedule(static)
+    for (int v = 0; v < n; ++v) {
+      const std::vector<int>& ring = neighbours[v];
+      if (fixed[v] || ring.empty()) {
+        next[v] = mesh.vertices[v];
+        continue;
+      }
+      Vec3 mean = Vec3::Zero();
+      for (int w : ring) mean += mesh.vertices[w];
+      mean /= double(ring.size());
+      next[v] = mesh.vertices[v] + factor * (mean - mesh.vertices[v]);
+    }
+    mesh.vertices.swap(next);
+  };
+  // lambda > 0 shrinks, mu < -lambda inflates back; 1/lambda + 1/mu = 0.113 is the pass band (Taubin 1995).
+  for (int s = 0; s < steps; ++s) {
+    pass(0.5);
+    pass(-0.53);
+  }
+}
 
 ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
   if (!(params.unit_scale_to_mm > 0) || !std::isfinite(params.unit_scale_to_mm))
@@ -114,21 +287,39 @@ ImportedScan import_scan(const PolygonSoup& soup, const ImportParams& params) {
   ImportStats& stats = result.stats;
   stats.format = soup.format;
   stats.file_polygons = soup.polygons.size();
-  SurfaceMesh mesh = triangulate_soup(soup, params.unit_scale_to_mm, stats);
-  // Non-manifold edges make every later stage ill-defined: refuse them, naming how many.
-  const EdgeTopology topology = edge_topology(mesh);
-  if (topology.non_manifold_edges)
+  SurfaceMesh whole = triangulate_soup(soup, params.unit_scale_to_mm, stats);
+  stats.file_triangles = whole.triangles.size();
+  check_extent(params, stats, whole);
+  std::optional<ScanRegion> slab = params.region;
+  if (slab) {
+    check_clip_planes(whole, slab->first, slab->second);
+    slab->first.normal.normalize();  // distances in mm
+    slab->second.normal.normalize();
+  }
+  SurfaceMesh region = slab ? crop_to_region(whole, *slab)
+                            : extract_triangles(whole, std::vector<bool>(whole.triangles.size(), true));
+  whole = {};
+  stats.region_triangles = region.triangles.size();
+
+  CgalMesh mesh = repair_soup(region, stats.repairs);
+  if (params.repair_geometry) {
+    remove_degenerate_triangles(mesh, params.repair, stats.repairs);
+    drop_islands(mesh, params.repair, stats);
+    fill_small_holes(mesh, slab, params.repair, stats.repairs);
+    mesh.collect_garbage();
+  }
+  region = from_cgal(mesh);
+  if (region.triangles.empty())
     throw std::invalid_argument(
-        "the scan is non-manifold: " + std::to_string(topology.non_manifold_edges) +
-        " edges are shared by more than two triangles; repair it (e.g. admesh, meshfix) first");
-  mesh = single_component(mesh, params.keep_largest_component, stats);
-  if (topology.misoriented_edges != 0) orient_consistently(mesh, stats);
-  check_extent(params, stats, mesh);
-  orient_outward(mesh, stats);
-  stats.triangles = mesh.triangles.size();
-  stats.vertices = mesh.vertices.size();
-  stats.mean_edge_mm = mean_edge_length(mesh);
-  result.mesh = std::move(mesh);
+        "nothing of the scan is left between the clip planes after its repair; "
+        "check the scan and the clip planes");
+  orient_outward(region, stats);
+  stats.mean_edge_mm = mean_edge_length(region);
+  if (params.repair_geometry) smooth_skin(region, params.smoothing, stats);
+  stats.boundary_loops = static_cast<int>(boundary_loops(region).size());
+  stats.triangles = region.triangles.size();
+  stats.vertices = region.vertices.size();
+  result.mesh = std::move(region);
   return result;
 }
 

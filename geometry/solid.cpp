@@ -216,48 +216,72 @@ std::vector<Vec3> offset_positions(const SurfaceMesh& surface, double thickness,
   return shell.vertices;
 }
 
-// Offset and stitch (eq. 3), without the thickness measurement and the checks.
-CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
-                         const std::vector<Plane>& flat_rims_in) {
+void check_offset_params(const SolidParams& params) {
   if (!(params.thickness_mm > 0) || !std::isfinite(params.thickness_mm))
     throw std::invalid_argument("solid.thickness_mm must be > 0");
   if (!(params.step_mm > 0) || !std::isfinite(params.step_mm))
     throw std::invalid_argument("solid.step_mm must be > 0");
   if (params.smoothing_iterations < 0) throw std::invalid_argument("solid.smoothing_iterations must be >= 0");
+}
 
-  CastSolid result;
-  const std::vector<std::vector<int>> loops = boundary_loops(surface);
-  std::vector<Plane> flat_rims = flat_rims_in;
-  if (flat_rims.empty())
-    for (std::size_t l = 0; l < loops.size() && l < 2; ++l) {
+// What the offset needs to know about the surface's border: its loops, the flat rim planes (normals into
+// the tube), and per vertex whether it is on the border and, on a rim, that rim's axis.
+struct OffsetBorder {
+  std::vector<std::vector<int>> loops;
+  std::vector<Plane> flat_rims;
+  std::vector<Vec3> rim_axis;
+  std::vector<char> boundary;
+  std::vector<bool> loop_is_rim;
+};
+
+OffsetBorder offset_border(const SurfaceMesh& surface, const std::vector<Plane>& flat_rims_in) {
+  OffsetBorder b;
+  b.loops = boundary_loops(surface);
+  b.flat_rims = flat_rims_in;
+  if (b.flat_rims.empty())
+    for (std::size_t l = 0; l < b.loops.size() && l < 2; ++l) {
       std::vector<Vec3> pts;
-      for (int v : loops[l]) pts.push_back(surface.vertices[v]);
-      flat_rims.push_back(fit_plane(pts));
+      for (int v : b.loops[l]) pts.push_back(surface.vertices[v]);
+      b.flat_rims.push_back(fit_plane(pts));
     }
   // Normals into the tube (a fitted plane's sign is arbitrary): the offset keeps to that side of each rim.
   Vec3 centroid = Vec3::Zero();
   for (const Vec3& v : surface.vertices) centroid += v;
   centroid /= static_cast<double>(std::max<std::size_t>(1, surface.vertices.size()));
-  for (Plane& p : flat_rims)
+  for (Plane& p : b.flat_rims)
     if (p.signed_distance(centroid) < 0) p.normal = -p.normal;
   const double tol = 1e-6 * std::max(1.0, bounding_box(surface).extent().maxCoeff());
-  std::vector<Vec3> rim_axis(surface.vertices.size(), Vec3::Zero());
-  std::vector<char> boundary(surface.vertices.size(), 0);
-  result.loop_is_rim.assign(loops.size(), false);
-  for (std::size_t l = 0; l < loops.size(); ++l)
-    for (int v : loops[l]) {
-      boundary[v] = 1;
-      for (const Plane& p : flat_rims)
+  b.rim_axis.assign(surface.vertices.size(), Vec3::Zero());
+  b.boundary.assign(surface.vertices.size(), 0);
+  b.loop_is_rim.assign(b.loops.size(), false);
+  for (std::size_t l = 0; l < b.loops.size(); ++l)
+    for (int v : b.loops[l]) {
+      b.boundary[v] = 1;
+      for (const Plane& p : b.flat_rims)
         if (std::abs(p.signed_distance(surface.vertices[v])) < tol) {
-          rim_axis[v] = p.normal.normalized();
-          result.loop_is_rim[l] = true;
+          b.rim_axis[v] = p.normal.normalized();
+          b.loop_is_rim[l] = true;
         }
     }
+  return b;
+}
 
-  result.steps = std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
+int offset_steps(const SolidParams& params) {
+  return std::max(1, static_cast<int>(std::ceil(params.thickness_mm / params.step_mm - 1e-9)));
+}
+
+// Offset and stitch (eq. 3), without the thickness measurement and the checks.
+CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
+                         const std::vector<Plane>& flat_rims_in) {
+  check_offset_params(params);
+  CastSolid result;
+  const OffsetBorder border = offset_border(surface, flat_rims_in);
+  const std::vector<std::vector<int>>& loops = border.loops;
+  result.loop_is_rim = border.loop_is_rim;
+  result.steps = offset_steps(params);
   const std::vector<Vec3> outer =
-      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations, rim_axis,
-                       boundary, loops, flat_rims);
+      offset_positions(surface, params.thickness_mm, result.steps, params.smoothing_iterations,
+                       border.rim_axis, border.boundary, loops, border.flat_rims);
 
   // Stitch: inner shell = the surface reversed (its normals then point out of the solid, into the limb),
   // outer shell = the offset copy, and one wall quad per boundary edge a -> b: (a, b, b', a').
@@ -472,6 +496,18 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
   result.thickness_max_mm = hi;
   result.thickness_mean_mm = count == 0 ? 0 : sum / count;
   return result;
+}
+
+SurfaceMesh offset_surface(const SurfaceMesh& surface, double distance_mm, const SolidParams& params,
+                           const std::vector<Plane>& flat_rims) {
+  SolidParams p = params;
+  p.thickness_mm = distance_mm;
+  check_offset_params(p);
+  const OffsetBorder border = offset_border(surface, flat_rims);
+  SurfaceMesh shell = surface;
+  shell.vertices = offset_positions(surface, distance_mm, offset_steps(p), p.smoothing_iterations,
+                                    border.rim_axis, border.boundary, border.loops, border.flat_rims);
+  return shell;
 }
 
 double solid_volume(const SurfaceMesh& surface, const SolidParams& params,

@@ -59,6 +59,13 @@ struct CastSolid {
 CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
                       const std::vector<Plane>& flat_rims = {}, const RoundRims& round_rims = {});
 
+/// The outer shell build_solid would make at thickness `distance_mm` (the same stepwise, fold-free offset of
+/// eq. 3, rim vertices in their rim planes), without the solid: the skin moved outward, e.g. by the clearance
+/// a cast leaves for padding and swelling.
+/// @throws std::invalid_argument for distance_mm <= 0 or step <= 0.
+SurfaceMesh offset_surface(const SurfaceMesh& surface, double distance_mm, const SolidParams& params,
+                           const std::vector<Plane>& flat_rims = {});
+
 /// The volume (mm³) of the solid build_solid would make, without measuring or checking it (a reference
 /// volume: the cast without its pattern, to report what the holes remove).
 double solid_volume(const SurfaceMesh& surface, const SolidParams& params,

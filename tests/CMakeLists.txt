@@ -30,6 +30,7 @@ orthocast_test(geometry_tests
   geometry/surface_pattern_test.cpp
   geometry/level_set_cut_test.cpp
   geometry/cut_feature_test.cpp
+  geometry/print_pose_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp
@@ -39,6 +40,8 @@ orthocast_test(optimize_tests
   optimize/pipeline/solid_analysis_test.cpp
   optimize/pipeline/bundled_design_test.cpp
   optimize/pipeline/shared_scans_test.cpp
+  optimize/pipeline/scan_defects_test.cpp
+  optimize/pipeline/print_ready_test.cpp
   optimize/load_case/paper_load_case_test.cpp
   optimize/load_case/analysis_spec_test.cpp
   optimize/load_case/search_patch_test.cpp

@@ -64,13 +64,20 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
                         bool export_ccx, bool quiet);
 
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
-                       bool keep_stages, bool quiet, bool largest_component, bool analyze, bool export_ccx) {
+                       bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice) {
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
+  const auto slicer = orthocast::optimize::find_prusa_slicer();
+  if (slice && !slicer)
+    throw std::invalid_argument(
+        "--slice needs PrusaSlicer: install it (apt-get install prusa-slicer) or drop --slice");
   ProgressPrinter printer(quiet);
-  orthocast::optimize::DesignOptions options;
-  options.keep_largest_component = largest_component;
-  const auto result = orthocast::optimize::run_design(scan, config, options, printer.observer());
+  auto result = orthocast::optimize::run_design(scan, config, printer.observer());
   printer.finish_line();
+  if (slice) {
+    if (!quiet)
+      std::fprintf(stderr, "slicing cast_print.stl with PrusaSlicer (0.2 mm layers, 100 %% infill) ...\n");
+    orthocast::optimize::slice_design(result, config, *slicer);
+  }
   orthocast::optimize::write_design_outputs(outdir, scan, config, result, keep_stages);
   if (!quiet) {
     const auto& s = result.solid.report;
@@ -103,6 +110,16 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
                    result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
                    cases.c_str(), outdir.c_str());
     }
+    const auto& p = result.print;
+    std::fprintf(
+        stderr,
+        "print pose: standing on the %s rim, %.0f mm tall, %.0f mm2 needs support -> %s/cast_print.stl\n",
+        p.rim == 0 ? "first" : "second", p.height_mm, p.support_area_mm2[p.rim], outdir.c_str());
+    if (result.slice)
+      std::fprintf(stderr, "PrusaSlicer: %.1f g of filament (%.0f mm3, %.3f x the cast), print time %s\n",
+                   result.slice->filament_mass_g, result.slice->filament_volume_mm3,
+                   result.slice->filament_volume_mm3 / result.solid.report.volume_mm3,
+                   result.slice->print_time_text.c_str());
   }
   if (analyze) {
     if (!result.pattern)
@@ -131,11 +148,12 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
                  "%.2f (allowable %.0f MPa); equilibrium error %.1e; %.1f s\nwrote %s/fea.json, %s/fea.vtu, "
                  "report.md, report.html%s\n",
                  r.mesh.nodes.size(), r.mesh.element_count(),
-                 r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4", r.solution().dofs, r.governing().loaded_area_mm2,
-                 r.solution().applied_force.norm(), r.max_displacement_mm, r.max_von_mises_gauss_mpa,
-                 r.max_von_mises_nodal_mpa, r.max_von_mises_averaged_mpa, spec.stress_average_radius_mm,
-                 r.min_safety_factor, spec.material.allowable(), r.solution().equilibrium_error, r.total_s,
-                 outdir.c_str(), outdir.c_str(), export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
+                 r.mesh.nodes_per_element == 10 ? "C3D10" : "C3D4", r.solution().dofs,
+                 r.governing().loaded_area_mm2, r.solution().applied_force.norm(), r.max_displacement_mm,
+                 r.max_von_mises_gauss_mpa, r.max_von_mises_nodal_mpa, r.max_von_mises_averaged_mpa,
+                 spec.stress_average_radius_mm, r.min_safety_factor, spec.material.allowable(),
+                 r.solution().equilibrium_error, r.total_s, outdir.c_str(), outdir.c_str(),
+                 export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
   }
   return 0;
 }
@@ -150,12 +168,10 @@ extern "C" void on_sigint(int) {
 
 // Exit code 5: the search found no design that meets the constraints (outputs report the closest one).
 int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
-                         bool quiet, bool largest_component) {
+                         bool quiet) {
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
-  orthocast::geometry::ImportParams import;
-  import.unit_scale_to_mm = config.unit_scale_to_mm();
-  import.keep_largest_component = largest_component;
-  const auto imported = orthocast::geometry::import_scan(scan, import);
+  const auto imported =
+      orthocast::geometry::import_scan(scan, orthocast::optimize::scan_import_params(config));
   std::signal(SIGINT, on_sigint);
   const auto result = orthocast::optimize::optimize_design(
       imported, config,
@@ -194,7 +210,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("orthocast ") + orthocast::optimize::orthocast_version());
 
   std::string scan, config, outdir;
-  bool keep_stages = false, quiet = false, largest = false;
+  bool keep_stages = false, quiet = false;
   CLI::App* design =
       app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
   design->add_option("scan", scan, "limb scan: STL (binary/ASCII), OBJ or PLY")->required();
@@ -202,11 +218,14 @@ int main(int argc, char** argv) {
   design->add_option("-o,--output", outdir, "output folder (created if missing)")->required();
   design->add_flag("--keep-stages", keep_stages, "also write every stage's mesh and the centerline (.vtk)");
   design->add_flag("--quiet,-q", quiet, "no progress on stderr");
-  design->add_flag("--largest-component", largest, "keep only the largest piece of a multi-piece scan");
   bool design_analyze = false, design_ccx = false;
   design->add_flag("--analyze", design_analyze,
                    "then run `orthocast analyze` on fea_model.stl with loads.json");
   design->add_flag("--export-ccx", design_ccx, "with --analyze: also write the CalculiX deck model.inp");
+  bool design_slice = false;
+  design->add_flag("--slice", design_slice,
+                   "slice cast_print.stl with PrusaSlicer (if installed): filament mass and print time into "
+                   "design.json");
 
   std::string solid, loads, analyze_out;
   bool export_ccx = false;
@@ -221,7 +240,6 @@ int main(int argc, char** argv) {
   analyze->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string opt_scan, opt_config, opt_out;
-  bool opt_largest = false;
   CLI::App* optimize = app.add_subcommand(
       "optimize", "the lightest safe cast: NLopt over hole diameter, holes per row, thickness, with FEA");
   optimize->add_option("scan", opt_scan, "limb scan: STL, OBJ or PLY")->required();
@@ -229,7 +247,6 @@ int main(int argc, char** argv) {
       ->required();
   optimize->add_option("-o,--output", opt_out, "output folder (created if missing)")->required();
   optimize->add_flag("--quiet,-q", quiet, "no progress on stderr");
-  optimize->add_flag("--largest-component", opt_largest, "keep only the largest piece of a multi-piece scan");
 
   try {
     app.parse(argc, argv);
@@ -238,10 +255,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (*design)
-      return run_design_command(scan, config, outdir, keep_stages, quiet, largest, design_analyze,
-                                design_ccx);
+      return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
+                                design_slice);
     if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
-    if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet, opt_largest);
+    if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';
     return 2;

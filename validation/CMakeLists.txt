@@ -15,3 +15,7 @@ target_link_libraries(search_benchmark PRIVATE orthocast_optimize fmt::fmt)
 add_executable(search_vs_grid search_vs_grid.cpp)
 target_include_directories(search_vs_grid PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(search_vs_grid PRIVATE orthocast_optimize fmt::fmt)
+# A depth camera's scan (coarse facets, noise, a pinch) made from a fine one, for the scan-repair study.
+add_executable(depth_camera_scan depth_camera_scan.cpp)
+target_include_directories(depth_camera_scan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(depth_camera_scan PRIVATE orthocast_geometry)

@@ -18,10 +18,48 @@ double DesignConfig::unit_scale_to_mm() const {
   throw std::invalid_argument("units must be one of mm, cm, m, in (got '" + units + "')");
 }
 
+geometry::ImportParams scan_import_params(const DesignConfig& config) {
+  geometry::ImportParams params;
+  params.unit_scale_to_mm = config.unit_scale_to_mm();
+  const auto in_mm = [&](const geometry::Plane& p) {
+    return geometry::Plane{p.point * params.unit_scale_to_mm, p.normal};
+  };
+  params.region =
+      geometry::ScanRegion{in_mm(config.clip[0]), in_mm(config.clip[1]), config.scan.region_margin_mm};
+  params.repair = config.scan.repair;
+  params.smoothing = config.scan.smoothing;
+  return params;
+}
+
 namespace {
 
 using nlohmann::json;
 using C = DesignConfig;
+
+Schema<geometry::PrintPoseParams> print_schema() {
+  using S = geometry::PrintPoseParams;
+  return {{number<S>("overhang_deg", &S::overhang_deg, 0.0, 89.0, true),
+           choice<S, int>("rim", &S::rim, {{"auto", -1}, {"first", 0}, {"second", 1}},
+                          "\"auto\" (the rim that needs less support), \"first\" or \"second\"")}};
+}
+
+Schema<ScanSettings> scan_schema() {
+  using S = ScanSettings;
+  return {
+      {number<S>(
+           "max_hole_mm", [](auto& s) -> auto& { return s.repair.max_hole_mm; }, 0.0, 200.0),
+       number<S>(
+           "island_area_fraction", [](auto& s) -> auto& { return s.repair.island_area_fraction; }, 0.0, 0.5),
+       number<S>(
+           "needle_ratio", [](auto& s) -> auto& { return s.repair.needle_ratio; }, 4.0, 1000.0),
+       number<S>(
+           "cap_angle_deg", [](auto& s) -> auto& { return s.repair.cap_angle_deg; }, 120.0, 179.9),
+       integer<S>(
+           "smoothing", [](auto& s) -> auto& { return s.smoothing.steps; }, 0, 200),
+       number<S>(
+           "refine_edge_mm", [](auto& s) -> auto& { return s.smoothing.refine_edge_mm; }, 0.5, 20.0),
+       number<S>("region_margin_mm", &S::region_margin_mm, 1.0, 100.0)}};
+}
 
 Schema<geometry::CenterlineParams> centerline_schema() {
   using S = geometry::CenterlineParams;
@@ -113,15 +151,18 @@ LoadCaseParams read_load_case(const json& j, const std::string& path, const Load
   const JsonReader r(j, path);
   LoadCaseParams c;
   if (!r.has("name") || !r.has("kind"))
-    throw std::invalid_argument("'" + path + "' needs a \"name\" and a \"kind\" (hole_pressure, rim_force, rim_torque)");
+    throw std::invalid_argument("'" + path +
+                                "' needs a \"name\" and a \"kind\" (hole_pressure, rim_force, rim_torque)");
   r.string("name", c.name);
   check_case_name(c.name, path + ".name");
   std::string kind;
   r.string("kind", kind);
-  auto k = std::find_if(load_case_kinds().begin(), load_case_kinds().end(), [&](const auto& p) { return p.first == kind; });
+  auto k = std::find_if(load_case_kinds().begin(), load_case_kinds().end(),
+                        [&](const auto& p) { return p.first == kind; });
   if (k == load_case_kinds().end())
-    throw std::invalid_argument("'" + path + ".kind' \"" + kind +
-                                "\" is not a load case kind: use \"hole_pressure\", \"rim_force\" or \"rim_torque\"");
+    throw std::invalid_argument(
+        "'" + path + ".kind' \"" + kind +
+        "\" is not a load case kind: use \"hole_pressure\", \"rim_force\" or \"rim_torque\"");
   c.kind = k->second;
   if (r.has("max_displacement_mm")) {
     double limit = 0;
@@ -146,7 +187,8 @@ LoadCaseParams read_load_case(const json& j, const std::string& path, const Load
       const json& d = r.at("direction");
       if (d.is_string()) {
         c.direction = d.get<std::string>();
-        if (std::find(named_directions().begin(), named_directions().end(), c.direction) == named_directions().end())
+        if (std::find(named_directions().begin(), named_directions().end(), c.direction) ==
+            named_directions().end())
           throw std::invalid_argument("'" + path + ".direction' \"" + c.direction +
                                       "\" is not a direction: use [x, y, z] or \"toward_marker\", "
                                       "\"away_from_marker\", \"across_positive\", \"across_negative\"");
@@ -158,7 +200,8 @@ LoadCaseParams read_load_case(const json& j, const std::string& path, const Load
     }
     case LoadCaseParams::Kind::rim_torque:
       r.allow_only({"name", "kind", "torque_nmm", "max_displacement_mm"});
-      if (!r.has("torque_nmm")) throw std::invalid_argument("'" + path + "' (rim_torque) needs \"torque_nmm\" (N mm)");
+      if (!r.has("torque_nmm"))
+        throw std::invalid_argument("'" + path + "' (rim_torque) needs \"torque_nmm\" (N mm)");
       r.number("torque_nmm", c.torque_nmm, -1e9, 1e9);
       if (c.torque_nmm == 0) throw std::invalid_argument("'" + path + ".torque_nmm' must not be 0");
       break;
@@ -170,12 +213,16 @@ json load_case_json(const LoadCaseParams& c) {
   json j{{"name", c.name}, {"kind", load_case_kind_name(c.kind)}};
   if (c.max_displacement_mm) j["max_displacement_mm"] = *c.max_displacement_mm;
   switch (c.kind) {
-    case LoadCaseParams::Kind::hole_pressure: j.update(write_section(load_schema(), c.pressure)); break;
+    case LoadCaseParams::Kind::hole_pressure:
+      j.update(write_section(load_schema(), c.pressure));
+      break;
     case LoadCaseParams::Kind::rim_force:
       j["force_n"] = c.force_n;
       j["direction"] = c.direction.empty() ? to_json(c.direction_vector) : json(c.direction);
       break;
-    case LoadCaseParams::Kind::rim_torque: j["torque_nmm"] = c.torque_nmm; break;
+    case LoadCaseParams::Kind::rim_torque:
+      j["torque_nmm"] = c.torque_nmm;
+      break;
   }
   return j;
 }
@@ -283,21 +330,26 @@ void read_margins(const JsonReader& root, C& c) {
 const Schema<C>& design_config_schema() {
   static const Schema<C> schema = {
       {text<C>("units", &C::units),
+       section<C>("scan", &C::scan, scan_schema()),
        custom<C>("clip", read_clip,
                  [](const C& c, json& j) {
                    j["clip"] = json::array({to_json(c.clip[0]), to_json(c.clip[1])});
                  }),
        section<C>("centerline", &C::centerline, centerline_schema()),
        section<C>("fine_clip", &C::fine_clip, fine_clip_schema()),
-       section<C>("flare", &C::flare, flare_schema()), section<C>("remesh", &C::remesh, remesh_schema()),
+       section<C>("flare", &C::flare, flare_schema()),
+       section<C>("remesh", &C::remesh, remesh_schema()),
+       number<C>("clearance_mm", &C::clearance_mm, 0.0, 20.0),
        optional_point<C>("marker", &C::marker),
        custom<C>("margin_mm", read_margins,
                  [](const C& c, json& j) {
                    j["margin_mm"] = {c.margin_mm[0], c.margin_mm[1]};
                  }),
        section<C>("ventilation", &C::ventilation, ventilation_schema()),
-       section<C>("gap", &C::gap, gap_schema()), section<C>("solid", &C::solid, solid_schema()),
-       section<C>("material", &C::material, material_schema()), section<C>("load", &C::load, load_schema()),
+       section<C>("gap", &C::gap, gap_schema()),
+       section<C>("solid", &C::solid, solid_schema()),
+       section<C>("material", &C::material, material_schema()),
+       section<C>("load", &C::load, load_schema()),
        custom<C>(
            "load_cases",
            [](const JsonReader& r, C& c) {
@@ -311,7 +363,8 @@ const Schema<C>& design_config_schema() {
                LoadCaseParams lc = read_load_case(items[i], path, c.load);
                for (const LoadCaseParams& other : c.load_cases)
                  if (other.name == lc.name)
-                   throw std::invalid_argument("'" + path + ".name' \"" + lc.name + "\" is taken: name each case once");
+                   throw std::invalid_argument("'" + path + ".name' \"" + lc.name +
+                                               "\" is taken: name each case once");
                c.load_cases.push_back(std::move(lc));
              }
            },
@@ -325,7 +378,9 @@ const Schema<C>& design_config_schema() {
                               "and +-1 N m about the axis)"),
        choice<C, int>("proximal_rim", &C::proximal_rim, {{"first", 0}, {"second", 1}},
                       "\"first\" (the rim at the first clip plane) or \"second\": the rim the rim cases fix"),
-       section<C>("fea", &C::fea, fea_schema()), section<C>("optimize", &C::optimize, optimize_schema())},
+       section<C>("fea", &C::fea, fea_schema()),
+       section<C>("print", &C::print, print_schema()),
+       section<C>("optimize", &C::optimize, optimize_schema())},
       [](const C& c, const JsonReader&) {
         c.unit_scale_to_mm();  // validates the unit name
         fem::validate(c.material);

@@ -15,7 +15,9 @@
 #include "geometry/fine_clip.hpp"
 #include "geometry/flare.hpp"
 #include "geometry/mesh.hpp"
+#include "geometry/print_pose.hpp"
 #include "geometry/remesh.hpp"
+#include "geometry/scan_import.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/surface_pattern.hpp"
 #include "optimize/search/design_variables.hpp"
@@ -92,14 +94,25 @@ struct FeaMeshSettings {
   }
 };
 
+/// "scan": how the region of the scan between the clip planes is repaired and smoothed (stage 0).
+struct ScanSettings {
+  geometry::ScanRepairParams repair;
+  geometry::ScanSmoothingParams smoothing;
+  double region_margin_mm = 10.0;  ///< the scan is kept this far beyond the clip planes (repair support)
+};
+
 struct DesignConfig {
   std::string units = "mm";  ///< unit of the scan file and of the clip points: mm, cm, m or in
+  ScanSettings scan;
   std::array<geometry::Plane, 2>
       clip;  ///< required: raw clip planes, normals into the kept part (scan units)
   geometry::CenterlineParams centerline;
   geometry::FineClipParams fine_clip;
   geometry::FlareParams flare;
   geometry::RemeshParams remesh;
+  /// "clearance_mm": the cast's inner surface this far outside the skin (padding, and the swelling the cast
+  /// must accommodate): the remeshed skin offset outward before the pattern, by the solid's offset (eq. 3).
+  double clearance_mm = 0.0;
   std::optional<geometry::Vec3>
       marker;  ///< user point of the blank strip and gap (scan units); none = no pattern
   std::array<double, 2> margin_mm{15, 15};  ///< centerline length kept free of holes at each end
@@ -115,12 +128,16 @@ struct DesignConfig {
   std::string load_preset = "none";
   /// "proximal_rim": which rim is fixed in the rim cases: 0 = the first clip plane's ("first"), 1 = "second".
   int proximal_rim = 0;
-  FeaMeshSettings fea;  ///< "fea": the FE mesh written into loads.json
+  FeaMeshSettings fea;              ///< "fea": the FE mesh written into loads.json
+  geometry::PrintPoseParams print;  ///< "print": how cast_print.stl stands on the bed
   OptimizeSettings optimize;
 
   /// Factor from `units` to mm.
   double unit_scale_to_mm() const;
 };
+
+/// Stage 0's parameters: the units, the region between the clip planes (in mm) and the scan settings.
+geometry::ImportParams scan_import_params(const DesignConfig& config);
 
 /// The design's load cases with every default applied: `load_cases` (or the paper's case from `load`) and
 /// the preset's cases after them.

@@ -9,6 +9,7 @@
 
 #include "geometry/concurrent.hpp"
 #include "geometry/flare.hpp"
+#include "geometry/print_pose.hpp"
 #include "geometry/remesh.hpp"
 
 namespace orthocast::optimize {
@@ -76,8 +77,14 @@ void design_after_import(const geometry::SurfaceMesh& scan, const DesignConfig& 
     return geometry::flare_ends(r.fine_clip.tube.mesh, r.fine_clip.centerline, r.fine_clip.ends,
                                 config.flare);
   });
-  r.remeshed = clock.run(
-      "remesh", [&] { return geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress); });
+  // The clearance is part of this stage: the skin the pattern and the solid are built on, moved outward.
+  r.remeshed = clock.run("remesh", [&] {
+    geometry::SurfaceMesh skin = geometry::remesh_isotropic(r.flared, config.remesh, observer.on_progress);
+    if (config.clearance_mm > 0)
+      skin = geometry::offset_surface(skin, config.clearance_mm, config.solid,
+                                      {r.fine_clip.ends.first, r.fine_clip.ends.second});
+    return skin;
+  });
 }
 
 geometry::PatternParams pattern_params(const DesignConfig& config) {
@@ -135,8 +142,9 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
     const auto hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
       return c.params.kind == LoadCaseParams::Kind::hole_pressure;
     });
-    r.load = hole_case != r.cases.end() ? hole_case->holes
-                                        : paper_load_case(r.fea_model, pattern.holes, r.fine_clip.centerline, config);
+    r.load = hole_case != r.cases.end()
+                 ? hole_case->holes
+                 : paper_load_case(r.fea_model, pattern.holes, r.fine_clip.centerline, config);
     r.rims = rim_loads(r.fea_model, r.fine_clip.centerline, r.fine_clip.ends, config);
     // A bad direction or a missing rim is bad input: refused here, before any output is written.
     for (const DesignLoadCase& c : r.cases) {
@@ -151,6 +159,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
   r.mass_g =
       r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)
   r.solid_mass_g = r.unpatterned_volume_mm3 * config.material.density_g_cm3 / 1000.0;
+  r.print = geometry::pose_for_printing(r.solid.mesh, r.fine_clip.ends, config.print);  // one pass: ~ms
 }
 
 }  // namespace
@@ -212,14 +221,11 @@ DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& 
 }
 
 DesignResult run_design(const std::filesystem::path& scan_path, const DesignConfig& config,
-                        const DesignOptions& options, const DesignObserver& observer) {
+                        const DesignObserver& observer) {
   DesignResult r;
   StageClock clock(r, observer, stage_count(config));
-  geometry::ImportParams import;
-  import.unit_scale_to_mm = config.unit_scale_to_mm();
-  import.keep_largest_component = options.keep_largest_component;
   const geometry::ImportedScan scan =
-      clock.run("import", [&] { return geometry::import_scan(scan_path, import); });
+      clock.run("import", [&] { return geometry::import_scan(scan_path, scan_import_params(config)); });
   r.input = scan.stats;
   design_after_import(scan.mesh, config, observer, r, clock);
   design_pattern_and_solids(config, r, clock);

@@ -18,6 +18,7 @@
 #include "geometry/surface_pattern.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/load_case/paper_load_case.hpp"
+#include "optimize/pipeline/slicer.hpp"
 
 namespace orthocast::optimize {
 
@@ -39,7 +40,8 @@ struct DesignResult {
   geometry::Centerline centerline;  ///< on the raw clip, end to end
   geometry::FineClip fine_clip;     ///< fine surface, end planes and the centerline trimmed to them
   geometry::SurfaceMesh flared;
-  geometry::SurfaceMesh remeshed;
+  geometry::SurfaceMesh
+      remeshed;  ///< the evenly meshed skin, offset outward by clearance_mm: the cast's inner surface
   std::optional<geometry::SurfacePattern> pattern;  ///< holes and gap (absent without a marker)
   geometry::CastSolid fea_model;  ///< the closed structure the paper analyses: holes cut, gap bonded
   geometry::CastSolid solid;      ///< the printable cast: holes and gap cut
@@ -49,18 +51,16 @@ struct DesignResult {
   PaperLoadCase load;  ///< the first hole_pressure case (else config.load's) on fea_model: rings, hole walls
   std::vector<DesignLoadCase> cases;  ///< every load case (design_load_cases) on fea_model (loads.json)
   RimLoads rims;                      ///< the rims' walls and the frame the rim cases use
+  geometry::PrintPose print;          ///< the cast standing on a rim for the printer (cast_print.stl)
+  std::optional<SliceReport> slice;   ///< PrusaSlicer's figures for cast_print.stl (design --slice)
   std::vector<StageTiming> timings;
   double total_seconds = 0;
-};
-
-struct DesignOptions {
-  bool keep_largest_component = false;  ///< accept a multi-component scan by keeping its largest piece
 };
 
 /// Runs every stage on a scan file. The result's solid may still be invalid (see require_valid_solid).
 /// @throws std::invalid_argument for bad input (file, config, geometry that the config does not fit).
 DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& config,
-                        const DesignOptions& options, const DesignObserver& observer = {});
+                        const DesignObserver& observer = {});
 
 /// The stages that do not depend on the surface pattern, thickness or load (raw clip ... remesh): what an
 /// optimizer computes once. complete_design adds the pattern, the solids and the load case.

@@ -1,6 +1,7 @@
 #include "optimize/pipeline/design_outputs.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "geometry/mesh_io.hpp"
@@ -25,17 +26,40 @@ json solid_report_json(const geometry::SolidReport& s) {
           {"surface_area_mm2", s.surface_area_mm2}};
 }
 
+json repairs_json(const geometry::ScanRepairs& r) {
+  return {{"points_merged", r.points_merged},
+          {"triangles_dropped_degenerate", r.triangles_dropped_degenerate},
+          {"vertices_split_non_manifold", r.vertices_split_non_manifold},
+          {"triangles_flipped", r.triangles_flipped},
+          {"needles_and_caps_removed", r.needles_and_caps_removed},
+          {"islands_removed", r.islands_removed},
+          {"island_triangles_removed", r.island_triangles_removed},
+          {"holes_filled", r.holes_filled},
+          {"largest_hole_filled_mm", r.largest_hole_filled_mm},
+          {"holes_left_open", r.holes_left_open},
+          {"orientation_flipped_outward", r.orientation_flipped_outward}};
+}
+
+json smoothing_json(const geometry::SmoothingStats& s) {
+  return {{"method", "Taubin lambda|mu (0.5, -0.53)"},
+          {"steps", s.steps},
+          {"refined_to_edge_mm", s.refined_to_edge_mm},
+          {"moved_max_mm", s.moved_max_mm},
+          {"moved_mean_mm", s.moved_mean_mm},
+          {"moved_measured", "along the vertex normals of the repaired scan"}};
+}
+
 json input_json(const std::filesystem::path& scan, const geometry::ImportStats& in) {
   return {{"file", scan.string()},
           {"format", in.format},
           {"file_polygons", in.file_polygons},
           {"triangles", in.triangles},
           {"vertices", in.vertices},
+          {"file_triangles", in.file_triangles},
+          {"region_triangles", in.region_triangles},
           {"components_found", in.components_found},
-          {"triangles_dropped_degenerate", in.triangles_dropped_degenerate},
-          {"triangles_dropped_components", in.triangles_dropped_components},
-          {"orientation_repaired", in.orientation_repaired},
-          {"orientation_flipped_outward", in.orientation_flipped_outward},
+          {"repairs", repairs_json(in.repairs)},
+          {"smoothing", smoothing_json(in.smoothing)},
           {"boundary_loops", in.boundary_loops},
           {"mean_edge_mm", in.mean_edge_mm},
           {"bbox_min_mm", to_json(in.bbox.min)},
@@ -130,7 +154,8 @@ json load_json(const DesignConfig& config, const DesignResult& r) {
   const auto first_hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
     return c.params.kind == LoadCaseParams::Kind::hole_pressure;
   });
-  const LoadParams& pressure = first_hole_case != r.cases.end() ? first_hole_case->params.pressure : config.load;
+  const LoadParams& pressure =
+      first_hole_case != r.cases.end() ? first_hole_case->params.pressure : config.load;
   return {{"file", "loads.json"},
           {"pressure_mpa", pressure.pressure_mpa},
           {"ring_mm", pressure.ring_mm},
@@ -167,6 +192,35 @@ void write_stage_meshes(const std::filesystem::path& outdir, const DesignResult&
 
 }  // namespace
 
+json print_json(const DesignConfig& config, const DesignResult& r) {
+  const geometry::PrintPose& p = r.print;
+  json transform = json::array();
+  for (int row = 0; row < 4; ++row)
+    transform.push_back(
+        {p.transform[4 * row], p.transform[4 * row + 1], p.transform[4 * row + 2], p.transform[4 * row + 3]});
+  json j = {{"file", "cast_print.stl"},
+            {"stands_on_rim", p.rim == 0 ? "first" : "second"},
+            {"chosen", config.print.rim < 0 ? "auto: the rim that needs less support" : "config print.rim"},
+            {"transform", transform},
+            {"transform_note", "x_print = T x_scan (row-major 4x4, mm); the rim's plane on z = 0"},
+            {"support_area_mm2", {{"first", p.support_area_mm2[0]}, {"second", p.support_area_mm2[1]}}},
+            {"overhang_deg", config.print.overhang_deg},
+            {"height_mm", p.height_mm},
+            {"bed_contact_mm2", p.bed_contact_mm2}};
+  if (r.slice) {
+    const SliceReport& s = *r.slice;
+    j["slicer"] = {{"program", s.program},
+                   {"layer_height_mm", s.layer_height_mm},
+                   {"infill_percent", s.infill_percent},
+                   {"filament_volume_mm3", s.filament_volume_mm3},
+                   {"filament_mass_g", s.filament_mass_g},
+                   {"volume_vs_cast", s.filament_volume_mm3 / r.solid.report.volume_mm3},
+                   {"print_time_s", s.print_time_s},
+                   {"print_time", s.print_time_text}};
+  }
+  return j;
+}
+
 std::string design_report_json(const std::filesystem::path& scan, const DesignConfig& config,
                                const DesignResult& r) {
   json j;
@@ -198,9 +252,11 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
   } else {
     j["holes"] = {{"count", 0}, {"note", "no \"marker\" in the config: no ventilation holes or gap"}};
   }
+  j["print"] = print_json(config, r);
   json timings;
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
-  timings["total"] = r.total_seconds;  // wall time: a stage's concurrent parts ("cuts and solids: cast", ...) overlap
+  timings["total"] =
+      r.total_seconds;  // wall time: a stage's concurrent parts ("cuts and solids: cast", ...) overlap
   j["timings_s"] = timings;
   return j.dump(2);
 }
@@ -214,6 +270,23 @@ std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) 
   return analysis_spec_json(design_analysis_spec(config, r));
 }
 
+void slice_design(DesignResult& r, const DesignConfig& config, const std::filesystem::path& slicer) {
+  char pattern[] = "/tmp/orthocast-print-XXXXXX";
+  const char* made = mkdtemp(pattern);
+  if (!made) throw std::runtime_error("cannot create a temporary folder for the slicer");
+  const std::filesystem::path dir(made), stl = dir / "cast_print.stl";
+  SliceSettings settings;
+  settings.filament_density_g_cm3 = config.material.density_g_cm3;
+  try {
+    geometry::write_stl(stl, r.print.mesh);
+    r.slice = slice_with_prusa_slicer(slicer, stl, settings);
+  } catch (...) {
+    std::filesystem::remove_all(dir);
+    throw;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                           const DesignConfig& config, const DesignResult& r, bool keep_stages) {
   require_valid_solid(r);
@@ -222,6 +295,7 @@ void write_design_outputs(const std::filesystem::path& outdir, const std::filesy
   if (ec) throw std::runtime_error("cannot create output folder '" + outdir.string() + "': " + ec.message());
   if (keep_stages) write_stage_meshes(outdir, r);
   geometry::write_stl(outdir / "cast.stl", r.solid.mesh);
+  geometry::write_stl(outdir / "cast_print.stl", r.print.mesh);
   geometry::write_stl(outdir / "fea_model.stl", r.fea_model.mesh);
   if (r.pattern) {
     const std::string loads = paper_loads_json(config, r);

@@ -1,5 +1,5 @@
-// What `orthocast design` writes: cast.stl, fea_model.stl, loads.json, design.json and, on request,
-// every stage's mesh.
+// What `orthocast design` writes: cast.stl, cast_print.stl, fea_model.stl, loads.json, design.json and,
+// on request, every stage's mesh.
 #pragma once
 
 #include <filesystem>
@@ -20,9 +20,15 @@ std::string paper_loads_json(const DesignConfig& config, const DesignResult& res
 /// The paper's load case of a design as `orthocast analyze` takes it (paper_analysis_spec on its holes).
 fem::AnalysisSpec design_analysis_spec(const DesignConfig& config, const DesignResult& result);
 
-/// Writes cast.stl, fea_model.stl, loads.json and design.json (and with keep_stages every stage mesh,
-/// centerline.vtk and the pattern's points and loops) into `outdir`, creating it; each file is written
-/// atomically. Calls require_valid_solid first, so an invalid design writes nothing.
+/// Slices the design's print pose with PrusaSlicer (`slicer`: find_prusa_slicer) at 0.2 mm layers and 100 %
+/// infill, the filament's density the material's, into result.slice.
+/// @throws std::runtime_error when the slicer refuses the part.
+void slice_design(DesignResult& result, const DesignConfig& config, const std::filesystem::path& slicer);
+
+/// Writes cast.stl, cast_print.stl (the cast standing on a rim, design.json "print"), fea_model.stl,
+/// loads.json and design.json (and with keep_stages every stage mesh, centerline.vtk and the pattern's points
+/// and loops) into `outdir`, creating it; each file is written atomically. Calls require_valid_solid first,
+/// so an invalid design writes nothing.
 void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                           const DesignConfig& config, const DesignResult& result, bool keep_stages);
 

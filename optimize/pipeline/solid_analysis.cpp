@@ -1,9 +1,9 @@
 #include "optimize/pipeline/solid_analysis.hpp"
 
-#include <numeric>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <numeric>
 #include <stdexcept>
 
 #include "fem/results_io.hpp"
@@ -90,7 +90,8 @@ nlohmann::json probes_json(const std::vector<fem::ProbeResult>& probes) {
 
 SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::AnalysisSpec& spec) {
   geometry::ImportParams params;
-  params.min_extent_mm = 1.0;  // solids may be small test parts; a limb check does not apply
+  params.min_extent_mm = 1.0;      // solids may be small test parts; a limb check does not apply
+  params.repair_geometry = false;  // the solid is analysed as it is
   const geometry::ImportedScan solid = geometry::import_scan(path, params);
   const geometry::SolidReport report = geometry::inspect_solid(solid.mesh);
   if (!report.closed)
@@ -153,7 +154,8 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
                           {"probes", probes_json(c.probes)}});
   if (a.hot_spot) {
     const fem::HotSpotCheck& h = *a.hot_spot;
-    j["results"]["min_safety_factor_error"] = j["envelope"]["min_safety_factor_error"] = h.safety_factor_change;
+    j["results"]["min_safety_factor_error"] = j["envelope"]["min_safety_factor_error"] =
+        h.safety_factor_change;
     j["hot_spot_check"] = {
         {"method",
          (h.method.empty() ? std::string("the same analysis with the element size halved within radius_mm "
@@ -180,9 +182,14 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
       counted.push_back(c.solution.factorization);
       assemble_s += c.solution.assemble_s, factorize_s += c.solution.factorize_s;
     }
-  j["timings_s"] = {{"mesh", r.mesh_s},       {"assemble", assemble_s}, {"factorize", factorize_s},
-                    {"solve", solve_s},       {"recover", recover_s},   {"total", r.total_s},
-                    {"factorizations", r.factorizations}, {"cases", r.cases.size()}};
+  j["timings_s"] = {{"mesh", r.mesh_s},
+                    {"assemble", assemble_s},
+                    {"factorize", factorize_s},
+                    {"solve", solve_s},
+                    {"recover", recover_s},
+                    {"total", r.total_s},
+                    {"factorizations", r.factorizations},
+                    {"cases", r.cases.size()}};
   j["peak_memory_mib"] = peak_memory_mb();
   return j.dump(2);
 }

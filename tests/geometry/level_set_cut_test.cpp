@@ -36,6 +36,21 @@ TEST(LevelSetCut, BallLeavesARoundHoleOfTheRightArea) {
   EXPECT_EQ(edge_topology(cut).misoriented_edges, 0u);
 }
 
+TEST(LevelSetCut, AStripNarrowerThanTheEdgesStillCutsTheSheetInTwo) {
+  // A 1 mm slot across a sheet of 2.5 mm triangles, placed between two columns of vertices: every vertex
+  // is outside it, so only the split of the edges it crosses unseen can cut the sheet apart.
+  const SurfaceMesh s = sheet(20, 8);
+  const auto slot = [](const Vec3& x) { return std::abs(x.x() - 1.25) - 0.5; };
+  for (const Vec3& v : s.vertices) ASSERT_GT(slot(v), 0.0);
+  const SurfaceMesh cut = cut_where_negative(s, slot, 1e-9);
+  int components = 0;
+  triangle_components(cut, &components);
+  EXPECT_EQ(components, 2);
+  EXPECT_NEAR(surface_area(cut), 400 - 20, 1.0);  // the slot's area removed (to the triangles' linear cut)
+  EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
+  EXPECT_EQ(edge_topology(cut).misoriented_edges, 0u);
+}
+
 TEST(LevelSetCut, NothingNegativeKeepsTheMeshAndAllNegativeRemovesIt) {
   const SurfaceMesh s = sheet(10, 5);
   EXPECT_EQ(cut_where_negative(

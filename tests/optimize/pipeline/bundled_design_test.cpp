@@ -22,28 +22,29 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   config.remesh.target_edge_mm = 2.0;
   config.load.holes = 1;
   config.fea.max_edge_mm = 2.5;
-  const DesignResult design = run_design(kScan, config, {});
+  const DesignResult design = run_design(kScan, config);
   ASSERT_NO_THROW(require_valid_solid(design));
   ASSERT_TRUE(design.pattern);
   EXPECT_EQ(design.pattern->holes.size(), 190u);
   EXPECT_EQ(design.solid.report.genus, 190);
   EXPECT_EQ(design.fea_model.report.genus, 191);
-  EXPECT_NEAR(design.solid.report.volume_mm3, 65298.00, 1e-6 * 65298.00);  // mm³
-  EXPECT_NEAR(design.mass_g, 58.7682, 1e-6 * 58.7682);                     // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.solid.report.volume_mm3, 65008.17, 1e-6 * 65008.17);  // mm³
+  EXPECT_NEAR(design.mass_g, 58.5074, 1e-6 * 58.5074);                     // PP, 0.90 g/cm³
   // The rings' area (r to r + ring_mm from each loaded hole's axis) on the fea model's triangles.
-  EXPECT_NEAR(design.load.loaded_area_mm2, 21.22138, 1e-5 * 21.22138);
+  EXPECT_NEAR(design.load.loaded_area_mm2, 21.20717, 1e-5 * 21.20717);
 
   const fem::AnalysisSpec spec = design_analysis_spec(config, design);
   const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
                                                   design.fea_model.mesh.triangles.end());
   const fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
-  EXPECT_EQ(fea.solution().dofs, 448722u);
+  EXPECT_EQ(fea.solution().dofs, 445863u);
   // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The
   // CLI's `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by
   // ~1e-4.)
-  EXPECT_NEAR(fea.max_displacement_mm, 0.778719, 1e-5 * 0.778719);
-  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 30.3800, 1e-5 * 30.3800);
-  EXPECT_NEAR(fea.min_safety_factor, 0.980119, 1e-5 * 0.980119);  // yield / the nodal peak (the default basis)
+  EXPECT_NEAR(fea.max_displacement_mm, 0.778790, 1e-5 * 0.778790);
+  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 32.6294, 1e-5 * 32.6294);
+  EXPECT_NEAR(fea.min_safety_factor, 0.890245,
+              1e-5 * 0.890245);  // yield / the nodal peak (the default basis)
   EXPECT_NEAR(fea.min_safety_factor, config.material.yield_mpa / fea.max_von_mises_nodal_away_mpa, 1e-12);
   EXPECT_LT(fea.solution().equilibrium_error, 1e-9);
 }
