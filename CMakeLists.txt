@@ -17,6 +17,20 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(ORTHOCAST_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything (CI runs the tests so, beside the plain build).
+option(ORTHOCAST_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer targets for the scan readers and the JSON parsers (clang only; validation/fuzz.sh drives them).
+option(ORTHOCAST_FUZZ "Build the libFuzzer targets (tests/fuzz; needs clang)" OFF)
+if(ORTHOCAST_SANITIZE OR ORTHOCAST_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ORTHOCAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ORTHOCAST_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -231,14 +231,19 @@ void orient_outward(SurfaceMesh& mesh, ImportStats& stats) {
 // from the smoothed skin to the scanned one; tangential sliding is not a change of shape).
 void smooth_skin(SurfaceMesh& mesh, const ScanSmoothingParams& params, ImportStats& stats) {
   if (params.steps <= 0) return;
+  int steps = params.steps;
   if (stats.mean_edge_mm > params.refine_edge_mm) {
     mesh = remesh_isotropic(mesh, {params.refine_edge_mm, 3});
     stats.smoothing.refined_to_edge_mm = params.refine_edge_mm;
+    // Smoothing diffuses over ~edge x sqrt(steps): (coarse / fine edge)² times the steps reach as many of the
+    // scan's own facets as `steps` do on a scan at its own resolution.
+    const double ratio = stats.mean_edge_mm / params.refine_edge_mm;
+    steps = static_cast<int>(std::ceil(params.steps * std::min(ratio * ratio, 10.0)));
   }
   const std::vector<Vec3> before = mesh.vertices;
   const std::vector<Vec3> normals = vertex_normals(mesh);
-  taubin_smooth(mesh, params.steps);
-  stats.smoothing.steps = params.steps;
+  taubin_smooth(mesh, steps);
+  stats.smoothing.steps = steps;
   double sum = 0, max = 0;
   for (std::size_t v = 0; v < before.size(); ++v) {
     const double d = std::abs((mesh.vertices[v] - before[v]).dot(normals[v]));

@@ -33,7 +33,8 @@ struct ScanRepairParams {
 /// Taubin's lambda|mu smoother (Taubin 1995): a low-pass filter of the surface that removes noise and facet
 /// creases (wavelengths below ~13 edges) without shrinking the limb, unlike plain Laplacian smoothing.
 struct ScanSmoothingParams {
-  int steps = 10;               ///< lambda|mu pairs; 0 turns smoothing off
+  int steps = 10;  ///< lambda|mu pairs (a refined coarse region: times (its edge / refine_edge)², at most
+                   ///< 10x); 0: off
   double refine_edge_mm = 3.0;  ///< a region whose mean edge is longer is first remeshed to this length, so
                                 ///< that its flat facets get vertices the smoother can move
 };
@@ -72,7 +73,7 @@ struct ScanRepairs {
 };
 
 struct SmoothingStats {
-  int steps = 0;
+  int steps = 0;                  ///< lambda|mu pairs applied
   double refined_to_edge_mm = 0;  ///< 0: the scan was smoothed at its own resolution
   double moved_max_mm = 0;        ///< distance of the smoothed skin from the repaired scan surface
   double moved_mean_mm = 0;

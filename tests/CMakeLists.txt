@@ -52,6 +52,7 @@ orthocast_test(optimize_tests
   optimize/report/optimization_files_test.cpp
   optimize/report/markdown_html_test.cpp
   optimize/report/stress_pictures_test.cpp
+  fuzz/corpus_replay_test.cpp
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
@@ -74,3 +75,12 @@ add_executable(fem_tests
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)
+
+# libFuzzer targets (-DORTHOCAST_FUZZ=ON with clang; validation/fuzz.sh runs them): one per reader / parser.
+if(ORTHOCAST_FUZZ)
+  foreach(target scan_reader design_config load_cases)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE orthocast_optimize)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

@@ -109,9 +109,7 @@ int main(int argc, char** argv) {
   using namespace orthocast;
   try {
     const DesignConfig base = optimize::load_design_config(argv[2]);
-    geometry::ImportParams import;
-    import.unit_scale_to_mm = base.unit_scale_to_mm();
-    const geometry::ImportedScan scan = geometry::import_scan(argv[1], import);
+    const geometry::ImportedScan scan = geometry::import_scan(argv[1], optimize::scan_import_params(base));
     std::mt19937 rng(seed);
     std::map<std::string, int> outcomes, messages;
     double seconds = 0;

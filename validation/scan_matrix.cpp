@@ -94,9 +94,10 @@ int main(int argc, char** argv) {
                 "manifold", "outward", "self-x", "resolved", "wall min/mean/max mm", "holes", "s");
     int invalid = 0;
     for (const Case& c : cases) {
-      orthocast::geometry::ImportParams import;
-      import.unit_scale_to_mm = base.unit_scale_to_mm();
-      const auto scan = orthocast::geometry::import_scan(c.scan, import);
+      DesignConfig region = base;
+      region.clip = c.clip;
+      const auto scan =
+          orthocast::geometry::import_scan(c.scan, orthocast::optimize::scan_import_params(region));
       const Vec3 marker =
           c.name.rfind("bundled", 0) == 0 ? c.marker : skin_point(scan.mesh, c.clip, c.marker);
       std::printf(

@@ -71,9 +71,7 @@ int main(int argc, char** argv) {
   }
   try {
     const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
-    geometry::ImportParams import;
-    import.unit_scale_to_mm = config.unit_scale_to_mm();
-    const geometry::ImportedScan scan = geometry::import_scan(argv[1], import);
+    const geometry::ImportedScan scan = geometry::import_scan(argv[1], optimize::scan_import_params(config));
     const optimize::DesignPoint start = optimize::design_point_of(config);
 
     optimize::DesignEvaluator evaluator(scan, config);

@@ -46,9 +46,7 @@ int main(int argc, char** argv) {
       config.optimize.max_evaluations = 30;
     } else {
       config = optimize::load_design_config(argv[2]);
-      geometry::ImportParams import;
-      import.unit_scale_to_mm = config.unit_scale_to_mm();
-      scan = geometry::import_scan(argv[1], import);
+      scan = geometry::import_scan(argv[1], optimize::scan_import_params(config));
     }
     const optimize::OptimizeSettings& o = config.optimize;
     if (!points.empty()) {

@@ -3,9 +3,11 @@
 // self-intersections, with holes and gap. The full grid (every scan and thickness) is validation/scan_matrix.
 #include <gtest/gtest.h>
 
+#include "geometry/mesh_io.hpp"
 #include "geometry/scan_import.hpp"
 #include "optimize/pipeline/design.hpp"
 #include "shared_data.hpp"
+#include "test_meshes.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -55,6 +57,31 @@ TEST(SharedScans, LowerLegAtThreeMillimetres) {
                       {Plane{knee + 0.12 * (ankle - knee), axis}, Plane{knee + 0.85 * (ankle - knee), -axis}},
                       Vec3(185.89, -550.71, 38.84),
                       3.0});
+}
+
+// A depth camera's forearm (validation/depth_camera_study.py): ~10 mm facets, 0.5 mm noise, a flap pinched 40
+// mm beyond the elbow; the default design at 3 mm gives a valid cast with holes and gap, the pinch never
+// read.
+TEST(SharedScans, DepthCameraForearmAtThreeMillimetresWithDefaults) {
+  const auto coarse = test::shared_data("forearm_hand_coarse.stl");
+  ORTHOCAST_REQUIRE_SHARED_DATA(coarse);
+  geometry::ImportParams as_is;
+  as_is.smoothing.steps = 0;
+  const geometry::SurfaceMesh scan = test::depth_camera_scan(geometry::import_scan(coarse, as_is).mesh, 10.0,
+                                                             0.5, Vec3(292.0, 367.7, -15.5));
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "depth_camera_forearm.stl";
+  geometry::write_stl(file, scan);
+  DesignConfig config =
+      load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "tools/examples/forearm.json");
+  config.solid.thickness_mm = 3.0;
+  const DesignResult r = run_design(file, config);
+  std::filesystem::remove(file);
+  EXPECT_NO_THROW(require_valid_solid(r));
+  EXPECT_EQ(r.input.repairs.total(), 0u);  // the pinch is beyond the region
+  EXPECT_GT(r.input.smoothing.refined_to_edge_mm, 0.0);
+  ASSERT_TRUE(r.pattern);
+  EXPECT_GT(r.pattern->holes.size(), 150u);
+  EXPECT_EQ(r.solid.report.genus, static_cast<int>(r.pattern->holes.size()));
 }
 
 }  // namespace

@@ -1,0 +1,6 @@
+// libFuzzer target: orthocast::fuzz::load_cases (fuzz_entries.hpp). Built with -DORTHOCAST_FUZZ=ON (clang).
+#include "fuzz_entries.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return orthocast::fuzz::load_cases(data, size);
+}
