@@ -14,6 +14,7 @@ add_library(orthocast_optimize
   pipeline/design_outputs.cpp
   pipeline/solid_analysis.cpp
   pipeline/slicer.cpp
+  pipeline/output_folder.cpp
   load_case/paper_load_case.cpp
   load_case/analysis_spec.cpp
   load_case/search_patch.cpp

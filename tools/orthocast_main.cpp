@@ -1,21 +1,29 @@
 // orthocast command line: parses arguments, calls the pipeline, reports. No algorithm lives here.
 //
 // Exit codes: 0 success, 1 usage error, 2 bad input (file, config, geometry), 3 the pipeline could not
-// produce a valid result, 4 internal error, 5 optimize found no feasible design.
+// produce a valid result, 4 internal error, 5 optimize found no feasible design, 6 --time-limit reached.
+// Every command writes into a staging folder and swaps it in at the end (OutputFolder): a run that fails,
+// times out or is killed leaves the output folder as it was.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "optimize/config/config.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
 #include "optimize/pipeline/design.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/pipeline/output_folder.hpp"
 #include "optimize/pipeline/solid_analysis.hpp"
 #include "optimize/report/report.hpp"
 #include "optimize/search/optimizer.hpp"
@@ -24,6 +32,44 @@
 namespace {
 
 using orthocast::optimize::DesignObserver;
+using orthocast::optimize::OutputFolder;
+
+// --time-limit: a run still going after its limit stops with exit code 6. The staging folder is removed and
+// the output folder is as it was (nothing was swapped in). No stage needs to cooperate, so a stage that
+// would spin on a degenerate input is stopped too.
+class TimeLimit {
+ public:
+  TimeLimit(double seconds, const OutputFolder& out) {
+    if (!(seconds > 0)) return;
+    thread_ = std::thread([this, seconds, staging = out.staging()] {
+      std::unique_lock lock(mutex_);
+      if (done_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return finished_; })) return;
+      std::error_code ec;
+      std::filesystem::remove_all(staging, ec);
+      std::fprintf(stderr,
+                   "\northocast: error: --time-limit of %g s reached; nothing was written (raise the "
+                   "limit, or coarsen remesh.target_edge_mm / mesh.max_edge_mm)\n",
+                   seconds);
+      std::fflush(stderr);
+      std::_Exit(6);
+    });
+  }
+  ~TimeLimit() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard lock(mutex_);
+      finished_ = true;
+    }
+    done_.notify_one();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable done_;
+  bool finished_ = false;
+  std::thread thread_;
+};
 
 // Stage lines on stderr, and a progress bar on long stages when stderr is a terminal.
 class ProgressPrinter {
@@ -60,11 +106,14 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point start_;
 };
 
-int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir,
-                        bool export_ccx, bool quiet);
+void analyze_into(const std::string& solid, const std::string& loads, const std::filesystem::path& staging,
+                  const std::string& outdir, bool export_ccx, bool quiet);
 
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
-                       bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice) {
+                       bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice,
+                       double time_limit_s) {
+  OutputFolder out(outdir);
+  const TimeLimit limit(time_limit_s, out);
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
   const auto slicer = orthocast::optimize::find_prusa_slicer();
   if (slice && !slicer)
@@ -78,7 +127,7 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
       std::fprintf(stderr, "slicing cast_print.stl with PrusaSlicer (0.2 mm layers, 100 %% infill) ...\n");
     orthocast::optimize::slice_design(result, config, *slicer);
   }
-  orthocast::optimize::write_design_outputs(outdir, scan, config, result, keep_stages);
+  orthocast::optimize::write_design_outputs(out.staging(), scan, config, result, keep_stages);
   if (!quiet) {
     const auto& s = result.solid.report;
     std::fprintf(stderr,
@@ -125,19 +174,30 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     if (!result.pattern)
       throw std::invalid_argument(
           "--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
-    return run_analyze_command(outdir + "/fea_model.stl", outdir + "/loads.json", outdir, export_ccx, quiet);
+    analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
+                 out.staging(), outdir, export_ccx, quiet);
   }
+  out.commit();
   return 0;
 }
 
 int run_analyze_command(const std::string& solid, const std::string& loads, const std::string& outdir,
-                        bool export_ccx, bool quiet) {
+                        bool export_ccx, bool quiet, double time_limit_s) {
+  OutputFolder out(outdir);
+  const TimeLimit limit(time_limit_s, out);
+  analyze_into(solid, loads, out.staging(), outdir, export_ccx, quiet);
+  out.commit();
+  return 0;
+}
+
+void analyze_into(const std::string& solid, const std::string& loads, const std::filesystem::path& staging,
+                  const std::string& outdir, bool export_ccx, bool quiet) {
   const orthocast::fem::AnalysisSpec spec = orthocast::optimize::load_analysis_spec(loads);
   if (!quiet)
     std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
   const auto a = orthocast::optimize::analyze_solid_file(solid, spec);
-  orthocast::optimize::write_analysis_outputs(outdir, solid, spec, a, export_ccx);
-  orthocast::optimize::write_analysis_report(outdir, solid, spec, a);
+  orthocast::optimize::write_analysis_outputs(staging, solid, spec, a, export_ccx);
+  orthocast::optimize::write_analysis_report(staging, solid, spec, a);
   if (!quiet) {
     const auto& r = a.fea;
     std::fprintf(stderr,
@@ -155,7 +215,6 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
                  r.solution().equilibrium_error, r.total_s, outdir.c_str(), outdir.c_str(),
                  export_ccx ? (", " + outdir + "/model.inp").c_str() : "");
   }
-  return 0;
 }
 
 // Ctrl-C during `optimize`: the search stops at its next evaluation and writes the best verified design.
@@ -169,6 +228,7 @@ extern "C" void on_sigint(int) {
 // Exit code 5: the search found no design that meets the constraints (outputs report the closest one).
 int run_optimize_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
                          bool quiet) {
+  OutputFolder out(outdir);
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
   const auto imported =
       orthocast::geometry::import_scan(scan, orthocast::optimize::scan_import_params(config));
@@ -180,7 +240,8 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
       },
       &optimize_interrupted);
   std::signal(SIGINT, SIG_DFL);
-  orthocast::optimize::write_optimization_outputs(outdir, scan, config, result);
+  orthocast::optimize::write_optimization_outputs(out.staging(), scan, config, result);
+  out.commit();
   const auto& o = result.optimum_full;
   if (!quiet) {
     std::fprintf(stderr,
@@ -222,6 +283,11 @@ int main(int argc, char** argv) {
   design->add_flag("--analyze", design_analyze,
                    "then run `orthocast analyze` on fea_model.stl with loads.json");
   design->add_flag("--export-ccx", design_ccx, "with --analyze: also write the CalculiX deck model.inp");
+  double design_time_limit = 0, analyze_time_limit = 0;
+  design
+      ->add_option("--time-limit", design_time_limit,
+                   "stop with exit code 6 after this many seconds (wall clock), writing nothing")
+      ->check(CLI::NonNegativeNumber);
   bool design_slice = false;
   design->add_flag("--slice", design_slice,
                    "slice cast_print.stl with PrusaSlicer (if installed): filament mass and print time into "
@@ -238,6 +304,10 @@ int main(int argc, char** argv) {
   analyze->add_option("-o,--output", analyze_out, "output folder (created if missing)")->required();
   analyze->add_flag("--export-ccx", export_ccx, "also write model.inp, a CalculiX deck of the same analysis");
   analyze->add_flag("--quiet,-q", quiet, "no progress on stderr");
+  analyze
+      ->add_option("--time-limit", analyze_time_limit,
+                   "stop with exit code 6 after this many seconds (wall clock), writing nothing")
+      ->check(CLI::NonNegativeNumber);
 
   std::string opt_scan, opt_config, opt_out;
   CLI::App* optimize = app.add_subcommand(
@@ -256,8 +326,9 @@ int main(int argc, char** argv) {
   try {
     if (*design)
       return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
-                                design_slice);
-    if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet);
+                                design_slice, design_time_limit);
+    if (*analyze)
+      return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';

@@ -1,19 +1,29 @@
 // The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
 // output files; good input writes cast.stl and design.json.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "geometry/mesh_io.hpp"
 #include "shared_data.hpp"
 #include "test_meshes.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -120,6 +130,127 @@ TEST_F(Cli, DesignsTheCoarseForearm) {
     EXPECT_NE(e.path().filename().string()[0], '.') << "temp file left";
 }
 
+// What a folder holds, per file: the bytes, or for JSON the content without the run's own timings and header
+// (which differ between two runs of the same design).
+std::map<std::string, std::string> folder_content(const fs::path& dir) {
+  std::map<std::string, std::string> content;
+  if (!fs::exists(dir)) return content;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    std::string text = bytes.str();
+    if (e.path().extension() == ".json") {
+      nlohmann::json j = nlohmann::json::parse(text);
+      j.erase("timings_s");
+      j.erase("orthocast");
+      text = j.dump();
+    }
+    content[fs::relative(e.path(), dir).string()] = text;
+  }
+  return content;
+}
+
+// Starts `orthocast args...` (no shell) and returns its pid.
+pid_t spawn_cli(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {ORTHOCAST_CLI};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+TEST_F(Cli, AKilledRunLeavesTheOldOutputsOrTheNewNeverAMix) {
+  ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
+  // Run A (a 2 mm wall) and run B (3 mm) of the same scan: the same file names, different files.
+  const fs::path thick = write(
+      "thick.json", R"({"clip": [{"point": [327.10, 336.81, 32.70], "normal": [0.5226, -0.4599, 0.7179]},
+      {"point": [425.28, 250.41, 167.57], "normal": [-0.5226, 0.4599, -0.7179]}], "remesh": {"target_edge_mm": 2.5},
+      "solid": {"thickness_mm": 3}})");
+  const fs::path a = dir_ / "a", b = dir_ / "b", out = dir_ / "out";
+  ASSERT_EQ(run("design " + kCoarse + " -c " + config_.string() + " -o " + a.string() + " -q --keep-stages")
+                .exit_code,
+            0);
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run("design " + kCoarse + " -c " + thick.string() + " -o " + b.string() + " -q --keep-stages")
+                .exit_code,
+            0);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto old_content = folder_content(a), new_content = folder_content(b);
+  ASSERT_NE(old_content, new_content);
+  // Kill run B, writing over a copy of A: at moments over the last quarter of its run, and in its writes - as
+  // soon as its first output file (cast.stl) exists, and as soon as its last one (design.json) does.
+  const auto kill_when = [&](const std::function<bool(pid_t)>& now) {
+    fs::remove_all(out);
+    fs::copy(a, out, fs::copy_options::recursive);
+    const pid_t pid =
+        spawn_cli({"design", kCoarse, "-c", thick.string(), "-o", out.string(), "-q", "--keep-stages"});
+    int status = 0;
+    bool exited = false;
+    while (!now(pid) && !(exited = waitpid(pid, &status, WNOHANG) == pid))
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (!exited) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+    }
+    return folder_content(out);
+  };
+  const auto staged = [&](const char* file) {
+    return [&, file](pid_t pid) {
+      return fs::exists(fs::path(out.string() + ".orthocast-staging-" + std::to_string(pid)) / file);
+    };
+  };
+  int saw_old = 0, saw_new = 0;
+  std::vector<std::pair<std::string, std::function<bool(pid_t)>>> moments;
+  for (int k = 0; k < 6; ++k) {
+    const double at = run_s * (0.75 + 0.05 * k);
+    moments.push_back({"at " + std::to_string(at) + " s",
+                       [at, t0 = std::make_shared<std::chrono::steady_clock::time_point>()](pid_t) {
+                         if (*t0 == std::chrono::steady_clock::time_point{})
+                           *t0 = std::chrono::steady_clock::now();
+                         return std::chrono::steady_clock::now() - *t0 > std::chrono::duration<double>(at);
+                       }});
+  }
+  moments.push_back({"writing cast.stl", staged("cast.stl")});
+  moments.push_back({"writing the stage meshes", staged("remeshed.stl")});
+  moments.push_back({"writing design.json", staged("design.json")});
+  for (const auto& [when, now] : moments) {
+    const auto content = kill_when(now);
+    EXPECT_TRUE(content == old_content || content == new_content)
+        << "killed " << when << ": a mix of two runs";
+    saw_old += content == old_content;
+    saw_new += content == new_content;
+  }
+  RecordProperty("old_new", std::to_string(saw_old) + "/" + std::to_string(saw_new));
+  // The next run clears the stagings the killed runs left.
+  ASSERT_EQ(run("design " + kCoarse + " -c " + thick.string() + " -o " + out.string() + " -q").exit_code, 0);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find("orthocast-staging"), std::string::npos) << e.path();
+}
+
+TEST_F(Cli, TheTimeLimitStopsARunAndWritesNothing) {
+  ORTHOCAST_REQUIRE_SHARED_DATA(kCoarse);
+  const fs::path out = dir_ / "out";
+  const auto start = std::chrono::steady_clock::now();
+  const CliRun r =
+      run("design " + kCoarse + " -c " + config_.string() + " -o " + out.string() + " -q --time-limit 0.3");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 6) << r.err;
+  EXPECT_NE(r.err.find("--time-limit of 0.3 s reached"), std::string::npos) << r.err;
+  EXPECT_LT(s, 1.5);
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find("orthocast-staging"), std::string::npos) << e.path();
+}
+
 TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
   const std::string fixed = R"({"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}})";
@@ -218,14 +349,14 @@ TEST_F(Cli, RefusesBadLoadCasesBeforeWritingAnything) {
   const std::string tube = (dir_ / "tube.stl").string();
   expect_bad_input(tube, write("kind.json", base + R"("load_cases": [{"name": "a", "kind": "bend"}]})"),
                    "is not a load case kind");
-  expect_bad_input(tube,
-                   write("zero.json", base + R"("load_cases": [{"name": "a", "kind": "rim_force", "force_n": 0,
+  expect_bad_input(
+      tube, write("zero.json", base + R"("load_cases": [{"name": "a", "kind": "rim_force", "force_n": 0,
                      "direction": "toward_marker"}]})"),
-                   "load_cases[0].force_n");
-  expect_bad_input(tube,
-                   write("axial.json", base + R"("load_cases": [{"name": "a", "kind": "rim_force", "force_n": 9,
+      "load_cases[0].force_n");
+  expect_bad_input(
+      tube, write("axial.json", base + R"("load_cases": [{"name": "a", "kind": "rim_force", "force_n": 9,
                      "direction": [0, 0.1, 1]}]})"),
-                   "within 25 degrees of the cast's axis");
+      "within 25 degrees of the cast's axis");
   expect_bad_input(tube, write("rim.json", base + R"("proximal_rim": "third"})"), "'proximal_rim' must be");
 }
 
