@@ -2,14 +2,29 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace orthocast::fem {
 namespace {
 
 using Triangle = std::array<int, 3>;
+
+// Each input point's target edge: mesh.max_edge_mm (none with a kept surface), the finest local size on it.
+std::vector<double> point_targets(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                  const AnalysisSpec& spec) {
+  const double elsewhere_mm =
+      spec.mesh.keep_surface ? std::numeric_limits<double>::infinity() : spec.mesh.max_edge_mm;
+  std::vector<double> point_edge_mm(points.size(), elsewhere_mm);
+  for (const LocalSize& local : spec.local_size)
+    for (int t : select_required(points, triangles, local.faces, "local mesh size"))
+      for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
+  return point_edge_mm;
+}
 
 void check_spec(const AnalysisSpec& spec) {
   validate(spec.material);
@@ -21,11 +36,13 @@ void check_spec(const AnalysisSpec& spec) {
       throw std::invalid_argument("too few constraints: load case '" + c.name +
                                   "' has no \"fixed\" or \"roller\" selector");
     if (c.pressure.empty() && c.resultants.empty())
-      throw std::invalid_argument("load case '" + c.name + "' has no load: give it a pressure, force or torque");
+      throw std::invalid_argument("load case '" + c.name +
+                                  "' has no load: give it a pressure, force or torque");
     for (const ResultantLoad& r : c.resultants)
       if (!std::isfinite(r.force_n.norm()) || !std::isfinite(r.torque_nmm) ||
           (r.torque_nmm != 0 && !(r.axis.norm() > 0)))
-        throw std::invalid_argument("load case '" + c.name + "': a force or torque is not finite or has no axis");
+        throw std::invalid_argument("load case '" + c.name +
+                                    "': a force or torque is not finite or has no axis");
   }
   if (!(spec.stress_average_radius_mm > 0))
     throw std::invalid_argument("the stress averaging radius must be > 0 mm");
@@ -45,12 +62,14 @@ struct SurfaceSelections {
 };
 
 std::vector<SurfaceSelections> select_on_surface(const std::vector<Vec3>& points,
-                                                 const std::vector<Triangle>& triangles, const AnalysisSpec& spec) {
+                                                 const std::vector<Triangle>& triangles,
+                                                 const AnalysisSpec& spec) {
   std::vector<SurfaceSelections> all;
   for (const LoadCaseSpec& c : spec.cases) {
     const std::string in = spec.cases.size() > 1 ? " (load case '" + c.name + "')" : "";
     SurfaceSelections& s = all.emplace_back();
-    for (const Selector& sel : c.fixed) s.fixed.push_back(select_required(points, triangles, sel, ("fixed" + in).c_str()));
+    for (const Selector& sel : c.fixed)
+      s.fixed.push_back(select_required(points, triangles, sel, ("fixed" + in).c_str()));
     for (const Selector& sel : c.roller)
       s.roller.push_back(select_required(points, triangles, sel, ("roller" + in).c_str()));
     for (const PressureLoad& p : c.pressure)
@@ -69,13 +88,7 @@ TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::
                                     const AnalysisSpec& spec, AnalysisResult& r) {
   if (spec.mesh.keep_surface && spec.local_size.empty()) return tetrahedralize(points, triangles, spec.mesh);
   // A kept surface with local sizes (the hot-spot check of a kept-surface analysis) is split only there.
-  const double elsewhere_mm =
-      spec.mesh.keep_surface ? std::numeric_limits<double>::infinity() : spec.mesh.max_edge_mm;
-  std::vector<double> point_edge_mm(points.size(), elsewhere_mm);
-  for (const LocalSize& local : spec.local_size)
-    for (int t : select_required(points, triangles, local.faces, "local mesh size"))
-      for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
-  SplitSurface split = split_surface_to_size(points, triangles, point_edge_mm);
+  SplitSurface split = split_surface_to_size(points, triangles, point_targets(points, triangles, spec));
   if (!spec.round_holes.empty()) {
     HoleRounding rounding(points, triangles, spec.round_holes);
     rounding.apply(split.points, split.triangles);
@@ -256,7 +269,8 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
 
 // One case's maxima of displacement and von Mises stress (Gauss points, nodes, ball average), the safety
 // factor on the spec's basis, and the probes.
-void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<double>& averaged, CaseResult& r) {
+void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<double>& averaged,
+               CaseResult& r) {
   const ElasticSolution& s = r.solution;
   for (std::size_t v = 0; v < mesh.nodes.size(); ++v) {
     const double d = s.displacement.segment<3>(3 * v).norm();
@@ -305,29 +319,112 @@ void take_worst(const StressSummary& c, StressSummary& e) {
     if (value > worst) worst = value, worst_at = at;
   };
   worse(c.max_displacement_mm, c.max_displacement_at, e.max_displacement_mm, e.max_displacement_at);
-  worse(c.max_von_mises_gauss_mpa, c.max_von_mises_gauss_at, e.max_von_mises_gauss_mpa, e.max_von_mises_gauss_at);
-  worse(c.max_von_mises_nodal_mpa, c.max_von_mises_nodal_at, e.max_von_mises_nodal_mpa, e.max_von_mises_nodal_at);
+  worse(c.max_von_mises_gauss_mpa, c.max_von_mises_gauss_at, e.max_von_mises_gauss_mpa,
+        e.max_von_mises_gauss_at);
+  worse(c.max_von_mises_nodal_mpa, c.max_von_mises_nodal_at, e.max_von_mises_nodal_mpa,
+        e.max_von_mises_nodal_at);
   worse(c.max_von_mises_averaged_mpa, c.max_von_mises_averaged_at, e.max_von_mises_averaged_mpa,
         e.max_von_mises_averaged_at);
   worse(c.max_von_mises_gauss_away_mpa, c.max_von_mises_gauss_away_at, e.max_von_mises_gauss_away_mpa,
         e.max_von_mises_gauss_away_at);
-  worse(c.max_von_mises_averaged_away_mpa, c.max_von_mises_averaged_away_at, e.max_von_mises_averaged_away_mpa,
-        e.max_von_mises_averaged_away_at);
+  worse(c.max_von_mises_averaged_away_mpa, c.max_von_mises_averaged_away_at,
+        e.max_von_mises_averaged_away_mpa, e.max_von_mises_averaged_away_at);
   worse(c.max_von_mises_nodal_away_mpa, c.max_von_mises_nodal_away_at, e.max_von_mises_nodal_away_mpa,
         e.max_von_mises_nodal_away_at);
-  worse(c.max_von_mises_near_supports_mpa, c.max_von_mises_near_supports_at, e.max_von_mises_near_supports_mpa,
-        e.max_von_mises_near_supports_at);
+  worse(c.max_von_mises_near_supports_mpa, c.max_von_mises_near_supports_at,
+        e.max_von_mises_near_supports_mpa, e.max_von_mises_near_supports_at);
 }
 
 }  // namespace
+
+namespace {
+
+// The estimate with every target edge scaled by `scale`.
+FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                               const AnalysisSpec& spec, const std::vector<double>& targets, double scale) {
+  double area = 0, volume = 0;
+  for (const Triangle& t : triangles) {
+    const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
+    area += 0.5 * (b - a).cross(c - a).norm();
+    volume += a.dot(b.cross(c)) / 6.0;
+  }
+  const double wall = area > 0 ? 2.0 * std::abs(volume) / area : 0;
+  double cells = 0;  // sum of a (t/2) / (h² min(h, t))
+  for (const Triangle& t : triangles) {
+    const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
+    const double own = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0;
+    const double target =
+        std::min({targets[t[0]], targets[t[1]], targets[t[2]], spec.mesh.max_edge_mm}) * scale;
+    const double h = std::max(1e-6, std::min(target, spec.mesh.keep_surface ? std::max(own, target) : own));
+    const double hh = std::min(h, target);
+    // Thinner tets than the wall add layers across it, and TetGen's quality bound then fills them more
+    // densely.
+    const double layers = std::max(1.0, wall / hh);
+    cells += 0.5 * (b - a).cross(c - a).norm() * 0.5 * wall * layers /
+             (hh * hh * std::max(1e-6, std::min(hh, wall)));
+  }
+  FeSizeEstimate e;
+  e.tets = 19.0 * cells * std::pow(8.0, spec.mesh.refine_levels);
+  e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
+  e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
+  e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;
+  return e;
+}
+
+// Refuses, before meshing, a problem the direct solver cannot hold, with the estimate and the global mesh
+// size that would fit (the local sizes scaled alike).
+void require_fits(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                  const AnalysisSpec& spec, const std::vector<double>& targets, const FeSizeEstimate& e) {
+  const double limit_gib = spec.max_memory_gib > 0 ? spec.max_memory_gib : available_memory_gib();
+  // The estimate is good to about a factor of two either way (fem/analysis.hpp): only what is beyond the
+  // limit by more than that is refused; the rest is tried (CHOLMOD still reports a factor that does not fit).
+  const auto fits = [&](const FeSizeEstimate& x) {
+    return (limit_gib <= 0 || x.peak_memory_gib <= 2 * limit_gib) && x.factor_entries < 2 * 2.1e9;
+  };
+  if (fits(e)) return;
+  double scale = 1;
+  while (scale < 64 && !fits(estimate_scaled(points, triangles, spec, targets, scale))) scale *= 1.1;
+  std::ostringstream why;
+  why.precision(3);
+  why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about " << e.peak_memory_gib
+      << " GiB";
+  if (e.factor_entries >= 2 * 2.1e9)
+    why << ", beyond the direct solver's 2^31-entry factor";
+  else
+    why << ", more than the " << limit_gib << " GiB available";
+  why << "; use mesh.max_edge_mm >= " << spec.mesh.max_edge_mm * scale << " (local sizes x" << scale
+      << "), or set mesh.max_memory_gib if more memory will be free";
+  throw ProblemTooLarge(why.str());
+}
+
+}  // namespace
+
+double available_memory_gib() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib / (1024.0 * 1024.0);
+  return 0;
+}
+
+FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                const AnalysisSpec& spec) {
+  return estimate_scaled(points, triangles, spec, point_targets(points, triangles, spec), 1.0);
+}
 
 AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                                const AnalysisSpec& spec) {
   const auto t_start = std::chrono::steady_clock::now();
   check_spec(spec);
   const std::vector<SurfaceSelections> selected = select_on_surface(points, triangles, spec);
+  const std::vector<double> targets = point_targets(points, triangles, spec);
+  const FeSizeEstimate estimate = estimate_scaled(points, triangles, spec, targets, 1.0);
+  require_fits(points, triangles, spec, targets, estimate);
 
   AnalysisResult r;
+  r.estimate = estimate;
   r.meshing = tetrahedralize_to_spec(points, triangles, spec, r);
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
@@ -377,9 +474,12 @@ namespace orthocast::fem {
 
 BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
   switch (basis) {
-    case SafetyBasis::nodal_peak: return {r.max_von_mises_nodal_away_mpa, r.max_von_mises_nodal_away_at};
-    case SafetyBasis::gauss_peak: return {r.max_von_mises_gauss_away_mpa, r.max_von_mises_gauss_away_at};
-    case SafetyBasis::ball_average: return {r.max_von_mises_averaged_away_mpa, r.max_von_mises_averaged_away_at};
+    case SafetyBasis::nodal_peak:
+      return {r.max_von_mises_nodal_away_mpa, r.max_von_mises_nodal_away_at};
+    case SafetyBasis::gauss_peak:
+      return {r.max_von_mises_gauss_away_mpa, r.max_von_mises_gauss_away_at};
+    case SafetyBasis::ball_average:
+      return {r.max_von_mises_averaged_away_mpa, r.max_von_mises_averaged_away_at};
   }
   return {};
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,9 @@ struct AnalysisSpec {
   /// Solved on one mesh; cases whose supports nest share one factorization (solve_elasticity_cases).
   std::vector<LoadCaseSpec> cases;
   std::vector<Vec3> probes;
+  /// The analysis is refused before meshing when its estimated peak memory (estimate_fe_size) exceeds this
+  /// (GiB); 0: the memory the machine has available (MemAvailable).
+  double max_memory_gib = 0;
 };
 
 /// What an engineer reads off a solution (or, for the envelope of several, the worst of each measure over
@@ -83,7 +87,8 @@ struct StressSummary {
   Vec3 max_displacement_at = Vec3::Zero();
   double max_von_mises_gauss_mpa = 0, max_von_mises_nodal_mpa = 0;
   Vec3 max_von_mises_gauss_at = Vec3::Zero(), max_von_mises_nodal_at = Vec3::Zero();
-  double min_safety_factor = 0;  ///< allowable / the stress spec.safety_factor_basis names, away from supports
+  double min_safety_factor =
+      0;  ///< allowable / the stress spec.safety_factor_basis names, away from supports
   /// Max over the Gauss points of the von Mises stress volume-averaged over the solid within
   /// stress_average_radius_mm of the point, and where it sits.
   double max_von_mises_averaged_mpa = 0;
@@ -91,7 +96,8 @@ struct StressSummary {
   /// The same three peaks over the Gauss points (nodes) beyond spec.exclude_near_supports_mm of the
   /// supports (what the safety factor divides; equal to the above when nothing is excluded), and the Gauss
   /// peak within.
-  double max_von_mises_gauss_away_mpa = 0, max_von_mises_averaged_away_mpa = 0, max_von_mises_nodal_away_mpa = 0;
+  double max_von_mises_gauss_away_mpa = 0, max_von_mises_averaged_away_mpa = 0,
+         max_von_mises_nodal_away_mpa = 0;
   Vec3 max_von_mises_gauss_away_at = Vec3::Zero(), max_von_mises_averaged_away_at = Vec3::Zero(),
        max_von_mises_nodal_away_at = Vec3::Zero();
   double max_von_mises_near_supports_mpa = 0;
@@ -104,8 +110,23 @@ struct CaseResult : StressSummary {
   LoadCase load;  ///< on the mesh (for the CalculiX export)
   ElasticSolution solution;
   double loaded_area_mm2 = 0, fixed_area_mm2 = 0;  ///< of the mesh's boundary faces (rounded holes' too)
-  double pressure_force_n = 0;                   ///< Σ |p| x area over the loaded faces (not the net force)
+  double pressure_force_n = 0;  ///< Σ |p| x area over the loaded faces (not the net force)
   std::vector<ProbeResult> probes;
+};
+
+/// An analysis refused before meshing: its estimated size cannot fit (the message gives the estimate and the
+/// fix).
+struct ProblemTooLarge : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The FE problem's size predicted from the surface and its sizing field, before any meshing: what decides
+/// whether the direct solver can hold it.
+struct FeSizeEstimate {
+  double tets = 0;
+  double dofs = 0;
+  double peak_memory_gib = 0;  ///< the whole analysis (the Cholesky factor dominates)
+  double factor_entries = 0;   ///< CHOLMOD's int interface holds at most 2^31
 };
 
 /// The mesh, every case's solution, and (the inherited summary) their envelope: the worst of each measure.
@@ -118,6 +139,7 @@ struct AnalysisResult : StressSummary {
   int round_holes = 0, round_holes_skipped = 0;  ///< spec.round_holes rounded / left faceted (no room)
   double round_hole_max_gap_mm = 0;              ///< largest move of a wall from its facets to its circle
   int factorizations = 0;                        ///< how many the cases needed (one when supports nest)
+  FeSizeEstimate estimate;                       ///< the size predicted before meshing
   double mesh_s = 0, total_s = 0;
   const CaseResult& governing() const { return cases.at(static_cast<std::size_t>(governing_case)); }
   /// The governing case's solution (the only one's, for a single case).
@@ -152,9 +174,25 @@ struct HotSpotCheck {
   std::string method;
 };
 
-/// Meshes the closed surface with TetGen, applies the load case and solves.
+/// tets ~ 19 x sum over the surface triangles of a (t/2) max(1, t/h) / (h² min(h, t)), t = 2 V / A the mean
+/// wall, h the triangle's target edge (mesh.max_edge_mm, mesh.local, or its own size where that is smaller):
+/// a thin wall under tets larger than it is a layer or two thick whatever h is, and tets finer than it add
+/// layers. Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine level, 3 dofs per node;
+/// peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses, 0.5-2.2 M dofs). Good
+/// to about a factor of two: 1.5-1.9x over on four analyses of the bundled cast (2.5-1.6 mm, with and without
+/// local sizes), 0.5-0.7x on a flat 2 mm plate (validation/README.md).
+FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points,
+                                const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
+
+/// The memory this machine has available now (GiB; /proc/meminfo MemAvailable), 0 when unknown.
+double available_memory_gib();
+
+/// Meshes the closed surface with TetGen, applies the load case and solves. Before meshing, an analysis
+/// whose estimate_fe_size exceeds twice the memory (max_memory_gib, else what is available) or twice the
+/// direct solver's 2^31-entry factor - beyond the estimate's own error - is refused with the estimate and the
+/// mesh size that would fit.
 /// @throws std::invalid_argument for a selector that selects nothing (naming it), too few constraints,
-///         bad parameters; std::runtime_error if TetGen fails or crashes (its message).
+///         bad parameters, a problem too large (the estimate); std::runtime_error if TetGen fails or crashes.
 AnalysisResult analyze_surface(const std::vector<Vec3>& points,
                                const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 

@@ -199,7 +199,8 @@ fem::ResultantLoad parse_resultant(const json& j, const std::string& path) {
   const JsonReader r(j, path);
   r.allow_only({"faces", "force_n", "torque_nmm", "axis"});
   if (!r.has("faces") || (!r.has("force_n") && !r.has("torque_nmm")))
-    throw std::invalid_argument("'" + path + "' needs \"faces\" and a \"force_n\" [x, y, z] or \"torque_nmm\"");
+    throw std::invalid_argument("'" + path +
+                                "' needs \"faces\" and a \"force_n\" [x, y, z] or \"torque_nmm\"");
   fem::ResultantLoad load;
   r.vec3("force_n", load.force_n);
   r.number("torque_nmm", load.torque_nmm, -1e9, 1e9);
@@ -237,8 +238,8 @@ const Schema<fem::LoadCaseSpec>& case_schema() {
       {text<C>("name", &C::name), text<C>("kind", &C::kind),
        list<fem::Selector, C>("fixed", &C::fixed, "selectors", parse_selector, selector_json),
        list<fem::Selector, C>("roller", &C::roller, "selectors", parse_selector, selector_json),
-       list<fem::PressureLoad, C>("pressure", &C::pressure, "{\"mpa\": p, \"faces\": SELECTOR}", parse_pressure,
-                                  pressure_json),
+       list<fem::PressureLoad, C>("pressure", &C::pressure, "{\"mpa\": p, \"faces\": SELECTOR}",
+                                  parse_pressure, pressure_json),
        list<fem::ResultantLoad, C>("resultants", &C::resultants,
                                    "{\"faces\": SELECTOR, \"force_n\": [x, y, z], \"torque_nmm\": T, "
                                    "\"axis\": [x, y, z]}",
@@ -286,7 +287,8 @@ Field<Spec> cases_field() {
                                       "in 'cases'");
         const json& items = r.at("cases");
         if (!items.is_array() || items.empty())
-          throw std::invalid_argument("'" + r.key_path("cases") + "' must be a non-empty array of load cases");
+          throw std::invalid_argument("'" + r.key_path("cases") +
+                                      "' must be a non-empty array of load cases");
         for (std::size_t i = 0; i < items.size(); ++i) {
           const std::string path = r.key_path("cases") + "[" + std::to_string(i) + "]";
           fem::LoadCaseSpec c;
@@ -294,7 +296,8 @@ Field<Spec> cases_field() {
           read_section(JsonReader(items[i], path), case_schema(), c);
           for (const fem::LoadCaseSpec& other : spec.cases)
             if (other.name == c.name)
-              throw std::invalid_argument("'" + path + ".name' \"" + c.name + "\" is taken: name each case once");
+              throw std::invalid_argument("'" + path + ".name' \"" + c.name +
+                                          "\" is taken: name each case once");
           spec.cases.push_back(std::move(c));
         }
       },
@@ -322,6 +325,7 @@ Schema<Spec> mesh_schema() {
                "max_edge_mm", [](auto& s) -> auto& { return s.mesh.max_edge_mm; }, 0.01, 100.0),
            number<Spec>(
                "radius_edge", [](auto& s) -> auto& { return s.mesh.radius_edge; }, 1.05, 10.0),
+           number<Spec>("max_memory_gib", &Spec::max_memory_gib, 0.0, 1e6),
            choice<Spec, bool>(
                "surface", [](auto& s) -> auto& { return s.mesh.keep_surface; },
                {{"keep", true}, {"refine", false}}, refine_surface_explanation()),
@@ -364,23 +368,23 @@ Schema<Spec> stress_schema() {
 
 const Schema<Spec>& analysis_spec_schema() {
   static const Schema<Spec> schema = [] {
-  Schema<Spec> schema = {
-      {custom<Spec>(
-           "units",
-           [](const JsonReader& r, Spec&) {
-             std::string units = "mm";
-             r.string("units", units);
-             if (units != "mm")
-               throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
-           },
-           [](const Spec&, json& j) { j["units"] = "mm"; }),
-       section<Spec>("material", &Spec::material, material_schema()),
-       section<Spec>("mesh", itself, mesh_schema()), section<Spec>("stress", itself, stress_schema()),
-       cases_field(),
-       list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
-                       [](const fem::Vec3& p) { return to_json(p); })}};
-  for (Field<Spec>& f : single_case_fields()) schema.fields.push_back(std::move(f));
-  return schema;
+    Schema<Spec> schema = {
+        {custom<Spec>(
+             "units",
+             [](const JsonReader& r, Spec&) {
+               std::string units = "mm";
+               r.string("units", units);
+               if (units != "mm")
+                 throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
+             },
+             [](const Spec&, json& j) { j["units"] = "mm"; }),
+         section<Spec>("material", &Spec::material, material_schema()),
+         section<Spec>("mesh", itself, mesh_schema()), section<Spec>("stress", itself, stress_schema()),
+         cases_field(),
+         list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
+                         [](const fem::Vec3& p) { return to_json(p); })}};
+    for (Field<Spec>& f : single_case_fields()) schema.fields.push_back(std::move(f));
+    return schema;
   }();
   return schema;
 }

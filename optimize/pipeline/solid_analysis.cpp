@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -108,7 +109,13 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
   a.surface_triangles = triangles.size();
   a.solid_volume_mm3 = report.volume_mm3;
   a.fea = fem::analyze_surface(solid.mesh.vertices, triangles, spec);
-  if (spec.hot_spot_check) a.hot_spot = fem::check_hot_spot(solid.mesh.vertices, triangles, spec, a.fea);
+  if (spec.hot_spot_check) {
+    try {
+      a.hot_spot = fem::check_hot_spot(solid.mesh.vertices, triangles, spec, a.fea);
+    } catch (const fem::ProblemTooLarge& e) {
+      a.hot_spot_skipped = e.what();  // the analysis stands; its error bar is missing, and fea.json says why
+    }
+  }
   return a;
 }
 
@@ -132,7 +139,10 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
                 r.mesh.nodes_per_element == 10 ? "C3D10 (10-node tetrahedron)" : "C3D4 (4-node tetrahedron)"},
                {"gauss_points_per_element", s.gauss_points_per_element},
                {"dofs", s.dofs},
-               {"free_dofs", s.free_dofs}};
+               {"free_dofs", s.free_dofs},
+               {"estimated_dofs", std::round(r.estimate.dofs)},
+               {"estimated_peak_memory_gib", r.estimate.peak_memory_gib},
+               {"estimate_note", "fem::estimate_fe_size, before meshing: what decides whether it is solved"}};
   // "results" (and "loads", "probes"): the governing case's loads, the envelope's maxima - for one case
   // simply that case; "cases" each case alone, "envelope" the worst of each measure over them.
   const fem::CaseResult& governing = r.governing();
@@ -152,6 +162,7 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
                           {"loads", loads_json(c)},
                           {"results", results_json(spec, c, c)},
                           {"probes", probes_json(c.probes)}});
+  if (!a.hot_spot_skipped.empty()) j["hot_spot_check"] = {{"skipped", a.hot_spot_skipped}};
   if (a.hot_spot) {
     const fem::HotSpotCheck& h = *a.hot_spot;
     j["results"]["min_safety_factor_error"] = j["envelope"]["min_safety_factor_error"] =

@@ -12,6 +12,7 @@ namespace orthocast::optimize {
 struct SolidAnalysis {
   fem::AnalysisResult fea;
   std::optional<fem::HotSpotCheck> hot_spot;  ///< the safety factor's error bar (spec.hot_spot_check)
+  std::string hot_spot_skipped;  ///< why the check was not run although asked for (its mesh cannot fit)
   std::size_t surface_triangles = 0;
   double solid_volume_mm3 = 0;
 };

@@ -30,17 +30,19 @@ void write_report(const std::filesystem::path& outdir, const std::string& markdo
 // Every load case: what it applies (force and moment about its supports' centroid) and what it gives; the
 // governing one (lowest safety factor) marked. The pictures show the envelope.
 std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r) {
-  std::string md = "## Load cases\n\n| case | kind | loaded area (mm2) | applied force (N) | moment about the "
-                   "supports (N mm) | equilibrium error | max displacement (mm) | " +
-                   std::string(fem::safety_basis_name(basis)) +
-                   " (MPa) | safety factor |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "## Load cases\n\n| case | kind | loaded area (mm2) | applied force (N) | moment about the "
+      "supports (N mm) | equilibrium error | max displacement (mm) | " +
+      std::string(fem::safety_basis_name(basis)) +
+      " (MPa) | safety factor |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const fem::CaseResult& c : r.cases) {
     const fem::ElasticSolution& s = c.solution;
-    md += "| " + c.name + (&c == &r.governing() && r.cases.size() > 1 ? " (governing)" : "") + " | " + c.kind +
-          " | " + f(c.loaded_area_mm2, 1) + " | " + f(s.applied_force.norm(), 1) + " | " +
-          f(s.applied_moment.norm(), 0) + " | " + sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) +
-          " | " + f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) +
-          " | " + f(c.min_safety_factor) + " |\n";
+    md += "| " + c.name + (&c == &r.governing() && r.cases.size() > 1 ? " (governing)" : "") + " | " +
+          c.kind + " | " + f(c.loaded_area_mm2, 1) + " | " + f(s.applied_force.norm(), 1) + " | " +
+          f(s.applied_moment.norm(), 0) + " | " +
+          sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
+          f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) + " | " +
+          f(c.min_safety_factor) + " |\n";
   }
   md += "\n";
   if (r.cases.size() > 1)
@@ -131,7 +133,8 @@ struct OptimizeReport {
           md += f(c.pressure.pressure_mpa) + " MPa on the outer surface in rings " + f(c.pressure.ring_mm) +
                 " mm wide around the edges of " +
                 (c.pressure.holes < 0 ? std::string("all") : std::to_string(c.pressure.holes)) +
-                " hole(s), the two end rims fixed (the paper's Velcro-strapped opening edges; the paper: \"a 3 MPa "
+                " hole(s), the two end rims fixed (the paper's Velcro-strapped opening edges; the paper: \"a "
+                "3 MPa "
                 "pressure applied on areas near ventilated holes\", without the area)\n";
           break;
         case LoadCaseParams::Kind::rim_force:
@@ -140,7 +143,8 @@ struct OptimizeReport {
                 ", the proximal rim fixed\n";
           break;
         case LoadCaseParams::Kind::rim_torque:
-          md += f(c.torque_nmm, 0) + " N mm about the cast's axis on the distal rim, the proximal rim fixed\n";
+          md +=
+              f(c.torque_nmm, 0) + " N mm about the cast's axis on the distal rim, the proximal rim fixed\n";
           break;
       }
     }
@@ -153,10 +157,11 @@ struct OptimizeReport {
       md += "\nThe chosen design's load cases (the safety factor is the lowest over them):\n\n" +
             load_case_table(config.fea.safety_factor_basis, r.best_fea);
     const fem::Material& m = config.material;
-    md += "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", yield " +
-          f(m.yield_mpa, 1) + " MPa, density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
-          (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa" : std::string("the yield")) +
-          "\n\n";
+    md +=
+        "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", yield " +
+        f(m.yield_mpa, 1) + " MPa, density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
+        (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa" : std::string("the yield")) +
+        "\n\n";
     return md;
   }
 
@@ -169,11 +174,10 @@ struct OptimizeReport {
     };
     md += "- max von Mises " + f(fea.max_von_mises_gauss_mpa) + " MPa at the Gauss points" +
           basis_mark(fem::SafetyBasis::gauss_peak) + " at " + at(fea.max_von_mises_gauss_at) + "; " +
-          f(fea.max_von_mises_nodal_mpa) + " MPa averaged at the nodes" + basis_mark(fem::SafetyBasis::nodal_peak) +
-          " at " + at(fea.max_von_mises_nodal_at) + "; " + f(fea.max_von_mises_averaged_mpa) +
-          " MPa averaged over a " +
-          f(s.stress_average_radius_mm) + " mm ball" +
-          basis_mark(fem::SafetyBasis::ball_average) +
+          f(fea.max_von_mises_nodal_mpa) + " MPa averaged at the nodes" +
+          basis_mark(fem::SafetyBasis::nodal_peak) + " at " + at(fea.max_von_mises_nodal_at) + "; " +
+          f(fea.max_von_mises_averaged_mpa) + " MPa averaged over a " + f(s.stress_average_radius_mm) +
+          " mm ball" + basis_mark(fem::SafetyBasis::ball_average) +
           " (converges under mesh refinement, the pointwise peak does not: validation/README.md)\n";
     md += "- max displacement " + f(fea.max_displacement_mm, 3) + " mm at " + at(fea.max_displacement_at) +
           "\n\n";
@@ -300,7 +304,9 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
                           " with the mesh halved to " + f(a.hot_spot->refined_edge_mm) + " mm within " +
                           f(a.hot_spot->radius_mm, 1) + " mm of the hot spot, " +
                           std::to_string(a.hot_spot->dofs) + " dofs)"
-                    : std::string(" (no mesh check: stress.hot_spot_check is off)")) +
+         : a.hot_spot_skipped.empty()
+             ? std::string(" (no mesh check: stress.hot_spot_check is off)")
+             : " (no mesh check: its finer mesh cannot fit - " + a.hot_spot_skipped + ")") +
         " |\n";
   if (r.round_holes > 0 || r.round_holes_skipped > 0)
     md += "| holes rounded in the FE mesh | " + std::to_string(r.round_holes) + " (" +
@@ -315,7 +321,8 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
         " (about 1000 g for a plaster cast) |\n\n";
   md += load_case_table(spec.safety_factor_basis, r);
   md += "- material " + spec.material.name + ": E " + f(spec.material.E_mpa, 0) + " MPa, nu " +
-        f(spec.material.nu) + ", yield " + f(spec.material.yield_mpa, 1) + " MPa; the safety factors divide " +
+        f(spec.material.nu) + ", yield " + f(spec.material.yield_mpa, 1) +
+        " MPa; the safety factors divide " +
         (spec.material.allowable_mpa > 0 ? "the allowable " + f(spec.material.allowable_mpa, 1) + " MPa"
                                          : std::string("the yield (no material.allowable_mpa)")) +
         "\n\n";

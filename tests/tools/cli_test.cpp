@@ -251,6 +251,24 @@ TEST_F(Cli, TheTimeLimitStopsARunAndWritesNothing) {
     EXPECT_EQ(e.path().filename().string().find("orthocast-staging"), std::string::npos) << e.path();
 }
 
+// An analysis far too large for the direct solver (a 0.02 mm mesh of a block: ~10^9 dofs) is refused before any
+// meshing, within seconds, with the estimate and the mesh size that would fit; nothing is written.
+TEST_F(Cli, RefusesAnAnalysisTooLargeToSolveBeforeMeshing) {
+  orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
+  const fs::path loads = write("fine.json", R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}}],
+      "pressure": [{"mpa": 1.0, "faces": {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}],
+      "mesh": {"max_edge_mm": 0.02, "surface": "refine"}})");
+  const fs::path out = dir_ / "fea";
+  const auto start = std::chrono::steady_clock::now();
+  const CliRun r = run("analyze " + (dir_ / "block.stl").string() + " --loads " + loads.string() + " -o " +
+                       out.string() + " --quiet");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the FE mesh would have about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("use mesh.max_edge_mm >= "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
   const std::string fixed = R"({"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}})";
