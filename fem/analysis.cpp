@@ -349,22 +349,22 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
     volume += a.dot(b.cross(c)) / 6.0;
   }
   const double wall = area > 0 ? 2.0 * std::abs(volume) / area : 0;
-  double cells = 0;  // sum of a (t/2) / (h² min(h, t))
+  // Per triangle: one layer of tets of its own size where it is finer than the target (TetGen's quality bound
+  // grows them to the target within a few layers), and the wall behind it at the target size.
+  double cells = 0;
   for (const Triangle& t : triangles) {
     const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
-    const double own = ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0;
-    const double target =
-        std::min({targets[t[0]], targets[t[1]], targets[t[2]], spec.mesh.max_edge_mm}) * scale;
-    const double h = std::max(1e-6, std::min(target, spec.mesh.keep_surface ? std::max(own, target) : own));
-    const double hh = std::min(h, target);
-    // Thinner tets than the wall add layers across it, and TetGen's quality bound then fills them more
-    // densely.
-    const double layers = std::max(1.0, wall / hh);
-    cells += 0.5 * (b - a).cross(c - a).norm() * 0.5 * wall * layers /
-             (hh * hh * std::max(1e-6, std::min(hh, wall)));
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const double own = std::max(1e-6, ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0);
+    double target = std::min({targets[t[0]], targets[t[1]], targets[t[2]], spec.mesh.max_edge_mm}) * scale;
+    if (spec.mesh.keep_surface) target = std::max(target, own);  // a kept surface is not split
+    const double h = std::max(1e-6, target);
+    const double layers = std::max(1.0, wall / h);  // tets finer than the wall stack across it
+    cells += area * 0.5 * wall * layers / (h * h * std::max(1e-6, std::min(h, wall)));
+    if (own < h) cells += 0.15 * area / (own * own);
   }
   FeSizeEstimate e;
-  e.tets = 19.0 * cells * std::pow(8.0, spec.mesh.refine_levels);
+  e.tets = 15.0 * cells * std::pow(8.0, spec.mesh.refine_levels);
   e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
   e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
   e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;

@@ -174,13 +174,14 @@ struct HotSpotCheck {
   std::string method;
 };
 
-/// tets ~ 19 x sum over the surface triangles of a (t/2) max(1, t/h) / (h² min(h, t)), t = 2 V / A the mean
-/// wall, h the triangle's target edge (mesh.max_edge_mm, mesh.local, or its own size where that is smaller):
-/// a thin wall under tets larger than it is a layer or two thick whatever h is, and tets finer than it add
-/// layers. Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine level, 3 dofs per node;
+/// tets ~ 15 x sum over the surface triangles of [a (t/2) max(1, t/h) / (h² min(h, t)) + 0.15 a / e²], t = 2
+/// V / A the mean wall, h the triangle's target edge (mesh.max_edge_mm or mesh.local), e its own edge where
+/// that is finer (one layer of tets of its size; TetGen's quality bound grows them to h within a few layers):
+/// a thin wall under tets larger than it is a layer or two thick whatever h is, and tets finer than it stack
+/// across it. Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine level, 3 dofs per node;
 /// peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses, 0.5-2.2 M dofs). Good
-/// to about a factor of two: 1.5-1.9x over on four analyses of the bundled cast (2.5-1.6 mm, with and without
-/// local sizes), 0.5-0.7x on a flat 2 mm plate (validation/README.md).
+/// to about a factor of two: 0.84-1.57x on the bundled cast's fea model (2.5-1.6 mm, with and without local
+/// sizes), 0.41-0.47x on a flat 2 mm plate of large surface triangles (validation/README.md).
 FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points,
                                 const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -107,7 +108,8 @@ class ProgressPrinter {
 };
 
 void analyze_into(const std::string& solid, const std::string& loads, const std::filesystem::path& staging,
-                  const std::string& outdir, bool export_ccx, bool quiet);
+                  const std::string& outdir, bool export_ccx, bool quiet,
+                  const std::optional<orthocast::optimize::SliceReport>& print = std::nullopt);
 
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
                        bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice,
@@ -175,7 +177,7 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
       throw std::invalid_argument(
           "--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
-                 out.staging(), outdir, export_ccx, quiet);
+                 out.staging(), outdir, export_ccx, quiet, result.slice);
   }
   out.commit();
   return 0;
@@ -191,13 +193,14 @@ int run_analyze_command(const std::string& solid, const std::string& loads, cons
 }
 
 void analyze_into(const std::string& solid, const std::string& loads, const std::filesystem::path& staging,
-                  const std::string& outdir, bool export_ccx, bool quiet) {
+                  const std::string& outdir, bool export_ccx, bool quiet,
+                  const std::optional<orthocast::optimize::SliceReport>& print) {
   const orthocast::fem::AnalysisSpec spec = orthocast::optimize::load_analysis_spec(loads);
   if (!quiet)
     std::fprintf(stderr, "analyze: meshing with TetGen, solving (this takes a while on a full cast)\n");
   const auto a = orthocast::optimize::analyze_solid_file(solid, spec);
   orthocast::optimize::write_analysis_outputs(staging, solid, spec, a, export_ccx);
-  orthocast::optimize::write_analysis_report(staging, solid, spec, a);
+  orthocast::optimize::write_analysis_report(staging, solid, spec, a, print);
   if (!quiet) {
     const auto& r = a.fea;
     std::fprintf(stderr,

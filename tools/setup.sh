@@ -2,7 +2,9 @@
 # One entry point for a fresh Debian 12 machine: installs the Debian packages orthocast needs, builds it
 # (Release, ccache), then either optimizes the bundled sample scan (demo) or runs the whole test suite (test).
 #   tools/setup.sh demo   ->  out/demo/report.html (optimization of the bundled scan), out/demo/best/cast.stl
-#   tools/setup.sh test   ->  ctest over every unit test
+#   tools/setup.sh test   ->  ctest over every unit test, then the FE and geometry tests (the readers, the scan
+#                             repair, the solids) again under AddressSanitizer + UndefinedBehaviorSanitizer
+#   tools/setup.sh sanitize ->  every unit test under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-test}"
@@ -34,9 +36,22 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs"
+    # The same FE and geometry tests sanitized (the optimize and CLI suites run whole designs, which take
+    # several times longer under ASan: `tools/setup.sh sanitize` runs everything).
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
+    cmake --build build-asan -j"$jobs" --target fem_tests geometry_tests
+    for t in fem_tests geometry_tests; do
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 "build-asan/tests/$t" --gtest_brief=1
+    done
+    ;;
+  sanitize)
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
+    cmake --build build-asan -j"$jobs"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-asan --output-on-failure -j"$jobs"
     ;;
   *)
-    echo "usage: tools/setup.sh demo|test" >&2
+    echo "usage: tools/setup.sh demo|test|sanitize" >&2
     exit 1
     ;;
 esac

@@ -276,7 +276,8 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
 }
 
 void write_analysis_report(const std::filesystem::path& outdir, const std::filesystem::path& solid,
-                           const fem::AnalysisSpec& spec, const SolidAnalysis& a) {
+                           const fem::AnalysisSpec& spec, const SolidAnalysis& a,
+                           const std::optional<SliceReport>& print) {
   const fem::AnalysisResult& r = a.fea;
   const fem::ElasticSolution& sol = r.solution();
   // With several cases the pictures show the governing one's field (fea.vtu has every case's).
@@ -338,6 +339,13 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
         std::to_string(spec.mesh.refine_levels) + "\n";
   md += "- solver " + sol.solver + ", relative residual " + sci(sol.relative_residual) +
         ", equilibrium error " + sci(sol.equilibrium_error) + "\n";
+  if (print) {
+    md += "\n## Printing (" + print->program + ", cast_print.stl)\n\n";
+    md += "- " + f(print->layer_height_mm, 2) + " mm layers, " + f(print->infill_percent, 0) +
+          " % rectilinear infill: " + f(print->filament_mass_g, 1) + " g of filament (" +
+          f(print->filament_volume_mm3, 0) + " mm³), estimated print time " + print->print_time_text +
+          " (PrusaSlicer's default printer profile)\n";
+  }
   write_report(outdir, md);
 }
 

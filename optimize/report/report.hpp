@@ -3,9 +3,11 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "optimize/config/config.hpp"
+#include "optimize/pipeline/slicer.hpp"
 #include "optimize/pipeline/solid_analysis.hpp"
 #include "optimize/search/optimizer.hpp"
 
@@ -23,8 +25,10 @@ std::string history_svg(const OptimizationResult& result, double min_safety_fact
 void write_optimization_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
                                 const DesignConfig& config, const OptimizationResult& result);
 
-/// report.md / report.html for a single `orthocast analyze` run (stress pictures when f3d is installed).
+/// report.md / report.html for a single `orthocast analyze` run (stress pictures when f3d is installed); with
+/// `print` (design --analyze --slice) also a section on printing the cast.
 void write_analysis_report(const std::filesystem::path& outdir, const std::filesystem::path& solid,
-                           const fem::AnalysisSpec& spec, const SolidAnalysis& analysis);
+                           const fem::AnalysisSpec& spec, const SolidAnalysis& analysis,
+                           const std::optional<SliceReport>& print = std::nullopt);
 
 }  // namespace orthocast::optimize
