@@ -2,8 +2,8 @@
 # One entry point for a fresh Debian 12 machine: installs the Debian packages orthocast needs, builds it
 # (Release, ccache), then either optimizes the bundled sample scan (demo) or runs the whole test suite (test).
 #   tools/setup.sh demo   ->  out/demo/report.html (optimization of the bundled scan), out/demo/best/cast.stl
-#   tools/setup.sh test   ->  ctest over every unit test, then the FE and geometry tests (the readers, the scan
-#                             repair, the solids) again under AddressSanitizer + UndefinedBehaviorSanitizer
+#   tools/setup.sh test   ->  ctest over every unit test, then the FE tests again under AddressSanitizer +
+#                             UndefinedBehaviorSanitizer
 #   tools/setup.sh sanitize ->  every unit test under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,13 +36,11 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs"
-    # The same FE and geometry tests sanitized (the optimize and CLI suites run whole designs, which take
-    # several times longer under ASan: `tools/setup.sh sanitize` runs everything).
+    # The FE suite again under AddressSanitizer + UndefinedBehaviorSanitizer (fem/ builds without CGAL, so this
+    # fits the CI budget; `tools/setup.sh sanitize` runs every suite sanitized, ~30 min cold on 2 cores).
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
-    cmake --build build-asan -j"$jobs" --target fem_tests geometry_tests
-    for t in fem_tests geometry_tests; do
-      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 "build-asan/tests/$t" --gtest_brief=1
-    done
+    cmake --build build-asan -j"$jobs" --target fem_tests
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 build-asan/tests/fem_tests --gtest_brief=1
     ;;
   sanitize)
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
