@@ -21,7 +21,9 @@ inline std::vector<int> shortest_path(
   cost[source] = 0;
   queue.push({0.0, source});
   while (!queue.empty()) {
-    const auto [d, n] = queue.top();
+    // Plain copies, not structured bindings: the lambda below captures them (clang 14 cannot capture bindings).
+    const double d = queue.top().first;
+    const int n = queue.top().second;
     queue.pop();
     if (n == target) break;
     if (d > cost[n]) continue;
