@@ -98,6 +98,23 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
   }
 }
 
+// CGAL 5.5's PLY reader takes the last element of a "property" line without checking that an "element" line
+// came first (undefined behaviour: found by fuzzing). Such a header is refused here.
+void check_ply_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  bool element = false;
+  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+    if (line.rfind("end_header", 0) == 0) return;
+    if (line.rfind("element", 0) == 0) element = true;
+    if (line.rfind("property", 0) == 0 && !element)
+      throw std::invalid_argument(
+          "'" + path.string() +
+          "' has a PLY header with a property before any element (malformed); re-export "
+          "the scan");
+  }
+}
+
 }  // namespace
 
 PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
@@ -122,6 +139,7 @@ PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
     }
   } else if (ext == ".obj" || ext == ".ply" || ext == ".off") {
     soup.format = ext.substr(1);
+    if (ext == ".ply") check_ply_header(path);
   } else {
     throw std::invalid_argument("unknown mesh format '" + ext + "' of '" + path.string() +
                                 "'; convert the scan to .stl, .obj or .ply");
