@@ -85,10 +85,11 @@ std::vector<SurfaceSelections> select_on_surface(const std::vector<Vec3>& points
 // volume bound -a gives edges of about half its regular-tet edge). The split comes first because TetGen
 // does not split its input segments. Boundary faces are traced back to the input triangle they lie in.
 TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                    const AnalysisSpec& spec, AnalysisResult& r) {
+                                    const AnalysisSpec& spec, const std::vector<double>& targets,
+                                    AnalysisResult& r) {
   if (spec.mesh.keep_surface && spec.local_size.empty()) return tetrahedralize(points, triangles, spec.mesh);
   // A kept surface with local sizes (the hot-spot check of a kept-surface analysis) is split only there.
-  SplitSurface split = split_surface_to_size(points, triangles, point_targets(points, triangles, spec));
+  SplitSurface split = split_surface_to_size(points, triangles, targets);
   if (!spec.round_holes.empty()) {
     HoleRounding rounding(points, triangles, spec.round_holes);
     rounding.apply(split.points, split.triangles);
@@ -425,7 +426,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
 
   AnalysisResult r;
   r.estimate = estimate;
-  r.meshing = tetrahedralize_to_spec(points, triangles, spec, r);
+  r.meshing = tetrahedralize_to_spec(points, triangles, spec, targets, r);
   if (r.meshing.status != TetgenStatus::ok) throw std::runtime_error(r.meshing.message);
   r.mesh_s = r.meshing.seconds;
   std::vector<std::vector<Triangle>> pieces = pieces_by_source(r.meshing, triangles.size());
