@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fem/parallel.hpp"
+
 namespace orthocast::fem {
 namespace {
 
@@ -369,32 +371,48 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
   e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
   e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
   e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;
+  e.iterative_peak_memory_gib = 0.5 + 2.5 * e.dofs / 1e6;
   return e;
 }
 
-// Refuses, before meshing, a problem the direct solver cannot hold, with the estimate and the global mesh
-// size that would fit (the local sizes scaled alike).
-void require_fits(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                  const AnalysisSpec& spec, const std::vector<double>& targets, const FeSizeEstimate& e) {
+// The solver for the problem, or a refusal before meshing (with the estimate and the global mesh size that
+// would fit, the local sizes scaled alike) when the chosen one cannot hold it. The estimate is good to about
+// a factor of two either way (fem/analysis.hpp): auto takes the direct solver when its estimate fits the
+// limit; beyond twice the limit a solver is refused; between, the one asked for is tried (CHOLMOD still
+// reports a factor that does not fit).
+LinearSolverKind choose_solver(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                               const AnalysisSpec& spec, const std::vector<double>& targets,
+                               const FeSizeEstimate& e) {
   const double limit_gib = spec.max_memory_gib > 0 ? spec.max_memory_gib : available_memory_gib();
-  // The estimate is good to about a factor of two either way (fem/analysis.hpp): only what is beyond the
-  // limit by more than that is refused; the rest is tried (CHOLMOD still reports a factor that does not fit).
-  const auto fits = [&](const FeSizeEstimate& x) {
-    return (limit_gib <= 0 || x.peak_memory_gib <= 2 * limit_gib) && x.factor_entries < 2 * 2.1e9;
+  const auto direct_fits = [&](const FeSizeEstimate& x, double margin) {
+    return (limit_gib <= 0 || x.peak_memory_gib <= margin * limit_gib) && x.factor_entries < margin * 2.1e9;
   };
-  if (fits(e)) return;
+  const auto iterative_fits = [&](const FeSizeEstimate& x) {
+    return limit_gib <= 0 || x.iterative_peak_memory_gib <= 2 * limit_gib;
+  };
+  LinearSolverKind kind = LinearSolverKind::direct;
+  if (spec.solver == SolverChoice::iterative ||
+      (spec.solver == SolverChoice::automatic && have_iterative_solver() && !direct_fits(e, 1) &&
+       iterative_fits(e)))
+    kind = LinearSolverKind::iterative;
+  const bool iterative = kind == LinearSolverKind::iterative;
+  const auto fits = [&](const FeSizeEstimate& x) { return iterative ? iterative_fits(x) : direct_fits(x, 2); };
+  if (fits(e)) return kind;
   double scale = 1;
   while (scale < 64 && !fits(estimate_scaled(points, triangles, spec, targets, scale))) scale *= 1.1;
   std::ostringstream why;
   why.precision(3);
-  why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about " << e.peak_memory_gib
-      << " GiB";
-  if (e.factor_entries >= 2 * 2.1e9)
-    why << ", beyond the direct solver's 2^31-entry factor";
+  why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about "
+      << (iterative ? e.iterative_peak_memory_gib : e.peak_memory_gib) << " GiB with the "
+      << (iterative ? "iterative" : "direct") << " solver";
+  if (!iterative && e.factor_entries >= 2 * 2.1e9)
+    why << ", beyond its 2^31-entry factor";
   else
     why << ", more than the " << limit_gib << " GiB available";
-  why << "; use mesh.max_edge_mm >= " << spec.mesh.max_edge_mm * scale << " (local sizes x" << scale
-      << "), or set mesh.max_memory_gib if more memory will be free";
+  why << "; use mesh.max_edge_mm >= " << spec.mesh.max_edge_mm * scale << " (local sizes x" << scale << ")";
+  if (!iterative && have_iterative_solver() && iterative_fits(e))
+    why << ", or \"solver\": \"iterative\" (about " << e.iterative_peak_memory_gib << " GiB)";
+  why << ", or set mesh.max_memory_gib if more memory will be free";
   throw ProblemTooLarge(why.str());
 }
 
@@ -422,7 +440,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   const std::vector<SurfaceSelections> selected = select_on_surface(points, triangles, spec);
   const std::vector<double> targets = point_targets(points, triangles, spec);
   const FeSizeEstimate estimate = estimate_scaled(points, triangles, spec, targets, 1.0);
-  require_fits(points, triangles, spec, targets, estimate);
+  const LinearSolverKind solver_kind = choose_solver(points, triangles, spec, targets, estimate);
 
   AnalysisResult r;
   r.estimate = estimate;
@@ -448,7 +466,8 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     loads.push_back(build_load_case(points, triangles, spec, spec.cases[c], selected[c], faces, r.mesh, cr));
     names.push_back(cr.name);
   }
-  std::vector<ElasticSolution> solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names);
+  const std::unique_ptr<LinearSolver> solver = make_linear_solver(solver_kind, spec.iterative);
+  std::vector<ElasticSolution> solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
   std::vector<const ElasticSolution*> all;
   for (const ElasticSolution& s : solutions) all.push_back(&s);
   const std::vector<std::vector<double>> averaged = averaged_von_mises(all, spec.stress_average_radius_mm);

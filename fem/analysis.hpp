@@ -50,6 +50,10 @@ struct LocalSize {
   double max_edge_mm = 0.5;
 };
 
+/// Which linear solver an analysis uses: auto takes the direct solver while its predicted factor fits the
+/// memory (estimate_fe_size), the iterative one beyond.
+enum class SolverChoice { direct, iterative, automatic };
+
 struct AnalysisSpec {
   Material material;
   TetgenParams mesh;  ///< (point_edge_mm is filled from local_size)
@@ -78,6 +82,8 @@ struct AnalysisSpec {
   /// The analysis is refused before meshing when its estimated peak memory (estimate_fe_size) exceeds this
   /// (GiB); 0: the memory the machine has available (MemAvailable).
   double max_memory_gib = 0;
+  SolverChoice solver = SolverChoice::automatic;
+  IterativeParams iterative;
 };
 
 /// What an engineer reads off a solution (or, for the envelope of several, the worst of each measure over
@@ -127,6 +133,9 @@ struct FeSizeEstimate {
   double dofs = 0;
   double peak_memory_gib = 0;  ///< the whole analysis (the Cholesky factor dominates)
   double factor_entries = 0;   ///< CHOLMOD's int interface holds at most 2^31
+  /// The iterative solver's peak (matrix, multigrid hierarchy, the assembled system on rank 0: all grow
+  /// linearly with the dofs).
+  double iterative_peak_memory_gib = 0;
 };
 
 /// The mesh, every case's solution, and (the inherited summary) their envelope: the worst of each measure.

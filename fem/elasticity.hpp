@@ -113,6 +113,8 @@ struct ElasticSolution {
   std::size_t dofs = 0, free_dofs = 0;
   int gauss_points_per_element = 0;
   std::string solver;  ///< e.g. "CHOLMOD supernodal LLT"
+  int solver_iterations = 0;  ///< Krylov iterations of this case's solve (0: direct)
+  int solver_ranks = 1;       ///< MPI processes that shared it
   /// Which factorization of the call solved this case (cases share one when their supports allow) and its
   /// time; assemble_s is that factorization's stiffness assembly, solve_s this case's solve alone, recover_s
   /// its share of the one stress recovery of all cases.

@@ -23,10 +23,12 @@ double SymmetricSparseMatrix::max_diagonal() const {
   return d;
 }
 
-std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind) {
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind, const IterativeParams& iterative) {
   switch (kind) {
     case LinearSolverKind::direct:
       return make_cholmod_solver();
+    case LinearSolverKind::iterative:
+      return make_petsc_solver(iterative);
   }
   throw std::invalid_argument("unknown linear solver");
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,28 @@ struct SymmetricSparseMatrix {
 /// differ only by more fixed dofs (the paper's case fixes both rims, a bending case only one) share one
 /// factor when those dofs are eliminated last: the leading block of a Cholesky factor is the factor of the
 /// leading principal submatrix, so  P K Pᵀ = [L₁₁ 0; L₂₁ L₂₂] [..]ᵀ  gives K₁₁ = L₁₁ L₁₁ᵀ for free.
+/// What an iterative solver needs beyond K to precondition elasticity: the rigid-body motions restricted to
+/// the unknowns (size x 6: three translations, three rotations about the centroid; the near-null space
+/// algebraic multigrid builds its coarse spaces from) and whether the unknowns come in whole nodes (3: ux,
+/// uy, uz of one node at 3j, 3j+1, 3j+2) or not (1: a roller eliminated one component). A direct solver
+/// ignores it.
+/// For quadratic elements also the coarse space of the linear ones on the same vertices: the prolongation
+/// (size x coarse unknowns) that interpolates a vertex field to every node (a mid-edge node takes the mean of
+/// its edge's two vertices; fixed vertex dofs have no column), for the two-level preconditioner.
+struct UnknownGeometry {
+  Eigen::MatrixXd rigid_body_modes;
+  int block_size = 1;
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> coarse_prolongation;  ///< 0 columns: none
+  int coarse_block_size = 1;
+};
+
+/// How the last solve went: for reports.
+struct SolveStats {
+  int iterations = 0;  ///< Krylov iterations (0 for a direct solve)
+  double preconditioned_residual = 0;  ///< the iteration's own residual norm at its end
+  int ranks = 1;       ///< processes that shared the solve
+};
+
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
@@ -44,15 +67,39 @@ class LinearSolver {
   /// The solution of K u = rhs, or with held > 0 of the system without K's last `held` unknowns (those
   /// entries of u are zero, of rhs ignored). @pre factorize() succeeded; 0 <= held <= its trailing.
   virtual Eigen::VectorXd solve(const Eigen::VectorXd& rhs, int held) const = 0;
+  /// Whether factorize() needs set_unknown_geometry() first (the assembly computes it only then).
+  virtual bool needs_unknown_geometry() const { return false; }
+  virtual void set_unknown_geometry(UnknownGeometry) {}
+  virtual SolveStats last_solve() const { return {}; }
 };
 
 enum class LinearSolverKind {
-  direct,  ///< sparse Cholesky (CHOLMOD supernodal on the optimized BLAS)
+  direct,     ///< sparse Cholesky (CHOLMOD supernodal on the optimized BLAS)
+  iterative,  ///< conjugate gradients with smoothed-aggregation multigrid (PETSc GAMG), on every MPI rank
 };
 
-std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind = LinearSolverKind::direct);
+/// The iterative solver's preconditioner. two_level: Chebyshev-Jacobi smoothing of the quadratic
+/// elements' system and a direct (MUMPS) solve of its Galerkin projection on the linear elements of the same
+/// vertices - p-multigrid, robust on thin walls, where aggregation multigrid needs hundreds of iterations;
+/// gamg: smoothed aggregation from the rigid-body modes (also for linear elements, which have no coarser
+/// element space).
+enum class Preconditioner { two_level, gamg };
+
+/// The iterative solver's stopping rule and budget.
+struct IterativeParams {
+  Preconditioner preconditioner = Preconditioner::two_level;
+  /// Stop when the preconditioned residual has fallen by this factor: 1e-10 keeps displacements and
+  /// stresses within ~1e-8 of the direct solution on our meshes (tests/fem/linear_solver_test.cpp).
+  double relative_tolerance = 1e-10;
+  int max_iterations = 3000;
+};
+
+std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind = LinearSolverKind::direct,
+                                                 const IterativeParams& iterative = {});
 
 /// The implementations (one file each; make_linear_solver picks one).
 std::unique_ptr<LinearSolver> make_cholmod_solver();
+/// @throws std::runtime_error when this build has no PETSc (naming the fix).
+std::unique_ptr<LinearSolver> make_petsc_solver(const IterativeParams& params);
 
 }  // namespace orthocast::fem

@@ -101,13 +101,20 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
 // CGAL 5.5's PLY reader takes the last element of a "property" line without checking that an "element" line
 // came first (undefined behaviour: found by fuzzing). Such a header is refused here.
 void check_ply_header(const std::filesystem::path& path) {
+  // Tokenized as CGAL's PLY_reader::init does (the first word of each line from the third on is the
+  // keyword): a word that merely starts with "element" opens no element there.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   bool element = false;
-  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
-    if (line.rfind("end_header", 0) == 0) return;
-    if (line.rfind("element", 0) == 0) element = true;
-    if (line.rfind("property", 0) == 0 && !element)
+  for (int n = 1; n <= 10000 && std::getline(in, line); ++n) {
+    if (n <= 2) continue;  // "ply" and the format line
+    std::istringstream words(line);
+    std::string keyword, type;
+    std::size_t count = 0;
+    if (!(words >> keyword)) continue;
+    if (keyword == "end_header") return;
+    if (keyword == "element" && words >> type >> count) element = true;
+    if (keyword == "property" && !element)
       throw std::invalid_argument(
           "'" + path.string() +
           "' has a PLY header with a property before any element (malformed); re-export "

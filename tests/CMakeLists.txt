@@ -64,6 +64,7 @@ add_executable(fem_tests
   fem/tet_mesh_test.cpp
   fem/tet_element_test.cpp
   fem/linear_solver_test.cpp
+  fem/iterative_solver_test.cpp
   fem/elasticity_test.cpp
   fem/selectors_test.cpp
   fem/stress_measures_test.cpp
@@ -75,6 +76,17 @@ add_executable(fem_tests
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)
+
+# The iterative solver on two MPI ranks (root may run them only with OpenMPI's two consent variables).
+if(ORTHOCAST_PETSC)
+  add_executable(fem_parallel_tests fem/iterative_solver_test.cpp fem/parallel_test_main.cpp)
+  target_include_directories(fem_parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fem_parallel_tests PRIVATE orthocast_fem GTest::gtest)
+  add_test(NAME IterativeSolver.OnTwoMpiRanks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:fem_parallel_tests>)
+  set_tests_properties(IterativeSolver.OnTwoMpiRanks PROPERTIES
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1" PROCESSORS 2)
+endif()
 
 # libFuzzer targets (-DORTHOCAST_FUZZ=ON with clang; validation/fuzz.sh runs them): one per reader / parser.
 if(ORTHOCAST_FUZZ)

@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "fem/parallel.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
 #include "optimize/pipeline/design.hpp"
@@ -267,6 +268,9 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under `mpirun -n N`, ranks 1..N-1 only serve the iterative solver's distributed solves (fem/parallel.hpp).
+  const orthocast::fem::ParallelSession session;
+  if (session.rank() > 0) return session.serve_solves();
   CLI::App app{
       "orthocast: patient-specific, ventilated 3D-printed orthopedic casts from limb scans (units: mm, MPa, "
       "N, g)"};

@@ -2,7 +2,9 @@
 """Random in-range configs through the command line, as a clinic runs it unattended: every run is a separate
 `orthocast design` process (a crash or a hang cannot hide), on every shared limb and the bundled scan. Each run
 draws every numeric key of the scan, design, pattern, solid and fea sections uniformly inside the range below (the
-README's documented ranges); every ANALYZE_EVERY-th run adds `--analyze` on a coarse FE mesh. Outcomes by exit code:
+README's documented ranges); one run in each block of ANALYZE_EVERY adds `--analyze` on a coarse FE mesh (the
+block's position moves with the block, so the analyses cycle through the scans), and analyses run one at a time (two
+lower-leg analyses side by side would exceed this machine's memory, which each size estimate checks alone). Outcomes by exit code:
 valid (0), clean error (2: one line, naming a config key or the scan), no solid (3), time limit (6: a hang),
 crash (anything else, or a signal). After a failed run the output folder must not exist (no partial outputs).
 Prints one line per run with --verbose, then the tally per outcome and per scan, and every message kind.
@@ -11,6 +13,7 @@ usage: validation/cli_sweep.py ORTHOCAST OUTDIR [--count N] [--seed S] [--analyz
 """
 import argparse
 import concurrent.futures
+import contextlib
 import json
 import os
 import random
@@ -18,6 +21,7 @@ import re
 import shutil
 import subprocess
 import sys
+import threading
 import time
 from collections import Counter, defaultdict
 
@@ -86,7 +90,10 @@ def main():
     runs = []
     for i in range(a.count):  # drawn up front, so that the configs do not depend on --jobs
         scan = names[i % len(names)]
-        runs.append((i, scan, draw(rng, scan), a.analyze_every > 0 and i % a.analyze_every == a.analyze_every - 1))
+        block = i // a.analyze_every if a.analyze_every > 0 else 0
+        analyze = a.analyze_every > 0 and i % a.analyze_every == (a.analyze_every - 1 - block) % a.analyze_every
+        runs.append((i, scan, draw(rng, scan), analyze))
+    one_analysis_at_a_time = threading.Lock()
 
     def one(run_spec):
         i, scan, config, analyze = run_spec
@@ -97,9 +104,10 @@ def main():
         cmd = [a.orthocast, "design", SCANS[scan][0], "-c", cfg, "-o", out, "-q", "--time-limit", str(a.time_limit)]
         if analyze:
             cmd.append("--analyze")
-        t0 = time.time()
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        s = time.time() - t0
+        with one_analysis_at_a_time if analyze else contextlib.nullcontext():
+            t0 = time.time()
+            proc = subprocess.run(cmd, capture_output=True, text=True)
+            s = time.time() - t0
         code = proc.returncode
         outcome = {0: "valid", 2: "clean error (exit 2)", 3: "no solid (exit 3)", 6: "time limit (exit 6)"}.get(
             code, f"crash (exit {code})")

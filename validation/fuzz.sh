@@ -22,7 +22,10 @@ for t in "${targets[@]}"; do
   status=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
-  [ -n "$execs" ] || execs=$(grep -o '#[0-9]* *DONE' "$log" | grep -o '[0-9]*' | tail -1 || true)
+  [ -n "$execs" ] || execs=$(grep -o '^Done [0-9]* runs' "$log" | grep -o '[0-9]*' | tail -1 || true)
+  # A run stopped by a finding: the last status line's count.
+  [ -n "$execs" ] || execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#' || true)
   findings=$(ls "build-fuzz/crashes/$t" | wc -l)
-  echo "$t: ${seconds} s, ${execs:-?} executions, corpus $(ls "build-fuzz/corpus/$t" | wc -l) inputs, findings $findings (exit $status; log $log)"
+  ran=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o '[0-9]* second' | grep -o '[0-9]*' || true)
+  echo "$t: ${ran:-stopped by a finding before} ${seconds} s, ${execs:-?} executions, corpus $(ls "build-fuzz/corpus/$t" | wc -l) inputs, findings $findings (exit $status; log $log)"
 done

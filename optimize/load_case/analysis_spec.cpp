@@ -382,7 +382,20 @@ const Schema<Spec>& analysis_spec_schema() {
          section<Spec>("mesh", itself, mesh_schema()), section<Spec>("stress", itself, stress_schema()),
          cases_field(),
          list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
-                         [](const fem::Vec3& p) { return to_json(p); })}};
+                         [](const fem::Vec3& p) { return to_json(p); }),
+         choice<Spec, fem::SolverChoice>(
+             "solver", &Spec::solver,
+             {{"auto", fem::SolverChoice::automatic},
+              {"direct", fem::SolverChoice::direct},
+              {"iterative", fem::SolverChoice::iterative}},
+             "\"auto\" (direct while its factor fits the memory, else iterative), \"direct\" (CHOLMOD) or "
+             "\"iterative\" (PETSc CG + GAMG; `mpirun -n N orthocast analyze` spreads it over N processes)"),
+         number<Spec>(
+             "solver_relative_tolerance", [](auto& s) -> auto& { return s.iterative.relative_tolerance; },
+             1e-14, 1e-3),
+         integer<Spec>(
+             "solver_max_iterations", [](auto& s) -> auto& { return s.iterative.max_iterations; }, 1,
+             1000000)}};
     for (Field<Spec>& f : single_case_fields()) schema.fields.push_back(std::move(f));
     return schema;
   }();

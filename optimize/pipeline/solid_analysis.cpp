@@ -63,6 +63,8 @@ nlohmann::json results_json(const fem::AnalysisSpec& spec, const fem::StressSumm
           {"reaction_moment_nmm", to_json(s.reaction_moment)},
           {"moment_equilibrium_error", s.moment_equilibrium_error},
           {"solver", s.solver},
+          {"solver_iterations", s.solver_iterations},
+          {"solver_ranks", s.solver_ranks},
           {"solver_relative_residual", s.relative_residual}};
 }
 
@@ -142,6 +144,7 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
                {"free_dofs", s.free_dofs},
                {"estimated_dofs", std::round(r.estimate.dofs)},
                {"estimated_peak_memory_gib", r.estimate.peak_memory_gib},
+               {"estimated_iterative_peak_memory_gib", r.estimate.iterative_peak_memory_gib},
                {"estimate_note", "fem::estimate_fe_size, before meshing: what decides whether it is solved"}};
   // "results" (and "loads", "probes"): the governing case's loads, the envelope's maxima - for one case
   // simply that case; "cases" each case alone, "envelope" the worst of each measure over them.

@@ -1,0 +1,528 @@
+// The iterative solver: PETSc's conjugate gradients preconditioned by smoothed-aggregation algebraic
+// multigrid (GAMG) that is given the rigid-body near-null space, the matrix distributed by rows over the MPI
+// ranks. Rank 0 holds the assembled system; at each factorize() it sends every rank its block of rows and
+// the rigid-body modes on them, and at each solve() the right-hand side (fem/parallel.hpp: ranks > 0 serve
+// these requests). The only file that includes PETSc or MPI.
+#include <petscksp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fem/linear_solver.hpp"
+#include "fem/parallel.hpp"
+
+namespace orthocast::fem {
+
+namespace {
+
+void check(PetscErrorCode code, const char* what) {
+  if (code != 0)
+    throw std::runtime_error(std::string("the iterative solver failed in ") + what + " (PETSc error " +
+                             std::to_string(static_cast<int>(code)) + ")");
+}
+
+void finalize_petsc() {
+  PetscBool initialized = PETSC_FALSE, finalized = PETSC_FALSE;
+  PetscInitialized(&initialized);
+  PetscFinalized(&finalized);
+  if (initialized && !finalized) PetscFinalize();
+}
+
+void initialize_petsc() {
+  PetscBool initialized = PETSC_FALSE;
+  check(PetscInitialized(&initialized), "PetscInitialized");
+  if (initialized) return;
+  // Options come from the PETSC_OPTIONS environment variable only (the command line is CLI11's).
+  check(PetscInitializeNoArguments(), "PetscInitialize");
+  // Errors come back as codes and are reported as one-line exceptions, not as PETSc's traceback.
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  std::atexit(finalize_petsc);
+}
+
+int world_rank() {
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  return rank;
+}
+
+int world_size() {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  return size;
+}
+
+// What rank 0 broadcasts to the serving ranks.
+enum Op : long long { kSetup = 1, kSolve = 2, kRelease = 3, kQuit = 4 };
+struct Command {
+  long long op = 0, held = 0;
+  long long max_iterations = 0, two_level = 0;
+  double relative_tolerance = 0;
+};
+
+void broadcast(Command& c) {
+  MPI_Bcast(&c, static_cast<int>(sizeof(Command)), MPI_BYTE, 0, PETSC_COMM_WORLD);
+}
+
+using Prolongation = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+
+// One rank's rows of the full symmetric matrix (both triangles, columns sorted) and of the rigid-body modes.
+struct LocalRows {
+  long long global_size = 0, block_size = 1;
+  std::vector<PetscInt> row_start, column;
+  std::vector<PetscScalar> value;
+  std::vector<double> modes;  // rows x 6, row-major
+  // The rows of the coarse prolongation (global coarse columns) and this rank's share of its columns.
+  long long coarse_global_size = 0, coarse_block_size = 1, coarse_local_size = 0;
+  std::vector<PetscInt> p_row_start, p_column;
+  std::vector<PetscScalar> p_value;
+  PetscInt rows() const { return static_cast<PetscInt>(row_start.size()) - 1; }
+};
+
+// Rows [first, last) of K (stored as its lower triangle in compressed columns: column c holds row c's
+// entries right of the diagonal; the left ones are row r's entries in the columns before r).
+LocalRows rows_of(const SymmetricSparseMatrix& K, const UnknownGeometry& geometry, int first, int last) {
+  LocalRows L;
+  L.global_size = K.size;
+  L.block_size = geometry.block_size;
+  const int m = last - first;
+  std::vector<PetscInt> count(m, 0);
+  for (int c = 0; c < K.size; ++c)
+    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
+      const int r = K.row_index[k];
+      if (r >= first && r < last) ++count[r - first];
+      if (r != c && c >= first && c < last) ++count[c - first];
+    }
+  L.row_start.assign(m + 1, 0);
+  for (int i = 0; i < m; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
+  L.column.resize(L.row_start[m]);
+  L.value.resize(L.row_start[m]);
+  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
+  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
+  // entries right of it from column r, in row order.
+  for (int c = 0; c < K.size; ++c)
+    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
+      const int r = K.row_index[k];
+      if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = K.value[k];
+      if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = K.value[k];
+    }
+  L.modes.resize(static_cast<std::size_t>(m) * 6);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < 6; ++j) L.modes[6 * i + j] = geometry.rigid_body_modes(first + i, j);
+  const auto& P = geometry.coarse_prolongation;
+  L.coarse_global_size = P.cols();
+  L.coarse_block_size = geometry.coarse_block_size;
+  L.p_row_start.push_back(0);
+  for (int i = first; i < last && P.cols() > 0; ++i) {
+    for (Prolongation::InnerIterator it(P, i); it; ++it)
+      L.p_column.push_back(it.col()), L.p_value.push_back(it.value());
+    L.p_row_start.push_back(static_cast<PetscInt>(L.p_column.size()));
+  }
+  return L;
+}
+
+void send(const LocalRows& L, int to) {
+  long long header[8] = {L.global_size,      L.block_size,        L.rows(),
+                         static_cast<long long>(L.column.size()), L.coarse_global_size, L.coarse_block_size,
+                         L.coarse_local_size, static_cast<long long>(L.p_column.size())};
+  MPI_Send(header, 8, MPI_LONG_LONG, to, 0, PETSC_COMM_WORLD);
+  MPI_Send(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, to, 1, PETSC_COMM_WORLD);
+  MPI_Send(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, to, 2, PETSC_COMM_WORLD);
+  MPI_Send(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, to, 3, PETSC_COMM_WORLD);
+  MPI_Send(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, to, 4, PETSC_COMM_WORLD);
+  MPI_Send(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, to, 5, PETSC_COMM_WORLD);
+  MPI_Send(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, to, 6, PETSC_COMM_WORLD);
+  MPI_Send(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, to, 7, PETSC_COMM_WORLD);
+}
+
+LocalRows receive() {
+  LocalRows L;
+  long long header[8];
+  MPI_Recv(header, 8, MPI_LONG_LONG, 0, 0, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  L.global_size = header[0], L.block_size = header[1];
+  L.coarse_global_size = header[4], L.coarse_block_size = header[5], L.coarse_local_size = header[6];
+  L.p_row_start.resize(header[4] > 0 ? header[2] + 1 : 1);
+  L.p_column.resize(header[7]);
+  L.p_value.resize(header[7]);
+  L.row_start.resize(header[2] + 1);
+  L.column.resize(header[3]);
+  L.value.resize(header[3]);
+  L.modes.resize(header[2] * 6);
+  MPI_Recv(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, 0, 1, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, 0, 2, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, 0, 3, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, 0, 4, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, 0, 5, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, 0, 6, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, 0, 7, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return L;
+}
+
+// Rank r's first row: whole blocks, as evenly as they go.
+int first_row(long long size, long long block_size, int rank, int ranks) {
+  const long long blocks = size / block_size;
+  return static_cast<int>(blocks * rank / ranks * block_size);
+}
+
+// One distributed system and its preconditioned Krylov solver, the same on every rank.
+class System {
+ public:
+  System(const LocalRows& L, const Command& c) {
+    check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
+    check(MatSetSizes(A_, L.rows(), L.rows(), static_cast<PetscInt>(L.global_size),
+                      static_cast<PetscInt>(L.global_size)),
+          "MatSetSizes");
+    check(MatSetType(A_, MATAIJ), "MatSetType");
+    check(MatSetBlockSize(A_, static_cast<PetscInt>(L.block_size)), "MatSetBlockSize");
+    // The call that does not match the type (one rank: sequential) does nothing.
+    check(MatSeqAIJSetPreallocationCSR(A_, L.row_start.data(), L.column.data(), L.value.data()),
+          "MatSeqAIJSetPreallocationCSR");
+    check(MatMPIAIJSetPreallocationCSR(A_, L.row_start.data(), L.column.data(), L.value.data()),
+          "MatMPIAIJSetPreallocationCSR");
+    check(MatSetOption(A_, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+    check(MatSetOption(A_, MAT_SPD, PETSC_TRUE), "MatSetOption");
+
+    // The rigid-body modes: smoothed aggregation builds its coarse spaces from them (GAMG's elasticity
+    // setup; without them it would coarsen as for a scalar problem and converge slowly).
+    Vec modes[6];
+    for (Vec& v : modes) check(MatCreateVecs(A_, &v, nullptr), "MatCreateVecs");
+    for (int j = 0; j < 6; ++j) {
+      PetscScalar* a = nullptr;
+      check(VecGetArray(modes[j], &a), "VecGetArray");
+      for (PetscInt i = 0; i < L.rows(); ++i) a[i] = L.modes[6 * i + j];
+      check(VecRestoreArray(modes[j], &a), "VecRestoreArray");
+    }
+    MatNullSpace near_null = nullptr;
+    check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, modes, &near_null), "MatNullSpaceCreate");
+    check(MatSetNearNullSpace(A_, near_null), "MatSetNearNullSpace");
+    MatNullSpaceDestroy(&near_null);
+    for (Vec& v : modes) VecDestroy(&v);
+
+    check(MatCreateVecs(A_, &x_, &b_), "MatCreateVecs");
+    check(KSPCreate(PETSC_COMM_WORLD, &ksp_), "KSPCreate");
+    check(KSPSetOperators(ksp_, A_, A_), "KSPSetOperators");
+    check(KSPSetType(ksp_, KSPCG), "KSPSetType");
+    // The true residual ||f - K u|| / ||f|| decides convergence (the same measure the direct path reports).
+    check(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+    check(KSPSetTolerances(ksp_, c.relative_tolerance, 0.0, PETSC_DEFAULT, static_cast<PetscInt>(c.max_iterations)),
+          "KSPSetTolerances");
+    PC pc = nullptr;
+    check(KSPGetPC(ksp_, &pc), "KSPGetPC");
+    if (c.two_level && L.coarse_global_size > 0)
+      set_two_level(pc, L);
+    else
+      check(PCSetType(pc, PCGAMG), "PCSetType");
+    check(KSPSetFromOptions(ksp_), "KSPSetFromOptions");  // PETSC_OPTIONS may override any of the above
+    check(KSPSetUp(ksp_), "KSPSetUp (the multigrid setup)");
+    PetscInt first = 0, last = 0;
+    check(MatGetOwnershipRange(A_, &first, &last), "MatGetOwnershipRange");
+    rows_ = static_cast<int>(last - first);
+  }
+  ~System() {
+    KSPDestroy(&ksp_);
+    MatDestroy(&P_);
+    VecDestroy(&x_);
+    VecDestroy(&b_);
+    MatDestroy(&A_);
+  }
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  int rows() const { return rows_; }
+
+  // Collective: rank 0 passes the whole right-hand side and gets the whole solution; the others pass and
+  // get nothing (their parts travel by MPI).
+  SolveStats solve(const double* rhs, double* solution, const std::vector<int>& counts,
+                   const std::vector<int>& offsets) {
+    PetscScalar* b = nullptr;
+    check(VecGetArray(b_, &b), "VecGetArray");
+    MPI_Scatterv(rhs, counts.data(), offsets.data(), MPI_DOUBLE, b, rows_, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    check(VecRestoreArray(b_, &b), "VecRestoreArray");
+    check(KSPSolve(ksp_, b_, x_), "KSPSolve");
+    const PetscScalar* x = nullptr;
+    check(VecGetArrayRead(x_, &x), "VecGetArrayRead");
+    MPI_Gatherv(x, rows_, MPI_DOUBLE, solution, counts.data(), offsets.data(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    check(VecRestoreArrayRead(x_, &x), "VecRestoreArrayRead");
+    SolveStats s;
+    PetscInt iterations = 0;
+    KSPGetIterationNumber(ksp_, &iterations);
+    KSPGetResidualNorm(ksp_, &s.preconditioned_residual);
+    s.iterations = static_cast<int>(iterations);
+    s.ranks = world_size();
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    check(KSPGetConvergedReason(ksp_, &reason), "KSPGetConvergedReason");
+    reason_ = reason;
+    return s;
+  }
+  KSPConvergedReason reason() const { return reason_; }
+
+ private:
+  // p-multigrid: the quadratic system smoothed by Chebyshev-Jacobi, the linear elements' Galerkin system
+  // P^T K P solved exactly (MUMPS Cholesky) as the coarse correction.
+  void set_two_level(PC pc, const LocalRows& L) {
+    check(MatCreate(PETSC_COMM_WORLD, &P_), "MatCreate");
+    check(MatSetSizes(P_, L.rows(), static_cast<PetscInt>(L.coarse_local_size), static_cast<PetscInt>(L.global_size),
+                      static_cast<PetscInt>(L.coarse_global_size)),
+          "MatSetSizes");
+    check(MatSetType(P_, MATAIJ), "MatSetType");
+    check(MatSeqAIJSetPreallocationCSR(P_, L.p_row_start.data(), L.p_column.data(), L.p_value.data()),
+          "MatSeqAIJSetPreallocationCSR");
+    check(MatMPIAIJSetPreallocationCSR(P_, L.p_row_start.data(), L.p_column.data(), L.p_value.data()),
+          "MatMPIAIJSetPreallocationCSR");
+    check(PCSetType(pc, PCMG), "PCSetType");
+    check(PCMGSetLevels(pc, 2, nullptr), "PCMGSetLevels");
+    check(PCMGSetType(pc, PC_MG_MULTIPLICATIVE), "PCMGSetType");
+    check(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH), "PCMGSetGalerkin");
+    check(PCMGSetInterpolation(pc, 1, P_), "PCMGSetInterpolation");
+    KSP smoother = nullptr, coarse = nullptr;
+    check(PCMGGetSmoother(pc, 1, &smoother), "PCMGGetSmoother");
+    check(KSPSetType(smoother, KSPCHEBYSHEV), "KSPSetType");
+    check(KSPChebyshevEstEigSet(smoother, 0, 0.1, 0, 1.1), "KSPChebyshevEstEigSet");
+    check(KSPSetTolerances(smoother, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, 3), "KSPSetTolerances");
+    PC smoother_pc = nullptr;
+    check(KSPGetPC(smoother, &smoother_pc), "KSPGetPC");
+    check(PCSetType(smoother_pc, PCJACOBI), "PCSetType");
+    check(PCMGGetCoarseSolve(pc, &coarse), "PCMGGetCoarseSolve");
+    check(KSPSetType(coarse, KSPPREONLY), "KSPSetType");
+    PC coarse_pc = nullptr;
+    check(KSPGetPC(coarse, &coarse_pc), "KSPGetPC");
+    check(PCSetType(coarse_pc, PCCHOLESKY), "PCSetType");
+    check(PCFactorSetMatSolverType(coarse_pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType");
+  }
+
+  Mat A_ = nullptr, P_ = nullptr;
+  KSP ksp_ = nullptr;
+  Vec x_ = nullptr, b_ = nullptr;
+  int rows_ = 0;
+  KSPConvergedReason reason_ = KSP_CONVERGED_ITERATING;
+};
+
+// The serving ranks' side of one request (the same objects as rank 0's, without the data rank 0 holds).
+void serve(const Command& c, std::map<long long, std::unique_ptr<System>>& systems) {
+  if (c.op == kSetup) {
+    systems[c.held] = std::make_unique<System>(receive(), c);
+  } else if (c.op == kSolve) {
+    systems.at(c.held)->solve(nullptr, nullptr, {}, {});
+  } else if (c.op == kRelease) {
+    systems.clear();
+  }
+}
+
+// The leading block without K's last `held` unknowns, and its modes.
+SymmetricSparseMatrix leading_block(const SymmetricSparseMatrix& K, int n1) {
+  SymmetricSparseMatrix B;
+  B.size = n1;
+  B.column_start.assign(1, 0);
+  for (int c = 0; c < n1; ++c) {
+    for (int k = K.column_start[c]; k < K.column_start[c + 1] && K.row_index[k] < n1; ++k) {
+      B.row_index.push_back(K.row_index[k]);
+      B.value.push_back(K.value[k]);
+    }
+    B.column_start.push_back(static_cast<int>(B.row_index.size()));
+  }
+  return B;
+}
+
+// The prolongation's leading n rows without the coarse unknowns none of them uses (the vertices the held
+// dofs fix): those columns would make the coarse system singular.
+Prolongation leading_prolongation(const Prolongation& P, int n) {
+  std::vector<int> column(P.cols(), -1);
+  int used = 0;
+  for (int i = 0; i < n; ++i)
+    for (Prolongation::InnerIterator it(P, i); it; ++it)
+      if (column[it.col()] < 0) column[it.col()] = 0;
+  for (int& c : column)
+    if (c == 0) c = used++;
+  std::vector<Eigen::Triplet<double, int>> entries;
+  for (int i = 0; i < n; ++i)
+    for (Prolongation::InnerIterator it(P, i); it; ++it)
+      entries.emplace_back(i, column[it.col()], it.value());
+  Prolongation Q(n, used);
+  Q.setFromTriplets(entries.begin(), entries.end());
+  return Q;
+}
+
+class PetscSolver final : public LinearSolver {
+ public:
+  explicit PetscSolver(const IterativeParams& params) : params_(params) {
+    if (!(params.relative_tolerance > 0 && params.relative_tolerance < 1) || params.max_iterations < 1)
+      throw std::invalid_argument("the iterative solver needs 0 < relative_tolerance < 1 and max_iterations >= 1");
+    initialize_petsc();
+    if (world_rank() != 0) throw std::logic_error("the iterative solver is driven from rank 0");
+  }
+  ~PetscSolver() override { release(); }
+  PetscSolver(const PetscSolver&) = delete;
+  PetscSolver& operator=(const PetscSolver&) = delete;
+
+  std::string name() const override {
+    const bool two_level = params_.preconditioner == Preconditioner::two_level &&
+                           geometry_.coarse_prolongation.cols() > 0;
+    return std::string("PETSc CG + ") +
+           (two_level ? "two-level p-multigrid (Chebyshev-Jacobi, MUMPS on the linear elements)" : "GAMG") + " (" +
+           std::to_string(world_size()) + (world_size() == 1 ? " rank)" : " ranks)");
+  }
+
+  bool needs_unknown_geometry() const override { return true; }
+  void set_unknown_geometry(UnknownGeometry geometry) override { geometry_ = std::move(geometry); }
+
+  void factorize(const SymmetricSparseMatrix& K, int trailing) override {
+    release();
+    if (geometry_.rigid_body_modes.rows() != K.size || geometry_.rigid_body_modes.cols() != 6)
+      throw std::logic_error("the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
+    K_ = &K;
+    trailing_ = trailing;
+    setup(K, geometry_, 0);
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, int held) const override {
+    if (!K_) throw std::logic_error("solve() before factorize()");
+    if (held < 0 || held > trailing_) throw std::invalid_argument("held unknowns beyond the trailing ones");
+    const int n = K_->size - held;
+    if (!systems_.count(held)) {
+      // A case with more supports: the leading block is its own system (a Krylov method has no factor
+      // whose leading block could be reused); its modes are the leading rows of the modes.
+      UnknownGeometry g;
+      g.rigid_body_modes = geometry_.rigid_body_modes.topRows(n);
+      g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
+      g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
+      g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
+      setup(leading_block(*K_, n), g, held);
+    }
+    Command c = command(kSolve, held);
+    if (world_size() > 1) broadcast(c);
+    const Layout& layout = layouts_.at(held);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(K_->size);
+    last_ = systems_.at(held)->solve(rhs.data(), u.data(), layout.counts, layout.offsets);
+    const KSPConvergedReason reason = systems_.at(held)->reason();
+    if (reason == KSP_DIVERGED_INDEFINITE_PC || reason == KSP_DIVERGED_INDEFINITE_MAT)
+      throw std::invalid_argument("the stiffness matrix is not positive definite (too few constraints)");
+    if (reason < 0) {
+      std::ostringstream why;
+      why.precision(3);
+      why << "the iterative solver did not converge (" << KSPConvergedReasons[reason] << " after "
+          << last_.iterations << " iterations, residual " << last_.preconditioned_residual
+          << "); raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
+      throw std::runtime_error(why.str());
+    }
+    u.tail(held).setZero();
+    return u;
+  }
+
+  SolveStats last_solve() const override { return last_; }
+
+ private:
+  struct Layout {
+    std::vector<int> counts, offsets;
+  };
+
+  Command command(Op op, int held) const {
+    Command c;
+    c.op = op;
+    c.held = held;
+    c.max_iterations = params_.max_iterations;
+    c.relative_tolerance = params_.relative_tolerance;
+    c.two_level = params_.preconditioner == Preconditioner::two_level;
+    return c;
+  }
+
+  void setup(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
+    const int ranks = world_size();
+    Command c = command(kSetup, held);
+    if (ranks > 1) broadcast(c);
+    Layout layout;
+    LocalRows own;
+    for (int r = 0; r < ranks; ++r) {
+      const int first = first_row(K.size, g.block_size, r, ranks);
+      const int last = r + 1 == ranks ? K.size : first_row(K.size, g.block_size, r + 1, ranks);
+      layout.offsets.push_back(first);
+      layout.counts.push_back(last - first);
+      const long long coarse = g.coarse_prolongation.cols(), cbs = g.coarse_block_size;
+      const int coarse_first = first_row(coarse, cbs, r, ranks);
+      const int coarse_last = r + 1 == ranks ? static_cast<int>(coarse) : first_row(coarse, cbs, r + 1, ranks);
+      LocalRows L = rows_of(K, g, first, last);
+      L.coarse_local_size = coarse_last - coarse_first;
+      if (r > 0)
+        send(L, r);
+      else
+        own = std::move(L);
+    }
+    systems_[held] = std::make_unique<System>(own, c);
+    layouts_[held] = std::move(layout);
+  }
+
+  void release() {
+    if (systems_.empty()) return;
+    Command c = command(kRelease, 0);
+    if (world_size() > 1) broadcast(c);
+    systems_.clear();
+    layouts_.clear();
+  }
+
+  IterativeParams params_;
+  UnknownGeometry geometry_;
+  const SymmetricSparseMatrix* K_ = nullptr;
+  int trailing_ = 0;
+  mutable std::map<long long, std::unique_ptr<System>> systems_;
+  mutable std::map<long long, Layout> layouts_;
+  mutable SolveStats last_;
+};
+
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_petsc_solver(const IterativeParams& params) {
+  return std::make_unique<PetscSolver>(params);
+}
+
+bool have_iterative_solver() { return true; }
+
+ParallelSession::ParallelSession(bool always) {
+  if (!always && !launched_by_mpi()) return;
+  initialize_petsc();
+  rank_ = world_rank();
+  ranks_ = world_size();
+}
+
+ParallelSession::~ParallelSession() {
+  PetscBool initialized = PETSC_FALSE;
+  PetscInitialized(&initialized);
+  if (initialized && rank_ == 0 && world_size() > 1) {
+    Command c;
+    c.op = kQuit;
+    broadcast(c);
+  }
+  finalize_petsc();
+}
+
+int ParallelSession::serve_solves() const {
+  std::map<long long, std::unique_ptr<System>> systems;
+  try {
+    for (;;) {
+      Command c;
+      broadcast(c);
+      if (c.op == kQuit) return 0;
+      serve(c, systems);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orthocast: rank %d: %s\n", rank_, e.what());
+    MPI_Abort(PETSC_COMM_WORLD, 4);
+    return 4;
+  }
+}
+
+}  // namespace orthocast::fem
