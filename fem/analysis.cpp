@@ -466,8 +466,17 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     loads.push_back(build_load_case(points, triangles, spec, spec.cases[c], selected[c], faces, r.mesh, cr));
     names.push_back(cr.name);
   }
-  const std::unique_ptr<LinearSolver> solver = make_linear_solver(solver_kind, spec.iterative);
-  std::vector<ElasticSolution> solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
+  std::vector<ElasticSolution> solutions;
+  try {
+    const std::unique_ptr<LinearSolver> solver = make_linear_solver(solver_kind, spec.iterative);
+    solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
+  } catch (const SystemTooLarge&) {
+    // The estimate is good to a factor of two: auto's direct choice can still meet a factor that does not
+    // fit. The iterative solver holds what the mesh itself fits.
+    if (spec.solver != SolverChoice::automatic || !have_iterative_solver()) throw;
+    const std::unique_ptr<LinearSolver> solver = make_linear_solver(LinearSolverKind::iterative, spec.iterative);
+    solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
+  }
   std::vector<const ElasticSolution*> all;
   for (const ElasticSolution& s : solutions) all.push_back(&s);
   const std::vector<std::vector<double>> averaged = averaged_von_mises(all, spec.stress_average_radius_mm);

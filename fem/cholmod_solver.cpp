@@ -101,7 +101,7 @@ class CholmodSolver final : public LinearSolver {
     cholmod_factorize(&A, factor_, &common_);
     const bool not_positive = common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n;
     if (not_positive || common_.status != CHOLMOD_OK) {
-      const std::runtime_error large = too_large(K.size);
+      const SystemTooLarge large = too_large(K.size);
       cholmod_free_factor(&factor_, &common_);  // no partial factor for a later solve()
       size_ = trailing_ = 0;
       if (not_positive)
@@ -153,8 +153,8 @@ class CholmodSolver final : public LinearSolver {
   void check_analysis(int size) const {
     if (common_.status != CHOLMOD_OK) throw too_large(size);
   }
-  std::runtime_error too_large(int size) const {
-    return std::runtime_error(
+  SystemTooLarge too_large(int size) const {
+    return SystemTooLarge(
         "the system (" + std::to_string(size) + " free dofs) is too large for the direct solver " +
         (common_.status == CHOLMOD_OUT_OF_MEMORY ? "(out of memory)" : "(factor too large)") +
         "; use a larger mesh.max_edge_mm or coarser mesh.local sizes");

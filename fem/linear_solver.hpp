@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ struct SymmetricSparseMatrix {
 /// differ only by more fixed dofs (the paper's case fixes both rims, a bending case only one) share one
 /// factor when those dofs are eliminated last: the leading block of a Cholesky factor is the factor of the
 /// leading principal submatrix, so  P K Pᵀ = [L₁₁ 0; L₂₁ L₂₂] [..]ᵀ  gives K₁₁ = L₁₁ L₁₁ᵀ for free.
+/// A system the solver cannot hold (CHOLMOD: a factor beyond its 2^31 entries, or out of memory).
+struct SystemTooLarge : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// What an iterative solver needs beyond K to precondition elasticity: the rigid-body motions restricted to
 /// the unknowns (size x 6: three translations, three rotations about the centroid; the near-null space
 /// algebraic multigrid builds its coarse spaces from) and whether the unknowns come in whole nodes (3: ux,

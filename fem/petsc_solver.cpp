@@ -266,6 +266,24 @@ class System {
   }
   KSPConvergedReason reason() const { return reason_; }
 
+  // Why the preconditioner failed (and, for the two-level one, its coarse solve), for the error message.
+  std::string preconditioner_failure() const {
+    PC pc = nullptr;
+    PCFailedReason why = PC_NOERROR;
+    KSPGetPC(ksp_, &pc);
+    PCGetFailedReasonRank(pc, &why);
+    std::string text = PCFailedReasons[why];
+    if (P_) {
+      KSP coarse = nullptr;
+      PC coarse_pc = nullptr;
+      PCFailedReason coarse_why = PC_NOERROR;
+      if (PCMGGetCoarseSolve(pc, &coarse) == 0 && KSPGetPC(coarse, &coarse_pc) == 0 &&
+          PCGetFailedReasonRank(coarse_pc, &coarse_why) == 0 && coarse_why != PC_NOERROR)
+        text += std::string(", coarse solve ") + PCFailedReasons[coarse_why];
+    }
+    return text;
+  }
+
  private:
   // p-multigrid: the quadratic system smoothed by Chebyshev-Jacobi, the linear elements' Galerkin system
   // P^T K P solved exactly (MUMPS Cholesky) as the coarse correction.
@@ -409,7 +427,9 @@ class PetscSolver final : public LinearSolver {
     if (reason < 0) {
       std::ostringstream why;
       why.precision(3);
-      why << "the iterative solver did not converge (" << KSPConvergedReasons[reason] << " after "
+      why << "the iterative solver did not converge (" << KSPConvergedReasons[reason];
+      if (reason == KSP_DIVERGED_PC_FAILED) why << ": " << systems_.at(held)->preconditioner_failure();
+      why << " after "
           << last_.iterations << " iterations, residual " << last_.preconditioned_residual
           << "); raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
       throw std::runtime_error(why.str());

@@ -122,6 +122,49 @@ void check_ply_header(const std::filesystem::path& path) {
   }
 }
 
+// CGAL 5.5's OFF reader converts each facet entry to size_t from a double, which is undefined for a
+// negative one: refuse a facet with a negative vertex index first. Read line by line as CGAL's scanner
+// does (a vertex or facet is one line; '#' starts a comment; the counts follow the "OFF" keyword).
+void check_off_facets(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::vector<double> counts;
+  long long vertices = -1, facets = -1, vertex = 0, facet = 0;
+  bool keyword = false;
+  for (long long n = 0; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    if (!keyword) {
+      std::string first;
+      if (!(words >> first)) continue;
+      if (first.find("OFF") == std::string::npos) return;  // not ASCII OFF as we know it: CGAL decides
+      keyword = true;
+    }
+    double x = 0;
+    while (vertices < 0 && words >> x) {
+      counts.push_back(x);
+      if (counts.size() == 3) vertices = static_cast<long long>(counts[0]), facets = static_cast<long long>(counts[1]);
+    }
+    if (vertices < 0) {
+      if (words.fail() && !words.eof()) return;  // a binary or odd header: CGAL decides
+      continue;
+    }
+    std::vector<double> entries;
+    while (words >> x) entries.push_back(x);
+    if (entries.empty()) continue;
+    if (vertex < vertices) {
+      ++vertex;
+      continue;
+    }
+    if (facet++ >= facets) return;
+    const long long size = entries[0] < 0 ? 0 : static_cast<long long>(entries[0]);
+    for (long long k = 1; k <= size && k < static_cast<long long>(entries.size()); ++k)
+      if (entries[k] < 0)
+        throw std::invalid_argument("'" + path.string() + "' has a facet with a negative vertex index (facet " +
+                                    std::to_string(facet) + "); re-export the scan");
+  }
+}
+
 }  // namespace
 
 PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
@@ -147,6 +190,7 @@ PolygonSoup read_polygon_soup(const std::filesystem::path& path) {
   } else if (ext == ".obj" || ext == ".ply" || ext == ".off") {
     soup.format = ext.substr(1);
     if (ext == ".ply") check_ply_header(path);
+    if (ext == ".off") check_off_facets(path);
   } else {
     throw std::invalid_argument("unknown mesh format '" + ext + "' of '" + path.string() +
                                 "'; convert the scan to .stl, .obj or .ply");

@@ -9,7 +9,9 @@ valid (0), clean error (2: one line, naming a config key or the scan), no solid 
 crash (anything else, or a signal). After a failed run the output folder must not exist (no partial outputs).
 Prints one line per run with --verbose, then the tally per outcome and per scan, and every message kind.
 
-usage: validation/cli_sweep.py ORTHOCAST OUTDIR [--count N] [--seed S] [--analyze-every K] [--time-limit S] [--jobs J] [--verbose]
+usage: validation/cli_sweep.py ORTHOCAST OUTDIR [--count N] [--seed S] [--first F] [--analyze-every K] [--time-limit S] [--jobs J] [--verbose]
+(--first F: run only runs F..N of the seed's N, e.g. to go on with a sweep that was stopped after run F - 1: the
+configs are drawn up front, so run k is the same config whatever F is)
 """
 import argparse
 import concurrent.futures
@@ -77,6 +79,7 @@ def main():
     ap.add_argument("outdir")
     ap.add_argument("--count", type=int, default=300)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--first", type=int, default=1)
     ap.add_argument("--analyze-every", type=int, default=10)
     ap.add_argument("--time-limit", type=float, default=600)
     ap.add_argument("--jobs", type=int, default=1)
@@ -122,6 +125,8 @@ def main():
             os.remove(cfg)
         return i, scan, analyze, outcome, message, s, left
 
+    runs = runs[max(0, a.first - 1):]
+    count = len(runs)
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
         for i, scan, analyze, outcome, message, s, left in pool.map(one, runs):
             seconds += s
@@ -133,11 +138,11 @@ def main():
                 kinds[f"{outcome}: {kind_of(message)}"] += 1
             if a.verbose:
                 print(f"{i + 1:4d} {scan:22s} {label:32s} {s:6.1f} s  {message[:160]}", flush=True)
-    print(f"\ncli sweep: {a.count} runs, seed {a.seed}, {a.jobs} at a time, {seconds:.0f} s of runs "
-          f"({seconds / a.count:.1f} s per run), "
+    print(f"\ncli sweep: {count} runs ({a.first}..{a.count} of seed {a.seed}), {a.jobs} at a time, "
+          f"{seconds:.0f} s of runs ({seconds / max(1, count):.1f} s per run), "
           f"time limit {a.time_limit:g} s; partial outputs after a failure: {partial}")
     for k, n in sorted(tally.items()):
-        print(f"  {k:44s} {n:4d}  ({100.0 * n / a.count:.1f} %)")
+        print(f"  {k:44s} {n:4d}  ({100.0 * n / max(1, count):.1f} %)")
     for scan in names:
         print(f"  {scan:22s} " + ", ".join(f"{o} {n}" for o, n in sorted(per_scan[scan].items())))
     for k, n in kinds.most_common():

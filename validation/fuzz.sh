@@ -27,5 +27,5 @@ for t in "${targets[@]}"; do
   [ -n "$execs" ] || execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#' || true)
   findings=$(ls "build-fuzz/crashes/$t" | wc -l)
   ran=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o '[0-9]* second' | grep -o '[0-9]*' || true)
-  echo "$t: ${ran:-stopped by a finding before} ${seconds} s, ${execs:-?} executions, corpus $(ls "build-fuzz/corpus/$t" | wc -l) inputs, findings $findings (exit $status; log $log)"
+  echo "$t: ${ran:-stopped by a finding before} of ${seconds} s, ${execs:-?} executions, corpus $(ls "build-fuzz/corpus/$t" | wc -l) inputs, findings $findings (exit $status; log $log)"
 done

@@ -395,7 +395,12 @@ const Schema<Spec>& analysis_spec_schema() {
              1e-14, 1e-3),
          integer<Spec>(
              "solver_max_iterations", [](auto& s) -> auto& { return s.iterative.max_iterations; }, 1,
-             1000000)}};
+             1000000),
+         choice<Spec, fem::Preconditioner>(
+             "solver_preconditioner", [](auto& s) -> auto& { return s.iterative.preconditioner; },
+             {{"two_level", fem::Preconditioner::two_level}, {"gamg", fem::Preconditioner::gamg}},
+             "\"two_level\" (p-multigrid onto the linear elements, the default) or \"gamg\" (smoothed "
+             "aggregation)")}};
     for (Field<Spec>& f : single_case_fields()) schema.fields.push_back(std::move(f));
     return schema;
   }();
