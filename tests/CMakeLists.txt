@@ -56,6 +56,9 @@ orthocast_test(optimize_tests
 )
 orthocast_test(tools_tests tools/cli_test.cpp)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
+if(ORTHOCAST_PETSC)  # `mpirun -n 2 orthocast analyze` in the CLI tests
+  target_compile_definitions(tools_tests PRIVATE ORTHOCAST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(tools_tests orthocast)
 
 # fem/ is tested alone: no geometry, no CGAL.

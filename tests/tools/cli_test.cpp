@@ -269,6 +269,43 @@ TEST_F(Cli, RefusesAnAnalysisTooLargeToSolveBeforeMeshing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The iterative solver through the command line, on one process and on two MPI ranks (rank 1 serves the
+// solves): the same answer as the direct solver, and fea.json says which solver, how many ranks and iterations.
+TEST_F(Cli, AnalyzesWithTheIterativeSolverOnOneAndOnTwoMpiRanks) {
+#ifndef ORTHOCAST_MPIEXEC
+  GTEST_SKIP() << "built without PETSc";
+#else
+  orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
+  const std::string body = R"("fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}}],
+      "pressure": [{"mpa": 1.0, "faces": {"plane": {"point": [10, 0, 0], "normal": [1, 0, 0]}}}],
+      "mesh": {"max_edge_mm": 1}, "stress": {"hot_spot_check": false})";
+  const fs::path direct = write("direct.json", "{" + body + R"(, "solver": "direct"})");
+  const fs::path iterative = write("iterative.json", "{" + body + R"(, "solver": "iterative"})");
+  const std::string solid = (dir_ / "block.stl").string();
+  ASSERT_EQ(run("analyze " + solid + " --loads " + direct.string() + " -o " + (dir_ / "d").string()).exit_code, 0);
+  CliRun r = run("analyze " + solid + " --loads " + iterative.string() + " -o " + (dir_ / "i1").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string mpirun = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
+                             ORTHOCAST_MPIEXEC + " -n 2 --oversubscribe " + ORTHOCAST_CLI;
+  const std::string cmd = mpirun + " analyze " + solid + " --loads " + iterative.string() + " -o " +
+                          (dir_ / "i2").string() + " 2>" + (dir_ / "mpi_err.txt").string() + " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto results = [&](const char* out) {
+    return nlohmann::json::parse(std::ifstream(dir_ / out / "fea.json"))["results"];
+  };
+  const nlohmann::json d = results("d"), i1 = results("i1"), i2 = results("i2");
+  EXPECT_EQ(d["solver"], "CHOLMOD supernodal LLT");
+  EXPECT_EQ(i1["solver_ranks"], 1);
+  EXPECT_EQ(i2["solver_ranks"], 2);
+  for (const nlohmann::json* i : {&i1, &i2}) {
+    EXPECT_NE((*i)["solver"].get<std::string>().find("PETSc CG"), std::string::npos);
+    EXPECT_GT((*i)["solver_iterations"].get<int>(), 0);
+    for (const char* key : {"max_displacement_mm", "max_von_mises_nodal_mpa", "min_safety_factor"})
+      EXPECT_NEAR((*i)[key].get<double>(), d[key].get<double>(), 1e-7 * d[key].get<double>()) << key;
+  }
+#endif
+}
+
 TEST_F(Cli, AnalyzesABlockAndRefusesBadLoadCases) {
   orthocast::geometry::write_stl(dir_ / "block.stl", orthocast::test::box(10, 4, 2));
   const std::string fixed = R"({"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}})";

@@ -19,7 +19,9 @@ const char* kBlock = R"({
   "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]},
                 "rings": [{"center": [1, 2, 3], "axis": [0, 0, 2], "inner_radius_mm": 1.5, "outer_radius_mm": 2,
                            "along_mm": [-0.5, 3]}]}],
-  "probes": [[1, 1, 1]]
+  "probes": [[1, 1, 1]],
+  "solver": "iterative", "solver_relative_tolerance": 1e-9, "solver_max_iterations": 500,
+  "solver_preconditioner": "gamg"
 })";
 
 void expect_error(const std::string& json, const std::string& fragment) {
@@ -50,6 +52,13 @@ TEST(AnalysisSpec, ReadsEverySection) {
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].outer_radius_mm, 2.0);
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].along_max_mm, 3.0);
   ASSERT_EQ(s.probes.size(), 1u);
+  EXPECT_EQ(s.solver, fem::SolverChoice::iterative);
+  EXPECT_DOUBLE_EQ(s.iterative.relative_tolerance, 1e-9);
+  EXPECT_EQ(s.iterative.max_iterations, 500);
+  EXPECT_EQ(s.iterative.preconditioner, fem::Preconditioner::gamg);
+  EXPECT_EQ(parse_analysis_spec(R"({"fixed": [{"triangles": [0]}], "pressure": [{"mpa": 1, "faces": {"triangles": [0]}}]})")
+                .solver,
+            fem::SolverChoice::automatic);  // the default
 }
 
 const char* kCases = R"({
@@ -121,6 +130,9 @@ TEST(AnalysisSpec, BadInputIsNamed) {
   expect_error(R"({"fixed": [{"triangles": 5}]})", "'fixed[0].triangles' must be an array");
   expect_error(R"({"fixed": [{"triangles": [4294967297]}]})", "must hold triangle indices");
   expect_error("{" + fixed + R"(, "material": {"nu": 0.6}})", "'material.nu' = 0.6 is out of range");
+  expect_error("{" + fixed + R"(, "solver": "cg"})", "'solver' must be \"auto\"");
+  expect_error("{" + fixed + R"(, "solver_relative_tolerance": 0})", "'solver_relative_tolerance' = 0 is out of range");
+  expect_error("{" + fixed + R"(, "solver_preconditioner": "ilu"})", "'solver_preconditioner' must be");
   expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})",
                "'fixed[0].plane.normal' must not be the zero vector");
 }
