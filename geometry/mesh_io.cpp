@@ -103,22 +103,30 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
 void check_ply_header(const std::filesystem::path& path) {
   // Tokenized as CGAL's PLY_reader::init does (the first word of each line from the third on is the
   // keyword): a word that merely starts with "element" opens no element there.
+  // CGAL also reads a vertex's x, y, z as float or double whatever their declared type (a null pointer
+  // for any other).
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  bool element = false;
+  std::string line, element;
+  bool any_element = false;
   for (int n = 1; n <= 10000 && std::getline(in, line); ++n) {
     if (n <= 2) continue;  // "ply" and the format line
     std::istringstream words(line);
-    std::string keyword, type;
+    std::string keyword, name, type;
     std::size_t count = 0;
     if (!(words >> keyword)) continue;
     if (keyword == "end_header") return;
-    if (keyword == "element" && words >> type >> count) element = true;
-    if (keyword == "property" && !element)
+    if (keyword == "element" && words >> name >> count) any_element = true, element = name;
+    if (keyword != "property") continue;
+    if (!any_element)
       throw std::invalid_argument(
           "'" + path.string() +
           "' has a PLY header with a property before any element (malformed); re-export "
           "the scan");
+    if ((element == "vertex" || element == "vertices") && words >> type >> name &&
+        (name == "x" || name == "y" || name == "z") &&
+        !(type == "float" || type == "float32" || type == "double" || type == "float64"))
+      throw std::invalid_argument("'" + path.string() + "' gives the vertex coordinate " + name + " as " + type +
+                                  "; export the scan with float or double coordinates");
   }
 }
 
@@ -143,7 +151,10 @@ void check_off_facets(const std::filesystem::path& path) {
     double x = 0;
     while (vertices < 0 && words >> x) {
       counts.push_back(x);
-      if (counts.size() == 3) vertices = static_cast<long long>(counts[0]), facets = static_cast<long long>(counts[1]);
+      if (counts.size() == 3) {
+        if (!(counts[0] >= 0 && counts[0] < 1e15 && counts[1] >= 0 && counts[1] < 1e15)) return;  // CGAL decides
+        vertices = static_cast<long long>(counts[0]), facets = static_cast<long long>(counts[1]);
+      }
     }
     if (vertices < 0) {
       if (words.fail() && !words.eof()) return;  // a binary or odd header: CGAL decides
@@ -157,7 +168,7 @@ void check_off_facets(const std::filesystem::path& path) {
       continue;
     }
     if (facet++ >= facets) return;
-    const long long size = entries[0] < 0 ? 0 : static_cast<long long>(entries[0]);
+    const long long size = entries[0] >= 0 && entries[0] < 1e15 ? static_cast<long long>(entries[0]) : 0;
     for (long long k = 1; k <= size && k < static_cast<long long>(entries.size()); ++k)
       if (entries[k] < 0)
         throw std::invalid_argument("'" + path.string() + "' has a facet with a negative vertex index (facet " +
