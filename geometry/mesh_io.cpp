@@ -98,6 +98,18 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
   }
 }
 
+// A header may declare more items than its file holds; CGAL sizes its arrays by the declaration, so a few
+// hundred bytes could ask for gigabytes. Every vertex or face takes at least a few bytes in either encoding.
+void check_declared_counts(const std::filesystem::path& path, double items, const char* what) {
+  std::error_code ec;
+  const double bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+  if (ec || items * 4 <= bytes) return;
+  std::ostringstream why;
+  why << "'" << path.string() << "' declares " << items << " " << what << " but has only "
+      << static_cast<long long>(bytes) << " bytes (truncated or malformed); re-export the scan";
+  throw std::invalid_argument(why.str());
+}
+
 // CGAL 5.5's PLY reader takes the last element of a "property" line without checking that an "element" line
 // came first (undefined behaviour: found by fuzzing). Such a header is refused here.
 void check_ply_header(const std::filesystem::path& path) {
@@ -108,14 +120,15 @@ void check_ply_header(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line, element;
   bool any_element = false;
+  double items = 0;
   for (int n = 1; n <= 10000 && std::getline(in, line); ++n) {
     if (n <= 2) continue;  // "ply" and the format line
     std::istringstream words(line);
     std::string keyword, name, type;
     std::size_t count = 0;
     if (!(words >> keyword)) continue;
-    if (keyword == "end_header") return;
-    if (keyword == "element" && words >> name >> count) any_element = true, element = name;
+    if (keyword == "end_header") return check_declared_counts(path, items, "elements");
+    if (keyword == "element" && words >> name >> count) any_element = true, element = name, items += double(count);
     if (keyword != "property") continue;
     if (!any_element)
       throw std::invalid_argument(
@@ -152,7 +165,8 @@ void check_off_facets(const std::filesystem::path& path) {
     while (vertices < 0 && words >> x) {
       counts.push_back(x);
       if (counts.size() == 3) {
-        if (!(counts[0] >= 0 && counts[0] < 1e15 && counts[1] >= 0 && counts[1] < 1e15)) return;  // CGAL decides
+        if (!(counts[0] >= 0 && counts[1] >= 0)) return;  // CGAL refuses negative or NaN counts
+        check_declared_counts(path, counts[0] + counts[1], "vertices and facets");  // also an inf or 1e66
         vertices = static_cast<long long>(counts[0]), facets = static_cast<long long>(counts[1]);
       }
     }

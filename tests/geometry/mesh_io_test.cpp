@@ -49,6 +49,28 @@ TEST_F(MeshIo, OffAndObjPolygonsAreRead) {
   EXPECT_EQ(obj.polygons.at(0), (std::vector<int>{0, 1, 2}));
 }
 
+// Headers that CGAL 5.5's readers take on trust (undefined behaviour or gigabyte allocations, found by
+// fuzzing: tests/fuzz/corpus/scan_reader) are refused first, each with a one-line reason.
+TEST_F(MeshIo, RefusesHeadersCgalWouldMisread) {
+  const auto refused = [&](const char* name, const std::string& text, const std::string& fragment) {
+    std::ofstream(dir_ / name) << text;
+    try {
+      read_polygon_soup(dir_ / name);
+      ADD_FAILURE() << name << " was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  refused("huge.off", "OFF\n900000000 1 0\n0 0 0\n3 0 0 0\n", "declares 9e+08 vertices and facets");
+  refused("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "negative vertex index");
+  refused("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n",
+          "property before any element");
+  refused("int.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nend_header\n0\n",
+          "vertex coordinate x as int");
+  refused("huge.ply", "ply\nformat ascii 1.0\nelement vertex 123456789\nproperty float x\nend_header\n0\n",
+          "declares 1.23457e+08 elements");
+}
+
 TEST_F(MeshIo, VtkFilesHoldTheirPoints) {
   write_polyline_vtk(dir_ / "line.vtk", {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 1, 0)}, "radius_mm",
                      {1, 2, 3});
