@@ -29,21 +29,6 @@ cholmod_sparse view_of(const SymmetricSparseMatrix& K) {
   return A;
 }
 
-// The leading n1 x n1 block of K (its columns' rows below n1: rows are sorted).
-SymmetricSparseMatrix leading_block(const SymmetricSparseMatrix& K, int n1) {
-  SymmetricSparseMatrix B;
-  B.size = n1;
-  B.column_start.assign(1, 0);
-  for (int c = 0; c < n1; ++c) {
-    for (int k = K.column_start[c]; k < K.column_start[c + 1] && K.row_index[k] < n1; ++k) {
-      B.row_index.push_back(K.row_index[k]);
-      B.value.push_back(K.value[k]);
-    }
-    B.column_start.push_back(static_cast<int>(B.row_index.size()));
-  }
-  return B;
-}
-
 class CholmodSolver final : public LinearSolver {
  public:
   CholmodSolver() {
@@ -75,7 +60,7 @@ class CholmodSolver final : public LinearSolver {
       std::vector<int> order(static_cast<std::size_t>(K.size));
       std::iota(order.begin(), order.end(), 0);
       if (n1 > 0) {
-        SymmetricSparseMatrix B = leading_block(K, n1);
+        SymmetricSparseMatrix B = K.leading_block(n1);
         cholmod_sparse A1 = view_of(B);
         cholmod_factor* symbolic = cholmod_analyze(&A1, &common_);
         check_analysis(K.size);

@@ -23,6 +23,20 @@ double SymmetricSparseMatrix::max_diagonal() const {
   return d;
 }
 
+SymmetricSparseMatrix SymmetricSparseMatrix::leading_block(int n) const {
+  SymmetricSparseMatrix B;
+  B.size = n;
+  B.column_start.assign(1, 0);
+  for (int c = 0; c < n; ++c) {  // rows are sorted: a column's rows below n come first
+    for (int k = column_start[c]; k < column_start[c + 1] && row_index[k] < n; ++k) {
+      B.row_index.push_back(row_index[k]);
+      B.value.push_back(value[k]);
+    }
+    B.column_start.push_back(static_cast<int>(B.row_index.size()));
+  }
+  return B;
+}
+
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind, const IterativeParams& iterative) {
   switch (kind) {
     case LinearSolverKind::direct:

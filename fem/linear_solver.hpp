@@ -26,6 +26,8 @@ struct SymmetricSparseMatrix {
   /// y = K x with the full symmetric matrix.
   Eigen::VectorXd multiply(const Eigen::VectorXd& x) const;
   double max_diagonal() const;
+  /// The leading n x n block (the system without the last size - n unknowns).
+  SymmetricSparseMatrix leading_block(int n) const;
 };
 
 /// Solves K u = f for a symmetric positive definite K: factorize once, then solve for as many right-hand

@@ -336,21 +336,6 @@ void serve(const Command& c, std::map<long long, std::unique_ptr<System>>& syste
   }
 }
 
-// The leading block without K's last `held` unknowns, and its modes.
-SymmetricSparseMatrix leading_block(const SymmetricSparseMatrix& K, int n1) {
-  SymmetricSparseMatrix B;
-  B.size = n1;
-  B.column_start.assign(1, 0);
-  for (int c = 0; c < n1; ++c) {
-    for (int k = K.column_start[c]; k < K.column_start[c + 1] && K.row_index[k] < n1; ++k) {
-      B.row_index.push_back(K.row_index[k]);
-      B.value.push_back(K.value[k]);
-    }
-    B.column_start.push_back(static_cast<int>(B.row_index.size()));
-  }
-  return B;
-}
-
 // The prolongation's leading n rows without the coarse unknowns none of them uses (the vertices the held
 // dofs fix): those columns would make the coarse system singular.
 Prolongation leading_prolongation(const Prolongation& P, int n) {
@@ -414,7 +399,7 @@ class PetscSolver final : public LinearSolver {
       g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
       g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
       g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
-      setup(leading_block(*K_, n), g, held);
+      setup(K_->leading_block(n), g, held);
     }
     Command c = command(kSolve, held);
     if (world_size() > 1) broadcast(c);
