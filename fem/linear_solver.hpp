@@ -12,6 +12,11 @@
 
 namespace orthocast::fem {
 
+/// A system the solver cannot hold (CHOLMOD: a factor beyond its 2^31 entries, or out of memory).
+struct SystemTooLarge : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// A symmetric matrix stored as its lower triangle in compressed columns (the layout CHOLMOD and Eigen's
 /// SparseMatrix<ColMajor> use): column c holds rows row_index[column_start[c] .. column_start[c+1]),
 /// sorted, the diagonal first.
@@ -35,10 +40,6 @@ struct SymmetricSparseMatrix {
 /// differ only by more fixed dofs (the paper's case fixes both rims, a bending case only one) share one
 /// factor when those dofs are eliminated last: the leading block of a Cholesky factor is the factor of the
 /// leading principal submatrix, so  P K Pᵀ = [L₁₁ 0; L₂₁ L₂₂] [..]ᵀ  gives K₁₁ = L₁₁ L₁₁ᵀ for free.
-/// A system the solver cannot hold (CHOLMOD: a factor beyond its 2^31 entries, or out of memory).
-struct SystemTooLarge : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 /// What an iterative solver needs beyond K to precondition elasticity: the rigid-body motions restricted to
 /// the unknowns (size x 6: three translations, three rotations about the centroid; the near-null space
@@ -58,7 +59,7 @@ struct UnknownGeometry {
 /// How the last solve went: for reports.
 struct SolveStats {
   int iterations = 0;  ///< Krylov iterations (0 for a direct solve)
-  double preconditioned_residual = 0;  ///< the iteration's own residual norm at its end
+  double residual_norm = 0;  ///< ||f - K u|| as the iteration last updated it (absolute; 0 for a direct solve)
   int ranks = 1;       ///< processes that shared the solve
 };
 
@@ -83,7 +84,7 @@ class LinearSolver {
 
 enum class LinearSolverKind {
   direct,     ///< sparse Cholesky (CHOLMOD supernodal on the optimized BLAS)
-  iterative,  ///< conjugate gradients with smoothed-aggregation multigrid (PETSc GAMG), on every MPI rank
+  iterative,  ///< conjugate gradients, multigrid-preconditioned (PETSc), on every MPI rank
 };
 
 /// The iterative solver's preconditioner. two_level: Chebyshev-Jacobi smoothing of the quadratic
@@ -96,8 +97,9 @@ enum class Preconditioner { two_level, gamg };
 /// The iterative solver's stopping rule and budget.
 struct IterativeParams {
   Preconditioner preconditioner = Preconditioner::two_level;
-  /// Stop when the preconditioned residual has fallen by this factor: 1e-10 keeps displacements and
-  /// stresses within ~1e-8 of the direct solution on our meshes (tests/fem/linear_solver_test.cpp).
+  /// Stop when the residual ||f - K u|| has fallen below this fraction of ||f||: 1e-10 keeps displacements
+  /// and stresses within 1e-7 of the direct solution on our meshes (tests/fem/iterative_solver_test.cpp; 1e-12
+  /// on the bundled cast, validation/README.md).
   double relative_tolerance = 1e-10;
   int max_iterations = 3000;
 };

@@ -1,6 +1,6 @@
-// The iterative solver: PETSc's conjugate gradients preconditioned by smoothed-aggregation algebraic
-// multigrid (GAMG) that is given the rigid-body near-null space, the matrix distributed by rows over the MPI
-// ranks. Rank 0 holds the assembled system; at each factorize() it sends every rank its block of rows and
+// The iterative solver: PETSc's conjugate gradients preconditioned by a two-level p-multigrid (the linear
+// elements' Galerkin system solved directly) or by smoothed-aggregation multigrid (GAMG), both given the
+// rigid-body near-null space, the matrix distributed by rows over the MPI ranks. Rank 0 holds the assembled system; at each factorize() it sends every rank its block of rows and
 // the rigid-body modes on them, and at each solve() the right-hand side (fem/parallel.hpp: ranks > 0 serve
 // these requests). The only file that includes PETSc or MPI.
 #include <petscksp.h>
@@ -178,6 +178,19 @@ int first_row(long long size, long long block_size, int rank, int ranks) {
 class System {
  public:
   System(const LocalRows& L, const Command& c) {
+    try {
+      build(L, c);
+    } catch (...) {
+      destroy();
+      throw;
+    }
+  }
+  ~System() { destroy(); }
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+ private:
+  void build(const LocalRows& L, const Command& c) {
     check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
     check(MatSetSizes(A_, L.rows(), L.rows(), static_cast<PetscInt>(L.global_size),
                       static_cast<PetscInt>(L.global_size)),
@@ -212,7 +225,8 @@ class System {
     check(KSPCreate(PETSC_COMM_WORLD, &ksp_), "KSPCreate");
     check(KSPSetOperators(ksp_, A_, A_), "KSPSetOperators");
     check(KSPSetType(ksp_, KSPCG), "KSPSetType");
-    // The true residual ||f - K u|| / ||f|| decides convergence (the same measure the direct path reports).
+    // The unpreconditioned residual ||f - K u|| / ||f|| (CG's recursively updated one) decides convergence:
+    // the measure the direct path reports, recomputed from u after the solve (ElasticSolution).
     check(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
     check(KSPSetTolerances(ksp_, c.relative_tolerance, 0.0, PETSC_DEFAULT, static_cast<PetscInt>(c.max_iterations)),
           "KSPSetTolerances");
@@ -228,16 +242,15 @@ class System {
     check(MatGetOwnershipRange(A_, &first, &last), "MatGetOwnershipRange");
     rows_ = static_cast<int>(last - first);
   }
-  ~System() {
+  void destroy() {
     KSPDestroy(&ksp_);
     MatDestroy(&P_);
     VecDestroy(&x_);
     VecDestroy(&b_);
     MatDestroy(&A_);
   }
-  System(const System&) = delete;
-  System& operator=(const System&) = delete;
 
+ public:
   int rows() const { return rows_; }
 
   // Collective: rank 0 passes the whole right-hand side and gets the whole solution; the others pass and
@@ -256,7 +269,7 @@ class System {
     SolveStats s;
     PetscInt iterations = 0;
     KSPGetIterationNumber(ksp_, &iterations);
-    KSPGetResidualNorm(ksp_, &s.preconditioned_residual);
+    KSPGetResidualNorm(ksp_, &s.residual_norm);
     s.iterations = static_cast<int>(iterations);
     s.ranks = world_size();
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
@@ -336,9 +349,11 @@ void serve(const Command& c, std::map<long long, std::unique_ptr<System>>& syste
   }
 }
 
-// The prolongation's leading n rows without the coarse unknowns none of them uses (the vertices the held
-// dofs fix): those columns would make the coarse system singular.
+// The prolongation's leading n rows without the coarse unknowns none of them uses (a zero column would make
+// the coarse system singular). A held vertex whose free mid-edge neighbours use its column keeps it: the
+// coarse space is then slightly larger than the held case's own linear elements, still positive definite.
 Prolongation leading_prolongation(const Prolongation& P, int n) {
+  if (P.cols() == 0) return Prolongation(n, 0);  // linear elements: no coarse space
   std::vector<int> column(P.cols(), -1);
   int used = 0;
   for (int i = 0; i < n; ++i)
@@ -396,6 +411,12 @@ class PetscSolver final : public LinearSolver {
       // whose leading block could be reused); its modes are the leading rows of the modes.
       UnknownGeometry g;
       g.rigid_body_modes = geometry_.rigid_body_modes.topRows(n);
+      for (int c = 0; c < 6; ++c) {  // the leading rows of orthonormal columns are not: again
+        for (int prior = 0; prior < c; ++prior)
+          g.rigid_body_modes.col(c) -=
+              g.rigid_body_modes.col(prior).dot(g.rigid_body_modes.col(c)) * g.rigid_body_modes.col(prior);
+        g.rigid_body_modes.col(c).normalize();
+      }
       g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
       g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
       g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
@@ -415,7 +436,7 @@ class PetscSolver final : public LinearSolver {
       why << "the iterative solver did not converge (" << KSPConvergedReasons[reason];
       if (reason == KSP_DIVERGED_PC_FAILED) why << ": " << systems_.at(held)->preconditioner_failure();
       why << " after "
-          << last_.iterations << " iterations, residual " << last_.preconditioned_residual
+          << last_.iterations << " iterations, residual norm " << last_.residual_norm
           << "); raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
       throw std::runtime_error(why.str());
     }
@@ -440,7 +461,19 @@ class PetscSolver final : public LinearSolver {
     return c;
   }
 
+  // With several ranks a setup that fails on rank 0 after the request went out would leave the others
+  // waiting in a receive or holding a system rank 0 lacks: the whole job stops instead (one line, exit 3).
   void setup(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
+    if (world_size() == 1) return setup_on_every_rank(K, g, held);
+    try {
+      setup_on_every_rank(K, g, held);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "\northocast: failed: %s\n", e.what());
+      MPI_Abort(PETSC_COMM_WORLD, 3);
+    }
+  }
+
+  void setup_on_every_rank(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
     const int ranks = world_size();
     Command c = command(kSetup, held);
     if (ranks > 1) broadcast(c);

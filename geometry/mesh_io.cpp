@@ -3,6 +3,7 @@
 #include <CGAL/IO/polygon_soup_io.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -121,7 +122,7 @@ void check_ply_header(const std::filesystem::path& path) {
   std::string line, element;
   bool any_element = false;
   double items = 0;
-  for (int n = 1; n <= 10000 && std::getline(in, line); ++n) {
+  for (long long n = 1; std::getline(in, line); ++n) {
     if (n <= 2) continue;  // "ply" and the format line
     std::istringstream words(line);
     std::string keyword, name, type;
@@ -158,7 +159,11 @@ void check_off_facets(const std::filesystem::path& path) {
     if (!keyword) {
       std::string first;
       if (!(words >> first)) continue;
-      if (first.find("OFF") == std::string::npos) return;  // not ASCII OFF as we know it: CGAL decides
+      if (first.find("OFF") == std::string::npos)
+        throw std::invalid_argument("'" + path.string() + "' does not start with OFF (it starts with \"" +
+                                    first.substr(0, 20) + "\"); export the scan as OFF, STL, OBJ or PLY");
+      if (first.find("nOFF") != std::string::npos)
+        throw std::invalid_argument("'" + path.string() + "' is nOFF (points of any dimension); export it as OFF");
       keyword = true;
     }
     double x = 0;
@@ -182,11 +187,20 @@ void check_off_facets(const std::filesystem::path& path) {
       continue;
     }
     if (facet++ >= facets) return;
-    const long long size = entries[0] >= 0 && entries[0] < 1e15 ? static_cast<long long>(entries[0]) : 0;
-    for (long long k = 1; k <= size && k < static_cast<long long>(entries.size()); ++k)
-      if (entries[k] < 0)
-        throw std::invalid_argument("'" + path.string() + "' has a facet with a negative vertex index (facet " +
-                                    std::to_string(facet) + "); re-export the scan");
+    // CGAL casts the corner count and each index to size_t: each must be a whole number in range, and the
+    // line must hold that many indices.
+    const auto bad = [&](const std::string& what) {
+      return std::invalid_argument("'" + path.string() + "' has a facet with " + what + " (facet " +
+                                   std::to_string(facet) + "); re-export the scan");
+    };
+    if (!(entries[0] >= 0 && entries[0] <= 1e6 && entries[0] == std::floor(entries[0])))
+      throw bad("a corner count of " + std::to_string(entries[0]));
+    const std::size_t size = static_cast<std::size_t>(entries[0]);
+    if (entries.size() < size + 1) throw bad("fewer vertex indices than its corner count");
+    for (std::size_t k = 1; k <= size; ++k) {
+      if (entries[k] < 0) throw bad("a negative vertex index");
+      if (!(entries[k] < static_cast<double>(vertices))) throw bad("a vertex index beyond the vertices");
+    }
   }
 }
 

@@ -389,7 +389,7 @@ const Schema<Spec>& analysis_spec_schema() {
               {"direct", fem::SolverChoice::direct},
               {"iterative", fem::SolverChoice::iterative}},
              "\"auto\" (direct while its factor fits the memory, else iterative), \"direct\" (CHOLMOD) or "
-             "\"iterative\" (PETSc CG + GAMG; `mpirun -n N orthocast analyze` spreads it over N processes)"),
+             "\"iterative\" (PETSc CG + multigrid; `mpirun -n N orthocast analyze` spreads it over N processes)"),
          number<Spec>(
              "solver_relative_tolerance", [](auto& s) -> auto& { return s.iterative.relative_tolerance; },
              1e-14, 1e-3),

@@ -1,4 +1,4 @@
-// The iterative solver (PETSc CG + GAMG) against the direct one on the same systems. Built into fem_tests
+// The iterative solver (PETSc CG + two-level p-multigrid) against the direct one on the same systems. Built into fem_tests
 // (one process) and into fem_parallel_tests, which ctest runs under `mpirun -n 2` (rank 1 serves the solves).
 #include <gtest/gtest.h>
 
@@ -73,6 +73,29 @@ TEST(IterativeSolver, AgreesWithTheDirectSolverOnAThinTube) {
     EXPECT_NEAR(max_abs(i.von_mises_nodal), max_abs(d.von_mises_nodal), 1e-7 * max_abs(d.von_mises_nodal)) << c;
     EXPECT_NEAR(max_abs(i.von_mises_gauss), max_abs(d.von_mises_gauss), 1e-7 * max_abs(d.von_mises_gauss)) << c;
     EXPECT_LT(i.equilibrium_error, 1e-7) << c;
+  }
+}
+
+TEST(IterativeSolver, SolvesLinearElementsWithNestedSupportsByAggregation) {
+  // Linear elements have no coarser element space: GAMG preconditions them, also for the held case.
+  const test::GridMesh g = test::tube_mesh(8, 10, 30, 16, 2, 8);
+  const TetMesh mesh = make_linear(g.nodes, g.tets);
+  LoadCase one_end, both_ends;
+  one_end.fixed_nodes = nodes_at_z(mesh, 0);
+  for (const BoundaryFace& f : boundary_faces(mesh))
+    if (std::hypot(mesh.nodes[f.nodes[0]].x(), mesh.nodes[f.nodes[0]].y()) < 8.01 &&
+        std::hypot(mesh.nodes[f.nodes[1]].x(), mesh.nodes[f.nodes[1]].y()) < 8.01 &&
+        std::hypot(mesh.nodes[f.nodes[2]].x(), mesh.nodes[f.nodes[2]].y()) < 8.01)
+      one_end.pressure.push_back({f, 1.0});
+  both_ends = one_end;
+  for (int v : nodes_at_z(mesh, 30)) both_ends.fixed_nodes.push_back(v);
+  const std::vector<ElasticSolution> direct = solve_elasticity_cases(mesh, kPP, {one_end, both_ends});
+  const auto solver = make_linear_solver(LinearSolverKind::iterative);
+  const std::vector<ElasticSolution> iterative =
+      solve_elasticity_cases(mesh, kPP, {one_end, both_ends}, {}, solver.get());
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_NE(iterative[c].solver.find("GAMG"), std::string::npos) << iterative[c].solver;
+    EXPECT_LT((iterative[c].displacement - direct[c].displacement).norm(), 1e-7 * direct[c].displacement.norm()) << c;
   }
 }
 
