@@ -136,7 +136,15 @@ void check_ply_header(const std::filesystem::path& path) {
           "'" + path.string() +
           "' has a PLY header with a property before any element (malformed); re-export "
           "the scan");
-    if ((element == "vertex" || element == "vertices") && words >> type >> name &&
+    if (!(words >> type)) continue;
+    std::string count_type;
+    // CGAL sizes each list by its count before reading it: a 32-bit count lets a few bytes ask for gigabytes.
+    if (type == "list" && words >> count_type &&
+        !(count_type == "uchar" || count_type == "uint8" || count_type == "char" || count_type == "int8" ||
+          count_type == "ushort" || count_type == "uint16" || count_type == "short" || count_type == "int16"))
+      throw std::invalid_argument("'" + path.string() + "' counts a list with " + count_type +
+                                  "; export the scan with uchar list counts (property list uchar int ...)");
+    if ((element == "vertex" || element == "vertices") && words >> name &&
         (name == "x" || name == "y" || name == "z") &&
         !(type == "float" || type == "float32" || type == "double" || type == "float64"))
       throw std::invalid_argument("'" + path.string() + "' gives the vertex coordinate " + name + " as " + type +

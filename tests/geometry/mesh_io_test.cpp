@@ -67,6 +67,9 @@ TEST_F(MeshIo, RefusesHeadersCgalWouldMisread) {
           "property before any element");
   refused("int.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nend_header\n0\n",
           "vertex coordinate x as int");
+  refused("wide.ply",
+          "ply\nformat ascii 1.0\nelement face 1\nproperty list uint int vertex_indices\nend_header\n3 0 1 2\n",
+          "counts a list with uint");
   refused("huge.ply", "ply\nformat ascii 1.0\nelement vertex 123456789\nproperty float x\nend_header\n0\n",
           "declares 1.23457e+08 elements");
 }
