@@ -125,11 +125,18 @@ void check_ply_header(const std::filesystem::path& path) {
   for (long long n = 1; std::getline(in, line); ++n) {
     if (n <= 2) continue;  // "ply" and the format line
     std::istringstream words(line);
-    std::string keyword, name, type;
+    std::string keyword, name, type, count_word;
     std::size_t count = 0;
     if (!(words >> keyword)) continue;
     if (keyword == "end_header") return check_declared_counts(path, items, "elements");
-    if (keyword == "element" && words >> name >> count) any_element = true, element = name, items += double(count);
+    if (keyword == "element" && words >> name >> count_word) {
+      // CGAL reads the count as size_t, which takes "-1" for 2^64 - 1 and then reads that many items.
+      if (count_word[0] == '-')
+        throw std::invalid_argument("'" + path.string() + "' declares " + count_word + " of element '" + name +
+                                    "' (malformed); re-export the scan");
+      std::istringstream(count_word) >> count;
+      any_element = true, element = name, items += double(count);
+    }
     if (keyword != "property") continue;
     if (!any_element)
       throw std::invalid_argument(
@@ -150,6 +157,10 @@ void check_ply_header(const std::filesystem::path& path) {
       throw std::invalid_argument("'" + path.string() + "' gives the vertex coordinate " + name + " as " + type +
                                   "; export the scan with float or double coordinates");
   }
+  // CGAL reads a header without end_header up to the end of the file and then its elements from a stream at
+  // its end (with a count of 2^64 - 1 that never stops: found by fuzzing).
+  throw std::invalid_argument("'" + path.string() + "' has a PLY header without end_header (truncated or "
+                              "malformed); re-export the scan");
 }
 
 // CGAL 5.5's OFF reader converts each facet entry to size_t from a double, which is undefined for a

@@ -67,6 +67,10 @@ TEST_F(MeshIo, RefusesHeadersCgalWouldMisread) {
           "property before any element");
   refused("int.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nend_header\n0\n",
           "vertex coordinate x as int");
+  // CGAL reads "-1" as 2^64 - 1 items and, without end_header, reads them for ever from the file's end.
+  refused("spin.ply", "ply\nformat ascii 1.0\nelement vertex -1\nproperty float x\nend_header\n",
+          "declares -1 of element 'vertex'");
+  refused("open.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n0\n", "without end_header");
   refused("wide.ply",
           "ply\nformat ascii 1.0\nelement face 1\nproperty list uint int vertex_indices\nend_header\n3 0 1 2\n",
           "counts a list with uint");
