@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -178,11 +179,12 @@ void check_off_facets(const std::filesystem::path& path) {
     if (!keyword) {
       std::string first;
       if (!(words >> first)) continue;
-      if (first.find("OFF") == std::string::npos)
-        throw std::invalid_argument("'" + path.string() + "' does not start with OFF (it starts with \"" +
+      // The keyword alone ([ST][C][N][4]OFF): glued to anything else, CGAL and this check would read the
+      // counts differently (found by fuzzing). nOFF (a dimension before the counts) is not taken.
+      static const std::regex off_keyword("(ST)?C?N?4?OFF");
+      if (!std::regex_match(first, off_keyword))
+        throw std::invalid_argument("'" + path.string() + "' does not start with the keyword OFF (it starts with \"" +
                                     first.substr(0, 20) + "\"); export the scan as OFF, STL, OBJ or PLY");
-      if (first.find("nOFF") != std::string::npos)
-        throw std::invalid_argument("'" + path.string() + "' is nOFF (points of any dimension); export it as OFF");
       keyword = true;
     }
     double x = 0;

@@ -62,6 +62,7 @@ TEST_F(MeshIo, RefusesHeadersCgalWouldMisread) {
     }
   };
   refused("huge.off", "OFF\n900000000 1 0\n0 0 0\n3 0 0 0\n", "declares 9e+08 vertices and facets");
+  refused("glued.off", "OFF~2 4 0\n0 0 0\n10 0 5\n3 0 1 1\n", "does not start with the keyword OFF");
   refused("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "negative vertex index");
   refused("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n",
           "property before any element");
