@@ -152,6 +152,8 @@ void check_ply_header(const std::filesystem::path& path) {
           count_type == "ushort" || count_type == "uint16" || count_type == "short" || count_type == "int16"))
       throw std::invalid_argument("'" + path.string() + "' counts a list with " + count_type +
                                   "; export the scan with uchar list counts (property list uchar int ...)");
+    std::string item_type;
+    if (type == "list") words >> item_type;  // the count type was read above
     if ((element == "vertex" || element == "vertices") && words >> name &&
         (name == "x" || name == "y" || name == "z") &&
         !(type == "float" || type == "float32" || type == "double" || type == "float64"))

@@ -72,6 +72,8 @@ TEST_F(MeshIo, RefusesHeadersCgalWouldMisread) {
   refused("spin.ply", "ply\nformat ascii 1.0\nelement vertex -1\nproperty float x\nend_header\n",
           "declares -1 of element 'vertex'");
   refused("open.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n0\n", "without end_header");
+  refused("listed.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float z\nend_header\n0\n",
+          "vertex coordinate z as list");
   refused("wide.ply",
           "ply\nformat ascii 1.0\nelement face 1\nproperty list uint int vertex_indices\nend_header\n3 0 1 2\n",
           "counts a list with uint");
