@@ -485,12 +485,7 @@ UnknownGeometry unknown_geometry(const TetMesh& mesh, const DofMap& map) {
     const Vec3 e = Vec3::Unit(k);  // the k component of ω × x for ω = e_x, e_y, e_z: (e_axis × x)_k
     for (int axis = 0; axis < 3; ++axis) g.rigid_body_modes(j, 3 + axis) = Vec3::Unit(axis).cross(x).dot(e);
   }
-  for (int c = 0; c < 6; ++c) {
-    for (int prior = 0; prior < c; ++prior)
-      g.rigid_body_modes.col(c) -= g.rigid_body_modes.col(prior).dot(g.rigid_body_modes.col(c)) *
-                                   g.rigid_body_modes.col(prior);
-    g.rigid_body_modes.col(c).normalize();
-  }
+  orthonormalize_columns(g.rigid_body_modes);
   bool whole_nodes = map.free_count % 3 == 0;
   for (int j = 0; whole_nodes && j < map.free_count; j += 3)
     whole_nodes = dof_of[j] % 3 == 0 && dof_of[j + 1] == dof_of[j] + 1 && dof_of[j + 2] == dof_of[j] + 2;

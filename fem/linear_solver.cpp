@@ -23,6 +23,13 @@ double SymmetricSparseMatrix::max_diagonal() const {
   return d;
 }
 
+void orthonormalize_columns(Eigen::MatrixXd& M) {
+  for (Eigen::Index c = 0; c < M.cols(); ++c) {
+    for (Eigen::Index prior = 0; prior < c; ++prior) M.col(c) -= M.col(prior).dot(M.col(c)) * M.col(prior);
+    M.col(c).normalize();
+  }
+}
+
 SymmetricSparseMatrix SymmetricSparseMatrix::leading_block(int n) const {
   SymmetricSparseMatrix B;
   B.size = n;

@@ -49,6 +49,9 @@ struct SymmetricSparseMatrix {
 /// For quadratic elements also the coarse space of the linear ones on the same vertices: the prolongation
 /// (size x coarse unknowns) that interpolates a vertex field to every node (a mid-edge node takes the mean of
 /// its edge's two vertices; fixed vertex dofs have no column), for the two-level preconditioner.
+/// Modified Gram-Schmidt on the columns of M, in place (the near-null space multigrid takes orthonormal).
+void orthonormalize_columns(Eigen::MatrixXd& M);
+
 struct UnknownGeometry {
   Eigen::MatrixXd rigid_body_modes;
   int block_size = 1;

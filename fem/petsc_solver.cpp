@@ -411,12 +411,7 @@ class PetscSolver final : public LinearSolver {
       // whose leading block could be reused); its modes are the leading rows of the modes.
       UnknownGeometry g;
       g.rigid_body_modes = geometry_.rigid_body_modes.topRows(n);
-      for (int c = 0; c < 6; ++c) {  // the leading rows of orthonormal columns are not: again
-        for (int prior = 0; prior < c; ++prior)
-          g.rigid_body_modes.col(c) -=
-              g.rigid_body_modes.col(prior).dot(g.rigid_body_modes.col(c)) * g.rigid_body_modes.col(prior);
-        g.rigid_body_modes.col(c).normalize();
-      }
+      orthonormalize_columns(g.rigid_body_modes);  // the leading rows of orthonormal columns are not
       g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
       g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
       g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
