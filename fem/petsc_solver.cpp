@@ -1,8 +1,9 @@
 // The iterative solver: PETSc's conjugate gradients preconditioned by a two-level p-multigrid (the linear
 // elements' Galerkin system solved directly) or by smoothed-aggregation multigrid (GAMG), both given the
-// rigid-body near-null space, the matrix distributed by rows over the MPI ranks. Rank 0 holds the assembled system; at each factorize() it sends every rank its block of rows and
-// the rigid-body modes on them, and at each solve() the right-hand side (fem/parallel.hpp: ranks > 0 serve
-// these requests). The only file that includes PETSc or MPI.
+// rigid-body near-null space, the matrix distributed by rows over the MPI ranks. Rank 0 holds the assembled
+// system and inserts its own rows into PETSc straight from it; at each factorize() it sends every other rank
+// its block of rows and the rigid-body modes on them, and at each solve() the right-hand side
+// (fem/parallel.hpp: ranks > 0 serve these requests). The only file that includes PETSc or MPI.
 #include <petscksp.h>
 
 #include <algorithm>
@@ -13,6 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "fem/linear_solver.hpp"
@@ -72,9 +75,11 @@ void broadcast(Command& c) {
 
 using Prolongation = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
-// One rank's rows of the full symmetric matrix (both triangles, columns sorted) and of the rigid-body modes.
+// One rank's rows [first, first + rows) of the full symmetric matrix (both triangles, columns sorted; rank 0
+// inserts its rows from the lower triangle it holds and leaves these empty), of the rigid-body modes and of
+// the coarse prolongation.
 struct LocalRows {
-  long long global_size = 0, block_size = 1;
+  long long global_size = 0, block_size = 1, first = 0, rows = 0;
   std::vector<PetscInt> row_start, column;
   std::vector<PetscScalar> value;
   std::vector<double> modes;  // rows x 6, row-major
@@ -82,38 +87,17 @@ struct LocalRows {
   long long coarse_global_size = 0, coarse_block_size = 1, coarse_local_size = 0;
   std::vector<PetscInt> p_row_start, p_column;
   std::vector<PetscScalar> p_value;
-  PetscInt rows() const { return static_cast<PetscInt>(row_start.size()) - 1; }
 };
 
-// Rows [first, last) of K (stored as its lower triangle in compressed columns: column c holds row c's
-// entries right of the diagonal; the left ones are row r's entries in the columns before r).
-LocalRows rows_of(const SymmetricSparseMatrix& K, const UnknownGeometry& geometry, int first, int last) {
+// Everything of rows [first, last) but the matrix's entries.
+LocalRows local_rows(const UnknownGeometry& geometry, int size, int first, int last) {
   LocalRows L;
-  L.global_size = K.size;
+  L.global_size = size;
   L.block_size = geometry.block_size;
-  const int m = last - first;
-  std::vector<PetscInt> count(m, 0);
-  for (int c = 0; c < K.size; ++c)
-    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
-      const int r = K.row_index[k];
-      if (r >= first && r < last) ++count[r - first];
-      if (r != c && c >= first && c < last) ++count[c - first];
-    }
-  L.row_start.assign(m + 1, 0);
-  for (int i = 0; i < m; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
-  L.column.resize(L.row_start[m]);
-  L.value.resize(L.row_start[m]);
-  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
-  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
-  // entries right of it from column r, in row order.
-  for (int c = 0; c < K.size; ++c)
-    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
-      const int r = K.row_index[k];
-      if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = K.value[k];
-      if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = K.value[k];
-    }
-  L.modes.resize(static_cast<std::size_t>(m) * 6);
-  for (int i = 0; i < m; ++i)
+  L.first = first;
+  L.rows = last - first;
+  L.modes.resize(static_cast<std::size_t>(L.rows) * 6);
+  for (int i = 0; i < L.rows; ++i)
     for (int j = 0; j < 6; ++j) L.modes[6 * i + j] = geometry.rigid_body_modes(first + i, j);
   const auto& P = geometry.coarse_prolongation;
   L.coarse_global_size = P.cols();
@@ -127,11 +111,73 @@ LocalRows rows_of(const SymmetricSparseMatrix& K, const UnknownGeometry& geometr
   return L;
 }
 
+// Rows [L.first, L.first + L.rows) of K (stored as its lower triangle in compressed columns: column c holds
+// row c's entries right of the diagonal; the left ones are row r's entries in the columns before r), for
+// sending to the rank that owns them.
+void add_matrix_rows(LocalRows& L, const SymmetricSparseMatrix& K) {
+  const long long first = L.first, last = L.first + L.rows;
+  std::vector<PetscInt> count(L.rows, 0);
+  for (int c = 0; c < K.size; ++c)
+    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
+      const int r = K.row_index[k];
+      if (r >= first && r < last) ++count[r - first];
+      if (r != c && c >= first && c < last) ++count[c - first];
+    }
+  L.row_start.assign(L.rows + 1, 0);
+  for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
+  L.column.resize(L.row_start[L.rows]);
+  L.value.resize(L.row_start[L.rows]);
+  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
+  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
+  // entries right of it from column r, in row order.
+  for (int c = 0; c < K.size; ++c)
+    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
+      const int r = K.row_index[k];
+      if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = K.value[k];
+      if (r != c && c >= first && c < last)
+        L.column[next[c - first]] = r, L.value[next[c - first]++] = K.value[k];
+    }
+}
+
+// Each local row's nonzeros in the columns of the rank's own rows (PETSc's diagonal block) and outside.
+struct RowCounts {
+  std::vector<PetscInt> inside, outside;
+  explicit RowCounts(long long rows) : inside(rows, 0), outside(rows, 0) {}
+  void add(long long local_row, long long column, long long first, long long last) {
+    ++(column >= first && column < last ? inside : outside)[local_row];
+  }
+};
+
+RowCounts row_counts(const LocalRows& L) {
+  RowCounts n(L.rows);
+  for (long long i = 0; i < L.rows; ++i)
+    for (PetscInt k = L.row_start[i]; k < L.row_start[i + 1]; ++k)
+      n.add(i, L.column[k], L.first, L.first + L.rows);
+  return n;
+}
+
+RowCounts row_counts(const SymmetricSparseMatrix& K, long long first, long long last) {
+  RowCounts n(last - first);
+  for (int c = 0; c < K.size; ++c)
+    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
+      const int r = K.row_index[k];
+      if (r >= first && r < last) n.add(r - first, c, first, last);
+      if (r != c && c >= first && c < last) n.add(c - first, r, first, last);
+    }
+  return n;
+}
+
 void send(const LocalRows& L, int to) {
-  long long header[8] = {L.global_size,      L.block_size,        L.rows(),
-                         static_cast<long long>(L.column.size()), L.coarse_global_size, L.coarse_block_size,
-                         L.coarse_local_size, static_cast<long long>(L.p_column.size())};
-  MPI_Send(header, 8, MPI_LONG_LONG, to, 0, PETSC_COMM_WORLD);
+  long long header[9] = {L.global_size,
+                         L.block_size,
+                         L.rows,
+                         static_cast<long long>(L.column.size()),
+                         L.coarse_global_size,
+                         L.coarse_block_size,
+                         L.coarse_local_size,
+                         static_cast<long long>(L.p_column.size()),
+                         L.first};
+  MPI_Send(header, 9, MPI_LONG_LONG, to, 0, PETSC_COMM_WORLD);
   MPI_Send(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, to, 1, PETSC_COMM_WORLD);
   MPI_Send(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, to, 2, PETSC_COMM_WORLD);
   MPI_Send(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, to, 3, PETSC_COMM_WORLD);
@@ -143,9 +189,9 @@ void send(const LocalRows& L, int to) {
 
 LocalRows receive() {
   LocalRows L;
-  long long header[8];
-  MPI_Recv(header, 8, MPI_LONG_LONG, 0, 0, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
-  L.global_size = header[0], L.block_size = header[1];
+  long long header[9];
+  MPI_Recv(header, 9, MPI_LONG_LONG, 0, 0, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  L.global_size = header[0], L.block_size = header[1], L.rows = header[2], L.first = header[8];
   L.coarse_global_size = header[4], L.coarse_block_size = header[5], L.coarse_local_size = header[6];
   L.p_row_start.resize(header[4] > 0 ? header[2] + 1 : 1);
   L.p_column.resize(header[7]);
@@ -156,9 +202,12 @@ LocalRows receive() {
   L.modes.resize(header[2] * 6);
   MPI_Recv(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, 0, 1, PETSC_COMM_WORLD,
            MPI_STATUS_IGNORE);
-  MPI_Recv(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, 0, 2, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
-  MPI_Recv(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, 0, 3, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
-  MPI_Recv(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, 0, 4, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, 0, 2, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, 0, 3, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  MPI_Recv(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, 0, 4, PETSC_COMM_WORLD,
+           MPI_STATUS_IGNORE);
   MPI_Recv(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, 0, 5, PETSC_COMM_WORLD,
            MPI_STATUS_IGNORE);
   MPI_Recv(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, 0, 6, PETSC_COMM_WORLD,
@@ -168,18 +217,53 @@ LocalRows receive() {
   return L;
 }
 
-// Rank r's first row: whole blocks, as evenly as they go.
-int first_row(long long size, long long block_size, int rank, int ranks) {
+// Rank r's rows [first, last) of `size`: whole blocks, as evenly as they go.
+std::pair<int, int> row_range(long long size, long long block_size, int rank, int ranks) {
   const long long blocks = size / block_size;
-  return static_cast<int>(blocks * rank / ranks * block_size);
+  const auto first_of = [&](int r) {
+    return r == ranks ? static_cast<int>(size) : static_cast<int>(blocks * r / ranks * block_size);
+  };
+  return {first_of(rank), first_of(rank + 1)};
+}
+
+// Rows [first, last) of the full matrix into A, from its lower triangle: row c's entries at and right of the
+// diagonal are column c of K, the ones left of it come from the columns before, so every row fills in
+// ascending column order (PETSc's fast path, no copy of K).
+void insert_rows(Mat A, const SymmetricSparseMatrix& K, int first, int last) {
+  std::vector<PetscInt> index;
+  const PetscInt* rows = nullptr;
+  if constexpr (std::is_same_v<PetscInt, int>) {
+    rows = K.row_index.data();
+  } else {
+    index.assign(K.row_index.begin(), K.row_index.end());
+    rows = index.data();
+  }
+  for (int c = 0; c < K.size; ++c) {
+    const int begin = K.column_start[c], end = K.column_start[c + 1];
+    const PetscInt column = c;
+    if (c >= first && c < last)
+      check(MatSetValues(A, 1, &column, end - begin, rows + begin, K.value.data() + begin, INSERT_VALUES),
+            "MatSetValues");
+    // Row r's entry in column c for the owned rows below the diagonal (a contiguous run: rows are sorted).
+    const int lo = static_cast<int>(
+        std::lower_bound(K.row_index.begin() + begin + 1, K.row_index.begin() + end, std::max(first, c + 1)) -
+        K.row_index.begin());
+    const int hi = static_cast<int>(
+        std::lower_bound(K.row_index.begin() + lo, K.row_index.begin() + end, last) - K.row_index.begin());
+    if (hi > lo)
+      check(MatSetValues(A, hi - lo, rows + lo, 1, &column, K.value.data() + lo, INSERT_VALUES),
+            "MatSetValues");
+  }
 }
 
 // One distributed system and its preconditioned Krylov solver, the same on every rank.
 class System {
  public:
-  System(const LocalRows& L, const Command& c) {
+  // `lower`: rank 0's rows come from the lower triangle it holds (L carries no entries); the other ranks'
+  // from the entries in L, released once PETSc holds them.
+  System(LocalRows L, const Command& c, const SymmetricSparseMatrix* lower = nullptr) {
     try {
-      build(L, c);
+      build(L, c, lower);
     } catch (...) {
       destroy();
       throw;
@@ -190,18 +274,36 @@ class System {
   System& operator=(const System&) = delete;
 
  private:
-  void build(const LocalRows& L, const Command& c) {
+  void build(LocalRows& L, const Command& c, const SymmetricSparseMatrix* lower) {
+    const auto rows = static_cast<PetscInt>(L.rows);
     check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
-    check(MatSetSizes(A_, L.rows(), L.rows(), static_cast<PetscInt>(L.global_size),
+    check(MatSetSizes(A_, rows, rows, static_cast<PetscInt>(L.global_size),
                       static_cast<PetscInt>(L.global_size)),
           "MatSetSizes");
     check(MatSetType(A_, MATAIJ), "MatSetType");
     check(MatSetBlockSize(A_, static_cast<PetscInt>(L.block_size)), "MatSetBlockSize");
-    // The call that does not match the type (one rank: sequential) does nothing.
-    check(MatSeqAIJSetPreallocationCSR(A_, L.row_start.data(), L.column.data(), L.value.data()),
-          "MatSeqAIJSetPreallocationCSR");
-    check(MatMPIAIJSetPreallocationCSR(A_, L.row_start.data(), L.column.data(), L.value.data()),
-          "MatMPIAIJSetPreallocationCSR");
+    {
+      const RowCounts n = lower ? row_counts(*lower, L.first, L.first + L.rows) : row_counts(L);
+      // The call that does not match the type (one rank: sequential) does nothing.
+      check(MatSeqAIJSetPreallocation(A_, 0, n.inside.data()), "MatSeqAIJSetPreallocation");
+      check(MatMPIAIJSetPreallocation(A_, 0, n.inside.data(), 0, n.outside.data()),
+            "MatMPIAIJSetPreallocation");
+    }
+    if (lower) {
+      insert_rows(A_, *lower, static_cast<int>(L.first), static_cast<int>(L.first + L.rows));
+    } else {
+      for (PetscInt i = 0; i < rows; ++i) {
+        const PetscInt row = static_cast<PetscInt>(L.first) + i;
+        check(MatSetValues(A_, 1, &row, L.row_start[i + 1] - L.row_start[i], L.column.data() + L.row_start[i],
+                           L.value.data() + L.row_start[i], INSERT_VALUES),
+              "MatSetValues");
+      }
+      std::vector<PetscInt>().swap(L.column);
+      std::vector<PetscScalar>().swap(L.value);
+    }
+    check(MatSetOption(A_, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
+    check(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
     check(MatSetOption(A_, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
     check(MatSetOption(A_, MAT_SPD, PETSC_TRUE), "MatSetOption");
 
@@ -212,7 +314,7 @@ class System {
     for (int j = 0; j < 6; ++j) {
       PetscScalar* a = nullptr;
       check(VecGetArray(modes[j], &a), "VecGetArray");
-      for (PetscInt i = 0; i < L.rows(); ++i) a[i] = L.modes[6 * i + j];
+      for (PetscInt i = 0; i < rows; ++i) a[i] = L.modes[6 * i + j];
       check(VecRestoreArray(modes[j], &a), "VecRestoreArray");
     }
     MatNullSpace near_null = nullptr;
@@ -228,7 +330,8 @@ class System {
     // The unpreconditioned residual ||f - K u|| / ||f|| (CG's recursively updated one) decides convergence:
     // the measure the direct path reports, recomputed from u after the solve (ElasticSolution).
     check(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-    check(KSPSetTolerances(ksp_, c.relative_tolerance, 0.0, PETSC_DEFAULT, static_cast<PetscInt>(c.max_iterations)),
+    check(KSPSetTolerances(ksp_, c.relative_tolerance, 0.0, PETSC_DEFAULT,
+                           static_cast<PetscInt>(c.max_iterations)),
           "KSPSetTolerances");
     PC pc = nullptr;
     check(KSPGetPC(ksp_, &pc), "KSPGetPC");
@@ -264,7 +367,8 @@ class System {
     check(KSPSolve(ksp_, b_, x_), "KSPSolve");
     const PetscScalar* x = nullptr;
     check(VecGetArrayRead(x_, &x), "VecGetArrayRead");
-    MPI_Gatherv(x, rows_, MPI_DOUBLE, solution, counts.data(), offsets.data(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    MPI_Gatherv(x, rows_, MPI_DOUBLE, solution, counts.data(), offsets.data(), MPI_DOUBLE, 0,
+                PETSC_COMM_WORLD);
     check(VecRestoreArrayRead(x_, &x), "VecRestoreArrayRead");
     SolveStats s;
     PetscInt iterations = 0;
@@ -302,8 +406,8 @@ class System {
   // P^T K P solved exactly (MUMPS Cholesky) as the coarse correction.
   void set_two_level(PC pc, const LocalRows& L) {
     check(MatCreate(PETSC_COMM_WORLD, &P_), "MatCreate");
-    check(MatSetSizes(P_, L.rows(), static_cast<PetscInt>(L.coarse_local_size), static_cast<PetscInt>(L.global_size),
-                      static_cast<PetscInt>(L.coarse_global_size)),
+    check(MatSetSizes(P_, static_cast<PetscInt>(L.rows), static_cast<PetscInt>(L.coarse_local_size),
+                      static_cast<PetscInt>(L.global_size), static_cast<PetscInt>(L.coarse_global_size)),
           "MatSetSizes");
     check(MatSetType(P_, MATAIJ), "MatSetType");
     check(MatSeqAIJSetPreallocationCSR(P_, L.p_row_start.data(), L.p_column.data(), L.p_value.data()),
@@ -374,7 +478,8 @@ class PetscSolver final : public LinearSolver {
  public:
   explicit PetscSolver(const IterativeParams& params) : params_(params) {
     if (!(params.relative_tolerance > 0 && params.relative_tolerance < 1) || params.max_iterations < 1)
-      throw std::invalid_argument("the iterative solver needs 0 < relative_tolerance < 1 and max_iterations >= 1");
+      throw std::invalid_argument(
+          "the iterative solver needs 0 < relative_tolerance < 1 and max_iterations >= 1");
     initialize_petsc();
     if (world_rank() != 0) throw std::logic_error("the iterative solver is driven from rank 0");
   }
@@ -383,11 +488,11 @@ class PetscSolver final : public LinearSolver {
   PetscSolver& operator=(const PetscSolver&) = delete;
 
   std::string name() const override {
-    const bool two_level = params_.preconditioner == Preconditioner::two_level &&
-                           geometry_.coarse_prolongation.cols() > 0;
+    const bool two_level =
+        params_.preconditioner == Preconditioner::two_level && geometry_.coarse_prolongation.cols() > 0;
     return std::string("PETSc CG + ") +
-           (two_level ? "two-level p-multigrid (Chebyshev-Jacobi, MUMPS on the linear elements)" : "GAMG") + " (" +
-           std::to_string(world_size()) + (world_size() == 1 ? " rank)" : " ranks)");
+           (two_level ? "two-level p-multigrid (Chebyshev-Jacobi, MUMPS on the linear elements)" : "GAMG") +
+           " (" + std::to_string(world_size()) + (world_size() == 1 ? " rank)" : " ranks)");
   }
 
   bool needs_unknown_geometry() const override { return true; }
@@ -396,7 +501,8 @@ class PetscSolver final : public LinearSolver {
   void factorize(const SymmetricSparseMatrix& K, int trailing) override {
     release();
     if (geometry_.rigid_body_modes.rows() != K.size || geometry_.rigid_body_modes.cols() != 6)
-      throw std::logic_error("the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
+      throw std::logic_error(
+          "the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
     K_ = &K;
     trailing_ = trailing;
     setup(K, geometry_, 0);
@@ -430,8 +536,7 @@ class PetscSolver final : public LinearSolver {
       why.precision(3);
       why << "the iterative solver did not converge (" << KSPConvergedReasons[reason];
       if (reason == KSP_DIVERGED_PC_FAILED) why << ": " << systems_.at(held)->preconditioner_failure();
-      why << " after "
-          << last_.iterations << " iterations, residual norm " << last_.residual_norm
+      why << " after " << last_.iterations << " iterations, residual norm " << last_.residual_norm
           << "); raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
       throw std::runtime_error(why.str());
     }
@@ -472,24 +577,29 @@ class PetscSolver final : public LinearSolver {
     const int ranks = world_size();
     Command c = command(kSetup, held);
     if (ranks > 1) broadcast(c);
+    // The other ranks' rows first, each built, sent and released in turn: rank 0 never holds a second
+    // copy of the matrix beside K and PETSc's share of it.
     Layout layout;
     LocalRows own;
+    const long long coarse = g.coarse_prolongation.cols(), cbs = g.coarse_block_size;
+    for (int r = ranks - 1; r >= 0; --r) {
+      const auto [first, last] = row_range(K.size, g.block_size, r, ranks);
+      const auto [coarse_first, coarse_last] = row_range(coarse, cbs, r, ranks);
+      LocalRows L = local_rows(g, K.size, first, last);
+      L.coarse_local_size = coarse_last - coarse_first;
+      if (r > 0) {
+        add_matrix_rows(L, K);
+        send(L, r);
+      } else {
+        own = std::move(L);
+      }
+    }
     for (int r = 0; r < ranks; ++r) {
-      const int first = first_row(K.size, g.block_size, r, ranks);
-      const int last = r + 1 == ranks ? K.size : first_row(K.size, g.block_size, r + 1, ranks);
+      const auto [first, last] = row_range(K.size, g.block_size, r, ranks);
       layout.offsets.push_back(first);
       layout.counts.push_back(last - first);
-      const long long coarse = g.coarse_prolongation.cols(), cbs = g.coarse_block_size;
-      const int coarse_first = first_row(coarse, cbs, r, ranks);
-      const int coarse_last = r + 1 == ranks ? static_cast<int>(coarse) : first_row(coarse, cbs, r + 1, ranks);
-      LocalRows L = rows_of(K, g, first, last);
-      L.coarse_local_size = coarse_last - coarse_first;
-      if (r > 0)
-        send(L, r);
-      else
-        own = std::move(L);
     }
-    systems_[held] = std::make_unique<System>(own, c);
+    systems_[held] = std::make_unique<System>(std::move(own), c, &K);
     layouts_[held] = std::move(layout);
   }
 
