@@ -12,6 +12,11 @@
   fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
   fea_studies.py calibration [--remesh 2] [--coarse 2.5]   the optimizer's coarse vs full mesh at one design
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
+  fea_studies.py benchmark   [--remesh 2.5] [--edges 2.5,1.82,1.37] [--ranks 2] [OUTDIR]
+                                                          direct (CHOLMOD), iterative (PETSc on N ranks) and CalculiX
+                                                          on the same decks: time, peak memory, agreement
+convergence and benchmark take --solver / --ranks (mpirun -n N for the iterative solver) and keep their files in
+OUTDIR when it is given.
 
 Each study designs the bundled forearm (tools/examples) with the example config, varying only what it names, runs
 `orthocast analyze` on fea_model.stl with the generated loads.json, and prints a table. Run from the repository root
@@ -25,15 +30,66 @@ SCAN = os.path.join(ROOT, 'tools', 'examples', 'forearm_hand_scan.stl')
 CONFIG = os.path.join(ROOT, 'tools', 'examples', 'forearm.json')
 
 
-def peak_rss_mib(cmd, cwd=None):
-    """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS MiB)."""
+def process_tree_rss_mib(root):
+    """Resident memory of process `root` and all its descendants now (MiB): mpirun's ranks together."""
+    children = {}
+    for pid in os.listdir('/proc'):
+        if pid.isdigit():
+            try:
+                ppid = int(open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            children.setdefault(ppid, []).append(int(pid))
+    total, todo = 0, [root]
+    while todo:
+        pid = todo.pop()
+        todo += children.get(pid, [])
+        try:
+            for line in open(f'/proc/{pid}/status'):
+                if line.startswith('VmRSS:'):
+                    total += int(line.split()[1])
+        except OSError:
+            pass
+    return total / 1024
+
+
+def run_measured(cmd, cwd=None, env=None):
+    """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS of its largest process MiB, peak RSS of
+    all its processes together MiB - sampled every 0.25 s, so a peak shorter than that can be missed)."""
     t0 = time.time()
-    p = subprocess.run(['/usr/bin/time', '-v'] + cmd, cwd=cwd, capture_output=True, text=True)
+    p = subprocess.Popen(['/usr/bin/time', '-v'] + cmd, cwd=cwd, env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    peak_total = 0.0
+    while p.poll() is None:
+        peak_total = max(peak_total, process_tree_rss_mib(p.pid))
+        time.sleep(0.25)
+    stdout, stderr = p.communicate()
     wall = time.time() - t0
     if p.returncode != 0:
-        sys.exit(f'failed: {" ".join(cmd)}\n{p.stderr[-2000:]}')
-    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', p.stderr)
-    return wall, (int(m.group(1)) / 1024 if m else float('nan'))
+        sys.exit(f'failed: {" ".join(cmd)}\n{stderr[-2000:]}')
+    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', stderr)
+    largest = int(m.group(1)) / 1024 if m else float('nan')
+    return wall, largest, max(peak_total, largest)
+
+
+def peak_rss_mib(cmd, cwd=None):
+    """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS MiB of its largest process)."""
+    wall, largest, _ = run_measured(cmd, cwd)
+    return wall, largest
+
+
+def analyze_command(model, loads, out, ranks=1, export_ccx=False):
+    """`orthocast analyze`, under `mpirun -n ranks` when ranks > 1 (the iterative solver's ranks)."""
+    cmd = [CLI, 'analyze', model, '--loads', loads, '-o', out, '-q'] + (['--export-ccx'] if export_ccx else [])
+    if ranks > 1:
+        cmd = ['mpirun', '-n', str(ranks), '--oversubscribe'] + cmd
+    return cmd
+
+
+def mpi_env():
+    # Open MPI refuses root unless told twice; yield when idle so that a rank waiting does not hold a core.
+    return dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1',
+                OMPI_MCA_mpi_yield_when_idle='1')
 
 
 def design(out, remesh=None, holes=None, ring=None, gap=True, fea=None):
@@ -183,25 +239,42 @@ QUANTITIES = (('max_displacement_mm', 'max displacement (mm)'), ('compliance_nmm
               ('min_safety_factor', 'safety factor'))
 
 
-def run_sequence(out, loads, meshes, label):
+def run_sequence(out, loads, meshes, label, solver=None, ranks=1):
     """Analyzes fea_model.stl in `out` once per mesh dict; prints a table; returns the result rows."""
-    print(f'| {label} | dofs | ' + ' | '.join(q[1] for q in QUANTITIES) + ' | s | peak MiB |')
-    print('|---' * (len(QUANTITIES) + 4) + '|')
+    print(f'| {label} | dofs | ' + ' | '.join(q[1] for q in QUANTITIES) +
+          ' | solver (iterations) | s | peak MiB (all processes) |')
+    print('|---' * (len(QUANTITIES) + 5) + '|')
     rows = []
     round_holes = loads['mesh'].get('round_holes')
     loads.setdefault('stress', {})['hot_spot_check'] = False  # the sequence is the mesh check
+    if solver: loads['solver'] = solver
     for key, mesh in meshes:
         loads['mesh'] = dict(mesh, round_holes=round_holes) if round_holes and mesh.get('surface') == 'refine' else mesh
         path = os.path.join(out, f'loads_{key}.json')
         json.dump(loads, open(path, 'w'))
         sub = os.path.join(out, key)
-        wall, rss = peak_rss_mib([CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', path, '-o', sub, '-q'])
+        wall, _, rss = run_measured(analyze_command(os.path.join(out, 'fea_model.stl'), path, sub, ranks), env=mpi_env())
         fea = json.load(open(os.path.join(sub, 'fea.json')))
         r = fea['results']
         rows.append(r)
+        how = solver_summary(r)
         print(f'| {key} | {fea["mesh"]["dofs"]} | ' + ' | '.join(f'{r[q[0]]:.5g}' for q in QUANTITIES) +
-              f' | {wall:.0f} | {rss:.0f} |', flush=True)
+              f' | {how} | {wall:.0f} | {rss:.0f} |', flush=True)
     return rows
+
+
+def solver_summary(r):
+    if 'PETSc' not in r.get('solver', ''):
+        return 'direct'
+    return f'iterative, {r["solver_ranks"]} rank{"s" if r["solver_ranks"] > 1 else ""} ({r["solver_iterations"]} it.)'
+
+
+def study_dir(a, prefix):
+    """The study's files: OUTDIR when given, else a fresh temporary directory."""
+    if a.outdir != '.':
+        os.makedirs(a.outdir, exist_ok=True)
+        return a.outdir
+    return tempfile.mkdtemp(prefix=prefix)
 
 
 def print_orders(rows, ratio):
@@ -217,7 +290,7 @@ def print_orders(rows, ratio):
 
 def study_convergence(a):
     """Frozen geometry and load: one fea_model.stl, the FE mesh refined by TetGen within the same polyhedron."""
-    out = tempfile.mkdtemp(prefix='orthocast_conv_')
+    out = study_dir(a, 'orthocast_conv_')
     d = design(out, remesh=a.remesh, holes=a.holes, gap=False,
                fea=None if a.faceted else {'surface': 'refine', 'round_holes': True})
     loads = json.load(open(os.path.join(out, 'loads.json')))
@@ -234,7 +307,7 @@ def study_convergence(a):
         r = a.ratio
         print(f'## global: target edge {h} mm / {r:.4g}^k everywhere')
         rows = run_sequence(out, loads, [(f'h{h / r ** k:.3g}', {'max_edge_mm': h / r ** k, 'surface': 'refine'})
-                                         for k in range(a.levels)], 'edge (mm)')
+                                         for k in range(a.levels)], 'edge (mm)', a.solver, a.ranks)
         if len(rows) >= 3: print_orders(rows, r)
         print()
     if a.kind in ('local', 'both'):
@@ -246,8 +319,50 @@ def study_convergence(a):
         sphere = {'sphere': {'center': centre, 'radius_mm': radius}}
         rows = run_sequence(out, loads, [(f'local{h0 / q ** k:.3g}', {'max_edge_mm': h, 'surface': 'refine',
                                            'local': [{'faces': sphere, 'max_edge_mm': h0 / q ** k}]})
-                                          for k in range(a.levels)], 'local edge (mm)')
+                                          for k in range(a.levels)], 'local edge (mm)', a.solver, a.ranks)
         if len(rows) >= 3: print_orders(rows, q)
+    print(f'\nfiles in {out}')
+
+
+def study_benchmark(a):
+    """The linear solvers on the same decks: orthocast's direct solver (CHOLMOD), its iterative one (PETSc, on
+    --ranks MPI ranks) and CalculiX (on the deck orthocast exports), one fea model meshed at each --edges size."""
+    out = study_dir(a, 'orthocast_bench_')
+    d = design(out, remesh=a.remesh, holes=a.holes, gap=False, fea={'surface': 'refine', 'round_holes': True})
+    loads = json.load(open(os.path.join(out, 'loads.json')))
+    loads.setdefault('stress', {})['hot_spot_check'] = False
+    model = os.path.join(out, 'fea_model.stl')
+    ccx_version = subprocess.run(['ccx', '-v'], capture_output=True, text=True).stdout.strip()
+    print(f'# solver benchmark on the bundled cast (surface remesh {a.remesh} mm, {d["load"]["holes_loaded"]} hole '
+          f'ring(s) at 3 MPa), {os.cpu_count()} cores; {ccx_version}; wall time of the whole run (orthocast: mesh, '
+          f'assemble, solve, recover; CalculiX: read the exported deck, solve, write), peak resident memory of all '
+          f'processes together\n')
+    print('| FE edge (mm) | dofs | solver | s | peak MiB | max displacement (mm) | max von Mises, Gauss (MPa) | '
+          'rel. diff. to direct (displacement, Gauss peak) |')
+    print('|---|---|---|---|---|---|---|---|')
+    for h in a.edges:
+        key = f'h{h:g}'
+        loads['mesh'] = {'max_edge_mm': h, 'surface': 'refine', 'round_holes': loads['mesh'].get('round_holes')}
+        runs = []
+        for solver, ranks in (('direct', 1), ('iterative', a.ranks)):
+            loads['solver'] = solver
+            path = os.path.join(out, f'loads_{key}_{solver}.json')
+            json.dump(loads, open(path, 'w'))
+            sub = os.path.join(out, f'{key}_{solver}')
+            cmd = analyze_command(model, path, sub, ranks, export_ccx=solver == 'direct')
+            wall, _, rss = run_measured(cmd, env=mpi_env())
+            fea = json.load(open(os.path.join(sub, 'fea.json')))
+            r = fea['results']
+            runs.append((solver_summary(r), wall, rss, r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
+            dofs = fea['mesh']['dofs']
+        env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 2))
+        wall, _, rss = run_measured(['ccx', '-i', 'model'], cwd=os.path.join(out, f'{key}_direct'), env=env)
+        u, vm = read_ccx_dat(os.path.join(out, f'{key}_direct', 'model.dat'))
+        runs.append(('CalculiX', wall, rss, u, vm))
+        ref = runs[0]
+        for name, wall, rss, u, vm in runs:
+            diff = '' if name == 'direct' else f'{abs(u - ref[3]) / ref[3]:.1e}, {abs(vm - ref[4]) / ref[4]:.1e}'
+            print(f'| {h:g} | {dofs:,} | {name} | {wall:.0f} | {rss:,.0f} | {u:.6f} | {vm:.4f} | {diff} |', flush=True)
     print(f'\nfiles in {out}')
 
 
@@ -297,7 +412,8 @@ def study_compare(a):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'calibration', 'compare'])
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'calibration', 'compare',
+                                      'benchmark'])
     ap.add_argument('--coarse', type=float, default=2.5, help='calibration: coarse surface remesh (mm)')
     ap.add_argument('--hole-edge', type=float, default=0.6, help='calibration, table1: FE edge at the loaded holes (mm; 0: none)')
     ap.add_argument('--levels', type=int, default=2)
@@ -312,11 +428,16 @@ def main():
     ap.add_argument('--local-edge', type=float, help='convergence: the first local edge (default: half the edge)')
     ap.add_argument('--local-radius', type=float, help='convergence: radius of the refined ball (default r + ring + 2)')
     ap.add_argument('--faceted', action='store_true', help='convergence: leave the holes faceted (no round_holes)')
-    a = ap.parse_args()
+    ap.add_argument('--solver', choices=['auto', 'direct', 'iterative'],
+                    help='convergence: the load case\'s solver (default: as designed, auto)')
+    ap.add_argument('--ranks', type=int, default=1, help='convergence, benchmark: MPI ranks for the iterative solver')
+    ap.add_argument('--edges', type=lambda t: [float(x) for x in t.split(',')], default=[2.5, 1.82, 1.37],
+                    help='benchmark: comma-separated FE edges (mm)')
+    a = ap.parse_intermixed_args()
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')
     {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence, 'refinement': study_refinement,
-     'calibration': study_calibration, 'compare': study_compare}[a.study](a)
+     'calibration': study_calibration, 'compare': study_compare, 'benchmark': study_benchmark}[a.study](a)
 
 
 if __name__ == '__main__':
