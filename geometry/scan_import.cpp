@@ -125,26 +125,86 @@ CgalMesh repair_soup(const SurfaceMesh& mesh, ScanRepairs& repairs) {
   return out;
 }
 
+bool is_needle_or_cap(CgalMesh::Face_index f, const CgalMesh& mesh, double needle_ratio, double cap_cos) {
+  return PMP::is_needle_triangle_face(f, mesh, needle_ratio) != CgalMesh::null_halfedge() ||
+         PMP::is_cap_triangle_face(f, mesh, cap_cos) != CgalMesh::null_halfedge();
+}
+
+// CGAL's almost-degenerate repair (edge collapses and flips) on a mesh with borders, the border kept as it
+// is. Why not on the open mesh: CGAL 5.5's implementation can collapse an edge next to the border and then
+// read the face of a halfedge that became a border halfedge - a null face, a crash (fixed upstream by CGAL
+// PR 6931, "Purge to-be-border halfedges", in 5.5.2 / 5.6; a fuzzed scan found it). So each border loop is
+// closed by a cone to a new apex at the loop's centroid, the loops' edges and the apexes constrained (the
+// repair then neither collapses, flips nor removes anything on the border, and with no border the bug's
+// path does not exist), the repair runs, and the cones (flips can only exchange cone faces among
+// themselves) are taken out again.
+void repair_almost_degenerate_faces(CgalMesh& mesh, double cap_cos, double needle_ratio, double collapse_below) {
+  std::vector<CgalMesh::Halfedge_index> loops;
+  PMP::extract_boundary_cycles(mesh, std::back_inserter(loops));
+  auto is_cone = mesh.add_property_map<CgalMesh::Face_index, bool>("f:orthocast_cone", false).first;
+  auto constrained_edge = mesh.add_property_map<CgalMesh::Edge_index, bool>("e:orthocast_border", false).first;
+  auto constrained_vertex = mesh.add_property_map<CgalMesh::Vertex_index, bool>("v:orthocast_apex", false).first;
+  for (const CgalMesh::Halfedge_index start : loops) {
+    std::vector<CgalMesh::Halfedge_index> loop;
+    Kernel::Vector_3 sum(0, 0, 0);
+    for (const CgalMesh::Halfedge_index h : CGAL::halfedges_around_face(start, mesh)) {
+      loop.push_back(h);
+      sum = sum + (mesh.point(mesh.source(h)) - CGAL::ORIGIN);
+    }
+    const CgalMesh::Vertex_index apex = mesh.add_vertex(CGAL::ORIGIN + sum / static_cast<double>(loop.size()));
+    constrained_vertex[apex] = true;
+    for (const CgalMesh::Halfedge_index h : loop) constrained_edge[mesh.edge(h)] = true;
+    for (const CgalMesh::Halfedge_index h : loop) {
+      const CgalMesh::Face_index f = mesh.add_face(mesh.source(h), mesh.target(h), apex);
+      if (f == CgalMesh::null_face())
+        throw std::logic_error("closing a border loop for the needle repair failed (a non-manifold border)");
+      is_cone[f] = true;
+    }
+  }
+  PMP::experimental::remove_almost_degenerate_faces(
+      mesh, cap_cos, needle_ratio, collapse_below,
+      CGAL::parameters::edge_is_constrained_map(constrained_edge).vertex_is_constrained_map(constrained_vertex));
+  // The mesh without the cones, rebuilt (removing them face by face could pass through a non-manifold apex
+  // once flips have reordered them).
+  std::vector<Point3> points;
+  Polygons polygons;
+  std::vector<std::size_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), SIZE_MAX);
+  for (const CgalMesh::Face_index f : mesh.faces()) {
+    if (is_cone[f]) continue;
+    std::vector<std::size_t>& polygon = polygons.emplace_back();
+    for (const CgalMesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (index[v] == SIZE_MAX) index[v] = points.size(), points.push_back(mesh.point(v));
+      polygon.push_back(index[v]);
+    }
+  }
+  CgalMesh open;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, open);
+  mesh = std::move(open);
+}
+
 // Zero-area triangles collapsed away, then needles and caps (CGAL's almost-degenerate repair: edge collapses
-// and flips), counted before the repair.
+// and flips) away from the border; counted as the change in their number.
 void remove_degenerate_triangles(CgalMesh& mesh, const ScanRepairParams& params, ScanRepairs& repairs) {
   const std::size_t before = mesh.number_of_faces();
   PMP::remove_degenerate_faces(mesh);
+  mesh.collect_garbage();
   repairs.triangles_dropped_degenerate += before - mesh.number_of_faces();
   const double cap_cos = std::cos(params.cap_angle_deg * std::numbers::pi / 180.0);
-  std::size_t bad = 0;
-  for (CgalMesh::Face_index f : mesh.faces())
-    if (PMP::is_needle_triangle_face(f, mesh, params.needle_ratio) != CgalMesh::null_halfedge() ||
-        PMP::is_cap_triangle_face(f, mesh, cap_cos) != CgalMesh::null_halfedge())
-      ++bad;
+  const auto count_bad = [&] {
+    std::size_t bad = 0;
+    for (CgalMesh::Face_index f : mesh.faces()) bad += is_needle_or_cap(f, mesh, params.needle_ratio, cap_cos);
+    return bad;
+  };
+  const std::size_t bad = count_bad();
   if (bad == 0) return;
   // Collapse only edges shorter than a tenth of the mean edge: the repair never coarsens the skin.
   double length_sum = 0;
   for (CgalMesh::Edge_index e : mesh.edges()) length_sum += PMP::edge_length(e, mesh);
   const double collapse_below = 0.1 * length_sum / std::max<std::size_t>(1, mesh.number_of_edges());
-  PMP::experimental::remove_almost_degenerate_faces(mesh, cap_cos, params.needle_ratio, collapse_below);
+  repair_almost_degenerate_faces(mesh, cap_cos, params.needle_ratio, collapse_below);
   mesh.collect_garbage();
-  repairs.needles_and_caps_removed += bad;
+  const std::size_t left = count_bad();
+  repairs.needles_and_caps_removed += bad > left ? bad - left : 0;
 }
 
 // Pieces much smaller than the largest (scanner noise, a stray finger tip) are dropped; the clip then keeps

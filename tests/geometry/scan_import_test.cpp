@@ -291,6 +291,34 @@ TEST_F(ScanRepair, DegenerateTrianglesAndNeedlesAreRemoved) {
   for (const Triangle& t : needles.mesh.triangles) EXPECT_GT(triangle_area(needles.mesh, t), 1e-3);
 }
 
+// CGAL 5.5's needle repair can crash next to a border (geometry/scan_import.cpp): the repair runs with the
+// borders closed and constrained, so needles on the crop's border stay, the ones a row inside go, and the
+// region keeps its two borders.
+TEST_F(ScanRepair, NeedlesOnTheCropBorderStayTheBorderIsKept) {
+  SurfaceMesh m = tube();
+  for (double z : {30.0, 32.0, 118.0, 120.0}) m = test::with_degenerate_triangles(m, Vec3(30, 0, z), 1e-3);
+  ImportParams unrepaired = in_region();
+  unrepaired.repair_geometry = false;
+  const ImportedScan plain = load(m, unrepaired);
+  const ImportedScan needles = load(m);
+  expect_clean(needles);
+  EXPECT_GE(needles.stats.repairs.needles_and_caps_removed, 2u);
+  // The borders as the crop left them: as many border vertices, each where it was (up to the skin smoothing).
+  const auto border_vertices = [](const SurfaceMesh& mesh) {
+    std::vector<Vec3> out;
+    for (const auto& loop : boundary_loops(mesh))
+      for (int v : loop) out.push_back(mesh.vertices[v]);
+    return out;
+  };
+  const std::vector<Vec3> before = border_vertices(plain.mesh), after = border_vertices(needles.mesh);
+  EXPECT_EQ(after.size(), before.size());
+  for (const Vec3& p : after) {
+    double nearest = 1e30;
+    for (const Vec3& q : before) nearest = std::min(nearest, (p - q).norm());
+    EXPECT_LT(nearest, 0.1) << "a border vertex moved: " << p.transpose();
+  }
+}
+
 // Largest angle between the normals of two triangles sharing an edge, over the triangles with centroid
 // in z in [lo, hi]: the creases a cast would copy.
 double largest_crease_deg(const SurfaceMesh& m, double lo, double hi) {
