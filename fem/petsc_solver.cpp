@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -111,6 +112,13 @@ LocalRows local_rows(const UnknownGeometry& geometry, int size, int first, int l
   return L;
 }
 
+// PETSc's indices (PetscInt, 32 bits in Debian's build) address one rank's nonzeros.
+void check_share_fits(long long nonzeros) {
+  if (nonzeros > static_cast<long long>(PETSC_MAX_INT))
+    throw SystemTooLarge("one MPI rank's share of the stiffness matrix (" + std::to_string(nonzeros) +
+                         " nonzeros) is beyond PETSc's 32-bit indices; run on more ranks (mpirun -n N)");
+}
+
 // Rows [L.first, L.first + L.rows) of K (stored as its lower triangle in compressed columns: column c holds
 // row c's entries right of the diagonal; the left ones are row r's entries in the columns before r), for
 // sending to the rank that owns them.
@@ -123,6 +131,7 @@ void add_matrix_rows(LocalRows& L, const SymmetricSparseMatrix& K) {
       if (r >= first && r < last) ++count[r - first];
       if (r != c && c >= first && c < last) ++count[c - first];
     }
+  check_share_fits(std::accumulate(count.begin(), count.end(), 0LL));
   L.row_start.assign(L.rows + 1, 0);
   for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
   L.column.resize(L.row_start[L.rows]);
@@ -284,6 +293,8 @@ class System {
     check(MatSetBlockSize(A_, static_cast<PetscInt>(L.block_size)), "MatSetBlockSize");
     {
       const RowCounts n = lower ? row_counts(*lower, L.first, L.first + L.rows) : row_counts(L);
+      check_share_fits(std::accumulate(n.inside.begin(), n.inside.end(), 0LL) +
+                       std::accumulate(n.outside.begin(), n.outside.end(), 0LL));
       // The call that does not match the type (one rank: sequential) does nothing.
       check(MatSeqAIJSetPreallocation(A_, 0, n.inside.data()), "MatSeqAIJSetPreallocation");
       check(MatMPIAIJSetPreallocation(A_, 0, n.inside.data(), 0, n.outside.data()),
@@ -523,11 +534,13 @@ class PetscSolver final : public LinearSolver {
       g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
       setup(K_->leading_block(n), g, held);
     }
-    Command c = command(kSolve, held);
-    if (world_size() > 1) broadcast(c);
-    const Layout& layout = layouts_.at(held);
     Eigen::VectorXd u = Eigen::VectorXd::Zero(K_->size);
-    last_ = systems_.at(held)->solve(rhs.data(), u.data(), layout.counts, layout.offsets);
+    on_every_rank([&] {
+      Command c = command(kSolve, held);
+      if (world_size() > 1) broadcast(c);
+      const Layout& layout = layouts_.at(held);
+      last_ = systems_.at(held)->solve(rhs.data(), u.data(), layout.counts, layout.offsets);
+    });
     const KSPConvergedReason reason = systems_.at(held)->reason();
     if (reason == KSP_DIVERGED_INDEFINITE_PC || reason == KSP_DIVERGED_INDEFINITE_MAT)
       throw std::invalid_argument("the stiffness matrix is not positive definite (too few constraints)");
@@ -561,16 +574,21 @@ class PetscSolver final : public LinearSolver {
     return c;
   }
 
-  // With several ranks a setup that fails on rank 0 after the request went out would leave the others
-  // waiting in a receive or holding a system rank 0 lacks: the whole job stops instead (one line, exit 3).
-  void setup(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
-    if (world_size() == 1) return setup_on_every_rank(K, g, held);
+  // With several ranks, a setup or solve that fails on rank 0 after the request went out would leave the
+  // others waiting in a receive or a collective: the whole job stops instead (one line, exit 3).
+  template <class Collective>
+  static void on_every_rank(const Collective& collective) {
+    if (world_size() == 1) return collective();
     try {
-      setup_on_every_rank(K, g, held);
+      collective();
     } catch (const std::exception& e) {
       std::fprintf(stderr, "\northocast: failed: %s\n", e.what());
       MPI_Abort(PETSC_COMM_WORLD, 3);
     }
+  }
+
+  void setup(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
+    on_every_rank([&] { setup_on_every_rank(K, g, held); });
   }
 
   void setup_on_every_rank(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
