@@ -53,9 +53,10 @@ def process_tree_rss_mib(root):
     return total / 1024
 
 
-def run_measured(cmd, cwd=None, env=None):
+def run_measured(cmd, cwd=None, env=None, check=True):
     """Runs cmd under /usr/bin/time -v; returns (wall seconds, peak RSS of its largest process MiB, peak RSS of
-    all its processes together MiB - sampled every 0.25 s, so a peak shorter than that can be missed)."""
+    all its processes together MiB - sampled every 0.25 s, so a peak shorter than that can be missed). A failure
+    ends the study when `check`, else the times come back negated."""
     t0 = time.time()
     p = subprocess.Popen(['/usr/bin/time', '-v'] + cmd, cwd=cwd, env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
@@ -65,10 +66,13 @@ def run_measured(cmd, cwd=None, env=None):
         time.sleep(0.25)
     stdout, stderr = p.communicate()
     wall = time.time() - t0
-    if p.returncode != 0:
-        sys.exit(f'failed: {" ".join(cmd)}\n{stderr[-2000:]}')
     m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', stderr)
     largest = int(m.group(1)) / 1024 if m else float('nan')
+    if p.returncode != 0:
+        if check:
+            sys.exit(f'failed: {" ".join(cmd)}\n{stderr[-2000:]}')
+        print(f'(failed, exit {p.returncode}: {" ".join(cmd)}: {stderr.strip().splitlines()[-1:] or ""})', flush=True)
+        return -wall, largest, max(peak_total, largest)
     return wall, largest, max(peak_total, largest)
 
 
@@ -335,34 +339,44 @@ def study_benchmark(a):
     ccx_version = subprocess.run(['ccx', '-v'], capture_output=True, text=True).stdout.strip()
     print(f'# solver benchmark on the bundled cast (surface remesh {a.remesh} mm, {d["load"]["holes_loaded"]} hole '
           f'ring(s) at 3 MPa), {os.cpu_count()} cores; {ccx_version}; wall time of the whole run (orthocast: mesh, '
-          f'assemble, solve, recover; CalculiX: read the exported deck, solve, write), peak resident memory of all '
-          f'processes together\n')
-    print('| FE edge (mm) | dofs | solver | s | peak MiB | max displacement (mm) | max von Mises, Gauss (MPa) | '
-          'rel. diff. to direct (displacement, Gauss peak) |')
-    print('|---|---|---|---|---|---|---|---|')
+          f'assemble, solve, recover - the direct run also writes the CalculiX deck; CalculiX: read the deck, solve, '
+          f'write), peak resident memory of all processes together\n')
+    print('| FE edge (mm) | dofs | solver | wall s | factorize + solve s | peak MiB | max displacement (mm) | '
+          'max von Mises, Gauss (MPa) | rel. diff. to direct (displacement, Gauss peak) |')
+    print('|---|---|---|---|---|---|---|---|---|')
     for h in a.edges:
         key = f'h{h:g}'
         loads['mesh'] = {'max_edge_mm': h, 'surface': 'refine', 'round_holes': loads['mesh'].get('round_holes')}
-        runs = []
+        runs, dofs, deck = [], 0, None
         for solver, ranks in (('direct', 1), ('iterative', a.ranks)):
             loads['solver'] = solver
             path = os.path.join(out, f'loads_{key}_{solver}.json')
             json.dump(loads, open(path, 'w'))
             sub = os.path.join(out, f'{key}_{solver}')
             cmd = analyze_command(model, path, sub, ranks, export_ccx=solver == 'direct')
-            wall, _, rss = run_measured(cmd, env=mpi_env())
+            wall, _, rss = run_measured(cmd, env=mpi_env(), check=False)
+            if wall < 0:
+                runs.append((solver, wall, rss, None, None, None))
+                continue
             fea = json.load(open(os.path.join(sub, 'fea.json')))
-            r = fea['results']
-            runs.append((solver_summary(r), wall, rss, r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
+            r, t = fea['results'], fea['timings_s']
+            runs.append((solver_summary(r), wall, rss, r['max_displacement_mm'], r['max_von_mises_gauss_mpa'],
+                         t['factorize'] + t['solve']))
             dofs = fea['mesh']['dofs']
+            if solver == 'direct': deck = sub
         env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 2))
-        wall, _, rss = run_measured(['ccx', '-i', 'model'], cwd=os.path.join(out, f'{key}_direct'), env=env)
-        u, vm = read_ccx_dat(os.path.join(out, f'{key}_direct', 'model.dat'))
-        runs.append(('CalculiX', wall, rss, u, vm))
-        ref = runs[0]
-        for name, wall, rss, u, vm in runs:
-            diff = '' if name == 'direct' else f'{abs(u - ref[3]) / ref[3]:.1e}, {abs(vm - ref[4]) / ref[4]:.1e}'
-            print(f'| {h:g} | {dofs:,} | {name} | {wall:.0f} | {rss:,.0f} | {u:.6f} | {vm:.4f} | {diff} |', flush=True)
+        wall, _, rss = run_measured(['ccx', '-i', 'model'], cwd=deck, env=env, check=False) if deck else (-0.0, 0, 0)
+        runs.append(('CalculiX', wall, rss,
+                     *(read_ccx_dat(os.path.join(deck, 'model.dat')) if wall > 0 else (None, None)), None))
+        ref = next((r for r in runs if r[3] is not None and r[0] == 'direct'), None)
+        for name, wall, rss, u, vm, solve_s in runs:
+            if u is None:
+                print(f'| {h:g} | {dofs:,} | {name} | failed after {-wall:.0f} | | {rss:,.0f} | | | |', flush=True)
+                continue
+            diff = '' if name == 'direct' or not ref else f'{abs(u - ref[3]) / ref[3]:.1e}, {abs(vm - ref[4]) / ref[4]:.1e}'
+            phase = '' if solve_s is None else f'{solve_s:.0f}'
+            print(f'| {h:g} | {dofs:,} | {name} | {wall:.0f} | {phase} | {rss:,.0f} | {u:.6f} | {vm:.4f} | {diff} |',
+                  flush=True)
     print(f'\nfiles in {out}')
 
 
