@@ -255,7 +255,7 @@ void insert_rows(Mat A, const SymmetricSparseMatrix& K, int first, int last) {
             "MatSetValues");
     // Row r's entry in column c for the owned rows below the diagonal (a contiguous run: rows are sorted).
     const int lo = static_cast<int>(
-        std::lower_bound(K.row_index.begin() + begin + 1, K.row_index.begin() + end, std::max(first, c + 1)) -
+        std::lower_bound(K.row_index.begin() + begin, K.row_index.begin() + end, std::max(first, c + 1)) -
         K.row_index.begin());
     const int hi = static_cast<int>(
         std::lower_bound(K.row_index.begin() + lo, K.row_index.begin() + end, last) - K.row_index.begin());

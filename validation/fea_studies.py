@@ -71,7 +71,8 @@ def run_measured(cmd, cwd=None, env=None, check=True):
     if p.returncode != 0:
         if check:
             sys.exit(f'failed: {" ".join(cmd)}\n{stderr[-2000:]}')
-        print(f'(failed, exit {p.returncode}: {" ".join(cmd)}: {stderr.strip().splitlines()[-1:] or ""})', flush=True)
+        why = 'killed (SIGKILL: out of memory?)' if p.returncode in (137, -9) else f'exit {p.returncode}'
+        print(f'({" ".join(cmd)}: {why})', flush=True)
         return -wall, largest, max(peak_total, largest)
     return wall, largest, max(peak_total, largest)
 
