@@ -371,7 +371,9 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
   e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
   e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
   e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;
-  e.iterative_peak_memory_gib = 0.5 + 2.5 * e.dofs / 1e6;
+  // All ranks together: 3.2-3.3 GiB per M dofs measured on two ranks at 2.4 M and 5.7 M (2.6 on one rank at
+  // 1.7 M; validation/README.md).
+  e.iterative_peak_memory_gib = 0.5 + 3.2 * e.dofs / 1e6;
   return e;
 }
 
