@@ -119,18 +119,36 @@ void check_share_fits(long long nonzeros) {
                          " nonzeros) is beyond PETSc's 32-bit indices; run on more ranks (mpirun -n N)");
 }
 
-// Rows [L.first, L.first + L.rows) of K (stored as its lower triangle in compressed columns: column c holds
-// row c's entries right of the diagonal; the left ones are row r's entries in the columns before r), for
-// sending to the rank that owns them.
-void add_matrix_rows(LocalRows& L, const SymmetricSparseMatrix& K) {
+// The leading size x size block of K - the system with K's last unknowns held at zero - read in place: K is
+// stored as its lower triangle in compressed columns (column c holds row c's entries right of the diagonal;
+// the left ones are row r's entries in the columns before r), rows sorted, so the block is each of the first
+// `size` columns cut at row `size`.
+struct LeadingBlock {
+  const SymmetricSparseMatrix& lower;
+  int size;
+  int begin(int c) const { return lower.column_start[c]; }
+  int end(int c) const {
+    const int b = lower.column_start[c], e = lower.column_start[c + 1];
+    if (e == b || lower.row_index[e - 1] < size) return e;
+    return static_cast<int>(std::lower_bound(lower.row_index.begin() + b, lower.row_index.begin() + e, size) -
+                            lower.row_index.begin());
+  }
+  // f(row, column, value) for every stored entry (row >= column), column by column.
+  template <class F>
+  void for_each_entry(const F& f) const {
+    for (int c = 0; c < size; ++c)
+      for (int k = begin(c), e = end(c); k < e; ++k) f(lower.row_index[k], c, lower.value[k]);
+  }
+};
+
+// Rows [L.first, L.first + L.rows) of the block, for sending to the rank that owns them.
+void add_matrix_rows(LocalRows& L, const LeadingBlock& K) {
   const long long first = L.first, last = L.first + L.rows;
   std::vector<PetscInt> count(L.rows, 0);
-  for (int c = 0; c < K.size; ++c)
-    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
-      const int r = K.row_index[k];
-      if (r >= first && r < last) ++count[r - first];
-      if (r != c && c >= first && c < last) ++count[c - first];
-    }
+  K.for_each_entry([&](int r, int c, double) {
+    if (r >= first && r < last) ++count[r - first];
+    if (r != c && c >= first && c < last) ++count[c - first];
+  });
   check_share_fits(std::accumulate(count.begin(), count.end(), 0LL));
   L.row_start.assign(L.rows + 1, 0);
   for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
@@ -139,13 +157,10 @@ void add_matrix_rows(LocalRows& L, const SymmetricSparseMatrix& K) {
   std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
   // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
   // entries right of it from column r, in row order.
-  for (int c = 0; c < K.size; ++c)
-    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
-      const int r = K.row_index[k];
-      if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = K.value[k];
-      if (r != c && c >= first && c < last)
-        L.column[next[c - first]] = r, L.value[next[c - first]++] = K.value[k];
-    }
+  K.for_each_entry([&](int r, int c, double v) {
+    if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = v;
+    if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = v;
+  });
 }
 
 // Each local row's nonzeros in the columns of the rank's own rows (PETSc's diagonal block) and outside.
@@ -165,14 +180,12 @@ RowCounts row_counts(const LocalRows& L) {
   return n;
 }
 
-RowCounts row_counts(const SymmetricSparseMatrix& K, long long first, long long last) {
+RowCounts row_counts(const LeadingBlock& K, long long first, long long last) {
   RowCounts n(last - first);
-  for (int c = 0; c < K.size; ++c)
-    for (int k = K.column_start[c]; k < K.column_start[c + 1]; ++k) {
-      const int r = K.row_index[k];
-      if (r >= first && r < last) n.add(r - first, c, first, last);
-      if (r != c && c >= first && c < last) n.add(c - first, r, first, last);
-    }
+  K.for_each_entry([&](int r, int c, double) {
+    if (r >= first && r < last) n.add(r - first, c, first, last);
+    if (r != c && c >= first && c < last) n.add(c - first, r, first, last);
+  });
   return n;
 }
 
@@ -235,33 +248,34 @@ std::pair<int, int> row_range(long long size, long long block_size, int rank, in
   return {first_of(rank), first_of(rank + 1)};
 }
 
-// Rows [first, last) of the full matrix into A, from its lower triangle: row c's entries at and right of the
-// diagonal are column c of K, the ones left of it come from the columns before, so every row fills in
-// ascending column order (PETSc's fast path, no copy of K).
-void insert_rows(Mat A, const SymmetricSparseMatrix& K, int first, int last) {
+// Rows [first, last) of the block into A: row c's entries at and right of the diagonal are column c, the ones
+// left of it come from the columns before, so every row fills in ascending column order (PETSc's fast path,
+// no copy of K).
+void insert_rows(Mat A, const LeadingBlock& K, int first, int last) {
+  const std::vector<int>& row_index = K.lower.row_index;
   std::vector<PetscInt> index;
   const PetscInt* rows = nullptr;
   if constexpr (std::is_same_v<PetscInt, int>) {
-    rows = K.row_index.data();
+    rows = row_index.data();
   } else {
-    index.assign(K.row_index.begin(), K.row_index.end());
+    index.assign(row_index.begin(), row_index.end());
     rows = index.data();
   }
+  const double* values = K.lower.value.data();
   for (int c = 0; c < K.size; ++c) {
-    const int begin = K.column_start[c], end = K.column_start[c + 1];
+    const int begin = K.begin(c), end = K.end(c);
     const PetscInt column = c;
     if (c >= first && c < last)
-      check(MatSetValues(A, 1, &column, end - begin, rows + begin, K.value.data() + begin, INSERT_VALUES),
+      check(MatSetValues(A, 1, &column, end - begin, rows + begin, values + begin, INSERT_VALUES),
             "MatSetValues");
     // Row r's entry in column c for the owned rows below the diagonal (a contiguous run: rows are sorted).
     const int lo = static_cast<int>(
-        std::lower_bound(K.row_index.begin() + begin, K.row_index.begin() + end, std::max(first, c + 1)) -
-        K.row_index.begin());
-    const int hi = static_cast<int>(
-        std::lower_bound(K.row_index.begin() + lo, K.row_index.begin() + end, last) - K.row_index.begin());
+        std::lower_bound(row_index.begin() + begin, row_index.begin() + end, std::max(first, c + 1)) -
+        row_index.begin());
+    const int hi = static_cast<int>(std::lower_bound(row_index.begin() + lo, row_index.begin() + end, last) -
+                                    row_index.begin());
     if (hi > lo)
-      check(MatSetValues(A, hi - lo, rows + lo, 1, &column, K.value.data() + lo, INSERT_VALUES),
-            "MatSetValues");
+      check(MatSetValues(A, hi - lo, rows + lo, 1, &column, values + lo, INSERT_VALUES), "MatSetValues");
   }
 }
 
@@ -270,7 +284,7 @@ class System {
  public:
   // `lower`: rank 0's rows come from the lower triangle it holds (L carries no entries); the other ranks'
   // from the entries in L, released once PETSc holds them.
-  System(LocalRows L, const Command& c, const SymmetricSparseMatrix* lower = nullptr) {
+  System(LocalRows L, const Command& c, const LeadingBlock* lower = nullptr) {
     try {
       build(L, c, lower);
     } catch (...) {
@@ -283,7 +297,7 @@ class System {
   System& operator=(const System&) = delete;
 
  private:
-  void build(LocalRows& L, const Command& c, const SymmetricSparseMatrix* lower) {
+  void build(LocalRows& L, const Command& c, const LeadingBlock* lower) {
     const auto rows = static_cast<PetscInt>(L.rows);
     check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
     check(MatSetSizes(A_, rows, rows, static_cast<PetscInt>(L.global_size),
@@ -516,7 +530,7 @@ class PetscSolver final : public LinearSolver {
           "the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
     K_ = &K;
     trailing_ = trailing;
-    setup(K, geometry_, 0);
+    setup(LeadingBlock{K, K.size}, geometry_, 0);
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs, int held) const override {
@@ -525,14 +539,21 @@ class PetscSolver final : public LinearSolver {
     const int n = K_->size - held;
     if (!systems_.count(held)) {
       // A case with more supports: the leading block is its own system (a Krylov method has no factor
-      // whose leading block could be reused); its modes are the leading rows of the modes.
-      UnknownGeometry g;
-      g.rigid_body_modes = geometry_.rigid_body_modes.topRows(n);
-      orthonormalize_columns(g.rigid_body_modes);  // the leading rows of orthonormal columns are not
-      g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
-      g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
-      g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
-      setup(K_->leading_block(n), g, held);
+      // whose leading block could be reused); its modes are the leading rows of the modes. One system at a
+      // time (the cases come in order of their held unknowns, each level once): the previous is released
+      // first, so that memory holds one copy of the matrix beside K.
+      release();
+      if (held == 0) {
+        setup(LeadingBlock{*K_, n}, geometry_, held);
+      } else {
+        UnknownGeometry g;
+        g.rigid_body_modes = geometry_.rigid_body_modes.topRows(n);
+        orthonormalize_columns(g.rigid_body_modes);  // the leading rows of orthonormal columns are not
+        g.block_size = n % 3 == 0 ? geometry_.block_size : 1;
+        g.coarse_prolongation = leading_prolongation(geometry_.coarse_prolongation, n);
+        g.coarse_block_size = g.coarse_prolongation.cols() % 3 == 0 ? geometry_.coarse_block_size : 1;
+        setup(LeadingBlock{*K_, n}, g, held);
+      }
     }
     Eigen::VectorXd u = Eigen::VectorXd::Zero(K_->size);
     on_every_rank([&] {
@@ -587,11 +608,11 @@ class PetscSolver final : public LinearSolver {
     }
   }
 
-  void setup(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
+  void setup(const LeadingBlock& K, const UnknownGeometry& g, int held) const {
     on_every_rank([&] { setup_on_every_rank(K, g, held); });
   }
 
-  void setup_on_every_rank(const SymmetricSparseMatrix& K, const UnknownGeometry& g, int held) const {
+  void setup_on_every_rank(const LeadingBlock& K, const UnknownGeometry& g, int held) const {
     const int ranks = world_size();
     Command c = command(kSetup, held);
     if (ranks > 1) broadcast(c);
@@ -621,7 +642,7 @@ class PetscSolver final : public LinearSolver {
     layouts_[held] = std::move(layout);
   }
 
-  void release() {
+  void release() const {
     if (systems_.empty()) return;
     Command c = command(kRelease, 0);
     if (world_size() > 1) broadcast(c);

@@ -99,6 +99,43 @@ TEST(IterativeSolver, SolvesLinearElementsWithNestedSupportsByAggregation) {
   }
 }
 
+// The solver interface alone: the system with trailing unknowns held, then the whole one again (each held level
+// is its own system, set up when asked for and released when another is), against CHOLMOD on the same matrix.
+TEST(IterativeSolver, SolvesHeldLevelsInAnyOrder) {
+  const int n = 60, trailing = 12;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    entries.emplace_back(i, i, 2.5);
+    if (i + 3 < n) entries.emplace_back(i + 3, i, -1.0);  // node i/3 coupled to the next node, per component
+  }
+  Eigen::SparseMatrix<double> lower(n, n);
+  lower.setFromTriplets(entries.begin(), entries.end());
+  SymmetricSparseMatrix K;
+  K.size = n;
+  K.column_start.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
+  K.row_index.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  K.value.assign(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
+  UnknownGeometry geometry;
+  geometry.rigid_body_modes = Eigen::MatrixXd::Zero(n, 6);
+  for (int i = 0; i < n; ++i) {
+    geometry.rigid_body_modes(i, i % 3) = 1.0;                   // translations
+    geometry.rigid_body_modes(i, 3 + i % 3) = 0.1 * (i / 3 + 1);  // a linear field per component
+  }
+  orthonormalize_columns(geometry.rigid_body_modes);
+  geometry.block_size = 3;
+  const auto direct = make_linear_solver(LinearSolverKind::direct);
+  direct->factorize(K, trailing);
+  const auto iterative = make_linear_solver(LinearSolverKind::iterative);
+  iterative->set_unknown_geometry(geometry);
+  iterative->factorize(K, trailing);
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  for (int held : {0, trailing, 0, 6}) {
+    const Eigen::VectorXd expected = direct->solve(f, held), got = iterative->solve(f, held);
+    EXPECT_LT((got - expected).norm(), 1e-8 * expected.norm()) << "held " << held;
+    EXPECT_EQ(got.tail(held).norm(), 0.0) << "held " << held;
+  }
+}
+
 TEST(IterativeSolver, ReportsAnIterationThatDoesNotConvergeAndNamesTheFix) {
   const ThinTube t = thin_tube();
   IterativeParams params;
