@@ -141,32 +141,14 @@ struct LeadingBlock {
   }
 };
 
-// Rows [L.first, L.first + L.rows) of the block, for sending to the rank that owns them.
-void add_matrix_rows(LocalRows& L, const LeadingBlock& K) {
-  const long long first = L.first, last = L.first + L.rows;
-  std::vector<PetscInt> count(L.rows, 0);
-  K.for_each_entry([&](int r, int c, double) {
-    if (r >= first && r < last) ++count[r - first];
-    if (r != c && c >= first && c < last) ++count[c - first];
-  });
-  check_share_fits(std::accumulate(count.begin(), count.end(), 0LL));
-  L.row_start.assign(L.rows + 1, 0);
-  for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + count[i];
-  L.column.resize(L.row_start[L.rows]);
-  L.value.resize(L.row_start[L.rows]);
-  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
-  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
-  // entries right of it from column r, in row order.
-  K.for_each_entry([&](int r, int c, double v) {
-    if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = v;
-    if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = v;
-  });
-}
-
 // Each local row's nonzeros in the columns of the rank's own rows (PETSc's diagonal block) and outside.
 struct RowCounts {
   std::vector<PetscInt> inside, outside;
   explicit RowCounts(long long rows) : inside(rows, 0), outside(rows, 0) {}
+  long long total() const {
+    return std::accumulate(inside.begin(), inside.end(), 0LL) +
+           std::accumulate(outside.begin(), outside.end(), 0LL);
+  }
   void add(long long local_row, long long column, long long first, long long last) {
     ++(column >= first && column < last ? inside : outside)[local_row];
   }
@@ -187,6 +169,24 @@ RowCounts row_counts(const LeadingBlock& K, long long first, long long last) {
     if (r != c && c >= first && c < last) n.add(c - first, r, first, last);
   });
   return n;
+}
+
+// Rows [L.first, L.first + L.rows) of the block, for sending to the rank that owns them.
+void add_matrix_rows(LocalRows& L, const LeadingBlock& K) {
+  const long long first = L.first, last = L.first + L.rows;
+  const RowCounts n = row_counts(K, first, last);
+  check_share_fits(n.total());
+  L.row_start.assign(L.rows + 1, 0);
+  for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + n.inside[i] + n.outside[i];
+  L.column.resize(L.row_start[L.rows]);
+  L.value.resize(L.row_start[L.rows]);
+  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
+  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
+  // entries right of it from column r, in row order.
+  K.for_each_entry([&](int r, int c, double v) {
+    if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = v;
+    if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = v;
+  });
 }
 
 void send(const LocalRows& L, int to) {
@@ -307,8 +307,7 @@ class System {
     check(MatSetBlockSize(A_, static_cast<PetscInt>(L.block_size)), "MatSetBlockSize");
     {
       const RowCounts n = lower ? row_counts(*lower, L.first, L.first + L.rows) : row_counts(L);
-      check_share_fits(std::accumulate(n.inside.begin(), n.inside.end(), 0LL) +
-                       std::accumulate(n.outside.begin(), n.outside.end(), 0LL));
+      check_share_fits(n.total());
       // The call that does not match the type (one rank: sequential) does nothing.
       check(MatSeqAIJSetPreallocation(A_, 0, n.inside.data()), "MatSeqAIJSetPreallocation");
       check(MatMPIAIJSetPreallocation(A_, 0, n.inside.data(), 0, n.outside.data()),
@@ -618,11 +617,13 @@ class PetscSolver final : public LinearSolver {
     if (ranks > 1) broadcast(c);
     // The other ranks' rows first, each built, sent and released in turn: rank 0 never holds a second
     // copy of the matrix beside K and PETSc's share of it.
-    Layout layout;
+    Layout layout{std::vector<int>(ranks), std::vector<int>(ranks)};
     LocalRows own;
     const long long coarse = g.coarse_prolongation.cols(), cbs = g.coarse_block_size;
     for (int r = ranks - 1; r >= 0; --r) {
       const auto [first, last] = row_range(K.size, g.block_size, r, ranks);
+      layout.offsets[r] = first;
+      layout.counts[r] = last - first;
       const auto [coarse_first, coarse_last] = row_range(coarse, cbs, r, ranks);
       LocalRows L = local_rows(g, K.size, first, last);
       L.coarse_local_size = coarse_last - coarse_first;
@@ -632,11 +633,6 @@ class PetscSolver final : public LinearSolver {
       } else {
         own = std::move(L);
       }
-    }
-    for (int r = 0; r < ranks; ++r) {
-      const auto [first, last] = row_range(K.size, g.block_size, r, ranks);
-      layout.offsets.push_back(first);
-      layout.counts.push_back(last - first);
     }
     systems_[held] = std::make_unique<System>(std::move(own), c, &K);
     layouts_[held] = std::move(layout);
