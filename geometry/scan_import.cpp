@@ -165,21 +165,10 @@ void repair_almost_degenerate_faces(CgalMesh& mesh, double cap_cos, double needl
       mesh, cap_cos, needle_ratio, collapse_below,
       CGAL::parameters::edge_is_constrained_map(constrained_edge).vertex_is_constrained_map(constrained_vertex));
   // The mesh without the cones, rebuilt (removing them face by face could pass through a non-manifold apex
-  // once flips have reordered them).
-  std::vector<Point3> points;
-  Polygons polygons;
-  std::vector<std::size_t> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), SIZE_MAX);
-  for (const CgalMesh::Face_index f : mesh.faces()) {
-    if (is_cone[f]) continue;
-    std::vector<std::size_t>& polygon = polygons.emplace_back();
-    for (const CgalMesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (index[v] == SIZE_MAX) index[v] = points.size(), points.push_back(mesh.point(v));
-      polygon.push_back(index[v]);
-    }
-  }
-  CgalMesh open;
-  PMP::polygon_soup_to_polygon_mesh(points, polygons, open);
-  mesh = std::move(open);
+  // once flips have reordered them); from_cgal lists the faces in mesh.faces() order.
+  std::vector<bool> keep;
+  for (const CgalMesh::Face_index f : mesh.faces()) keep.push_back(!is_cone[f]);
+  mesh = to_cgal(extract_triangles(from_cgal(mesh), keep));
 }
 
 // Zero-area triangles collapsed away, then needles and caps (CGAL's almost-degenerate repair: edge collapses

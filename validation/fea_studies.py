@@ -112,8 +112,7 @@ def design(out, remesh=None, holes=None, ring=None, gap=True, fea=None):
 
 
 def analyze(out, ccx=False):
-    cmd = [CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', os.path.join(out, 'loads.json'), '-o', out, '-q']
-    if ccx: cmd.append('--export-ccx')
+    cmd = analyze_command(os.path.join(out, 'fea_model.stl'), os.path.join(out, 'loads.json'), out, export_ccx=ccx)
     wall, rss = peak_rss_mib(cmd)
     fea = json.load(open(os.path.join(out, 'fea.json')))
     return fea, wall, rss
@@ -142,11 +141,7 @@ def study_calculix(a):
     d = design(out, remesh=a.remesh, holes=a.holes)
     fea, ours_s, ours_mib = analyze(out, ccx=True)
     env = dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count() or 2))
-    t0 = time.time()
-    p = subprocess.run(['/usr/bin/time', '-v', 'ccx', '-i', 'model'], cwd=out, capture_output=True, text=True, env=env)
-    ccx_s = time.time() - t0
-    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', p.stderr)
-    ccx_mib = int(m.group(1)) / 1024 if m else float('nan')
+    ccx_s, ccx_mib, _ = run_measured(['ccx', '-i', 'model'], cwd=out, env=env)
     ccx_u, ccx_vm = read_ccx_dat(os.path.join(out, 'model.dat'))
     r, mesh = fea['results'], fea['mesh']
     print(f'# orthocast vs CalculiX {subprocess.run(["ccx", "-v"], capture_output=True, text=True).stdout.strip()}')
@@ -203,7 +198,7 @@ def study_refinement(a):
         path = os.path.join(out, f'loads{level}.json')
         json.dump(loads, open(path, 'w'))
         sub = os.path.join(out, f'level{level}')
-        wall, rss = peak_rss_mib([CLI, 'analyze', os.path.join(out, 'fea_model.stl'), '--loads', path, '-o', sub, '-q'])
+        wall, rss = peak_rss_mib(analyze_command(os.path.join(out, 'fea_model.stl'), path, sub))
         fea = json.load(open(os.path.join(sub, 'fea.json')))
         r = fea['results']
         rows.append((r['max_displacement_mm'], r['max_von_mises_gauss_mpa']))
