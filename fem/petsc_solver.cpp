@@ -39,17 +39,6 @@ void finalize_petsc() {
   if (initialized && !finalized) PetscFinalize();
 }
 
-void initialize_petsc() {
-  PetscBool initialized = PETSC_FALSE;
-  check(PetscInitialized(&initialized), "PetscInitialized");
-  if (initialized) return;
-  // Options come from the PETSC_OPTIONS environment variable only (the command line is CLI11's).
-  check(PetscInitializeNoArguments(), "PetscInitialize");
-  // Errors come back as codes and are reported as one-line exceptions, not as PETSc's traceback.
-  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-  std::atexit(finalize_petsc);
-}
-
 int world_rank() {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
@@ -60,6 +49,25 @@ int world_size() {
   int size = 1;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   return size;
+}
+
+void initialize_petsc() {
+  PetscBool initialized = PETSC_FALSE;
+  check(PetscInitialized(&initialized), "PetscInitialized");
+  if (initialized) return;
+  // Options come from the PETSC_OPTIONS environment variable only (the command line is CLI11's).
+  check(PetscInitializeNoArguments(), "PetscInitialize");
+  // Errors come back as codes and are reported as one-line exceptions, not as PETSc's traceback.
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  // The two-level preconditioner's Galerkin product P^T K P on several ranks: the default ("scalable")
+  // algorithm keeps K P for a later numeric reuse that never comes (every system is set up once); the
+  // "allatonce" one forms P^T K P without it: 9 % less peak memory at 0.77 M dofs on two ranks, same
+  // time (validation/README.md). The sequential product has no such variant; PETSC_OPTIONS still wins.
+  PetscBool chosen = PETSC_FALSE;
+  check(PetscOptionsHasName(nullptr, nullptr, "-matptap_via", &chosen), "PetscOptionsHasName");
+  if (!chosen && world_size() > 1)
+    check(PetscOptionsSetValue(nullptr, "-matptap_via", "allatonce"), "PetscOptionsSetValue");
+  std::atexit(finalize_petsc);
 }
 
 // What rank 0 broadcasts to the serving ranks.
