@@ -191,6 +191,7 @@ void apply_penalty_rollers(const DofMap& map, SymmetricSparseMatrix& K) {
 }
 
 // solve: the reduced system (its last `held` unknowns held at zero), then the displacement of every dof.
+// K empty: released after factorize() (LinearSolver::keeps_its_own_matrix), the residual is the solver's.
 void solve_reduced(const SymmetricSparseMatrix& K, const DofMap& map, const Eigen::VectorXd& f, int held,
                    const LinearSolver& solver, ElasticSolution& sol) {
   Eigen::VectorXd f_free(map.free_count);
@@ -202,9 +203,15 @@ void solve_reduced(const SymmetricSparseMatrix& K, const DofMap& map, const Eige
   const SolveStats stats = solver.last_solve();
   sol.solver_iterations = stats.iterations;
   sol.solver_ranks = stats.ranks;
-  Eigen::VectorXd r = K.multiply(u_free) - f_free;
-  r.tail(held).setZero();
-  sol.relative_residual = f_free.norm() > 0 ? r.norm() / f_free.norm() : r.norm();
+  double residual = stats.true_residual_norm;
+  if (K.size > 0) {
+    Eigen::VectorXd r = K.multiply(u_free) - f_free;
+    r.tail(held).setZero();
+    residual = r.norm();
+  } else if (residual < 0) {
+    throw std::logic_error("K was released, but the solver reports no residual of its own");
+  }
+  sol.relative_residual = f_free.norm() > 0 ? residual / f_free.norm() : residual;
   sol.displacement = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(map.free_index.size()));
   for (std::size_t i = 0; i < map.free_index.size(); ++i)
     if (map.free_index[i] >= 0) sol.displacement[i] = u_free[map.free_index[i]];
@@ -644,6 +651,9 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(named(base, e));
     }
+    // A solver with its own copy of K (the iterative one) needs ours only to set up a case with held
+    // unknowns: without one, ours goes now (the residual then comes from the solver's copy).
+    if (held.back() == 0 && solver->keeps_its_own_matrix()) K = SymmetricSparseMatrix{};
     const double factorize_s = seconds_since(t0);
 
     for (std::size_t level = 0; level < g.cases.size(); ++level) {

@@ -63,6 +63,9 @@ struct UnknownGeometry {
 struct SolveStats {
   int iterations = 0;  ///< Krylov iterations (0 for a direct solve)
   double residual_norm = 0;  ///< ||f - K u|| as the iteration last updated it (absolute; 0 for a direct solve)
+  /// ||f - K u|| recomputed from the solution with the solver's own copy of K (absolute; -1: not computed,
+  /// a direct solver keeps only its factor).
+  double true_residual_norm = -1;
   int ranks = 1;       ///< processes that shared the solve
 };
 
@@ -83,6 +86,10 @@ class LinearSolver {
   virtual bool needs_unknown_geometry() const { return false; }
   virtual void set_unknown_geometry(UnknownGeometry) {}
   virtual SolveStats last_solve() const { return {}; }
+  /// True when factorize() leaves the solver its own copy of K: after factorize(K, 0), solve(rhs, 0) reads
+  /// nothing of K, which the caller may then release, and last_solve() carries true_residual_norm. Why: on the iterative path the caller's K is a second copy of the matrix (a fifth
+  /// of the peak memory at 0.77 M dofs on two ranks); a direct solver keeps only its factor.
+  virtual bool keeps_its_own_matrix() const { return false; }
 };
 
 enum class LinearSolverKind {

@@ -356,6 +356,7 @@ class System {
     for (Vec& v : modes) VecDestroy(&v);
 
     check(MatCreateVecs(A_, &x_, &b_), "MatCreateVecs");
+    check(VecDuplicate(b_, &r_), "VecDuplicate");
     check(KSPCreate(PETSC_COMM_WORLD, &ksp_), "KSPCreate");
     check(KSPSetOperators(ksp_, A_, A_), "KSPSetOperators");
     check(KSPSetType(ksp_, KSPCG), "KSPSetType");
@@ -382,6 +383,7 @@ class System {
     MatDestroy(&P_);
     VecDestroy(&x_);
     VecDestroy(&b_);
+    VecDestroy(&r_);
     MatDestroy(&A_);
   }
 
@@ -397,12 +399,17 @@ class System {
     MPI_Scatterv(rhs, counts.data(), offsets.data(), MPI_DOUBLE, b, rows_, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
     check(VecRestoreArray(b_, &b), "VecRestoreArray");
     check(KSPSolve(ksp_, b_, x_), "KSPSolve");
+    // The true residual b - A x (CG's recursively updated one drifts from it): the equilibrium check the
+    // direct path computes from K, here from PETSc's copy, so that rank 0 need not keep its own.
+    SolveStats s;
+    check(MatMult(A_, x_, r_), "MatMult");
+    check(VecAYPX(r_, -1.0, b_), "VecAYPX");
+    check(VecNorm(r_, NORM_2, &s.true_residual_norm), "VecNorm");
     const PetscScalar* x = nullptr;
     check(VecGetArrayRead(x_, &x), "VecGetArrayRead");
     MPI_Gatherv(x, rows_, MPI_DOUBLE, solution, counts.data(), offsets.data(), MPI_DOUBLE, 0,
                 PETSC_COMM_WORLD);
     check(VecRestoreArrayRead(x_, &x), "VecRestoreArrayRead");
-    SolveStats s;
     PetscInt iterations = 0;
     KSPGetIterationNumber(ksp_, &iterations);
     KSPGetResidualNorm(ksp_, &s.residual_norm);
@@ -469,7 +476,7 @@ class System {
 
   Mat A_ = nullptr, P_ = nullptr;
   KSP ksp_ = nullptr;
-  Vec x_ = nullptr, b_ = nullptr;
+  Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
   int rows_ = 0;
   KSPConvergedReason reason_ = KSP_CONVERGED_ITERATING;
 };
@@ -536,6 +543,7 @@ class PetscSolver final : public LinearSolver {
       throw std::logic_error(
           "the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
     K_ = &K;
+    size_ = K.size;
     trailing_ = trailing;
     setup(LeadingBlock{K, K.size}, geometry_, 0);
   }
@@ -543,7 +551,7 @@ class PetscSolver final : public LinearSolver {
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs, int held) const override {
     if (!K_) throw std::logic_error("solve() before factorize()");
     if (held < 0 || held > trailing_) throw std::invalid_argument("held unknowns beyond the trailing ones");
-    const int n = K_->size - held;
+    const int n = size_ - held;
     if (!systems_.count(held)) {
       // A case with more supports: the leading block is its own system (a Krylov method has no factor
       // whose leading block could be reused); its modes are the leading rows of the modes. One system at a
@@ -562,7 +570,7 @@ class PetscSolver final : public LinearSolver {
         setup(LeadingBlock{*K_, n}, g, held);
       }
     }
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(K_->size);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(size_);
     on_every_rank([&] {
       Command c = command(kSolve, held);
       if (world_size() > 1) broadcast(c);
@@ -586,6 +594,7 @@ class PetscSolver final : public LinearSolver {
   }
 
   SolveStats last_solve() const override { return last_; }
+  bool keeps_its_own_matrix() const override { return true; }
 
  private:
   struct Layout {
@@ -656,8 +665,8 @@ class PetscSolver final : public LinearSolver {
 
   IterativeParams params_;
   UnknownGeometry geometry_;
-  const SymmetricSparseMatrix* K_ = nullptr;
-  int trailing_ = 0;
+  const SymmetricSparseMatrix* K_ = nullptr;  // read again only to set up a system with held unknowns
+  int size_ = 0, trailing_ = 0;
   mutable std::map<long long, std::unique_ptr<System>> systems_;
   mutable std::map<long long, Layout> layouts_;
   mutable SolveStats last_;

@@ -76,6 +76,23 @@ TEST(IterativeSolver, AgreesWithTheDirectSolverOnAThinTube) {
   }
 }
 
+// One case, no held unknowns: the assembly releases its K once PETSc holds its copy, and the equilibrium
+// check (relative residual) is PETSc's true residual b - A x, not CG's recursive one.
+TEST(IterativeSolver, ASingleCaseTakesItsResidualFromTheSolversOwnMatrix) {
+  const ThinTube t = thin_tube();
+  const ElasticSolution direct = solve_elasticity(t.mesh, kPP, t.one_end);
+  const auto solver = make_linear_solver(LinearSolverKind::iterative);
+  ASSERT_TRUE(solver->keeps_its_own_matrix());
+  const ElasticSolution iterative = solve_elasticity(t.mesh, kPP, t.one_end, solver.get());
+  const SolveStats stats = solver->last_solve();
+  EXPECT_GT(stats.true_residual_norm, 0);
+  EXPECT_GT(iterative.relative_residual, 0);
+  EXPECT_LT(iterative.relative_residual, 2e-10);
+  EXPECT_LT(iterative.equilibrium_error, 1e-7);  // from the internal forces: independent of either residual
+  EXPECT_LT((iterative.displacement - direct.displacement).norm(), 1e-7 * direct.displacement.norm());
+  EXPECT_FALSE(make_linear_solver(LinearSolverKind::direct)->keeps_its_own_matrix());
+}
+
 TEST(IterativeSolver, SolvesLinearElementsWithNestedSupportsByAggregation) {
   // Linear elements have no coarser element space: GAMG preconditions them, also for the held case.
   const test::GridMesh g = test::tube_mesh(8, 10, 30, 16, 2, 8);
