@@ -191,7 +191,7 @@ void apply_penalty_rollers(const DofMap& map, SymmetricSparseMatrix& K) {
 }
 
 // solve: the reduced system (its last `held` unknowns held at zero), then the displacement of every dof.
-// K empty: released after factorize() (LinearSolver::keeps_its_own_matrix), the residual is the solver's.
+// K empty: given to the solver (LinearSolver::factorize_owning), the residual is the solver's.
 void solve_reduced(const SymmetricSparseMatrix& K, const DofMap& map, const Eigen::VectorXd& f, int held,
                    const LinearSolver& solver, ElasticSolution& sol) {
   Eigen::VectorXd f_free(map.free_count);
@@ -647,13 +647,17 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
     t0 = std::chrono::steady_clock::now();
     if (solver->needs_unknown_geometry()) solver->set_unknown_geometry(unknown_geometry(mesh, map));
     try {
-      solver->factorize(K, held.back());
+      if (solver->keeps_its_own_matrix()) {
+        // The iterative solver: K is its now, freed once its distributed copy is made, and the residuals
+        // come from that copy.
+        solver->factorize_owning(std::move(K), held.back());
+        K = SymmetricSparseMatrix{};
+      } else {
+        solver->factorize(K, held.back());
+      }
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(named(base, e));
     }
-    // A solver with its own copy of K (the iterative one) needs ours only to set up a case with held
-    // unknowns: without one, ours goes now (the residual then comes from the solver's copy).
-    if (held.back() == 0 && solver->keeps_its_own_matrix()) K = SymmetricSparseMatrix{};
     const double factorize_s = seconds_since(t0);
 
     for (std::size_t level = 0; level < g.cases.size(); ++level) {

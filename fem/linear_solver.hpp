@@ -86,10 +86,15 @@ class LinearSolver {
   virtual bool needs_unknown_geometry() const { return false; }
   virtual void set_unknown_geometry(UnknownGeometry) {}
   virtual SolveStats last_solve() const { return {}; }
-  /// True when factorize() leaves the solver its own copy of K: after factorize(K, 0), solve(rhs, 0) reads
-  /// nothing of K, which the caller may then release, and last_solve() carries true_residual_norm. Why: on the iterative path the caller's K is a second copy of the matrix (a fifth
-  /// of the peak memory at 0.77 M dofs on two ranks); a direct solver keeps only its factor.
+  /// True when factorize() leaves the solver its own copy of K (the iterative one: PETSc's distributed
+  /// matrix). Such a solver is given K by factorize_owning() (it keeps K itself only while a held level
+  /// will need it), and last_solve() carries true_residual_norm. Why: on the iterative path the caller's K is a second copy of
+  /// the matrix (a fifth of the peak memory); a direct solver keeps only its factor, and the caller checks
+  /// the residual with K.
   virtual bool keeps_its_own_matrix() const { return false; }
+  /// factorize() taking K: a solver that keeps_its_own_matrix() releases K once its copy is made (before its
+  /// preconditioner's setup, where memory peaks) unless a held level will need it (trailing > 0).
+  virtual void factorize_owning(SymmetricSparseMatrix K, int trailing) { factorize(K, trailing); }
 };
 
 enum class LinearSolverKind {

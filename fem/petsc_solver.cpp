@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -292,9 +293,11 @@ class System {
  public:
   // `lower`: rank 0's rows come from the lower triangle it holds (L carries no entries); the other ranks'
   // from the entries in L, released once PETSc holds them.
-  System(LocalRows L, const Command& c, const LeadingBlock* lower = nullptr) {
+  // `inserted`: called on rank 0 once PETSc holds the matrix, before the preconditioner's setup.
+  System(LocalRows L, const Command& c, const LeadingBlock* lower = nullptr,
+         const std::function<void()>& inserted = {}) {
     try {
-      build(L, c, lower);
+      build(L, c, lower, inserted);
     } catch (...) {
       destroy();
       throw;
@@ -305,7 +308,7 @@ class System {
   System& operator=(const System&) = delete;
 
  private:
-  void build(LocalRows& L, const Command& c, const LeadingBlock* lower) {
+  void build(LocalRows& L, const Command& c, const LeadingBlock* lower, const std::function<void()>& inserted) {
     const auto rows = static_cast<PetscInt>(L.rows);
     check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
     check(MatSetSizes(A_, rows, rows, static_cast<PetscInt>(L.global_size),
@@ -336,6 +339,7 @@ class System {
     check(MatSetOption(A_, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
     check(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     check(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    if (inserted) inserted();
     check(MatSetOption(A_, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
     check(MatSetOption(A_, MAT_SPD, PETSC_TRUE), "MatSetOption");
 
@@ -538,19 +542,24 @@ class PetscSolver final : public LinearSolver {
   void set_unknown_geometry(UnknownGeometry geometry) override { geometry_ = std::move(geometry); }
 
   void factorize(const SymmetricSparseMatrix& K, int trailing) override {
-    release();
-    if (geometry_.rigid_body_modes.rows() != K.size || geometry_.rigid_body_modes.cols() != 6)
-      throw std::logic_error(
-          "the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
-    K_ = &K;
-    size_ = K.size;
-    trailing_ = trailing;
+    owned_ = SymmetricSparseMatrix{};
+    start(K, trailing);
     setup(LeadingBlock{K, K.size}, geometry_, 0);
   }
 
+  void factorize_owning(SymmetricSparseMatrix K, int trailing) override {
+    owned_ = std::move(K);
+    start(owned_, trailing);
+    // Without held levels nothing reads K again once PETSc has its copy: it goes before the multigrid
+    // setup (the PtAP product and the coarse factor, where memory peaks).
+    std::function<void()> release_K;
+    if (trailing == 0) release_K = [this] { owned_ = SymmetricSparseMatrix{}, K_ = nullptr; };
+    setup(LeadingBlock{owned_, owned_.size}, geometry_, 0, release_K);
+  }
+
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs, int held) const override {
-    if (!K_) throw std::logic_error("solve() before factorize()");
     if (held < 0 || held > trailing_) throw std::invalid_argument("held unknowns beyond the trailing ones");
+    if (!K_ && !systems_.count(held)) throw std::logic_error("solve() before factorize()");
     const int n = size_ - held;
     if (!systems_.count(held)) {
       // A case with more supports: the leading block is its own system (a Krylov method has no factor
@@ -624,11 +633,24 @@ class PetscSolver final : public LinearSolver {
     }
   }
 
-  void setup(const LeadingBlock& K, const UnknownGeometry& g, int held) const {
-    on_every_rank([&] { setup_on_every_rank(K, g, held); });
+  // The solve's first steps: the previous systems go, K and its size are noted.
+  void start(const SymmetricSparseMatrix& K, int trailing) {
+    release();
+    if (geometry_.rigid_body_modes.rows() != K.size || geometry_.rigid_body_modes.cols() != 6)
+      throw std::logic_error(
+          "the iterative solver needs the unknowns' rigid-body modes (set_unknown_geometry)");
+    K_ = &K;
+    size_ = K.size;
+    trailing_ = trailing;
   }
 
-  void setup_on_every_rank(const LeadingBlock& K, const UnknownGeometry& g, int held) const {
+  void setup(const LeadingBlock& K, const UnknownGeometry& g, int held,
+             const std::function<void()>& inserted = {}) const {
+    on_every_rank([&] { setup_on_every_rank(K, g, held, inserted); });
+  }
+
+  void setup_on_every_rank(const LeadingBlock& K, const UnknownGeometry& g, int held,
+                           const std::function<void()>& inserted) const {
     const int ranks = world_size();
     Command c = command(kSetup, held);
     if (ranks > 1) broadcast(c);
@@ -651,7 +673,7 @@ class PetscSolver final : public LinearSolver {
         own = std::move(L);
       }
     }
-    systems_[held] = std::make_unique<System>(std::move(own), c, &K);
+    systems_[held] = std::make_unique<System>(std::move(own), c, &K, inserted);
     layouts_[held] = std::move(layout);
   }
 
@@ -665,6 +687,7 @@ class PetscSolver final : public LinearSolver {
 
   IterativeParams params_;
   UnknownGeometry geometry_;
+  SymmetricSparseMatrix owned_;  // K when given by factorize_owning() and still needed
   const SymmetricSparseMatrix* K_ = nullptr;  // read again only to set up a system with held unknowns
   int size_ = 0, trailing_ = 0;
   mutable std::map<long long, std::unique_ptr<System>> systems_;

@@ -76,8 +76,8 @@ TEST(IterativeSolver, AgreesWithTheDirectSolverOnAThinTube) {
   }
 }
 
-// One case, no held unknowns: the assembly releases its K once PETSc holds its copy, and the equilibrium
-// check (relative residual) is PETSc's true residual b - A x, not CG's recursive one.
+// One case, no held unknowns: the assembly gives K to the solver, which frees it once PETSc holds its copy;
+// the equilibrium check (relative residual) is then PETSc's true residual b - A x, not CG's recursive one.
 TEST(IterativeSolver, ASingleCaseTakesItsResidualFromTheSolversOwnMatrix) {
   const ThinTube t = thin_tube();
   const ElasticSolution direct = solve_elasticity(t.mesh, kPP, t.one_end);
