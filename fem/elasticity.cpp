@@ -1,7 +1,7 @@
 #include "fem/elasticity.hpp"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -251,7 +251,7 @@ std::vector<Eigen::VectorXd> recover_stresses(const TetMesh& mesh, const Materia
           const double JxW = det * qp[q].weight;
           gauss_volumes[e * qp.size() + q] = JxW;
           gauss_points[e * qp.size() + q] = natural_to_physical(mesh, el, qp[q].natural);
-          const Eigen::MatrixXd sigma = D * (B * ue);                 // 6 x cases
+          const Eigen::MatrixXd sigma = D * (B * ue);              // 6 x cases
           const Eigen::MatrixXd fe = B.transpose() * sigma * JxW;  // ∫ Bᵀ σ dV, 3n x cases
           for (std::size_t c = 0; c < cases; ++c) {
             sols[c]->von_mises_gauss[e * qp.size() + q] = von_mises(sigma.col(c));
@@ -313,7 +313,8 @@ void compute_reactions(const TetMesh& mesh, const LoadCase& load, const std::vec
   for (const Vec3& x : mesh.nodes) box.extend(x);
   sol.equilibrium_error = magnitude > 0 ? (sol.applied_force + sol.reaction_force).norm() / magnitude : 0;
   sol.moment_equilibrium_error =
-      magnitude > 0 ? (sol.applied_moment + sol.reaction_moment).norm() / (magnitude * box.diagonal().norm()) : 0;
+      magnitude > 0 ? (sol.applied_moment + sol.reaction_moment).norm() / (magnitude * box.diagonal().norm())
+                    : 0;
 }
 
 }  // namespace
@@ -414,7 +415,8 @@ double traction_face_forces(const TetMesh& mesh, const TractionLoad& t, const Bo
   const double area = 0.5 * (x1 - x0).cross(x2 - x0).norm();
   // t is affine, so t(x) = Σ_i l_i t(x_i) on the flat face, and f_a = A Σ_i t(x_i) ∫ N_a l_i dA / A with
   // ∫ l_a^p l_b^q l_c^r dA = 2A p! q! r! / (p + q + r + 2)!.
-  const Vec3 tc[3] = {t.uniform_mpa + t.gradient * (x0 - t.origin), t.uniform_mpa + t.gradient * (x1 - t.origin),
+  const Vec3 tc[3] = {t.uniform_mpa + t.gradient * (x0 - t.origin),
+                      t.uniform_mpa + t.gradient * (x1 - t.origin),
                       t.uniform_mpa + t.gradient * (x2 - t.origin)};
   const Vec3 sum = tc[0] + tc[1] + tc[2];
   if (mesh.nodes_per_element == 10) {
@@ -454,8 +456,8 @@ TractionLoad resultant_traction(const TetMesh& mesh, std::vector<BoundaryFace> f
     for (const BoundaryFace& f : faces) {
       const Vec3 &a = mesh.nodes[f.nodes[0]], &b = mesh.nodes[f.nodes[1]], &c = mesh.nodes[f.nodes[2]];
       const Vec3 ya = across * (a - t.origin), yb = across * (b - t.origin), yc = across * (c - t.origin);
-      polar += triangle_area(a, b, c) / 12.0 * (ya.squaredNorm() + yb.squaredNorm() + yc.squaredNorm() +
-                                               (ya + yb + yc).squaredNorm());
+      polar += triangle_area(a, b, c) / 12.0 *
+               (ya.squaredNorm() + yb.squaredNorm() + yc.squaredNorm() + (ya + yb + yc).squaredNorm());
     }
     if (!(polar > 0)) throw std::invalid_argument("a torque needs faces away from its axis");
     Eigen::Matrix3d cross;  // cross * v = n × v
@@ -541,7 +543,8 @@ struct SupportGroup {
 bool same_rollers(const LoadCase& a, const LoadCase& b) {
   if (a.roller_nodes.size() != b.roller_nodes.size()) return false;
   for (std::size_t i = 0; i < a.roller_nodes.size(); ++i)
-    if (a.roller_nodes[i].node != b.roller_nodes[i].node || a.roller_nodes[i].normal != b.roller_nodes[i].normal)
+    if (a.roller_nodes[i].node != b.roller_nodes[i].node ||
+        a.roller_nodes[i].normal != b.roller_nodes[i].normal)
       return false;
   return true;
 }
@@ -556,13 +559,15 @@ std::vector<SupportGroup> group_by_supports(const std::vector<LoadCase>& cases, 
   for (int c = 0; c < static_cast<int>(cases.size()); ++c) {
     std::vector<int> fixed = cases[c].fixed_nodes;
     for (int v : fixed)
-      if (v < 0 || static_cast<std::size_t>(v) >= nodes) throw std::invalid_argument("fixed node index out of range");
+      if (v < 0 || static_cast<std::size_t>(v) >= nodes)
+        throw std::invalid_argument("fixed node index out of range");
     std::sort(fixed.begin(), fixed.end());
     fixed.erase(std::unique(fixed.begin(), fixed.end()), fixed.end());
     SupportGroup* home = nullptr;
     for (SupportGroup& g : groups)
       if (same_rollers(cases[g.cases.front()], cases[c]) &&
-          std::all_of(g.fixed_nodes.begin(), g.fixed_nodes.end(), [&](const auto& f) { return nested(f, fixed); })) {
+          std::all_of(g.fixed_nodes.begin(), g.fixed_nodes.end(),
+                      [&](const auto& f) { return nested(f, fixed); })) {
         home = &g;
         break;
       }
@@ -612,14 +617,16 @@ std::vector<int> number_for_group(const SupportGroup& g, DofMap& map) {
 
 std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const Material& material,
                                                     const std::vector<LoadCase>& cases,
-                                                    const std::vector<std::string>& names, LinearSolver* solver) {
+                                                    const std::vector<std::string>& names,
+                                                    LinearSolver* solver) {
   validate(material);
   if (mesh.nodes_per_element != 4 && mesh.nodes_per_element != 10)
     throw std::invalid_argument("elements must have 4 or 10 nodes");
   if (mesh.element_count() == 0) throw std::invalid_argument("the mesh has no elements");
   if (cases.empty()) throw std::invalid_argument("no load case to solve");
   auto named = [&](int c, const std::exception& e) {
-    return c < static_cast<int>(names.size()) ? "case '" + names[c] + "': " + e.what() : std::string(e.what());
+    return c < static_cast<int>(names.size()) ? "case '" + names[c] + "': " + e.what()
+                                              : std::string(e.what());
   };
   std::unique_ptr<LinearSolver> own_solver;
   if (!solver) solver = (own_solver = make_linear_solver()).get();
@@ -686,7 +693,8 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
   const std::vector<Eigen::VectorXd> internal = recover_stresses(mesh, material, all);
   const double recover_s = seconds_since(t0) / static_cast<double>(cases.size());
   for (std::size_t c = 0; c < cases.size(); ++c) {
-    compute_reactions(mesh, cases[c], constrained[c], penalty_rollers[c], internal[c], loads[c], solutions[c]);
+    compute_reactions(mesh, cases[c], constrained[c], penalty_rollers[c], internal[c], loads[c],
+                      solutions[c]);
     solutions[c].recover_s = recover_s;
   }
   return solutions;

@@ -62,11 +62,12 @@ struct UnknownGeometry {
 /// How the last solve went: for reports.
 struct SolveStats {
   int iterations = 0;  ///< Krylov iterations (0 for a direct solve)
-  double residual_norm = 0;  ///< ||f - K u|| as the iteration last updated it (absolute; 0 for a direct solve)
+  double residual_norm =
+      0;  ///< ||f - K u|| as the iteration last updated it (absolute; 0 for a direct solve)
   /// ||f - K u|| recomputed from the solution with the solver's own copy of K (absolute; -1: not computed,
   /// a direct solver keeps only its factor).
   double true_residual_norm = -1;
-  int ranks = 1;       ///< processes that shared the solve
+  int ranks = 1;  ///< processes that shared the solve
 };
 
 class LinearSolver {
@@ -88,9 +89,9 @@ class LinearSolver {
   virtual SolveStats last_solve() const { return {}; }
   /// True when factorize() leaves the solver its own copy of K (the iterative one: PETSc's distributed
   /// matrix). Such a solver is given K by factorize_owning() (it keeps K itself only while a held level
-  /// will need it), and last_solve() carries true_residual_norm. Why: on the iterative path the caller's K is a second copy of
-  /// the matrix (a fifth of the peak memory); a direct solver keeps only its factor, and the caller checks
-  /// the residual with K.
+  /// will need it), and last_solve() carries true_residual_norm. Why: on the iterative path the caller's K is
+  /// a second copy of the matrix (a fifth of the peak memory); a direct solver keeps only its factor, and the
+  /// caller checks the residual with K.
   virtual bool keeps_its_own_matrix() const { return false; }
   /// factorize() taking K: a solver that keeps_its_own_matrix() releases K once its copy is made (before its
   /// preconditioner's setup, where memory peaks) unless a held level will need it (trailing > 0).
@@ -113,8 +114,8 @@ enum class Preconditioner { two_level, gamg };
 struct IterativeParams {
   Preconditioner preconditioner = Preconditioner::two_level;
   /// Stop when the residual ||f - K u|| has fallen below this fraction of ||f||: 1e-10 keeps displacements
-  /// and stresses within 1e-7 of the direct solution on our meshes (tests/fem/iterative_solver_test.cpp; 1e-12
-  /// on the bundled cast, validation/README.md).
+  /// and stresses within 1e-7 of the direct solution on our meshes (tests/fem/iterative_solver_test.cpp;
+  /// 1e-12 on the bundled cast, validation/README.md).
   double relative_tolerance = 1e-10;
   int max_iterations = 3000;
 };

@@ -308,7 +308,8 @@ class System {
   System& operator=(const System&) = delete;
 
  private:
-  void build(LocalRows& L, const Command& c, const LeadingBlock* lower, const std::function<void()>& inserted) {
+  void build(LocalRows& L, const Command& c, const LeadingBlock* lower,
+             const std::function<void()>& inserted) {
     const auto rows = static_cast<PetscInt>(L.rows);
     check(MatCreate(PETSC_COMM_WORLD, &A_), "MatCreate");
     check(MatSetSizes(A_, rows, rows, static_cast<PetscInt>(L.global_size),
@@ -633,7 +634,7 @@ class PetscSolver final : public LinearSolver {
     }
   }
 
-  // The solve's first steps: the previous systems go, K and its size are noted.
+  // factorize()'s first steps: the previous systems go, K and its size are noted.
   void start(const SymmetricSparseMatrix& K, int trailing) {
     release();
     if (geometry_.rigid_body_modes.rows() != K.size || geometry_.rigid_body_modes.cols() != 6)
@@ -687,7 +688,7 @@ class PetscSolver final : public LinearSolver {
 
   IterativeParams params_;
   UnknownGeometry geometry_;
-  SymmetricSparseMatrix owned_;  // K when given by factorize_owning() and still needed
+  SymmetricSparseMatrix owned_;               // K when given by factorize_owning() and still needed
   const SymmetricSparseMatrix* K_ = nullptr;  // read again only to set up a system with held unknowns
   int size_ = 0, trailing_ = 0;
   mutable std::map<long long, std::unique_ptr<System>> systems_;

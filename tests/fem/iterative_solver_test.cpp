@@ -1,5 +1,6 @@
-// The iterative solver (PETSc CG + two-level p-multigrid) against the direct one on the same systems. Built into fem_tests
-// (one process) and into fem_parallel_tests, which ctest runs under `mpirun -n 2` (rank 1 serves the solves).
+// The iterative solver (PETSc CG + two-level p-multigrid) against the direct one on the same systems. Built
+// into fem_tests (one process) and into fem_parallel_tests, which ctest runs under `mpirun -n 2` (rank 1
+// serves the solves).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,8 +71,10 @@ TEST(IterativeSolver, AgreesWithTheDirectSolverOnAThinTube) {
     EXPECT_LT(i.relative_residual, 2e-10) << c;
     EXPECT_EQ(i.free_dofs, d.free_dofs) << c;
     EXPECT_LT((i.displacement - d.displacement).norm(), 1e-7 * d.displacement.norm()) << c;
-    EXPECT_NEAR(max_abs(i.von_mises_nodal), max_abs(d.von_mises_nodal), 1e-7 * max_abs(d.von_mises_nodal)) << c;
-    EXPECT_NEAR(max_abs(i.von_mises_gauss), max_abs(d.von_mises_gauss), 1e-7 * max_abs(d.von_mises_gauss)) << c;
+    EXPECT_NEAR(max_abs(i.von_mises_nodal), max_abs(d.von_mises_nodal), 1e-7 * max_abs(d.von_mises_nodal))
+        << c;
+    EXPECT_NEAR(max_abs(i.von_mises_gauss), max_abs(d.von_mises_gauss), 1e-7 * max_abs(d.von_mises_gauss))
+        << c;
     EXPECT_LT(i.equilibrium_error, 1e-7) << c;
   }
 }
@@ -112,12 +115,15 @@ TEST(IterativeSolver, SolvesLinearElementsWithNestedSupportsByAggregation) {
       solve_elasticity_cases(mesh, kPP, {one_end, both_ends}, {}, solver.get());
   for (int c = 0; c < 2; ++c) {
     EXPECT_NE(iterative[c].solver.find("GAMG"), std::string::npos) << iterative[c].solver;
-    EXPECT_LT((iterative[c].displacement - direct[c].displacement).norm(), 1e-7 * direct[c].displacement.norm()) << c;
+    EXPECT_LT((iterative[c].displacement - direct[c].displacement).norm(),
+              1e-7 * direct[c].displacement.norm())
+        << c;
   }
 }
 
-// The solver interface alone: the system with trailing unknowns held, then the whole one again (each held level
-// is its own system, set up when asked for and released when another is), against CHOLMOD on the same matrix.
+// The solver interface alone: the system with trailing unknowns held, then the whole one again (each held
+// level is its own system, set up when asked for and released when another is), against CHOLMOD on the same
+// matrix.
 TEST(IterativeSolver, SolvesHeldLevelsInAnyOrder) {
   const int n = 60, trailing = 12;
   std::vector<Eigen::Triplet<double>> entries;
@@ -135,7 +141,7 @@ TEST(IterativeSolver, SolvesHeldLevelsInAnyOrder) {
   UnknownGeometry geometry;
   geometry.rigid_body_modes = Eigen::MatrixXd::Zero(n, 6);
   for (int i = 0; i < n; ++i) {
-    geometry.rigid_body_modes(i, i % 3) = 1.0;                   // translations
+    geometry.rigid_body_modes(i, i % 3) = 1.0;                    // translations
     geometry.rigid_body_modes(i, 3 + i % 3) = 0.1 * (i / 3 + 1);  // a linear field per component
   }
   orthonormalize_columns(geometry.rigid_body_modes);
