@@ -58,13 +58,16 @@ def run_measured(cmd, cwd=None, env=None, check=True):
     all its processes together MiB - sampled every 0.25 s, so a peak shorter than that can be missed). A failure
     ends the study when `check`, else the times come back negated."""
     t0 = time.time()
-    p = subprocess.Popen(['/usr/bin/time', '-v'] + cmd, cwd=cwd, env=env, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    peak_total = 0.0
-    while p.poll() is None:
-        peak_total = max(peak_total, process_tree_rss_mib(p.pid))
-        time.sleep(0.25)
-    stdout, stderr = p.communicate()
+    # stderr to a file, not a pipe: a child that writes more than a pipe holds would block while we poll.
+    with tempfile.TemporaryFile(mode='w+') as err:
+        p = subprocess.Popen(['/usr/bin/time', '-v'] + cmd, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                             stderr=err, text=True)
+        peak_total = 0.0
+        while p.poll() is None:
+            peak_total = max(peak_total, process_tree_rss_mib(p.pid))
+            time.sleep(0.25)
+        err.seek(0)
+        stderr = err.read()
     wall = time.time() - t0
     m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', stderr)
     largest = int(m.group(1)) / 1024 if m else float('nan')
