@@ -655,8 +655,8 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
     if (solver->needs_unknown_geometry()) solver->set_unknown_geometry(unknown_geometry(mesh, map));
     try {
       if (solver->keeps_its_own_matrix()) {
-        // The iterative solver: K is its now, freed once its distributed copy is made, and the residuals
-        // come from that copy.
+        // The iterative solver: K is its now (freed once its distributed copy is made unless a held level
+        // needs it), and the residuals come from that copy.
         solver->factorize_owning(std::move(K), held.back());
         K = SymmetricSparseMatrix{};
       } else {
