@@ -9,6 +9,10 @@
 
 namespace orthocast::geometry {
 
+/// A triangle with an angle above this is a cap: a vertex (almost) on its opposite edge. TetGen cannot
+/// recover a cap of zero area as a boundary facet (it aborts), so a solid built here keeps none.
+inline constexpr double kCapAngleDegrees = 179.0;
+
 struct SolidReport {
   bool closed = false;                 ///< no boundary edges
   bool manifold = false;               ///< every edge in exactly two triangles, consistently oriented
@@ -21,6 +25,7 @@ struct SolidReport {
   double volume_mm3 = 0;
   double surface_area_mm2 = 0;
   std::size_t vertices = 0, triangles = 0;
+  std::size_t caps = 0;  ///< triangles with an angle above kCapAngleDegrees
   bool valid() const { return closed && manifold && outward && self_intersections == 0; }
 };
 

@@ -2,11 +2,15 @@
 
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/cgal_types.hpp"
+#include "geometry/mesh_checks.hpp"
 
 namespace orthocast::geometry {
 namespace {
@@ -115,6 +119,23 @@ bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face
   }
   take_tagged_cgal_mesh(cgal, tags, mesh, face_tag);
   return true;
+}
+
+std::size_t flip_caps(SurfaceMesh& mesh) {
+  const double cap_cosine = std::cos(kCapAngleDegrees * CGAL_PI / 180.0);
+  CgalMesh cgal = to_cgal(mesh);
+  const auto caps = [&] {
+    std::size_t n = 0;
+    for (CgalMesh::Face_index f : cgal.faces())
+      n += CGAL::Polygon_mesh_processing::is_cap_triangle_face(f, cgal, cap_cosine) !=
+           CgalMesh::null_halfedge();
+    return n;
+  };
+  if (caps() == 0) return 0;
+  CGAL::Polygon_mesh_processing::experimental::remove_almost_degenerate_faces(
+      cgal, cap_cosine, std::numeric_limits<double>::infinity(), 0.0);
+  mesh = from_cgal(cgal);
+  return caps();
 }
 
 }  // namespace orthocast::geometry

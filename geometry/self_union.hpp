@@ -3,6 +3,7 @@
 // they bound is the union of the overlapping parts. Private to geometry/ (used by the solid stage).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "geometry/mesh.hpp"
@@ -24,5 +25,14 @@ bool remove_self_overlaps(SurfaceMesh& mesh, std::vector<int>& face_tag);
 /// leaves both unchanged) when CGAL could not remove every intersection.
 /// @pre as remove_self_overlaps.
 bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face_tag);
+
+/// Flips the longest edge of every cap (a triangle with an angle above kCapAngleDegrees, a vertex almost
+/// on its opposite edge) where the flip keeps the mesh manifold: CGAL's almost-degenerate repair, flips
+/// only (no edge is collapsed, needles are left alone). Why: a self-intersection repair next to a crease
+/// can leave caps of zero area, which TetGen cannot recover as boundary facets (it aborts). No vertex
+/// moves and the faces keep their indices (a flip re-uses its two faces), so per-face tags stay valid.
+/// Returns the number of caps left (0 unless a flip was impossible).
+/// @pre mesh is a closed, oriented 2-manifold.
+std::size_t flip_caps(SurfaceMesh& mesh);
 
 }  // namespace orthocast::geometry

@@ -18,6 +18,7 @@ json solid_report_json(const geometry::SolidReport& s) {
           {"manifold", s.manifold},
           {"outward_oriented", s.outward},
           {"self_intersections", s.self_intersections},
+          {"caps", s.caps},
           {"components", s.components},
           {"genus", s.genus},
           {"vertices", s.vertices},

@@ -77,6 +77,39 @@ TEST(SelfUnion, LocalRepairRemovesASpikeThroughTheOppositeFaceAndKeepsTheGenus) 
   for (int t : tag) EXPECT_TRUE(t == 0 || t == 1);
 }
 
+// A tetrahedron whose face (a, b, c) is split at m, a point 1e-9 mm off the middle of edge ab, with the cap
+// (a, b, m) closing the gap to the face (b, a, d) on the other side of ab: closed, manifold, outward, and
+// one zero-area triangle of the kind a self-intersection repair next to a crease leaves.
+SurfaceMesh tetrahedron_with_a_cap() {
+  SurfaceMesh m;
+  m.vertices = {{0, 0, 0}, {4, 0, 0}, {0, 4, 0}, {0, 0, 4}, {2, -1e-9, 0}};  // a b c d m
+  // Outward faces of the tetrahedron: (a, c, b), (a, b, d), (a, d, c), (b, c, d); (a, c, b) is split at m.
+  m.triangles = {{0, 2, 4}, {4, 2, 1}, {0, 4, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+TEST(SelfUnion, FlipCapsRemovesAZeroAreaCapWithoutMovingAVertex) {
+  SurfaceMesh m = tetrahedron_with_a_cap();
+  const SolidReport before = inspect_solid(m);
+  ASSERT_TRUE(before.closed && before.manifold && before.outward);
+  ASSERT_EQ(before.caps, 1u);
+  EXPECT_EQ(flip_caps(m), 0u);
+  const SolidReport after = inspect_solid(m);
+  EXPECT_TRUE(after.valid());
+  EXPECT_EQ(after.caps, 0u);
+  EXPECT_EQ(after.triangles, before.triangles);
+  EXPECT_EQ(after.genus, 0);
+  EXPECT_NEAR(after.volume_mm3, 64.0 / 6.0, 1e-6);
+  EXPECT_EQ(m.vertices, tetrahedron_with_a_cap().vertices);
+}
+
+TEST(SelfUnion, FlipCapsLeavesAMeshWithoutCapsAsItIs) {
+  SurfaceMesh m = remesh_isotropic(test::box(4, 3, 2), {1.0, 3});
+  const SurfaceMesh before = m;
+  EXPECT_EQ(flip_caps(m), 0u);
+  EXPECT_EQ(m.triangles, before.triangles);
+}
+
 TEST(SelfUnion, NeedsOneTagPerTriangle) {
   SurfaceMesh m = test::box(1, 1, 1);
   std::vector<int> tag(3, 0);
