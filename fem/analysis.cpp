@@ -455,6 +455,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
                                     : make_linear(r.meshing.nodes, r.meshing.tets);
   r.meshing.nodes = {};
   r.meshing.tets = {};
+  r.shapes = element_shapes(r.mesh);
   r.surface = boundary_faces(r.mesh);
 
   const SourceFaces faces(r.surface, std::move(pieces));

@@ -133,8 +133,8 @@ struct FeSizeEstimate {
   double dofs = 0;
   double peak_memory_gib = 0;  ///< the whole analysis (the Cholesky factor dominates)
   double factor_entries = 0;   ///< CHOLMOD's int interface holds at most 2^31
-  /// The iterative solver's peak, all MPI ranks together (matrix, multigrid hierarchy, the assembled system on
-  /// rank 0: all grow linearly with the dofs).
+  /// The iterative solver's peak, all MPI ranks together (matrix, multigrid hierarchy, the assembled system
+  /// on rank 0: all grow linearly with the dofs).
   double iterative_peak_memory_gib = 0;
 };
 
@@ -142,6 +142,7 @@ struct FeSizeEstimate {
 struct AnalysisResult : StressSummary {
   TetgenResult meshing;  ///< (nodes, tets copied into `mesh`; arrays cleared to save memory)
   TetMesh mesh;
+  ElementShapes shapes;               ///< of `mesh`'s corner tetrahedra
   std::vector<BoundaryFace> surface;  ///< boundary faces of `mesh`
   std::vector<CaseResult> cases;      ///< in the spec's order
   int governing_case = 0;             ///< the case with the lowest safety factor (the first on ties)

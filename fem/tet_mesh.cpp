@@ -1,6 +1,7 @@
 #include "fem/tet_mesh.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
@@ -131,6 +132,36 @@ double mesh_volume(const TetMesh& mesh) {
     v += (mesh.nodes[el[1]] - a).dot((mesh.nodes[el[2]] - a).cross(mesh.nodes[el[3]] - a)) / 6.0;
   }
   return v;
+}
+
+ElementShapes element_shapes(const TetMesh& mesh) {
+  ElementShapes shapes;
+  static constexpr int kOpposite[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const int* el = mesh.element(e);
+    // Unit outward normal of the face opposite each corner.
+    std::array<Vec3, 4> n;
+    for (int v = 0; v < 4; ++v) {
+      const Vec3& a = mesh.nodes[el[kOpposite[v][0]]];
+      Vec3 normal = (mesh.nodes[el[kOpposite[v][1]]] - a).cross(mesh.nodes[el[kOpposite[v][2]]] - a);
+      if (normal.dot(mesh.nodes[el[v]] - a) > 0) normal = -normal;
+      const double length = normal.norm();
+      n[v] = length > 0 ? Vec3(normal / length) : Vec3::Zero();
+    }
+    // The edge shared by the faces opposite k and l: dihedral angle π - angle(n_k, n_l).
+    double lo = 180, hi = 0;
+    for (int k = 0; k < 4; ++k)
+      for (int l = k + 1; l < 4; ++l) {
+        const double angle = 180.0 - std::acos(std::clamp(n[k].dot(n[l]), -1.0, 1.0)) * 180.0 / M_PI;
+        lo = std::min(lo, angle);
+        hi = std::max(hi, angle);
+      }
+    if (lo < shapes.min_dihedral_deg)
+      shapes.min_dihedral_deg = lo, shapes.worst_element = static_cast<int>(e);
+    shapes.max_dihedral_deg = std::max(shapes.max_dihedral_deg, hi);
+    shapes.below_5_deg += lo < 5.0;
+  }
+  return shapes;
 }
 
 }  // namespace orthocast::fem

@@ -68,4 +68,14 @@ inline std::uint64_t edge_key(int a, int b) {
 /// Sum of element volumes, mm³.
 double mesh_volume(const TetMesh& mesh);
 
+/// The corner tetrahedra's shapes: their dihedral angles (between the two faces at each edge). TetGen's -q
+/// bounds the radius-edge ratio, which does not exclude slivers (four corners near one plane: dihedral
+/// angles near 0° and 180°), so the mesh's report gives them.
+struct ElementShapes {
+  double min_dihedral_deg = 180, max_dihedral_deg = 0;
+  std::size_t below_5_deg = 0;  ///< elements with a dihedral angle below 5° (slivers and caps)
+  int worst_element = -1;       ///< the element with the smallest dihedral angle
+};
+ElementShapes element_shapes(const TetMesh& mesh);
+
 }  // namespace orthocast::fem

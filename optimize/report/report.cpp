@@ -337,6 +337,9 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
         " " + (r.mesh.nodes_per_element == 10 ? "quadratic (C3D10)" : "linear (C3D4)") + " tetrahedra, " +
         std::to_string(sol.dofs) + " dofs; TetGen `" + r.meshing.switches + "`, refine " +
         std::to_string(spec.mesh.refine_levels) + "\n";
+  md += "- element shapes: dihedral angles " + f(r.shapes.min_dihedral_deg, 3) + "-" +
+        f(r.shapes.max_dihedral_deg, 3) + " deg, " + std::to_string(r.shapes.below_5_deg) +
+        " elements with one below 5 deg (slivers; TetGen bounds the radius-edge ratio, not the angles)\n";
   md += "- solver " + sol.solver + ", relative residual " + sci(sol.relative_residual) +
         ", equilibrium error " + sci(sol.equilibrium_error) + "\n";
   if (print) {

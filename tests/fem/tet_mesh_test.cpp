@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fem/fem_meshes.hpp"
 
 namespace orthocast::fem {
@@ -33,6 +35,25 @@ TEST(TetMesh, UniformRefinementKeepsTheVolumeAndMakesEightTimesTheTets) {
   const auto& t = g.tets.front();
   EXPECT_LT((r.nodes[r.midpoint(t[0], t[1])] - 0.5 * (g.nodes[t[0]] + g.nodes[t[1]])).norm(), 1e-14);
   EXPECT_EQ(r.midpoint(t[0], t[1]), r.midpoint(t[1], t[0]));
+}
+
+TEST(TetMesh, ElementShapesGiveTheDihedralAnglesOfARegularTetAndFindASliver) {
+  // A regular tetrahedron: every dihedral angle is arccos(1/3) = 70.53°.
+  const std::vector<Vec3> regular = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  const ElementShapes r = element_shapes(make_linear(regular, {{0, 1, 2, 3}}));
+  EXPECT_NEAR(r.min_dihedral_deg, std::acos(1.0 / 3.0) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(r.max_dihedral_deg, std::acos(1.0 / 3.0) * 180 / M_PI, 1e-9);
+  EXPECT_EQ(r.below_5_deg, 0u);
+  // A sliver beside it: the corners of a unit square, two of them lifted 0.01 (dihedral angles near 0° and
+  // 180°), and the right angle of the corner tet (0, e1, e2, e3) at its edges along the axes.
+  std::vector<Vec3> nodes = regular;
+  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(1, 0, 0.01), Vec3(1, 1, 0), Vec3(0, 1, 0.01)}) nodes.push_back(p);
+  for (const Vec3& p : {Vec3(5, 0, 0), Vec3(6, 0, 0), Vec3(5, 1, 0), Vec3(5, 0, 1)}) nodes.push_back(p);
+  const ElementShapes s = element_shapes(make_quadratic(nodes, {{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}}));
+  EXPECT_LT(s.min_dihedral_deg, 2.0);
+  EXPECT_GT(s.max_dihedral_deg, 178.0);
+  EXPECT_EQ(s.worst_element, 1);
+  EXPECT_EQ(s.below_5_deg, 1u);
 }
 
 TEST(TetMesh, EdgeKeyIgnoresDirectionAndSeparatesEdges) {
