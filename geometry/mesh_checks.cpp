@@ -24,7 +24,7 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
   r.volume_mm3 = signed_volume(mesh);
   r.outward = r.volume_mm3 > 0;
   r.surface_area_mm2 = surface_area(mesh);
-  // The largest angle is opposite the longest edge: a cap when its cosine is below the threshold's.
+  // A cap: an angle whose cosine is below the threshold angle's.
   const double cap_cosine = std::cos(kCapAngleDegrees * M_PI / 180.0);
   for (const Triangle& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
