@@ -2,7 +2,6 @@
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -11,6 +10,24 @@
 namespace orthocast::geometry {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
+
+std::size_t count_caps(const SurfaceMesh& mesh) {
+  // A cap: an angle whose cosine is below the threshold angle's.
+  const double cap_cosine = std::cos(kCapAngleDegrees * M_PI / 180.0);
+  std::size_t caps = 0;
+  for (const Triangle& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]];
+      const Vec3 w = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]];
+      const double lengths = u.norm() * w.norm();
+      if (lengths > 0 && u.dot(w) < cap_cosine * lengths) {
+        ++caps;
+        break;
+      }
+    }
+  }
+  return caps;
+}
 
 SolidReport inspect_solid(const SurfaceMesh& mesh) {
   SolidReport r;
@@ -24,19 +41,7 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
   r.volume_mm3 = signed_volume(mesh);
   r.outward = r.volume_mm3 > 0;
   r.surface_area_mm2 = surface_area(mesh);
-  // A cap: an angle whose cosine is below the threshold angle's.
-  const double cap_cosine = std::cos(kCapAngleDegrees * M_PI / 180.0);
-  for (const Triangle& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 u = mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]];
-      const Vec3 w = mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]];
-      const double lengths = u.norm() * w.norm();
-      if (lengths > 0 && u.dot(w) < cap_cosine * lengths) {
-        ++r.caps;
-        break;
-      }
-    }
-  }
+  r.caps = count_caps(mesh);
   if (r.closed && r.manifold) {
     const long long e = static_cast<long long>(topology.edges);
     const long long chi = static_cast<long long>(r.vertices) - e + static_cast<long long>(r.triangles);

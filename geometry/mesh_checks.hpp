@@ -30,6 +30,9 @@ struct SolidReport {
   bool valid() const { return closed && manifold && outward && self_intersections == 0; }
 };
 
+/// Triangles with an angle above kCapAngleDegrees.
+std::size_t count_caps(const SurfaceMesh& mesh);
+
 /// Inspects a triangle mesh as a solid: closedness, manifoldness, orientation, self-intersections
 /// (exact predicates), components, genus, volume and area.
 SolidReport inspect_solid(const SurfaceMesh& mesh);

@@ -122,20 +122,12 @@ bool repair_self_intersections_locally(SurfaceMesh& mesh, std::vector<int>& face
 }
 
 std::size_t flip_caps(SurfaceMesh& mesh) {
-  const double cap_cosine = std::cos(kCapAngleDegrees * CGAL_PI / 180.0);
+  if (count_caps(mesh) == 0) return 0;  // the usual case: no conversion to CGAL's mesh
   CgalMesh cgal = to_cgal(mesh);
-  const auto caps = [&] {
-    std::size_t n = 0;
-    for (CgalMesh::Face_index f : cgal.faces())
-      n += CGAL::Polygon_mesh_processing::is_cap_triangle_face(f, cgal, cap_cosine) !=
-           CgalMesh::null_halfedge();
-    return n;
-  };
-  if (caps() == 0) return 0;
   CGAL::Polygon_mesh_processing::experimental::remove_almost_degenerate_faces(
-      cgal, cap_cosine, std::numeric_limits<double>::infinity(), 0.0);
+      cgal, std::cos(kCapAngleDegrees * CGAL_PI / 180.0), std::numeric_limits<double>::infinity(), 0.0);
   mesh = from_cgal(cgal);
-  return caps();
+  return count_caps(mesh);
 }
 
 }  // namespace orthocast::geometry
