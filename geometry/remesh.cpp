@@ -2,6 +2,7 @@
 
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 
 #include <array>
 #include <boost/iterator/function_output_iterator.hpp>
@@ -34,6 +35,16 @@ void split_border(CgalMesh& mesh, const std::vector<Face>& patch, double edge_mm
     for (CgalMesh::Halfedge_index h : halfedges_around_face(mesh.halfedge(f), mesh))
       if (mesh.is_border(mesh.opposite(h))) border.push_back(mesh.edge(h));
   PMP::split_long_edges(border, edge_mm, mesh);
+}
+
+// Collapses the short edge of every needle (longest edge > 20 x shortest) whose short edge is below
+// `length_mm`. Why: a part remeshed alone keeps the edges on its border with the next part, so the
+// zero-length edges an exact cut leaves there survive the remeshing; they come out of the offset as
+// edges of a few µm, which TetGen must mesh with slivers (and the iterative solver's preconditioner
+// then stalls on them). Collapses are CGAL's almost-degenerate repair (link condition, no fold-over).
+void collapse_needles(CgalMesh& mesh, double length_mm) {
+  PMP::experimental::remove_almost_degenerate_faces(mesh, /*cap_threshold: no flips=*/-1.0,
+                                                    /*needle_threshold=*/20.0, length_mm);
 }
 
 }  // namespace
@@ -118,6 +129,9 @@ SurfaceMesh remesh_isotropic(const SurfaceMesh& input, const RemeshParams& param
         CGAL::parameters::number_of_iterations(params.iterations).face_patch_map(one_patch));
     mesh.remove_property_map(one_patch);
   }
+  double finest = params.target_edge_mm;
+  for (const LocalEdgeLength::Level& level : finer.levels) finest = std::min(finest, level.edge_mm);
+  collapse_needles(mesh, 0.01 * finest);
   mesh.collect_garbage();
   return from_cgal(mesh);
 }
