@@ -342,6 +342,10 @@ void take_worst(const StressSummary& c, StressSummary& e) {
 
 namespace {
 
+// Tets per cell of the estimate: a regular tet of edge h fills h³ / 8.5, TetGen's volume bound makes them
+// smaller than that; fitted on the bundled cast's fea models (validation/README.md, "size estimate").
+constexpr double kTetsPerCell = 16.5;
+
 // The estimate with every target edge scaled by `scale`.
 FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                                const AnalysisSpec& spec, const std::vector<double>& targets, double scale) {
@@ -351,9 +355,14 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
     area += 0.5 * (b - a).cross(c - a).norm();
     volume += a.dot(b.cross(c)) / 6.0;
   }
-  const double wall = area > 0 ? 2.0 * std::abs(volume) / area : 0;
-  // Per triangle: one layer of tets of its own size where it is finer than the target (TetGen's quality bound
-  // grows them to the target within a few layers), and the wall behind it at the target size.
+  const double wall = std::max(1e-6, area > 0 ? 2.0 * std::abs(volume) / area : 0);
+  // Each triangle stands for the half wall behind it (volume a t/2) in cells of h³ (h² min(h, t) where the
+  // wall is thinner than the tets: it is one flat layer thick). Where a local size h is finer than the mesh
+  // elsewhere (H), TetGen's quality bound grows the tets back to H within a few layers, so only a layer
+  // kFineLayers h deep is at h and the rest of the half wall at H.
+  constexpr double kFineLayers = 1.3;
+  const double elsewhere = spec.mesh.max_edge_mm * scale;
+  const auto cell = [wall](double h) { return h * h * std::min(h, wall); };
   double cells = 0;
   for (const Triangle& t : triangles) {
     const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
@@ -361,13 +370,13 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
     const double own = std::max(1e-6, ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0);
     double target = std::min({targets[t[0]], targets[t[1]], targets[t[2]], spec.mesh.max_edge_mm}) * scale;
     if (spec.mesh.keep_surface) target = std::max(target, own);  // a kept surface is not split
-    const double h = std::max(1e-6, target);
-    const double layers = std::max(1.0, wall / h);  // tets finer than the wall stack across it
-    cells += area * 0.5 * wall * layers / (h * h * std::max(1e-6, std::min(h, wall)));
-    if (own < h) cells += 0.15 * area / (own * own);
+    const double h = std::max(1e-6, target), coarse = std::max(h, elsewhere);
+    const double fine_depth = coarse > h ? std::min(0.5 * wall, kFineLayers * h) : 0.5 * wall;
+    cells += area * (fine_depth / cell(h) + (0.5 * wall - fine_depth) / cell(coarse));
+    if (own < h) cells += 0.15 * area / (own * own);  // one layer of the kept surface's own finer size
   }
   FeSizeEstimate e;
-  e.tets = 15.0 * cells * std::pow(8.0, spec.mesh.refine_levels);
+  e.tets = kTetsPerCell * cells * std::pow(8.0, spec.mesh.refine_levels);
   e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
   e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
   e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;

@@ -184,14 +184,15 @@ struct HotSpotCheck {
   std::string method;
 };
 
-/// tets ~ 15 x sum over the surface triangles of [a (t/2) max(1, t/h) / (h² min(h, t)) + 0.15 a / e²], t = 2
-/// V / A the mean wall, h the triangle's target edge (mesh.max_edge_mm or mesh.local), e its own edge where
-/// that is finer (one layer of tets of its size; TetGen's quality bound grows them to h within a few layers):
-/// a thin wall under tets larger than it is a layer or two thick whatever h is, and tets finer than it stack
-/// across it. Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine level, 3 dofs per node;
-/// peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses, 0.5-2.2 M dofs). Good
-/// to about a factor of two: 0.84-1.57x on the bundled cast's fea model (2.5-1.6 mm, with and without local
-/// sizes), 0.41-0.47x on a flat 2 mm plate of large surface triangles (validation/README.md).
+/// tets ~ 16.5 x sum over the surface triangles of [a d / c(h) + a (t/2 - d) / c(H) + 0.15 a / e²]: t = 2 V / A
+/// the mean wall, each triangle standing for the half wall behind it; h its target edge (mesh.local, else
+/// mesh.max_edge_mm), H = mesh.max_edge_mm the size elsewhere, c(s) = s² min(s, t) the cell of size s (one flat
+/// layer where the wall is thinner than s), d = t/2 when h = H and 1.3 h where a local size is finer (TetGen's
+/// quality bound grows the tets back to H within a few layers); e the triangle's own edge where that is finer
+/// than h (one layer of its size). Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine
+/// level, 3 dofs per node; peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses,
+/// 0.5-2.2 M dofs). Measured against TetGen's meshes: 0.86-1.67x on the bundled cast's fea models (surface
+/// remesh 1.0-2.5 mm, 1.0-2.0 mm elements, local sizes 0.15-0.6 mm; validation/README.md "size estimate").
 FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points,
                                 const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 
