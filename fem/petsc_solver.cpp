@@ -68,6 +68,12 @@ void initialize_petsc() {
   check(PetscOptionsHasName(nullptr, nullptr, "-matptap_via", &chosen), "PetscOptionsHasName");
   if (!chosen && world_size() > 1)
     check(PetscOptionsSetValue(nullptr, "-matptap_via", "allatonce"), "PetscOptionsSetValue");
+  // MUMPS factors the coarse system in a workspace sized from its analysis plus ICNTL(14) percent (20 by
+  // default); the symmetric-indefinite pivoting PETSc asks for can outgrow that (INFOG(1) = -9, "coarse
+  // solve FACTOR_OUTMEMORY" at 2.97 M dofs on the bundled cast). Twice the estimate costs little resident
+  // memory (the unused part of the workspace is never touched); PETSC_OPTIONS still wins.
+  check(PetscOptionsHasName(nullptr, nullptr, "-mg_coarse_mat_mumps_icntl_14", &chosen), "PetscOptionsHasName");
+  if (!chosen) check(PetscOptionsSetValue(nullptr, "-mg_coarse_mat_mumps_icntl_14", "100"), "PetscOptionsSetValue");
   std::atexit(finalize_petsc);
 }
 
@@ -595,8 +601,12 @@ class PetscSolver final : public LinearSolver {
       why.precision(3);
       why << "the iterative solver did not converge (" << KSPConvergedReasons[reason];
       if (reason == KSP_DIVERGED_PC_FAILED) why << ": " << systems_.at(held)->preconditioner_failure();
-      why << " after " << last_.iterations << " iterations, residual norm " << last_.residual_norm
-          << "); raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
+      why << " after " << last_.iterations << " iterations, residual norm " << last_.residual_norm << "); ";
+      if (reason == KSP_DIVERGED_PC_FAILED)  // a factor that failed: more iterations cannot help
+        why << "give MUMPS more workspace (PETSC_OPTIONS=\"-mg_coarse_mat_mumps_icntl_14 200\") or use "
+               "\"solver\": \"direct\"";
+      else
+        why << "raise the load case's solver_max_iterations or use \"solver\": \"direct\"";
       throw std::runtime_error(why.str());
     }
     u.tail(held).setZero();
