@@ -94,7 +94,7 @@ TetgenResult tetrahedralize_to_spec(const std::vector<Vec3>& points, const std::
   SplitSurface split = split_surface_to_size(points, triangles, targets);
   if (!spec.round_holes.empty()) {
     HoleRounding rounding(points, triangles, spec.round_holes);
-    rounding.apply(split.points, split.triangles);
+    rounding.apply(split.points, split.triangles, split.source);
     r.round_holes = rounding.rounded();
     r.round_holes_skipped = rounding.skipped();
     r.round_hole_max_gap_mm = rounding.max_gap_mm();

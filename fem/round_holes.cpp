@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -56,8 +57,10 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     hole.e1 = hole.axis.unitOrthogonal();
     hole.e2 = hole.axis.cross(hole.e1);
     std::set<int> corners;
-    for (int t : select_required(points, triangles, holes[k].wall, "round hole wall"))
+    for (int t : select_required(points, triangles, holes[k].wall, "round hole wall")) {
       corners.insert(triangles[t].begin(), triangles[t].end());
+      hole.wall.insert(t);
+    }
     double lo = INFINITY, hi = -INFINITY;
     for (int v : corners) {
       const double h = (points[v] - hole.centre).dot(hole.axis);
@@ -143,11 +146,36 @@ void HoleRounding::leave_faceted(int k) {
   ++skipped_;
 }
 
-void HoleRounding::apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles) {
+void HoleRounding::apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                         const std::vector<int>& source) {
+  std::vector<int> on_wall(points.size(), -1);  // the hole whose wall a point lies on
+  if (!source.empty()) {
+    std::map<int, int> wall_of;  // input triangle -> hole
+    for (std::size_t k = 0; k < holes_.size(); ++k)
+      for (int t : holes_[k].wall) wall_of.emplace(t, static_cast<int>(k));
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      const auto it = wall_of.find(source[t]);
+      if (it != wall_of.end())
+        for (int v : triangles[t]) on_wall[v] = it->second;
+    }
+  }
   for (;;) {
     std::vector<Vec3> moved(points.size());
     std::vector<int> mover(points.size(), -1);
-    for (std::size_t v = 0; v < points.size(); ++v) moved[v] = map(points[v], &mover[v]);
+    for (std::size_t v = 0; v < points.size(); ++v) {
+      const int k = on_wall[v];
+      if (k >= 0 && holes_[k].falloff_mm > 0) {
+        const Hole& hole = holes_[k];
+        const Vec3 d = points[v] - hole.centre;
+        const Vec3 along = d.dot(hole.axis) * hole.axis, q = d - along;
+        if (q.norm() > 1e-12) {
+          moved[v] = hole.centre + along + hole.radius / q.norm() * q;
+          mover[v] = k;
+          continue;
+        }
+      }
+      moved[v] = map(points[v], &mover[v]);
+    }
     std::set<int> folding;
     for (const auto& t : triangles) {
       const Vec3 before = (points[t[1]] - points[t[0]]).cross(points[t[2]] - points[t[0]]);

@@ -45,9 +45,15 @@ class HoleRounding {
   /// The point moved onto the round holes (unchanged far from every hole).
   Vec3 operator()(const Vec3& p) const;
 
-  /// Moves the points of a triangulated surface (`triangles` index them) onto the round holes. A hole
-  /// whose map would turn a triangle by more than 60° is left faceted, and the others are mapped again.
-  void apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
+  /// Moves the points of a triangulated surface (`triangles` index them) onto the round holes. With
+  /// `source` (the input triangle each of `triangles` lies in), the points of a hole's wall triangles go
+  /// straight onto its cylinder (radially, at their height) rather than by the interpolated map: the map
+  /// blends the two rims' polygons by height, which matches the wall's facets only where both rims have
+  /// their corners at the same angles, and a facet edge off that blend would stay a groove of the
+  /// polygon's corner angle, a few µm deep, that a fine mesh resolves (a notch under the loaded ring). A
+  /// hole whose map would turn a triangle by more than 60° is left faceted, and the others are mapped again.
+  void apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+             const std::vector<int>& source = {});
 
   /// Leaves hole k (in the order given) faceted.
   void leave_faceted(int k);
@@ -71,6 +77,7 @@ class HoleRounding {
     Vec3 centre, axis, e1, e2;
     double radius = 0;
     std::array<Rim, 2> rims;  ///< lower and upper along the axis
+    std::set<int> wall;       ///< the input triangles of its wall
     double max_radius = 0, falloff_mm = 0;
   };
   std::vector<Hole> holes_;

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "expect_error.hpp"
 #include "fem/analysis.hpp"
 #include "fem/fem_meshes.hpp"
+#include "fem/tetgen_mesher.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -79,6 +81,40 @@ TEST(HoleRounding, MovesCornersOffTheCircleOntoIt) {
       const Vec3 mid = 0.5 * (plate.points[plate.triangles[t][0]] + plate.points[plate.triangles[t][1]]);
       EXPECT_NEAR(radius(rounding(mid)), 3.0, 1e-9);
     }
+}
+
+// A twisted hole: the upper rim's corners turned 5° against the lower's, so the wall's facets are not the
+// blend of the two rims' polygons the map interpolates. Given the split surface's source triangles, every
+// point of the split wall lands on the cylinder; by the map alone the facets' edges stay off it (the
+// groove a fine FE mesh resolves as a notch).
+TEST(HoleRounding, PutsEveryPointOfATwistedWallOnItsCylinder) {
+  test::HolePlate plate = test::plate_with_hole(20, 20, 2, 6, 8, 3);
+  std::set<int> wall_points;
+  for (int t : plate.wall) wall_points.insert(plate.triangles[t].begin(), plate.triangles[t].end());
+  const Eigen::AngleAxisd twist(5.0 * kPi / 180, Vec3::UnitZ());
+  for (int v : wall_points)
+    if (plate.points[v].z() > 1) plate.points[v] = twist * plate.points[v];
+  HoleRounding rounding(plate.points, plate.triangles, {z_hole(plate, 3.0)});
+  ASSERT_EQ(rounding.rounded(), 1);
+  SplitSurface split = split_surface_to_size(plate.points, plate.triangles,
+                                             std::vector<double>(plate.points.size(), 0.3));
+  std::vector<Vec3> by_map = split.points;
+  rounding.apply(split.points, split.triangles, split.source);
+  HoleRounding(plate.points, plate.triangles, {z_hole(plate, 3.0)}).apply(by_map, split.triangles);
+  const std::set<int> wall(plate.wall.begin(), plate.wall.end());
+  double off_exact = 0, off_map = 0;
+  int on_wall = 0;
+  for (std::size_t t = 0; t < split.triangles.size(); ++t) {
+    if (!wall.count(split.source[t])) continue;
+    for (int v : split.triangles[t]) {
+      off_exact = std::max(off_exact, std::abs(radius(split.points[v]) - 3.0));
+      off_map = std::max(off_map, std::abs(radius(by_map[v]) - 3.0));
+      ++on_wall;
+    }
+  }
+  EXPECT_GT(on_wall, 100);
+  EXPECT_LT(off_exact, 1e-12);
+  EXPECT_GT(off_map, 1e-3);  // the interpolated map alone leaves the twisted facets' edges off the cylinder
 }
 
 TEST(HoleRounding, RefusesARadiusOfZeroAndLeavesAWallThatIsNotARingRoundItsAxisFaceted) {
