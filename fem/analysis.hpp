@@ -191,8 +191,8 @@ struct HotSpotCheck {
 /// quality bound grows the tets back to H within a few layers); e the triangle's own edge where that is finer
 /// than h (one layer of its size). Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine
 /// level, 3 dofs per node; peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses,
-/// 0.5-2.2 M dofs). Measured against TetGen's meshes: 0.86-1.67x on the bundled cast's fea models (surface
-/// remesh 1.0-2.5 mm, 1.0-2.0 mm elements, local sizes 0.15-0.6 mm; validation/README.md "size estimate").
+/// 0.5-2.2 M dofs). Measured against TetGen's meshes: 0.86-2.18x on the bundled cast's fea models (surface
+/// remesh 1.0-2.5 mm, 1.0-2.0 mm elements, local sizes 0.075-0.6 mm; validation/README.md "size estimate").
 FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points,
                                 const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 

@@ -11,6 +11,7 @@
                                                           displacement, compliance, stresses, orders
   fea_studies.py refinement  [--remesh 3] [--levels 2]     frozen geometry and load, tets refined uniformly
   fea_studies.py calibration [--remesh 2] [--coarse 2.5]   the optimizer's coarse vs full mesh at one design
+  fea_studies.py estimate   [OUTDIR]                       the size estimate made before meshing against measured dofs
   fea_studies.py compare OUTDIR                            compare fea.json with CalculiX's model.dat in OUTDIR
   fea_studies.py benchmark   [--remesh 2.5] [--edges 2.5,1.82,1.37] [--ranks 2] [OUTDIR]
                                                           direct (CHOLMOD), iterative (PETSc on N ranks) and CalculiX
@@ -423,9 +424,56 @@ def study_compare(a):
     print(f'{"max von Mises, Gauss points (MPa)":34s} {ours_vm:12.4f} {ccx_vm:12.4f} {abs(ours_vm - ccx_vm) / ccx_vm:10.2e}')
 
 
+# Dofs of TetGen's meshes of the bundled cast's fea models (1 hole ring, round holes, "surface": "refine"),
+# measured by the convergence studies of validation/README.md: (surface remesh, edge, local edge, local radius,
+# dofs). The default geometry's global levels (remesh 1.0, no local size) were measured on a design of the same
+# cast a few hundred triangles apart; the others on this code's designs.
+MEASURED_DOFS = [
+    (2.5, 1.6, None, 0, 1860927), (2.5, 1.6 / 1.26, None, 0, 2972055), (2.5, 1.6 / 1.26 ** 2, None, 0, 6798420),
+    (2.0, 2.0, 0.6, 2.5, 800010), (2.0, 2.0, 0.3, 2.5, 833895), (2.0, 2.0, 0.15, 2.5, 963000),
+    (2.0, 2.0, 0.075, 2.5, 1469256),
+    (1.0, 1.6, None, 0, 2166618), (1.0, 1.6 / 1.26, None, 0, 2735625), (1.0, 1.6 / 1.26 ** 2, None, 0, 5666307),
+    (1.0, 1.5, 0.6, 2.5, 2366664), (1.0, 1.5, 0.3, 2.5, 2390799), (1.0, 1.5, 0.15, 2.5, 2479113)]
+
+
+def study_estimate(a):
+    """The estimate `analyze` makes before meshing (it refuses with it when the memory limit is below it: the
+    limit is set to 1e-6 GiB here, so nothing is meshed) beside the dofs TetGen's mesh of the same model had."""
+    out = study_dir(a, 'orthocast_estimate_')
+    print('| surface remesh (mm) | edge (mm) | local edge (mm) | local radius (mm) | estimated dofs | measured dofs | ratio |')
+    print('|---|---|---|---|---|---|---|')
+    ratios = []
+    for remesh in sorted({m[0] for m in MEASURED_DOFS}, reverse=True):
+        sub = os.path.join(out, f'remesh{remesh}')
+        design(sub, remesh=remesh, holes='1', gap=False, fea={'surface': 'refine', 'round_holes': True})
+        loads = json.load(open(os.path.join(sub, 'loads.json')))
+        tris = read_stl_triangles(os.path.join(sub, 'fea_model.stl'))
+        loaded = loads['pressure'][0]['faces']['triangles']
+        centre = [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
+        round_holes = loads['mesh']['round_holes']
+        for _, h, local, radius, measured in (m for m in MEASURED_DOFS if m[0] == remesh):
+            loads['mesh'] = {'max_edge_mm': h, 'surface': 'refine', 'round_holes': round_holes, 'max_memory_gib': 1e-6}
+            if local:
+                loads['mesh']['local'] = [{'faces': {'sphere': {'center': centre, 'radius_mm': radius}},
+                                           'max_edge_mm': local}]
+            loads['solver'] = 'iterative'
+            path = os.path.join(sub, 'loads_estimate.json')
+            json.dump(loads, open(path, 'w'))
+            p = subprocess.run([CLI, 'analyze', os.path.join(sub, 'fea_model.stl'), '--loads', path, '-o',
+                                os.path.join(sub, 'refused'), '-q'], capture_output=True, text=True)
+            m = re.search(r'about ([0-9.e+]+) M dofs', p.stderr)
+            if not m:
+                sys.exit(f'no estimate in the refusal: {p.stderr.strip()}')
+            estimate = float(m.group(1)) * 1e6
+            ratios.append(estimate / measured)
+            print(f'| {remesh} | {h:.3g} | {local or "-"} | {radius or "-"} | {estimate:,.0f} | {measured:,} | '
+                  f'{estimate / measured:.2f} |', flush=True)
+    print(f'\nestimate / measured: {min(ratios):.2f} ... {max(ratios):.2f} (3 significant digits of the estimate)')
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'calibration', 'compare',
+    ap.add_argument('study', choices=['calculix', 'table1', 'convergence', 'refinement', 'calibration', 'compare', 'estimate',
                                       'benchmark'])
     ap.add_argument('--coarse', type=float, default=2.5, help='calibration: coarse surface remesh (mm)')
     ap.add_argument('--hole-edge', type=float, default=0.6, help='calibration, table1: FE edge at the loaded holes (mm; 0: none)')
@@ -450,7 +498,8 @@ def main():
     if a.study != 'compare' and not os.path.exists(CLI):
         sys.exit('build first: tools/setup.sh test (or cmake --build build)')
     {'calculix': study_calculix, 'table1': study_table1, 'convergence': study_convergence, 'refinement': study_refinement,
-     'calibration': study_calibration, 'compare': study_compare, 'benchmark': study_benchmark}[a.study](a)
+     'calibration': study_calibration, 'compare': study_compare, 'benchmark': study_benchmark,
+     'estimate': study_estimate}[a.study](a)
 
 
 if __name__ == '__main__':

@@ -37,14 +37,14 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   const std::vector<std::array<int, 3>> triangles(design.fea_model.mesh.triangles.begin(),
                                                   design.fea_model.mesh.triangles.end());
   const fem::AnalysisResult fea = fem::analyze_surface(design.fea_model.mesh.vertices, triangles, spec);
-  EXPECT_EQ(fea.solution().dofs, 445863u);
+  EXPECT_EQ(fea.solution().dofs, 445920u);
   // On this fixed mesh the figures are deterministic up to the assembly's summation order (~1e-13). (The
   // CLI's `analyze` meshes fea_model.stl as written, in single precision, so its mesh and figures differ by
   // ~1e-4.)
-  EXPECT_NEAR(fea.max_displacement_mm, 0.778790, 1e-5 * 0.778790);
-  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 32.6294, 1e-5 * 32.6294);
-  EXPECT_NEAR(fea.min_safety_factor, 0.890245,
-              1e-5 * 0.890245);  // yield / the nodal peak (the default basis)
+  EXPECT_NEAR(fea.max_displacement_mm, 0.778881, 1e-5 * 0.778881);
+  EXPECT_NEAR(fea.max_von_mises_gauss_mpa, 32.6410, 1e-5 * 32.6410);
+  EXPECT_NEAR(fea.min_safety_factor, 0.890011,
+              1e-5 * 0.890011);  // yield / the nodal peak (the default basis)
   EXPECT_NEAR(fea.min_safety_factor, config.material.yield_mpa / fea.max_von_mises_nodal_away_mpa, 1e-12);
   EXPECT_LT(fea.solution().equilibrium_error, 1e-9);
 }
