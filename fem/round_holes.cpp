@@ -59,7 +59,7 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     std::set<int> corners;
     for (int t : select_required(points, triangles, holes[k].wall, "round hole wall")) {
       corners.insert(triangles[t].begin(), triangles[t].end());
-      hole.wall.insert(t);
+      hole_of_wall_triangle_.emplace(t, static_cast<int>(k));
     }
     double lo = INFINITY, hi = -INFINITY;
     for (int v : corners) {
@@ -149,16 +149,12 @@ void HoleRounding::leave_faceted(int k) {
 void HoleRounding::apply(std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                          const std::vector<int>& source) {
   std::vector<int> on_wall(points.size(), -1);  // the hole whose wall a point lies on
-  if (!source.empty()) {
-    std::map<int, int> wall_of;  // input triangle -> hole
-    for (std::size_t k = 0; k < holes_.size(); ++k)
-      for (int t : holes_[k].wall) wall_of.emplace(t, static_cast<int>(k));
+  if (!source.empty())
     for (std::size_t t = 0; t < triangles.size(); ++t) {
-      const auto it = wall_of.find(source[t]);
-      if (it != wall_of.end())
+      const auto it = hole_of_wall_triangle_.find(source[t]);
+      if (it != hole_of_wall_triangle_.end())
         for (int v : triangles[t]) on_wall[v] = it->second;
     }
-  }
   for (;;) {
     std::vector<Vec3> moved(points.size());
     std::vector<int> mover(points.size(), -1);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -77,10 +78,10 @@ class HoleRounding {
     Vec3 centre, axis, e1, e2;
     double radius = 0;
     std::array<Rim, 2> rims;  ///< lower and upper along the axis
-    std::set<int> wall;       ///< the input triangles of its wall
     double max_radius = 0, falloff_mm = 0;
   };
   std::vector<Hole> holes_;
+  std::map<int, int> hole_of_wall_triangle_;  ///< input triangle of a hole's wall -> that hole
   double max_gap_mm_ = 0;
   int skipped_ = 0;
 };
