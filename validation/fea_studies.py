@@ -292,6 +292,12 @@ def print_orders(rows, ratio):
             print(f'- {name}: no observed order - the differences do not shrink ({v}): not converging at these sizes')
 
 
+def loaded_ring_centre(tris, loads):
+    """Centroid of the corners of the first pressure's triangles (the loaded ring): where local sizes go."""
+    loaded = loads['pressure'][0]['faces']['triangles']
+    return [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
+
+
 def study_convergence(a):
     """Frozen geometry and load: one fea_model.stl, the FE mesh refined by TetGen within the same polyhedron."""
     out = study_dir(a, 'orthocast_conv_')
@@ -301,8 +307,7 @@ def study_convergence(a):
     tris = read_stl_triangles(os.path.join(out, 'fea_model.stl'))
     holes = 'faceted holes' if a.faceted else f'{len(loads["mesh"]["round_holes"])} holes rounded as the surface is split'
 
-    loaded = loads['pressure'][0]['faces']['triangles']
-    centre = [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
+    centre = loaded_ring_centre(tris, loads)
     print(f'# mesh convergence on the bundled cast, frozen geometry (surface remesh {a.remesh} mm, '
           f'{len(tris)} triangles) and load ({d["load"]["holes_loaded"]} hole ring(s), '
           f'{d["load"]["loaded_area_mm2"]:.1f} mm2 at 3 MPa); {holes}\n')
@@ -447,9 +452,7 @@ def study_estimate(a):
         sub = os.path.join(out, f'remesh{remesh}')
         design(sub, remesh=remesh, holes='1', gap=False, fea={'surface': 'refine', 'round_holes': True})
         loads = json.load(open(os.path.join(sub, 'loads.json')))
-        tris = read_stl_triangles(os.path.join(sub, 'fea_model.stl'))
-        loaded = loads['pressure'][0]['faces']['triangles']
-        centre = [sum(tris[t][3 * v + k] for t in loaded for v in range(3)) / (3 * len(loaded)) for k in range(3)]
+        centre = loaded_ring_centre(read_stl_triangles(os.path.join(sub, 'fea_model.stl')), loads)
         round_holes = loads['mesh']['round_holes']
         for _, h, local, radius, measured in (m for m in MEASURED_DOFS if m[0] == remesh):
             loads['mesh'] = {'max_edge_mm': h, 'surface': 'refine', 'round_holes': round_holes, 'max_memory_gib': 1e-6}
