@@ -94,6 +94,54 @@ Vec3 polygon_normal(const std::vector<Point3>& points, const std::vector<std::si
   return (b - a).cross(c - a);
 }
 
+// Whether a triangle soup already is a consistently oriented 2-manifold (with borders): every directed edge
+// used once (so an edge has at most two triangles, turned opposite ways) and every vertex's triangles one fan.
+// That is the question CGAL's orient_polygon_soup asks first, but it builds a map per vertex (1.4 of the 2.2 s
+// the bundled scan's import took); sorting the triangles' corners answers it in a tenth of that, and a scan that
+// is already an oriented manifold - most are - needs no orienting.
+bool is_oriented_manifold(const Polygons& polygons) {
+  struct Corner {
+    std::size_t vertex, next, previous;  // triangle (vertex, next, previous), counter-clockwise
+    auto operator<=>(const Corner&) const = default;
+  };
+  std::vector<Corner> corners;
+  corners.reserve(3 * polygons.size());
+  for (const std::vector<std::size_t>& p : polygons) {
+    if (p.size() != 3 || p[0] == p[1] || p[1] == p[2] || p[2] == p[0]) return false;
+    for (int k = 0; k < 3; ++k) corners.push_back({p[k], p[(k + 1) % 3], p[(k + 2) % 3]});
+  }
+  std::sort(corners.begin(), corners.end());
+  for (std::size_t i = 1; i < corners.size(); ++i)
+    if (corners[i].vertex == corners[i - 1].vertex && corners[i].next == corners[i - 1].next)
+      return false;  // the directed edge vertex -> next in two triangles
+  // Round one vertex, next -> previous links its triangles; with unique directed edges the links form disjoint
+  // chains and cycles, one fan when there is a single one: one chain (a border vertex) or one cycle (inside).
+  std::vector<std::size_t> previous_ends;
+  for (std::size_t begin = 0, end = 0; begin < corners.size(); begin = end) {
+    while (end < corners.size() && corners[end].vertex == corners[begin].vertex) ++end;
+    previous_ends.clear();
+    for (std::size_t i = begin; i < end; ++i) previous_ends.push_back(corners[i].previous);
+    std::sort(previous_ends.begin(), previous_ends.end());
+    std::size_t start = begin, chain_starts = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      if (!std::binary_search(previous_ends.begin(), previous_ends.end(), corners[i].next)) {
+        start = i;
+        ++chain_starts;
+      }
+    if (chain_starts > 1) return false;
+    std::size_t walked = 1;
+    for (std::size_t at = start;; ++walked) {
+      const auto it = std::lower_bound(corners.begin() + begin, corners.begin() + end,
+                                       Corner{corners[at].vertex, corners[at].previous, 0});
+      if (it == corners.begin() + end || it->next != corners[at].previous) break;  // the chain's end
+      at = static_cast<std::size_t>(it - corners.begin());
+      if (at == start) break;  // round the cycle
+    }
+    if (walked != end - begin) return false;  // more than one chain or cycle: a pinched vertex
+  }
+  return true;
+}
+
 // The soup made an oriented 2-manifold: duplicate points merged, degenerate and duplicate triangles
 // dropped, pinched vertices and non-manifold edges split (orient_polygon_soup duplicates their points),
 // every triangle turned to agree with its neighbours.
@@ -114,7 +162,7 @@ CgalMesh repair_soup(const SurfaceMesh& mesh, ScanRepairs& repairs) {
   std::vector<Vec3> normals(polygons.size());
   for (std::size_t f = 0; f < polygons.size(); ++f) normals[f] = polygon_normal(points, polygons[f]);
   const std::size_t points_oriented = points.size();
-  PMP::orient_polygon_soup(points, polygons);
+  if (!is_oriented_manifold(polygons)) PMP::orient_polygon_soup(points, polygons);
   repairs.vertices_split_non_manifold += points.size() - points_oriented;
   for (std::size_t f = 0; f < polygons.size(); ++f)
     if (normals[f].dot(polygon_normal(points, polygons[f])) < 0) ++repairs.triangles_flipped;
