@@ -37,11 +37,15 @@ class SphereHole final : public CutFeature {
 /// that it cuts cleanly through them).
 class SweptTube final : public CutFeature {
  public:
-  SweptTube(std::vector<Vec3> path, double radius_mm) : path_(std::move(path)), radius_mm_(radius_mm) {}
+  /// @pre path has at least one point.
+  SweptTube(const std::vector<Vec3>& path, double radius_mm);
   double signed_distance(const Vec3& x) const override;
 
  private:
-  std::vector<Vec3> path_;
+  // The path's segments in an AABB tree (CGAL, kept out of this header): the cut asks for the distance at
+  // every surface point, and the gap path has hundreds of segments.
+  struct SegmentTree;
+  std::shared_ptr<const SegmentTree> segments_;
   double radius_mm_;
 };
 

@@ -54,12 +54,16 @@ SurfaceMesh split_hidden_crossings(const SurfaceMesh& mesh, const std::function<
       if (it != split_point.end()) return it->second;
       int point = -1;
       const bool a_kept = value[a] >= 0;
-      if (a_kept == (value[b] >= 0)) {
+      const double length = (out.vertices[b] - out.vertices[a]).norm();
+      // A crossing shallower than a tenth of the edge (a chord grazing a hole's circle) is left: the cut's
+      // polygon already follows the feature to that depth, and a split there would only add a sliver.
+      const double threshold = 0.1 * length;
+      // f is 1-Lipschitz, so on the edge |f| >= (|f(a)| + |f(b)| - length) / 2: ends this far from the zero
+      // set leave nothing deeper than the threshold to find. Most edges are far from every feature.
+      const bool may_cross = std::abs(value[a]) + std::abs(value[b]) < length - 2 * threshold;
+      if (a_kept == (value[b] >= 0) && may_cross) {
         // Three samples find a feature that enters and leaves within the edge; the one deepest on the
-        // other side becomes the new vertex. A crossing shallower than a tenth of the edge (a chord grazing
-        // a hole's circle) is left: the cut's polygon already follows the feature to that depth, and a split
-        // there would only add a sliver.
-        const double threshold = 0.1 * (out.vertices[b] - out.vertices[a]).norm();
+        // other side becomes the new vertex.
         double deepest = threshold;
         Vec3 at;
         for (double s : {0.25, 0.5, 0.75}) {

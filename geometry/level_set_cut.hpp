@@ -16,14 +16,16 @@ namespace orthocast::geometry {
 /// cut leaves no slivers; the cut curve is then off the exact zero set by less than snap_mm there.
 /// Edges whose two ends lie on the same side of the zero set but whose interior does not (the feature is
 /// narrower than the edge) are split first (split_hidden_crossings), so that the cut sees them.
-/// @pre mesh is an oriented 2-manifold; f is continuous.
+/// @pre mesh is an oriented 2-manifold; f is 1-Lipschitz (|f(x) - f(y)| <= |x - y|: a signed distance, or
+/// the min of several, as cut_features passes).
 SurfaceMesh cut_where_negative(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
                                double snap_mm);
 
 /// Splits, in up to `max_rounds` rounds, every edge whose ends have the same sign of f but whose interior
 /// (sampled at 1/4, 1/2, 3/4) has the other, deeper than a tenth of the edge's length, at its deepest sample;
 /// the triangles of split edges are subdivided conformingly in their own orientation. The surface's shape is
-/// unchanged (new vertices lie on its edges).
+/// unchanged (new vertices lie on its edges). @pre f is 1-Lipschitz (edges whose ends are far enough from the
+/// zero set to rule a crossing out are not sampled).
 SurfaceMesh split_hidden_crossings(const SurfaceMesh& mesh, const std::function<double(const Vec3&)>& f,
                                    int max_rounds);
 
