@@ -3,6 +3,7 @@
 #include <CGAL/IO/polygon_soup_io.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -11,7 +12,6 @@
 #include <regex>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "geometry/cgal_types.hpp"
 
@@ -57,7 +57,8 @@ void check_binary_stl_size(const std::filesystem::path& path, std::uintmax_t siz
 }
 
 // Binary STL fast path. CGAL's STL reader merges corner points through a std::map, which takes ~2.5 s
-// on a 400k-triangle scan; a hash on the exact float bit patterns gives the same merge in a tenth of that.
+// on a 400k-triangle scan; sorting the corners by their exact float bit patterns gives the same merge in
+// ~0.15 s.
 void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(80);
@@ -67,37 +68,46 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
   in.read(records.data(), static_cast<std::streamsize>(records.size()));
   if (static_cast<std::size_t>(in.gcount()) != records.size())
     throw std::invalid_argument("'" + path.string() + "' is truncated; re-export the scan");
-  struct Key {
-    std::uint32_t x, y, z;
-    bool operator==(const Key&) const = default;
+  // Corners are welded by their exact coordinates (the bits of the three floats, -0 as +0) and numbered in
+  // the order they first appear in the file. A sort of the 3n corners puts equal ones side by side: several
+  // times faster than a hash map on a scan of a few hundred thousand triangles.
+  struct Corner {
+    std::array<std::uint32_t, 3> bits;
+    std::uint32_t index;  // 3 f + c
+    auto operator<=>(const Corner&) const = default;
   };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return (std::size_t(k.x) * 73856093u) ^ (std::size_t(k.y) * 19349663u) ^ (std::size_t(k.z) * 83492791u);
+  const std::size_t corner_count = 3ull * count;
+  std::vector<Corner> corners(corner_count);
+  std::vector<std::array<float, 3>> xyz(corner_count);
+  for (std::size_t i = 0; i < corner_count; ++i) {
+    std::memcpy(xyz[i].data(), records.data() + 50ull * (i / 3) + 12 + 12 * (i % 3), 12);
+    for (int k = 0; k < 3; ++k) {
+      if (xyz[i][k] == 0.0f) xyz[i][k] = 0.0f;  // -0 and +0 are the same point
+      std::memcpy(&corners[i].bits[k], &xyz[i][k], 4);
     }
-  };
-  std::unordered_map<Key, int, KeyHash> index;
-  index.reserve(count);
-  soup.points.reserve(count / 2 + 16);
-  soup.polygons.resize(count);
-  for (std::uint32_t f = 0; f < count; ++f) {
-    std::vector<int>& poly = soup.polygons[f];
-    poly.resize(3);
-    for (int c = 0; c < 3; ++c) {
-      float xyz[3];
-      std::memcpy(xyz, records.data() + 50ull * f + 12 + 12 * c, 12);
-      Key key{};
-      for (int k = 0; k < 3; ++k) {
-        if (xyz[k] == 0.0f) xyz[k] = 0.0f;  // -0 and +0 are the same point
-        std::uint32_t bits;
-        std::memcpy(&bits, &xyz[k], 4);
-        (&key.x)[k] = bits;
-      }
-      auto [it, inserted] = index.emplace(key, static_cast<int>(soup.points.size()));
-      if (inserted) soup.points.emplace_back(xyz[0], xyz[1], xyz[2]);
-      poly[c] = it->second;
-    }
+    corners[i].index = static_cast<std::uint32_t>(i);
   }
+  std::sort(corners.begin(), corners.end());
+  // Each run of equal corners is one point, first seen at its run's smallest index (the run's first).
+  std::vector<std::uint32_t> run_of_corner(corner_count);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> first_seen;  // (first corner, run)
+  for (std::size_t i = 0; i < corner_count; ++i) {
+    if (i == 0 || corners[i].bits != corners[i - 1].bits)
+      first_seen.push_back({corners[i].index, static_cast<std::uint32_t>(first_seen.size())});
+    run_of_corner[corners[i].index] = first_seen.back().second;
+  }
+  std::sort(first_seen.begin(), first_seen.end());
+  std::vector<int> point_of_run(first_seen.size());
+  soup.points.resize(first_seen.size());
+  for (std::size_t p = 0; p < first_seen.size(); ++p) {
+    point_of_run[first_seen[p].second] = static_cast<int>(p);
+    const std::array<float, 3>& x = xyz[first_seen[p].first];
+    soup.points[p] = Vec3(x[0], x[1], x[2]);
+  }
+  soup.polygons.resize(count);
+  for (std::size_t f = 0; f < count; ++f)
+    soup.polygons[f] = {point_of_run[run_of_corner[3 * f]], point_of_run[run_of_corner[3 * f + 1]],
+                        point_of_run[run_of_corner[3 * f + 2]]};
 }
 
 // A header may declare more items than its file holds; CGAL sizes its arrays by the declaration, so a few
