@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <unordered_map>
 
 namespace orthocast::geometry {
@@ -37,6 +38,30 @@ void subdivide(const Triangle& t, const std::array<int, 3>& split, std::vector<T
     out.push_back({ca, bc, c});
     out.push_back({ab, bc, ca});
   }
+}
+
+// A zero of f between p (f(p) = fp < 0) and q (f(q) = fq > 0): Illinois regula falsi, which keeps the
+// bracket and converges superlinearly; |f| <= tolerance or the bracket below 1e-12 of its length ends it.
+Vec3 zero_between(Vec3 p, double fp, Vec3 q, double fq, const std::function<double(const Vec3&)>& f,
+                  double tolerance) {
+  const double length = (q - p).norm();
+  int kept_end = 0;  // which end the last step kept: -1 p, +1 q (Illinois halves a twice-kept end's value)
+  Vec3 x = p;
+  for (int iteration = 0; iteration < 100 && (q - p).norm() > 1e-12 * length; ++iteration) {
+    x = p + fp / (fp - fq) * (q - p);
+    const double fx = f(x);
+    if (std::abs(fx) <= tolerance) break;
+    if (fx < 0) {
+      p = x, fp = fx;
+      if (kept_end == 1) fq *= 0.5;
+      kept_end = 1;
+    } else {
+      q = x, fq = fx;
+      if (kept_end == -1) fp *= 0.5;
+      kept_end = -1;
+    }
+  }
+  return x;
 }
 
 }  // namespace
@@ -105,13 +130,25 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh_in, const std::function<d
   for (double& fv : value)
     if (std::abs(fv) < snap_mm) fv = 0.0;
 
-  // One new vertex per crossed edge, shared by the two triangles of that edge.
+  // One new vertex per crossed edge, shared by the two triangles of that edge: where the end values
+  // interpolate to zero. Each feature's distance is convex along a line (a ball's, a tube segment's), so
+  // there the interpolated point lies on or inside the removed region - the rim corner a little inside its
+  // circle, which the caller's rounding corrects. Where an edge spans the ligament between two features, f
+  // (their min) is not convex along it and the interpolated point can land in the ligament's material: the
+  // cut would notch the ligament. There the crossing is searched on f itself, between the removed end and
+  // that point.
   std::unordered_map<std::uint64_t, int> edge_point;
   auto crossing = [&](int a, int b) {
     auto [it, inserted] = edge_point.emplace(edge_key(a, b), static_cast<int>(out.vertices.size()));
     if (inserted) {
+      const Vec3 &pa = mesh.vertices[a], &pb = mesh.vertices[b];
       const double t = value[a] / (value[a] - value[b]);
-      out.vertices.push_back(mesh.vertices[a] + t * (mesh.vertices[b] - mesh.vertices[a]));
+      Vec3 x = pa + t * (pb - pa);
+      if (const double fx = f(x); fx > snap_mm) {
+        const Vec3& removed = value[a] < 0 ? pa : pb;
+        x = zero_between(removed, value[a] < 0 ? value[a] : value[b], x, fx, f, snap_mm);
+      }
+      out.vertices.push_back(x);
     }
     return it->second;
   };

@@ -51,6 +51,28 @@ TEST(LevelSetCut, AStripNarrowerThanTheEdgesStillCutsTheSheetInTwo) {
   EXPECT_EQ(edge_topology(cut).misoriented_edges, 0u);
 }
 
+TEST(LevelSetCut, AnEdgeAcrossALigamentBetweenTwoBallsGetsItsCornerOnABallNotInTheLigament) {
+  // Two 3 mm balls 7 mm apart (a 1 mm ligament) on a sheet of 2.5 mm triangles: edges run from inside one
+  // ball across the ligament to just outside the other, where the min of the two distances is not convex
+  // and interpolating the end values would put the hole's corner in the ligament (a notch).
+  const SurfaceMesh s = sheet(20, 8);
+  const double r = 3.0;
+  double worst = -1;  // the largest f at a hole corner
+  for (double shift = 0; shift < 2.5; shift += 0.25) {
+    const Vec3 c1(-3.5 + shift, 0.3 * shift, 0), c2(3.5 + shift, 0.3 * shift, 0);
+    const auto balls = [&](const Vec3& x) { return std::min((x - c1).norm(), (x - c2).norm()) - r; };
+    const SurfaceMesh cut = cut_where_negative(s, balls, 1e-9);
+    for (const std::vector<int>& loop : boundary_loops(cut))
+      for (int v : loop)
+        if (std::abs(cut.vertices[v].x()) < 9.99 && std::abs(cut.vertices[v].y()) < 9.99)  // not the border
+          worst = std::max(worst, balls(cut.vertices[v]));
+    EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
+  }
+  // No hole corner in the ligament's material: each is on a ball's circle or, interpolated on an edge into
+  // one ball alone, a little inside it (a ball's distance is convex along the edge).
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(LevelSetCut, NothingNegativeKeepsTheMeshAndAllNegativeRemovesIt) {
   const SurfaceMesh s = sheet(10, 5);
   EXPECT_EQ(cut_where_negative(

@@ -28,8 +28,8 @@ TEST(BundledDesign, KeepsItsVolumeHolesMassAndSafetyFactor) {
   EXPECT_EQ(design.pattern->holes.size(), 190u);
   EXPECT_EQ(design.solid.report.genus, 190);
   EXPECT_EQ(design.fea_model.report.genus, 191);
-  EXPECT_NEAR(design.solid.report.volume_mm3, 65008.17, 1e-6 * 65008.17);  // mm³
-  EXPECT_NEAR(design.mass_g, 58.5074, 1e-6 * 58.5074);                     // PP, 0.90 g/cm³
+  EXPECT_NEAR(design.solid.report.volume_mm3, 64992.00, 1e-6 * 64992.00);  // mm³
+  EXPECT_NEAR(design.mass_g, 58.4928, 1e-6 * 58.4928);                     // PP, 0.90 g/cm³
   // The rings' area (r to r + ring_mm from each loaded hole's axis) on the fea model's triangles.
   EXPECT_NEAR(design.load.loaded_area_mm2, 21.20717, 1e-5 * 21.20717);
 
