@@ -69,8 +69,8 @@ void read_binary_stl(const std::filesystem::path& path, PolygonSoup& soup) {
   if (static_cast<std::size_t>(in.gcount()) != records.size())
     throw std::invalid_argument("'" + path.string() + "' is truncated; re-export the scan");
   // Corners are welded by their exact coordinates (the bits of the three floats, -0 as +0) and numbered in
-  // the order they first appear in the file. A sort of the 3n corners puts equal ones side by side: several
-  // times faster than a hash map on a scan of a few hundred thousand triangles.
+  // the order they first appear in the file. A sort of the 3n corners puts equal ones side by side: half
+  // the time of a hash map on a scan of a few hundred thousand triangles.
   struct Corner {
     std::array<std::uint32_t, 3> bits;
     std::uint32_t index;  // 3 f + c
