@@ -11,8 +11,9 @@ namespace orthocast::geometry {
 /// linearly interpolated edge points - or, where that point lies where f > 0 (an edge across the ligament
 /// between two features, along which their min is not convex), at a zero of f searched on the edge. With
 /// f(x) = |x - c| - r this is the boolean difference of the surface and a ball (the paper's sphere holes,
-/// Fig. 4); with f = distance to a curve - w/2, the difference with a swept tube (the opening gap, Fig. 5). The cut is exact for the function, not an approximation of a
-/// meshed sphere or tube, and takes one pass over the triangles however many balls f describes.
+/// Fig. 4); with f = distance to a curve - w/2, the difference with a swept tube (the opening gap, Fig. 5).
+/// The cut is exact for the function, not an approximation of a meshed sphere or tube, and takes one pass
+/// over the triangles however many balls f describes.
 /// Vertices with |f| < snap_mm are treated as lying on the zero set (the cut runs through them), so that the
 /// cut leaves no slivers; the cut curve is then off the exact zero set by less than snap_mm there.
 /// Edges whose two ends lie on the same side of the zero set but whose interior does not (the feature is
