@@ -2,7 +2,7 @@
 """FEA studies on the bundled cast (units: mm, MPa, N, s, MiB). Standard library only.
 
   fea_studies.py calculix    [--remesh 1.5] [--holes 1]   orthocast vs CalculiX on the same mesh: answers and time ratio
-  fea_studies.py table1      [--remesh 1.5] [--hole-edge 0.6] [--rows 2,3]
+  fea_studies.py table1      [--remesh 1.5] [--hole-edge 0.6] [--rows 2,3] [--solver iterative]
                                                           the paper's Table 1 beside ours, several loaded areas
   fea_studies.py convergence [--remesh 2.5] [--edge H] [--levels 3] [--kind both] [--ratio 1.26] [--local-ratio 2]
                              [--local-edge H0] [--local-radius R] [--faceted]
@@ -178,6 +178,11 @@ def study_table1(a):
         fea_cfg = {'max_edge_mm': a.edge or 1.5}
         if holes != 'all' and a.hole_edge > 0: fea_cfg['hole_edge_mm'] = a.hole_edge
         d = design(out, remesh=a.remesh, holes=holes, ring=ring, fea=fea_cfg)
+        if a.solver:
+            path = os.path.join(out, 'loads.json')
+            loads = json.load(open(path))
+            loads['solver'] = a.solver
+            json.dump(loads, open(path, 'w'))
         fea, _, _ = analyze(out)
         r = fea['results']
         h = fea.get('hot_spot_check', {})
@@ -493,7 +498,7 @@ def main():
     ap.add_argument('--local-radius', type=float, help='convergence: radius of the refined ball (default r + ring + 2)')
     ap.add_argument('--faceted', action='store_true', help='convergence: leave the holes faceted (no round_holes)')
     ap.add_argument('--solver', choices=['auto', 'direct', 'iterative'],
-                    help='convergence: the load case\'s solver (default: as designed, auto)')
+                    help='convergence, table1: the load case\'s solver (default: as designed, auto)')
     ap.add_argument('--ranks', type=int, default=1, help='convergence, benchmark: MPI ranks for the iterative solver')
     ap.add_argument('--edges', type=lambda t: [float(x) for x in t.split(',')], default=[2.5, 1.82, 1.37],
                     help='benchmark: comma-separated FE edges (mm)')
