@@ -175,7 +175,7 @@ def study_table1(a):
     rows = [(1, 1.5), (4, 1.5), (16, 1.5), ('all', 1.5), (1, 0.5)]
     for holes, ring in (rows[int(k)] for k in a.rows.split(',')) if a.rows else rows:
         out = tempfile.mkdtemp(prefix='orthocast_t1_')
-        fea_cfg = {'max_edge_mm': a.edge or 1.5}
+        fea_cfg = {'max_edge_mm': a.edge or 1.5, 'safety_factor_basis': 'gauss_peak'}  # the paper's measure
         if holes != 'all' and a.hole_edge > 0: fea_cfg['hole_edge_mm'] = a.hole_edge
         d = design(out, remesh=a.remesh, holes=holes, ring=ring, fea=fea_cfg)
         if a.solver:
