@@ -96,9 +96,9 @@ Vec3 polygon_normal(const std::vector<Point3>& points, const std::vector<std::si
 
 // Whether a triangle soup already is a consistently oriented 2-manifold (with borders): every directed edge
 // used once (so an edge has at most two triangles, turned opposite ways) and every vertex's triangles one fan.
-// That is the question CGAL's orient_polygon_soup asks first, but it builds a map per vertex (1.4 of the 2.2 s
-// the bundled scan's import took); sorting the triangles' corners answers it in a tenth of that, and a scan that
-// is already an oriented manifold - most are - needs no orienting.
+// That is the question CGAL's orient_polygon_soup asks first, but it builds a map per vertex: most of the
+// bundled scan's import time (validation/README, design_benchmark). One sort of the triangles' corners answers it,
+// and a scan that is already an oriented manifold - most are - needs no orienting.
 bool is_oriented_manifold(const Polygons& polygons) {
   struct Corner {
     std::size_t vertex, next, previous;  // triangle (vertex, next, previous), counter-clockwise
