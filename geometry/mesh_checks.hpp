@@ -10,8 +10,8 @@
 namespace orthocast::geometry {
 
 /// A triangle with an angle above this is a cap: a vertex (almost) on its opposite edge. TetGen cannot
-/// recover a cap of zero area as a boundary facet (it aborts), so the solid stage flips away the caps its
-/// self-intersection repairs leave, and every solid report counts them.
+/// recover a cap of zero area as a boundary facet (it aborts), so the solid stage flips away the caps the
+/// stitched shells or its self-intersection repairs leave, and every solid report counts them.
 inline constexpr double kCapAngleDegrees = 179.0;
 
 struct SolidReport {

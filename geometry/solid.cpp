@@ -473,6 +473,12 @@ CastSolid build_solid(const SurfaceMesh& surface, const SolidParams& params,
   CastSolid result = stitched_solid(surface, params, flat_rims);
   split_hole_walls(result, round_rims, static_cast<int>(surface.vertices.size()));
   result.report = inspect_solid(result.mesh);
+  // A cap (a vertex almost on its opposite edge, left by the offset or the stitching) is a boundary facet TetGen
+  // cannot recover: it aborts on the fea model. Flipping its longest edge removes it; no vertex moves.
+  if (result.report.caps > 0 && result.report.closed && result.report.manifold) {
+    flip_caps(result.mesh);
+    result.report = inspect_solid(result.mesh);
+  }
   if (result.report.self_intersections > 0) join_overlapping_shells(result);
 
   // Achieved thickness: distance of each outer-shell vertex to the inner shell.

@@ -84,5 +84,19 @@ TEST(SharedScans, DepthCameraForearmAtThreeMillimetresWithDefaults) {
   EXPECT_EQ(r.solid.report.genus, static_cast<int>(r.pattern->holes.size()));
 }
 
+// A sweep config (validation/sweep_cases/tetgen_segfault_forearm_hand_coarse.json) whose stitched fea model held a
+// cap - a vertex almost on its opposite edge - that made TetGen abort: the solid stage flips it away.
+TEST(SharedScans, ASweepConfigWhoseFeaModelHeldACapComesOutWithoutOne) {
+  const auto coarse = test::shared_data("forearm_hand_coarse.stl");
+  ORTHOCAST_REQUIRE_SHARED_DATA(coarse);
+  const DesignConfig config = load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) /
+                                                 "validation/sweep_cases/tetgen_segfault_forearm_hand_coarse.json");
+  const DesignResult r = run_design(coarse, config);
+  EXPECT_NO_THROW(require_valid_solid(r));
+  for (const geometry::CastSolid* s : {&r.solid, &r.fea_model}) EXPECT_EQ(s->report.caps, 0u);
+  ASSERT_TRUE(r.pattern);
+  EXPECT_EQ(r.fea_model.report.genus, static_cast<int>(r.pattern->holes.size()) + 1);
+}
+
 }  // namespace
 }  // namespace orthocast::optimize
