@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -44,7 +43,8 @@ double HoleRounding::Rim::chord_radius(double phi) const {
 }
 
 HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                           const std::vector<RoundHole>& holes) {
+                           const std::vector<RoundHole>& holes)
+    : hole_of_wall_triangle_(triangles.size(), -1) {
   for (std::size_t k = 0; k < holes.size(); ++k) {
     const std::string name = "round hole " + std::to_string(k);  // for errors
     Hole hole;
@@ -59,7 +59,7 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     std::set<int> corners;
     for (int t : select_required(points, triangles, holes[k].wall, "round hole wall")) {
       corners.insert(triangles[t].begin(), triangles[t].end());
-      hole_of_wall_triangle_.emplace(t, static_cast<int>(k));
+      if (hole_of_wall_triangle_[t] < 0) hole_of_wall_triangle_[t] = static_cast<int>(k);
     }
     double lo = INFINITY, hi = -INFINITY;
     for (int v : corners) {
@@ -151,9 +151,8 @@ void HoleRounding::apply(std::vector<Vec3>& points, const std::vector<std::array
   std::vector<int> on_wall(points.size(), -1);  // the hole whose wall a point lies on
   if (!source.empty())
     for (std::size_t t = 0; t < triangles.size(); ++t) {
-      const auto it = hole_of_wall_triangle_.find(source[t]);
-      if (it != hole_of_wall_triangle_.end())
-        for (int v : triangles[t]) on_wall[v] = it->second;
+      if (const int k = hole_of_wall_triangle_[source[t]]; k >= 0)
+        for (int v : triangles[t]) on_wall[v] = k;
     }
   for (;;) {
     std::vector<Vec3> moved(points.size());

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <array>
-#include <map>
 #include <set>
 #include <vector>
 
@@ -81,7 +80,7 @@ class HoleRounding {
     double max_radius = 0, falloff_mm = 0;
   };
   std::vector<Hole> holes_;
-  std::map<int, int> hole_of_wall_triangle_;  ///< input triangle of a hole's wall -> that hole
+  std::vector<int> hole_of_wall_triangle_;  ///< per input triangle: the hole whose wall it is, or -1
   double max_gap_mm_ = 0;
   int skipped_ = 0;
 };
