@@ -145,8 +145,8 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh_in, const std::function<d
       const double t = value[a] / (value[a] - value[b]);
       Vec3 x = pa + t * (pb - pa);
       if (const double fx = f(x); fx > snap_mm) {
-        const Vec3& removed = value[a] < 0 ? pa : pb;
-        x = zero_between(removed, value[a] < 0 ? value[a] : value[b], x, fx, f, snap_mm);
+        const bool a_removed = value[a] < 0;
+        x = zero_between(a_removed ? pa : pb, a_removed ? value[a] : value[b], x, fx, f, snap_mm);
       }
       out.vertices.push_back(x);
     }
