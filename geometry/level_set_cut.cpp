@@ -87,18 +87,33 @@ SurfaceMesh split_hidden_crossings(const SurfaceMesh& mesh, const std::function<
       // set leave nothing deeper than the threshold to find. Most edges are far from every feature.
       const bool may_cross = std::abs(value[a]) + std::abs(value[b]) < length - 2 * threshold;
       if (a_kept == (value[b] >= 0) && may_cross) {
-        // Three samples find a feature that enters and leaves within the edge; the one deepest on the
-        // other side becomes the new vertex.
-        double deepest = threshold;
-        Vec3 at;
-        for (double s : {0.25, 0.5, 0.75}) {
-          const Vec3 x = out.vertices[a] + s * (out.vertices[b] - out.vertices[a]);
-          const double fx = f(x), depth = a_kept ? -fx : fx;
-          if (depth > deepest) deepest = depth, at = x;
+        // The deepest point on the other side becomes the new vertex. A feature that enters and leaves
+        // within the edge can be narrow against it (a 1 mm gap across a 2.5 mm edge, from one side to the
+        // other): fixed samples can straddle it and see it shallower than the threshold, leaving the edge
+        // across the gap (a bridge). So the edge is searched: on a piece of length l with end depths d0, d1
+        // nothing is deeper than (d0 + d1 + l) / 2 (f is 1-Lipschitz), and pieces that cannot beat the
+        // deepest point found are not split further.
+        const Vec3 pa = out.vertices[a], direction = out.vertices[b] - pa;
+        const auto depth_at = [&](double s) { return a_kept ? -f(pa + s * direction) : f(pa + s * direction); };
+        struct Piece {
+          double s0, d0, s1, d1;
+        };
+        std::vector<Piece> pieces = {{0.0, a_kept ? -value[a] : value[a], 1.0, a_kept ? -value[b] : value[b]}};
+        double deepest = threshold, deepest_at = -1;
+        const double resolution = 1.0 / 64;  // of the edge: the search's depth error is below L / 128
+        while (!pieces.empty()) {
+          const Piece piece = pieces.back();
+          pieces.pop_back();
+          const double l = piece.s1 - piece.s0;
+          if (l < resolution || 0.5 * (piece.d0 + piece.d1 + l * length) <= deepest) continue;
+          const double s = 0.5 * (piece.s0 + piece.s1), d = depth_at(s);
+          if (d > deepest) deepest = d, deepest_at = s;
+          pieces.push_back({piece.s0, piece.d0, s, d});
+          pieces.push_back({s, d, piece.s1, piece.d1});
         }
-        if (deepest > threshold) {
+        if (deepest_at >= 0) {
           point = static_cast<int>(out.vertices.size());
-          out.vertices.push_back(at);
+          out.vertices.push_back(pa + deepest_at * direction);
         }
       }
       split_point.emplace(edge_key(a, b), point);
@@ -130,13 +145,14 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh_in, const std::function<d
   for (double& fv : value)
     if (std::abs(fv) < snap_mm) fv = 0.0;
 
-  // One new vertex per crossed edge, shared by the two triangles of that edge: where the end values
-  // interpolate to zero. Each feature's distance is convex along a line (a ball's, a tube segment's), so
-  // there the interpolated point lies on or inside the removed region - the rim corner a little inside its
-  // circle, which the caller's rounding corrects. Where an edge spans the ligament between two features, f
-  // (their min) is not convex along it and the interpolated point can land in the ligament's material: the
-  // cut would notch the ligament. There the crossing is searched on f itself, between the removed end and
-  // that point.
+  // One new vertex per crossed edge, shared by the two triangles of that edge: on the zero set of f. The
+  // end values interpolated to zero are the first guess. Each feature's distance is convex along a line (a
+  // ball's, a tube segment's), so there that guess lies inside the removed region, by up to the feature's
+  // radius when the edge is long against it (an edge from just inside a 1 mm gap to 2 mm beyond its far
+  // side: the gap's edge would come out half as far from its centre line as it should). Where an edge spans
+  // the ligament between two features, f (their min) is not convex along it and the guess can land in the
+  // ligament's material: the cut would notch the ligament. Wherever the guess is off the zero set, the
+  // crossing is searched on f itself, between the guess and the end on the other side of the zero set.
   std::unordered_map<std::uint64_t, int> edge_point;
   auto crossing = [&](int a, int b) {
     auto [it, inserted] = edge_point.emplace(edge_key(a, b), static_cast<int>(out.vertices.size()));
@@ -144,9 +160,12 @@ SurfaceMesh cut_where_negative(const SurfaceMesh& mesh_in, const std::function<d
       const Vec3 &pa = mesh.vertices[a], &pb = mesh.vertices[b];
       const double t = value[a] / (value[a] - value[b]);
       Vec3 x = pa + t * (pb - pa);
-      if (const double fx = f(x); fx > snap_mm) {
+      if (const double fx = f(x); std::abs(fx) > snap_mm) {
         const bool a_removed = value[a] < 0;
-        x = zero_between(a_removed ? pa : pb, a_removed ? value[a] : value[b], x, fx, f, snap_mm);
+        const Vec3 &removed = a_removed ? pa : pb, &kept = a_removed ? pb : pa;
+        const double f_removed = a_removed ? value[a] : value[b], f_kept = a_removed ? value[b] : value[a];
+        x = fx > 0 ? zero_between(removed, f_removed, x, fx, f, snap_mm)
+                   : zero_between(x, fx, kept, f_kept, f, snap_mm);
       }
       out.vertices.push_back(x);
     }

@@ -307,9 +307,9 @@ LocalEdgeLength round_hole_refinement(const std::vector<Hole>& holes, const Vent
   return rims;
 }
 
-// The cut places a rim corner by linear interpolation of the sphere's distance along the crossed edge, and
-// the remesh after it collapses short rim edges onto chords: corners end up as far as a third of the
-// radius inside the circle (the hole smaller and lopsided). Each hole's rim corner goes back onto the circle
+// The cut places a rim corner on the ball's sphere, off the circle about the hole's axis where the skin
+// curves, and the remesh after it collapses short rim edges onto chords: corners end up as far as a third of
+// the radius inside the circle (the hole smaller and lopsided). Each hole's rim corner goes back onto the circle
 // (radially about the hole's axis, keeping its angle and its height along the axis: the skin's sag over that
 // move is ~Δr r / R, a few hundredths of a mm); a hole whose move would turn one of its triangles by more
 // than 60° keeps its rim as cut.

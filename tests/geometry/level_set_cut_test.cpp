@@ -73,6 +73,41 @@ TEST(LevelSetCut, AnEdgeAcrossALigamentBetweenTwoBallsGetsItsCornerOnABallNotInT
   EXPECT_LT(worst, 1e-6);
 }
 
+TEST(LevelSetCut, ASlotNarrowerThanTheEdgesKeepsItsFullWidth) {
+  // A 1.1 mm slot (the sweep's narrowest opening gaps) slanted across a sheet of 2.5 mm triangles: an edge
+  // from just inside one side of the slot to well beyond the other interpolates its end values to a point
+  // deep inside the slot (f is V-shaped along it), so the cut's edge would stand into the slot and narrow it.
+  const SurfaceMesh s = sheet(20, 8);
+  const double half_width = 0.55;
+  double deepest = 0;  // the most negative f at a corner of the slot's edges
+  for (double shift = 0; shift < 2.5; shift += 0.25) {
+    const Vec3 across = Vec3(1, 0.35, 0).normalized();
+    const auto slot = [&](const Vec3& x) { return std::abs(across.dot(x) - shift) - half_width; };
+    const SurfaceMesh cut = cut_where_negative(s, slot, 1e-9);
+    for (const std::vector<int>& loop : boundary_loops(cut))
+      for (int v : loop)
+        if (std::abs(cut.vertices[v].x()) < 9.99 && std::abs(cut.vertices[v].y()) < 9.99)  // not the border
+          deepest = std::min(deepest, slot(cut.vertices[v]));
+    EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
+  }
+  // Every corner on the slot's edge lines: the slot keeps its width.
+  EXPECT_GT(deepest, -1e-6);
+}
+
+TEST(LevelSetCut, ASlantedSlotNarrowerThanTheEdgesCutsTheSheetInTwoWhereverItLies) {
+  // The same 1.1 mm slot, placed at every offset and at several slants: wherever an edge runs from one side
+  // of it to the other with both ends outside, the edge must be split inside the slot, or it bridges it.
+  const SurfaceMesh s = sheet(20, 8);
+  for (double slant : {0.0, 0.2, 0.35, 0.6, 1.0})
+    for (double shift = 0; shift < 2.5; shift += 0.125) {
+      const Vec3 across = Vec3(1, slant, 0).normalized();
+      const auto slot = [&](const Vec3& x) { return std::abs(across.dot(x) - shift) - 0.55; };
+      int components = 0;
+      triangle_components(cut_where_negative(s, slot, 1e-9), &components);
+      EXPECT_EQ(components, 2) << "slant " << slant << ", shift " << shift;
+    }
+}
+
 TEST(LevelSetCut, NothingNegativeKeepsTheMeshAndAllNegativeRemovesIt) {
   const SurfaceMesh s = sheet(10, 5);
   EXPECT_EQ(cut_where_negative(

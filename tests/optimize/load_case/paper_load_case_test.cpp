@@ -88,7 +88,9 @@ TEST(PaperLoadCase, RefinesTheMeshAtTheLoadedHolesOnly) {
   ASSERT_EQ(local.local_size[0].faces.any.size(), design.load.loaded_holes.size());
   const fem::AnalysisResult a = fem::analyze_surface(design.fea_model.mesh.vertices, tris, uniform);
   const fem::AnalysisResult b = fem::analyze_surface(design.fea_model.mesh.vertices, tris, local);
-  EXPECT_NEAR(b.governing().loaded_area_mm2, a.governing().loaded_area_mm2, 1e-3 * a.governing().loaded_area_mm2);  // same rings, finer mesh
+  // The same rings on a finer mesh: the same area to the ring quadrature's accuracy (kPressureRingSubdivision:
+  // about 1 %).
+  EXPECT_NEAR(b.governing().loaded_area_mm2, a.governing().loaded_area_mm2, 1e-2 * a.governing().loaded_area_mm2);
   EXPECT_GT(b.solution().dofs, a.solution().dofs);
   // Nodes within the refinement balls: many more; the loaded holes are where the peak stress is.
   auto nodes_near_loaded_holes = [&](const fem::AnalysisResult& r) {

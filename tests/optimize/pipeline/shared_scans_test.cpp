@@ -98,5 +98,26 @@ TEST(SharedScans, ASweepConfigWhoseFeaModelHeldACapComesOutWithoutOne) {
   EXPECT_EQ(r.fea_model.report.genus, static_cast<int>(r.pattern->holes.size()) + 1);
 }
 
+// Two sweep configs whose features are narrow against the surface edges: a 1.1 mm gap on a 2.2 mm remesh
+// (AmpScan b; the cut's interpolated gap edges stood half-way into the gap and an edge across it was left
+// whole, so the walls met and the gap was bridged) and 2.7 mm holes on a 2 mm remesh (the coarse forearm;
+// the rims came out of the cut so far inside their circles that the remesh collapsed two into slits). Both
+// give valid casts of the pattern's topology: the gap cuts the cast open, every hole goes through.
+TEST(SharedScans, SweepConfigsWithFeaturesNarrowAgainstTheEdgesGiveValidCastsOfThePatternsTopology) {
+  for (const auto& [scan, config_file] :
+       {std::pair{"ampscan_limb_b.stl", "flare_si_ampscan_limb_b.json"},
+        std::pair{"forearm_hand_coarse.stl", "slit_holes_forearm_hand_coarse.json"}}) {
+    const auto path = test::shared_data(scan);
+    ORTHOCAST_REQUIRE_SHARED_DATA(path);
+    const DesignConfig config =
+        load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "validation/sweep_cases" / config_file);
+    const DesignResult r = run_design(path, config);
+    EXPECT_NO_THROW(require_valid_solid(r)) << config_file;
+    ASSERT_TRUE(r.pattern);
+    EXPECT_EQ(r.solid.report.genus, static_cast<int>(r.pattern->holes.size())) << config_file;
+    EXPECT_EQ(r.fea_model.report.genus, static_cast<int>(r.pattern->holes.size()) + 1) << config_file;
+  }
+}
+
 }  // namespace
 }  // namespace orthocast::optimize
