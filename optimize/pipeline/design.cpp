@@ -176,6 +176,28 @@ void require_valid_solid(const DesignResult& r) {
     if (!s.closed || !s.manifold)
       throw std::runtime_error(
           "the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
+    // The topology the pattern makes: one piece whose handles are its through-holes, plus the tube's own
+    // unless the opening gap cuts it open. More handles: something bridges the gap; fewer: holes merged or
+    // one did not cut through. Either is a closed, valid-looking solid of the wrong shape.
+    const std::size_t holes = r.pattern ? r.pattern->holes.size() : 0;
+    const bool gap_cut = solid == &r.solid && r.pattern && !r.pattern->gap.path.empty();
+    const int expected_genus = static_cast<int>(holes) + (gap_cut ? 0 : 1);
+    const char* name = solid == &r.solid ? "cast solid" : "fea model";
+    if (s.components != 1)
+      throw std::runtime_error(fmt::format(
+          "the {} comes out in {} pieces; raise ventilation.min_ligament_mm or lower remesh.target_edge_mm",
+          name, s.components));
+    if (s.genus > expected_genus)
+      throw std::runtime_error(fmt::format(
+          "the {} has {} handles where its {} holes{} make {}: material bridges {}; widen gap.width_mm or lower "
+          "remesh.target_edge_mm (surface edges shorter than the gap is wide)",
+          name, s.genus, holes, gap_cut ? " and the opening gap" : " and the tube", expected_genus,
+          gap_cut ? "the opening gap" : "an opening"));
+    if (s.genus < expected_genus)
+      throw std::runtime_error(fmt::format(
+          "the {} has {} handles where its {} holes{} make {}: holes merged or did not cut through; raise "
+          "ventilation.min_ligament_mm or ventilation.hole_diameter_mm, or lower remesh.target_edge_mm",
+          name, s.genus, holes, gap_cut ? " and the opening gap" : " and the tube", expected_genus));
     if (s.self_intersections == 0) continue;
     // Where: the offset cannot fold locally (solid.cpp untangles that), so what is left is a wall that meets
     // itself - a flare whose funnel bends more sharply than the wall is thick, or holes too small for the
@@ -193,7 +215,7 @@ void require_valid_solid(const DesignResult& r) {
     throw std::runtime_error(
         fmt::format("the {} self-intersects ({} triangle pairs) near ({:.1f}, {:.1f}, {:.1f}) mm, {:.0f} mm "
                     "from a rim, where the wall meets itself; {}",
-                    solid == &r.solid ? "cast solid" : "fea model", s.self_intersections, at.x(), at.y(),
+                    name, s.self_intersections, at.x(), at.y(),
                     at.z(), to_rim, fix));
   }
 }

@@ -59,6 +59,33 @@ TEST_F(Design, ForearmCastIsAClosedValidSolid) {
   EXPECT_NEAR(s.volume_mm3, 0.5 * s.surface_area_mm2 * 2.0, 0.1 * s.volume_mm3);
 }
 
+TEST_F(Design, ASolidOfTheWrongTopologyIsRefusedNamingWhatToChange) {
+  // The solids' reports as a bridged gap, merged holes or a solid in pieces would leave them: closed and
+  // free of self-intersections, but not the shape the pattern makes.
+  auto refusal = [](const DesignResult& r) {
+    try {
+      require_valid_solid(r);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  DesignResult r = *result_;
+  r.pattern.emplace();
+  r.pattern->holes.resize(3);
+  r.pattern->gap.path = {geometry::Vec3(0, 0, 0), geometry::Vec3(0, 0, 10)};
+  r.solid.report.genus = 3;      // three through-holes, the gap cuts the tube open
+  r.fea_model.report.genus = 4;  // ... and the tube's own handle (gap bonded)
+  EXPECT_EQ(refusal(r), "");
+  r.solid.report.genus = 4;
+  EXPECT_NE(refusal(r).find("bridges the opening gap; widen gap.width_mm"), std::string::npos) << refusal(r);
+  r.solid.report.genus = 2;
+  EXPECT_NE(refusal(r).find("holes merged or did not cut through"), std::string::npos) << refusal(r);
+  r.solid.report.genus = 3;
+  r.fea_model.report.components = 2;
+  EXPECT_NE(refusal(r).find("fea model comes out in 2 pieces"), std::string::npos) << refusal(r);
+}
+
 TEST_F(Design, CenterlineRunsAlongTheForearm) {
   const geometry::Vec3 axis(0.5226, -0.4599, 0.7179);
   const auto& cl = result_->fine_clip.centerline;
