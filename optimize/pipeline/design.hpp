@@ -77,7 +77,9 @@ geometry::SurfacePattern design_pattern(const DesignResult& prepared, const Desi
 DesignResult run_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                         const DesignObserver& observer = {});
 
-/// @throws std::runtime_error unless the solid is a closed, outward, self-intersection-free 2-manifold.
+/// @throws std::runtime_error unless the cast solid and the fea model are closed, outward, self-intersection-
+/// free 2-manifolds of one piece with the pattern's topology (genus: one per hole, plus the tube's own where
+/// no opening gap cuts it), the message naming the config keys to change.
 void require_valid_solid(const DesignResult& result);
 
 }  // namespace orthocast::optimize
