@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "test_meshes.hpp"
 
@@ -21,6 +22,17 @@ SurfaceMesh sheet(double size, int n) {
       m.triangles.push_back({a, a + n + 2, a + n + 1});
     }
   return m;
+}
+
+// f at the corners of the cut's boundary off the sheet's own border (the sheet of sheet(20, n)).
+template <class F>
+std::vector<double> f_at_cut_corners(const SurfaceMesh& cut, const F& f) {
+  std::vector<double> values;
+  for (const std::vector<int>& loop : boundary_loops(cut))
+    for (int v : loop)
+      if (std::abs(cut.vertices[v].x()) < 9.99 && std::abs(cut.vertices[v].y()) < 9.99)
+        values.push_back(f(cut.vertices[v]));
+  return values;
 }
 
 TEST(LevelSetCut, BallLeavesARoundHoleOfTheRightArea) {
@@ -57,19 +69,15 @@ TEST(LevelSetCut, AnEdgeAcrossALigamentBetweenTwoBallsGetsItsCornerOnABallNotInT
   // and interpolating the end values would put the hole's corner in the ligament (a notch).
   const SurfaceMesh s = sheet(20, 8);
   const double r = 3.0;
-  double worst = -1;  // the largest f at a hole corner
+  double worst = 0;  // the largest |f| at a hole corner
   for (double shift = 0; shift < 2.5; shift += 0.25) {
     const Vec3 c1(-3.5 + shift, 0.3 * shift, 0), c2(3.5 + shift, 0.3 * shift, 0);
     const auto balls = [&](const Vec3& x) { return std::min((x - c1).norm(), (x - c2).norm()) - r; };
     const SurfaceMesh cut = cut_where_negative(s, balls, 1e-9);
-    for (const std::vector<int>& loop : boundary_loops(cut))
-      for (int v : loop)
-        if (std::abs(cut.vertices[v].x()) < 9.99 && std::abs(cut.vertices[v].y()) < 9.99)  // not the border
-          worst = std::max(worst, balls(cut.vertices[v]));
+    for (double f : f_at_cut_corners(cut, balls)) worst = std::max(worst, std::abs(f));
     EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
   }
-  // No hole corner in the ligament's material: each is on a ball's circle or, interpolated on an edge into
-  // one ball alone, a little inside it (a ball's distance is convex along the edge).
+  // No hole corner in the ligament's material (nor inside a ball): each is on a ball's circle.
   EXPECT_LT(worst, 1e-6);
 }
 
@@ -84,10 +92,7 @@ TEST(LevelSetCut, ASlotNarrowerThanTheEdgesKeepsItsFullWidth) {
     const Vec3 across = Vec3(1, 0.35, 0).normalized();
     const auto slot = [&](const Vec3& x) { return std::abs(across.dot(x) - shift) - half_width; };
     const SurfaceMesh cut = cut_where_negative(s, slot, 1e-9);
-    for (const std::vector<int>& loop : boundary_loops(cut))
-      for (int v : loop)
-        if (std::abs(cut.vertices[v].x()) < 9.99 && std::abs(cut.vertices[v].y()) < 9.99)  // not the border
-          deepest = std::min(deepest, slot(cut.vertices[v]));
+    for (double f : f_at_cut_corners(cut, slot)) deepest = std::min(deepest, f);
     EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
   }
   // Every corner on the slot's edge lines: the slot keeps its width.
