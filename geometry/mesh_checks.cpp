@@ -11,9 +11,9 @@ namespace orthocast::geometry {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-std::size_t count_caps(const SurfaceMesh& mesh) {
+std::size_t count_caps(const SurfaceMesh& mesh, double angle_degrees) {
   // A cap: an angle whose cosine is below the threshold angle's.
-  const double cap_cosine = std::cos(kCapAngleDegrees * M_PI / 180.0);
+  const double cap_cosine = std::cos(angle_degrees * M_PI / 180.0);
   std::size_t caps = 0;
   for (const Triangle& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
@@ -42,6 +42,7 @@ SolidReport inspect_solid(const SurfaceMesh& mesh) {
   r.outward = r.volume_mm3 > 0;
   r.surface_area_mm2 = surface_area(mesh);
   r.caps = count_caps(mesh);
+  r.flat_caps = r.caps > 0 ? count_caps(mesh, kFlatCapAngleDegrees) : 0;
   if (r.closed && r.manifold) {
     const long long e = static_cast<long long>(topology.edges);
     const long long chi = static_cast<long long>(r.vertices) - e + static_cast<long long>(r.triangles);

@@ -9,10 +9,15 @@
 
 namespace orthocast::geometry {
 
-/// A triangle with an angle above this is a cap: a vertex (almost) on its opposite edge. TetGen cannot
-/// recover a cap of zero area as a boundary facet (it aborts), so the solid stage flips away the caps the
-/// stitched shells or its self-intersection repairs leave, and every solid report counts them.
+/// A triangle with an angle above this is a cap: a vertex (almost) on its opposite edge. The solid stage flips
+/// away the caps the stitched shells or its self-intersection repairs leave (CGAL's almost-degenerate repair),
+/// and every solid report counts them.
 inline constexpr double kCapAngleDegrees = 179.0;
+
+/// A cap above this angle is too flat for TetGen to recover as a boundary facet: it aborted on a fea model
+/// whose cap had 179.998° (a vertex 9 nm off its edge) and meshed one whose repair left three caps it could
+/// not flip, at 179.07-179.70°. The solid stage does not accept a repaired solid with such a cap.
+inline constexpr double kFlatCapAngleDegrees = 179.8;
 
 struct SolidReport {
   bool closed = false;                 ///< no boundary edges
@@ -26,12 +31,13 @@ struct SolidReport {
   double volume_mm3 = 0;
   double surface_area_mm2 = 0;
   std::size_t vertices = 0, triangles = 0;
-  std::size_t caps = 0;  ///< triangles with an angle above kCapAngleDegrees
+  std::size_t caps = 0;       ///< triangles with an angle above kCapAngleDegrees
+  std::size_t flat_caps = 0;  ///< ... above kFlatCapAngleDegrees
   bool valid() const { return closed && manifold && outward && self_intersections == 0; }
 };
 
-/// Triangles with an angle above kCapAngleDegrees.
-std::size_t count_caps(const SurfaceMesh& mesh);
+/// Triangles with an angle above `angle_degrees`.
+std::size_t count_caps(const SurfaceMesh& mesh, double angle_degrees = kCapAngleDegrees);
 
 /// Inspects a triangle mesh as a solid: closedness, manifoldness, orientation, self-intersections
 /// (exact predicates), components, genus, volume and area.

@@ -316,9 +316,9 @@ CastSolid stitched_solid(const SurfaceMesh& surface, const SolidParams& params,
 // patches inside it are cut away. Where the crossing curve ends on an edge both sheets share (the outer
 // shell folding over a hole's wall) the union is not defined by closed curves and CGAL's cannot be
 // trusted; the local repair (remove the crossing triangles, refill, fair) takes over. A result is kept
-// only when it is a valid solid without caps (flip_caps), of the same topology and within 1 % of the
-// volume (an overlap that closed a hole would silently change the pattern); otherwise the solid and its
-// report stay as they are and the caller reports the self-intersection.
+// only when it is a valid solid without flat caps (after flip_caps; kFlatCapAngleDegrees), of the same
+// topology and within 1 % of the volume (an overlap that closed a hole would silently change the pattern);
+// otherwise the solid and its report stay as they are and the caller reports the self-intersection.
 void join_overlapping_shells(CastSolid& solid) {
   if (!solid.report.closed || !solid.report.manifold) return;
   for (auto resolve : {&remove_self_overlaps, &repair_self_intersections_locally}) {
@@ -328,12 +328,12 @@ void join_overlapping_shells(CastSolid& solid) {
     SolidReport report;
     try {
       if (!resolve(joined, origin)) continue;
-      flip_caps(joined);  // a cap left by the repair would abort TetGen on the fea model
+      flip_caps(joined);  // a flat cap left by the repair would abort TetGen on the fea model
       report = inspect_solid(joined);
     } catch (const std::runtime_error&) {
       continue;  // a connectivity that could not be made manifold
     }
-    if (!report.valid() || report.caps > 0 || report.components != solid.report.components ||
+    if (!report.valid() || report.flat_caps > 0 || report.components != solid.report.components ||
         report.genus != solid.report.genus ||
         std::abs(report.volume_mm3 - solid.report.volume_mm3) > 0.01 * solid.report.volume_mm3)
       continue;

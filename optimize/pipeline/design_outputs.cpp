@@ -19,6 +19,7 @@ json solid_report_json(const geometry::SolidReport& s) {
           {"outward_oriented", s.outward},
           {"self_intersections", s.self_intersections},
           {"caps", s.caps},
+          {"flat_caps", s.flat_caps},
           {"components", s.components},
           {"genus", s.genus},
           {"vertices", s.vertices},

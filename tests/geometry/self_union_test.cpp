@@ -103,6 +103,21 @@ TEST(SelfUnion, FlipCapsRemovesAZeroAreaCapWithoutMovingAVertex) {
   EXPECT_EQ(m.vertices, tetrahedron_with_a_cap().vertices);
 }
 
+TEST(SelfUnion, AReportCountsCapsAndTheFlatOnesTetGenCannotRecover) {
+  // The same tetrahedron with m 1e-9 mm off edge ab (a 180° cap) and 8.7 um off it (179.5°: a cap, which the
+  // solid stage flips where it can, but one TetGen recovers).
+  SurfaceMesh flat = tetrahedron_with_a_cap();
+  const SolidReport f = inspect_solid(flat);
+  EXPECT_EQ(f.caps, 1u);
+  EXPECT_EQ(f.flat_caps, 1u);
+  SurfaceMesh blunt = tetrahedron_with_a_cap();
+  blunt.vertices[4].y() = 2 * std::tan(0.25 * M_PI / 180);  // inside abc; the angle at m: 180° - 2 atan(y / 2)
+  const SolidReport b = inspect_solid(blunt);
+  ASSERT_TRUE(b.valid());
+  EXPECT_EQ(b.caps, 1u);
+  EXPECT_EQ(b.flat_caps, 0u);
+}
+
 TEST(SelfUnion, FlipCapsLeavesAMeshWithoutCapsAsItIs) {
   SurfaceMesh m = remesh_isotropic(test::box(4, 3, 2), {1.0, 3});
   const SurfaceMesh before = m;
