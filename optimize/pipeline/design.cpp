@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "geometry/concurrent.hpp"
@@ -173,31 +174,32 @@ geometry::SurfacePattern design_pattern(const DesignResult& prepared, const Desi
 void require_valid_solid(const DesignResult& r) {
   for (const geometry::CastSolid* solid : {&r.solid, &r.fea_model}) {
     const geometry::SolidReport& s = solid->report;
+    const char* name = solid == &r.solid ? "cast solid" : "fea model";
     if (!s.closed || !s.manifold)
-      throw std::runtime_error(
-          "the cast solid is not a closed 2-manifold (internal error); please report it with the scan");
+      throw std::runtime_error(fmt::format(
+          "the {} is not a closed 2-manifold (internal error); please report it with the scan", name));
     // The topology the pattern makes: one piece whose handles are its through-holes, plus the tube's own
     // unless the opening gap cuts it open. More handles: something bridges the gap; fewer: holes merged or
     // one did not cut through. Either is a closed, valid-looking solid of the wrong shape.
     const std::size_t holes = r.pattern ? r.pattern->holes.size() : 0;
     const bool gap_cut = solid == &r.solid && r.pattern && !r.pattern->gap.path.empty();
     const int expected_genus = static_cast<int>(holes) + (gap_cut ? 0 : 1);
-    const char* name = solid == &r.solid ? "cast solid" : "fea model";
     if (s.components != 1)
       throw std::runtime_error(fmt::format(
           "the {} comes out in {} pieces; raise ventilation.min_ligament_mm or lower remesh.target_edge_mm",
           name, s.components));
-    if (s.genus > expected_genus)
-      throw std::runtime_error(fmt::format(
-          "the {} has {} handles where its {} holes{} make {}: material bridges {}; widen gap.width_mm or lower "
-          "remesh.target_edge_mm (surface edges shorter than the gap is wide)",
-          name, s.genus, holes, gap_cut ? " and the opening gap" : " and the tube", expected_genus,
-          gap_cut ? "the opening gap" : "an opening"));
-    if (s.genus < expected_genus)
-      throw std::runtime_error(fmt::format(
-          "the {} has {} handles where its {} holes{} make {}: holes merged or did not cut through; raise "
-          "ventilation.min_ligament_mm or ventilation.hole_diameter_mm, or lower remesh.target_edge_mm",
-          name, s.genus, holes, gap_cut ? " and the opening gap" : " and the tube", expected_genus));
+    if (s.genus != expected_genus) {
+      const std::string cause =
+          s.genus > expected_genus
+              ? fmt::format("material bridges {}; widen gap.width_mm or lower remesh.target_edge_mm (surface "
+                            "edges shorter than the gap is wide)",
+                            gap_cut ? "the opening gap" : "an opening")
+              : "holes merged or did not cut through; raise ventilation.min_ligament_mm or "
+                "ventilation.hole_diameter_mm, or lower remesh.target_edge_mm";
+      throw std::runtime_error(fmt::format("the {} has {} handles where its {} holes{} make {}: {}", name, s.genus,
+                                           holes, gap_cut ? " and the opening gap" : " and the tube",
+                                           expected_genus, cause));
+    }
     if (s.self_intersections == 0) continue;
     // Where: the offset cannot fold locally (solid.cpp untangles that), so what is left is a wall that meets
     // itself - a flare whose funnel bends more sharply than the wall is thick, or holes too small for the
