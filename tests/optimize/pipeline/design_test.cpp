@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "expect_error.hpp"
 #include "geometry/mesh_io.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 #include "shared_data.hpp"
@@ -62,28 +63,21 @@ TEST_F(Design, ForearmCastIsAClosedValidSolid) {
 TEST_F(Design, ASolidOfTheWrongTopologyIsRefusedNamingWhatToChange) {
   // The solids' reports as a bridged gap, merged holes or a solid in pieces would leave them: closed and
   // free of self-intersections, but not the shape the pattern makes.
-  auto refusal = [](const DesignResult& r) {
-    try {
-      require_valid_solid(r);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   DesignResult r = *result_;
+  const auto check = [&] { require_valid_solid(r); };
   r.pattern.emplace();
   r.pattern->holes.resize(3);
   r.pattern->gap.path = {geometry::Vec3(0, 0, 0), geometry::Vec3(0, 0, 10)};
   r.solid.report.genus = 3;      // three through-holes, the gap cuts the tube open
   r.fea_model.report.genus = 4;  // ... and the tube's own handle (gap bonded)
-  EXPECT_EQ(refusal(r), "");
+  EXPECT_NO_THROW(check());
   r.solid.report.genus = 4;
-  EXPECT_NE(refusal(r).find("bridges the opening gap; widen gap.width_mm"), std::string::npos) << refusal(r);
+  test::expect_error<std::runtime_error>(check, "bridges the opening gap; widen gap.width_mm");
   r.solid.report.genus = 2;
-  EXPECT_NE(refusal(r).find("holes merged or did not cut through"), std::string::npos) << refusal(r);
+  test::expect_error<std::runtime_error>(check, "holes merged or did not cut through");
   r.solid.report.genus = 3;
   r.fea_model.report.components = 2;
-  EXPECT_NE(refusal(r).find("fea model comes out in 2 pieces"), std::string::npos) << refusal(r);
+  test::expect_error<std::runtime_error>(check, "fea model comes out in 2 pieces");
 }
 
 TEST_F(Design, CenterlineRunsAlongTheForearm) {
