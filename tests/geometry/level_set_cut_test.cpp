@@ -35,6 +35,12 @@ std::vector<double> f_at_cut_corners(const SurfaceMesh& cut, const F& f) {
   return values;
 }
 
+// The signed distance of a straight slot across the sheet: half_width either side of the line at `shift` along
+// `across` (a unit vector in the sheet), the opening gap's shape where its path is straight.
+auto slot(const Vec3& across, double shift, double half_width) {
+  return [=](const Vec3& x) { return std::abs(across.dot(x) - shift) - half_width; };
+}
+
 TEST(LevelSetCut, BallLeavesARoundHoleOfTheRightArea) {
   const SurfaceMesh s = sheet(20, 40);
   const double r = 3.0;
@@ -52,9 +58,9 @@ TEST(LevelSetCut, AStripNarrowerThanTheEdgesStillCutsTheSheetInTwo) {
   // A 1 mm slot across a sheet of 2.5 mm triangles, placed between two columns of vertices: every vertex
   // is outside it, so only the split of the edges it crosses unseen can cut the sheet apart.
   const SurfaceMesh s = sheet(20, 8);
-  const auto slot = [](const Vec3& x) { return std::abs(x.x() - 1.25) - 0.5; };
-  for (const Vec3& v : s.vertices) ASSERT_GT(slot(v), 0.0);
-  const SurfaceMesh cut = cut_where_negative(s, slot, 1e-9);
+  const auto strip = slot(Vec3::UnitX(), 1.25, 0.5);
+  for (const Vec3& v : s.vertices) ASSERT_GT(strip(v), 0.0);
+  const SurfaceMesh cut = cut_where_negative(s, strip, 1e-9);
   int components = 0;
   triangle_components(cut, &components);
   EXPECT_EQ(components, 2);
@@ -86,13 +92,11 @@ TEST(LevelSetCut, ASlotNarrowerThanTheEdgesKeepsItsFullWidth) {
   // from just inside one side of the slot to well beyond the other interpolates its end values to a point
   // deep inside the slot (f is V-shaped along it), so the cut's edge would stand into the slot and narrow it.
   const SurfaceMesh s = sheet(20, 8);
-  const double half_width = 0.55;
   double deepest = 0;  // the most negative f at a corner of the slot's edges
   for (double shift = 0; shift < 2.5; shift += 0.25) {
-    const Vec3 across = Vec3(1, 0.35, 0).normalized();
-    const auto slot = [&](const Vec3& x) { return std::abs(across.dot(x) - shift) - half_width; };
-    const SurfaceMesh cut = cut_where_negative(s, slot, 1e-9);
-    for (double f : f_at_cut_corners(cut, slot)) deepest = std::min(deepest, f);
+    const auto f = slot(Vec3(1, 0.35, 0).normalized(), shift, 0.55);
+    const SurfaceMesh cut = cut_where_negative(s, f, 1e-9);
+    for (double corner : f_at_cut_corners(cut, f)) deepest = std::min(deepest, corner);
     EXPECT_EQ(edge_topology(cut).non_manifold_edges, 0u);
   }
   // Every corner on the slot's edge lines: the slot keeps its width.
@@ -105,10 +109,9 @@ TEST(LevelSetCut, ASlantedSlotNarrowerThanTheEdgesCutsTheSheetInTwoWhereverItLie
   const SurfaceMesh s = sheet(20, 8);
   for (double slant : {0.0, 0.2, 0.35, 0.6, 1.0})
     for (double shift = 0; shift < 2.5; shift += 0.125) {
-      const Vec3 across = Vec3(1, slant, 0).normalized();
-      const auto slot = [&](const Vec3& x) { return std::abs(across.dot(x) - shift) - 0.55; };
       int components = 0;
-      triangle_components(cut_where_negative(s, slot, 1e-9), &components);
+      triangle_components(cut_where_negative(s, slot(Vec3(1, slant, 0).normalized(), shift, 0.55), 1e-9),
+                          &components);
       EXPECT_EQ(components, 2) << "slant " << slant << ", shift " << shift;
     }
 }

@@ -84,13 +84,17 @@ TEST(SharedScans, DepthCameraForearmAtThreeMillimetresWithDefaults) {
   EXPECT_EQ(r.solid.report.genus, static_cast<int>(r.pattern->holes.size()));
 }
 
+// A config the cli sweep found (validation/sweep_cases/, validation/README "cli_sweep.py").
+DesignConfig sweep_case_config(const std::string& file) {
+  return load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "validation/sweep_cases" / file);
+}
+
 // A sweep config (validation/sweep_cases/tetgen_segfault_forearm_hand_coarse.json) whose stitched fea model held a
 // cap - a vertex almost on its opposite edge - that made TetGen abort: the solid stage flips it away.
 TEST(SharedScans, ASweepConfigWhoseFeaModelHeldACapComesOutWithoutOne) {
   const auto coarse = test::shared_data("forearm_hand_coarse.stl");
   ORTHOCAST_REQUIRE_SHARED_DATA(coarse);
-  const DesignConfig config = load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) /
-                                                 "validation/sweep_cases/tetgen_segfault_forearm_hand_coarse.json");
+  const DesignConfig config = sweep_case_config("tetgen_segfault_forearm_hand_coarse.json");
   const DesignResult r = run_design(coarse, config);
   EXPECT_NO_THROW(require_valid_solid(r));
   for (const geometry::CastSolid* s : {&r.solid, &r.fea_model}) EXPECT_EQ(s->report.caps, 0u);
@@ -109,8 +113,7 @@ TEST(SharedScans, SweepConfigsWithFeaturesNarrowAgainstTheEdgesGiveValidCastsOfT
         std::pair{"forearm_hand_coarse.stl", "slit_holes_forearm_hand_coarse.json"}}) {
     const auto path = test::shared_data(scan);
     ORTHOCAST_REQUIRE_SHARED_DATA(path);
-    const DesignConfig config =
-        load_design_config(std::filesystem::path(ORTHOCAST_SOURCE_DIR) / "validation/sweep_cases" / config_file);
+    const DesignConfig config = sweep_case_config(config_file);
     const DesignResult r = run_design(path, config);
     EXPECT_NO_THROW(require_valid_solid(r)) << config_file;
     ASSERT_TRUE(r.pattern);
