@@ -22,6 +22,7 @@ add_library(orthocast_fem
   cholmod_solver.cpp
   ${ORTHOCAST_ITERATIVE_SOLVER}
   elasticity.cpp
+  shell.cpp
   selectors.cpp
   stress_measures.cpp
   tetgen_mesher.cpp

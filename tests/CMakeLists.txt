@@ -69,6 +69,7 @@ add_executable(fem_tests
   fem/linear_solver_test.cpp
   fem/iterative_solver_test.cpp
   fem/elasticity_test.cpp
+  fem/shell_test.cpp
   fem/selectors_test.cpp
   fem/stress_measures_test.cpp
   fem/tetgen_mesher_test.cpp
