@@ -199,23 +199,26 @@ Assembly assemble(const ShellMesh& mesh, const ShellOptions& options) {
   return a;
 }
 
-// The lower triangle of K restricted to the free dofs (numbered by `free_index`, -1 for a clamped dof).
-Eigen::SparseMatrix<double> reduced(const Eigen::SparseMatrix<double>& lower, const std::vector<int>& free_index,
-                                    int free_count) {
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(lower.nonZeros()));
+// The lower triangle of K restricted to the free dofs (numbered by `free_index`, -1 for a clamped dof): free
+// dofs keep their order, so each column's rows stay sorted with the diagonal first.
+SymmetricSparseMatrix reduced(const Eigen::SparseMatrix<double>& lower, const std::vector<int>& free_index,
+                              int free_count) {
+  SymmetricSparseMatrix K;
+  K.size = free_count;
+  K.column_start.reserve(static_cast<std::size_t>(free_count) + 1);
+  K.row_index.reserve(static_cast<std::size_t>(lower.nonZeros()));
+  K.value.reserve(static_cast<std::size_t>(lower.nonZeros()));
+  K.column_start.push_back(0);
   for (int c = 0; c < lower.outerSize(); ++c) {
     if (free_index[c] < 0) continue;
     for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
       const int r = free_index[it.row()];
       if (r < 0) continue;
-      // Free dofs keep their order, so the lower triangle stays lower.
-      entries.emplace_back(r, free_index[c], it.value());
+      K.row_index.push_back(r);
+      K.value.push_back(it.value());
     }
+    K.column_start.push_back(static_cast<int>(K.row_index.size()));
   }
-  Eigen::SparseMatrix<double> K(free_count, free_count);
-  K.setFromTriplets(entries.begin(), entries.end());
-  K.makeCompressed();
   return K;
 }
 
@@ -401,7 +404,7 @@ ShellAnalysisResult analyze_shell(const ShellMesh& mesh, const std::vector<Shell
     for (int& f : free_index)
       if (f == 0) f = free_count++;
     const std::unique_ptr<LinearSolver> solver = make_cholmod_solver();
-    solver->factorize(lower_csc(reduced(a.lower, free_index, free_count)), 0);
+    solver->factorize(reduced(a.lower, free_index, free_count), 0);
     ++result.factorizations;
     result.free_dofs = std::max(result.free_dofs, static_cast<std::size_t>(free_count));
     for (std::size_t c : members) {

@@ -18,6 +18,7 @@ add_library(orthocast_optimize
   load_case/paper_load_case.cpp
   load_case/analysis_spec.cpp
   load_case/search_patch.cpp
+  load_case/shell_model.cpp
   search/design_variables.cpp
   search/evaluator.cpp
   search/optimizer.cpp

@@ -45,6 +45,7 @@ orthocast_test(optimize_tests
   optimize/load_case/paper_load_case_test.cpp
   optimize/load_case/analysis_spec_test.cpp
   optimize/load_case/search_patch_test.cpp
+  optimize/load_case/shell_model_test.cpp
   optimize/search/design_variables_test.cpp
   optimize/search/evaluator_test.cpp
   optimize/search/optimizer_test.cpp

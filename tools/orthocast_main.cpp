@@ -161,6 +161,10 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
       std::fprintf(stderr, "holes: %zu (%d dropped), gap %.1f mm; load cases: %s -> %s/loads.json\n",
                    result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
                    cases.c_str(), outdir.c_str());
+    } else if (!result.cases.empty()) {
+      std::string cases;
+      for (const auto& c : result.cases) cases += (cases.empty() ? "" : ", ") + c.params.name;
+      std::fprintf(stderr, "no holes or gap; load cases: %s -> %s/loads.json\n", cases.c_str(), outdir.c_str());
     }
     const auto& p = result.print;
     std::fprintf(
@@ -174,9 +178,11 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
                    result.slice->print_time_text.c_str());
   }
   if (analyze) {
-    if (!result.pattern)
+    if (result.cases.empty())
       throw std::invalid_argument(
-          "--analyze needs the paper's load case, which needs ventilation holes: add a \"marker\"");
+          "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") the "
+          "paper's hole_pressure case is empty; name rim_force / rim_torque cases in \"load_cases\" or set "
+          "\"load_preset\": \"clinical\"");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }

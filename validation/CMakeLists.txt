@@ -19,3 +19,6 @@ target_link_libraries(search_vs_grid PRIVATE orthocast_optimize fmt::fmt)
 add_executable(depth_camera_scan depth_camera_scan.cpp)
 target_include_directories(depth_camera_scan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(depth_camera_scan PRIVATE orthocast_geometry)
+# The search models (patch, shell) against the whole solid cast, case by case over a list of designs.
+add_executable(search_model_agreement search_model_agreement.cpp)
+target_link_libraries(search_model_agreement PRIVATE orthocast_optimize fmt::fmt)

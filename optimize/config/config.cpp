@@ -289,7 +289,9 @@ Schema<OptimizeSettings> optimize_schema() {
            number<S>("time_limit_s", &S::time_limit_s, 0.0, 1e7, true),
            number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0),
            number<S>("search_patch_radius_mm", &S::search_patch_radius_mm, 0.0, 1000.0),
-           number<S>("check_hole_edge_mm", &S::check_hole_edge_mm, 0.0, 10.0)}};
+           number<S>("check_hole_edge_mm", &S::check_hole_edge_mm, 0.0, 10.0),
+           choice<S, bool>("search_model", &S::search_models, {{"auto", true}, {"whole_cast", false}},
+                           "\"auto\" (the search patch and the shell model, calibrated) or \"whole_cast\"")}};
 }
 
 // The two raw clip planes, normals into the kept part, facing each other.

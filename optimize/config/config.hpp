@@ -68,6 +68,10 @@ struct OptimizeSettings {
   /// > 0: the FE edge at the loaded holes of the whole-cast check (finer than the search's
   /// fea.hole_edge_mm, so that the verified safety factor is the converged one); 0: fea.hole_edge_mm.
   double check_hole_edge_mm = 0.0;
+  /// The search's models: true ("auto"): the patch for the one hole_pressure case on a few holes and the
+  /// thin-shell model for the rim cases (shell_model.hpp), each calibrated against the whole cast; false
+  /// ("whole_cast"): every search evaluation analyses the whole solid cast.
+  bool search_models = true;
 };
 
 /// How the paper's load case is meshed (loads.json's "mesh").

@@ -94,35 +94,44 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   return lc;
 }
 
-RimLoads rim_loads(const geometry::CastSolid& fea, const geometry::Centerline& cl, const geometry::EndPlanes& ends,
-                   const DesignConfig& config) {
-  RimLoads rims;
+CastFrame cast_frame(const geometry::Centerline& cl, const geometry::EndPlanes& ends, const DesignConfig& config) {
+  CastFrame frame;
   // The end plane at the proximal clip plane (the fine clip orders its ends by the centerline's direction,
   // not by the clip planes').
   geometry::Plane clip = config.clip[config.proximal_rim];
   clip.point *= config.unit_scale_to_mm();
   const bool first_is_proximal =
       std::abs(clip.signed_distance(ends.first.point)) <= std::abs(clip.signed_distance(ends.second.point));
-  const geometry::Plane& proximal = first_is_proximal ? ends.first : ends.second;
-  const geometry::Plane& distal = first_is_proximal ? ends.second : ends.first;
-  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
-    if (fea.face_kind[f] != geometry::SolidFace::wall || !fea.loop_is_rim[fea.wall_loop[f]]) continue;
-    const auto& t = fea.mesh.triangles[f];
-    const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
-    (std::abs(proximal.signed_distance(c)) < std::abs(distal.signed_distance(c)) ? rims.proximal_triangles
-                                                                                : rims.distal_triangles)
-        .push_back(static_cast<int>(f));
-  }
-  rims.axis = -distal.normal.normalized();  // the end planes' normals point into the tube
+  frame.proximal = first_is_proximal ? ends.first : ends.second;
+  frame.distal = first_is_proximal ? ends.second : ends.first;
+  frame.axis = -frame.distal.normal.normalized();  // the end planes' normals point into the tube
   if (config.marker && !cl.points.empty()) {
     const geometry::Vec3 marker = *config.marker * config.unit_scale_to_mm();
     geometry::Vec3 foot = cl.points.front();
     for (const geometry::Vec3& p : cl.points)
       if ((p - marker).squaredNorm() < (foot - marker).squaredNorm()) foot = p;
     const geometry::Vec3 d = marker - foot;
-    const geometry::Vec3 across = d - d.dot(rims.axis) * rims.axis;
-    if (across.norm() > 1e-9) rims.toward_marker = across.normalized();
+    const geometry::Vec3 across = d - d.dot(frame.axis) * frame.axis;
+    if (across.norm() > 1e-9) frame.toward_marker = across.normalized();
   }
+  return frame;
+}
+
+RimLoads rim_loads(const geometry::CastSolid& fea, const geometry::Centerline& cl, const geometry::EndPlanes& ends,
+                   const DesignConfig& config) {
+  const CastFrame frame = cast_frame(cl, ends, config);
+  RimLoads rims;
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    if (fea.face_kind[f] != geometry::SolidFace::wall || !fea.loop_is_rim[fea.wall_loop[f]]) continue;
+    const auto& t = fea.mesh.triangles[f];
+    const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
+    (std::abs(frame.proximal.signed_distance(c)) < std::abs(frame.distal.signed_distance(c))
+         ? rims.proximal_triangles
+         : rims.distal_triangles)
+        .push_back(static_cast<int>(f));
+  }
+  rims.axis = frame.axis;
+  rims.toward_marker = frame.toward_marker;
   return rims;
 }
 

@@ -45,6 +45,16 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea_model, const std::v
                               const geometry::Centerline& centerline, const DesignConfig& config,
                               const LoadParams& load);
 
+/// The cast's frame for the rim cases: which end plane is proximal (config.proximal_rim's clip plane: fixed)
+/// and which distal (loaded), the axis from the proximal to the distal end and the marker's direction.
+struct CastFrame {
+  geometry::Plane proximal, distal;
+  geometry::Vec3 axis = geometry::Vec3::UnitZ();  ///< unit, proximal to distal: the distal end plane's normal
+  std::optional<geometry::Vec3> toward_marker;    ///< unit, across the axis; none without a marker
+};
+CastFrame cast_frame(const geometry::Centerline& centerline, const geometry::EndPlanes& ends,
+                     const DesignConfig& config);
+
 /// The two end rims' walls of the fea model and the cast's frame at the distal rim, where the rim cases
 /// load it (the proximal rim is config.proximal_rim's).
 struct RimLoads {

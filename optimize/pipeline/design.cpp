@@ -100,6 +100,37 @@ geometry::PatternParams pattern_params(const DesignConfig& config) {
   return p;
 }
 
+// The load cases on the fea model and the rims' frame. A cast without holes has no hole_pressure case: the
+// paper's default case is dropped there (the rim cases need no holes), one the config names is refused.
+void set_load_cases(const DesignConfig& config, const std::vector<geometry::Hole>& holes, DesignResult& r) {
+  r.cases = design_load_case_set(r.fea_model, holes, r.fine_clip.centerline, config);
+  if (holes.empty()) {
+    for (const DesignLoadCase& c : r.cases)
+      if (c.params.kind == LoadCaseParams::Kind::hole_pressure && !config.load_cases.empty())
+        throw std::invalid_argument("load case '" + c.params.name +
+                                    "' (hole_pressure) loads the rings round ventilation holes, and this cast "
+                                    "has none: add a \"marker\" with ventilation, or remove the case");
+    std::erase_if(r.cases, [](const DesignLoadCase& c) { return c.params.kind == LoadCaseParams::Kind::hole_pressure; });
+  }
+  const auto hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
+    return c.params.kind == LoadCaseParams::Kind::hole_pressure;
+  });
+  if (hole_case != r.cases.end())
+    r.load = hole_case->holes;
+  else if (!holes.empty())
+    r.load = paper_load_case(r.fea_model, holes, r.fine_clip.centerline, config);
+  r.rims = rim_loads(r.fea_model, r.fine_clip.centerline, r.fine_clip.ends, config);
+  // A bad direction or a missing rim is bad input: refused here, before any output is written.
+  for (const DesignLoadCase& c : r.cases) {
+    if (c.params.kind == LoadCaseParams::Kind::hole_pressure) continue;
+    if (r.rims.proximal_triangles.empty() || r.rims.distal_triangles.empty())
+      throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
+                                  (r.rims.proximal_triangles.empty() ? "proximal" : "distal") +
+                                  " rim wall to load; check the clip planes");
+    if (c.params.kind == LoadCaseParams::Kind::rim_force) rim_force_vector(c.params, r.rims);
+  }
+}
+
 // The stages that depend on the pattern, thickness and load parameters: all the optimizer varies.
 void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, StageClock& clock) {
   const std::vector<geometry::Plane> rims = {r.fine_clip.ends.first, r.fine_clip.ends.second};
@@ -109,6 +140,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
         clock.run("solid", [&] { return geometry::build_solid(r.remeshed, config.solid, rims, round); });
     r.fea_model = r.solid;
     r.unpatterned_volume_mm3 = r.solid.report.volume_mm3;
+    set_load_cases(config, {}, r);
   } else {
     const geometry::PatternParams params = pattern_params(config);
     r.pattern = clock.run("surface pattern", [&] {
@@ -139,23 +171,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
          // the same cast without holes or gap: the reference for the volume the pattern removes
          {"reference",
           [&] { r.unpatterned_volume_mm3 = geometry::solid_volume(r.remeshed, config.solid, rims); }}});
-    r.cases = design_load_case_set(r.fea_model, pattern.holes, r.fine_clip.centerline, config);
-    const auto hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
-      return c.params.kind == LoadCaseParams::Kind::hole_pressure;
-    });
-    r.load = hole_case != r.cases.end()
-                 ? hole_case->holes
-                 : paper_load_case(r.fea_model, pattern.holes, r.fine_clip.centerline, config);
-    r.rims = rim_loads(r.fea_model, r.fine_clip.centerline, r.fine_clip.ends, config);
-    // A bad direction or a missing rim is bad input: refused here, before any output is written.
-    for (const DesignLoadCase& c : r.cases) {
-      if (c.params.kind == LoadCaseParams::Kind::hole_pressure) continue;
-      if (r.rims.proximal_triangles.empty() || r.rims.distal_triangles.empty())
-        throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
-                                    (r.rims.proximal_triangles.empty() ? "proximal" : "distal") +
-                                    " rim wall to load; check the clip planes");
-      if (c.params.kind == LoadCaseParams::Kind::rim_force) rim_force_vector(c.params, r.rims);
-    }
+    set_load_cases(config, pattern.holes, r);
   }
   r.mass_g =
       r.solid.report.volume_mm3 * config.material.density_g_cm3 / 1000.0;  // mm³ · g/cm³ · (1 cm³ / 1000 mm³)

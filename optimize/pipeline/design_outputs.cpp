@@ -250,10 +250,10 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
       for (const auto& q : r.pattern->gap.path) path.push_back(to_json(q));
       j["gap"] = {{"width_mm", config.gap.width_mm}, {"length_mm", r.pattern->gap.length_mm}, {"path", path}};
     }
-    j["load"] = load_json(config, r);
   } else {
     j["holes"] = {{"count", 0}, {"note", "no \"marker\" in the config: no ventilation holes or gap"}};
   }
+  if (!r.cases.empty()) j["load"] = load_json(config, r);
   j["print"] = print_json(config, r);
   json timings;
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
@@ -299,7 +299,7 @@ void write_design_outputs(const std::filesystem::path& outdir, const std::filesy
   geometry::write_stl(outdir / "cast.stl", r.solid.mesh);
   geometry::write_stl(outdir / "cast_print.stl", r.print.mesh);
   geometry::write_stl(outdir / "fea_model.stl", r.fea_model.mesh);
-  if (r.pattern) {
+  if (!r.cases.empty()) {
     const std::string loads = paper_loads_json(config, r);
     geometry::write_file_atomic(outdir / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
   }

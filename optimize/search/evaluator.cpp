@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "optimize/load_case/search_patch.hpp"
+#include "optimize/load_case/shell_model.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 
 namespace orthocast::optimize {
@@ -24,6 +25,26 @@ void apply_limits(DesignEvaluation& e, const OptimizeSettings& o) {
   e.violation = std::max(0.0, e.constraint);
   e.feasible = e.violation == 0;
   e.binding = g_sf >= g_u ? "min_safety_factor" : "max_displacement_mm";
+}
+
+void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits) {
+  if (e.cases.empty()) return apply_limits(e, limits);
+  const CaseEvaluation* governing = &e.cases.front();
+  const CaseEvaluation* nearest = &e.cases.front();
+  e.max_displacement_mm = 0;
+  for (const CaseEvaluation& c : e.cases) {
+    if (c.min_safety_factor < governing->min_safety_factor) governing = &c;
+    if (c.max_displacement_mm / c.displacement_limit_mm >= nearest->max_displacement_mm / nearest->displacement_limit_mm)
+      nearest = &c;
+    e.max_displacement_mm = std::max(e.max_displacement_mm, c.max_displacement_mm);
+  }
+  e.min_safety_factor = governing->min_safety_factor;
+  e.governing_case = governing->name;
+  e.model_correction = governing->correction;
+  e.displacement_case = nearest->name;
+  const double ratio = nearest->max_displacement_mm / nearest->displacement_limit_mm;
+  e.displacement_scale = e.max_displacement_mm > 0 ? ratio * limits.max_displacement_mm / e.max_displacement_mm : 1;
+  apply_limits(e, limits);
 }
 
 DesignEvaluator::DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config)
@@ -67,80 +88,159 @@ std::optional<LoadParams> single_hole_case(const DesignConfig& config) {
   return cases.front().pressure;
 }
 
+namespace {
+
+// The config's hole_pressure cases.
+std::vector<LoadCaseParams> hole_cases(const DesignConfig& config) {
+  std::vector<LoadCaseParams> holes;
+  for (const LoadCaseParams& c : design_load_cases(config))
+    if (c.kind == LoadCaseParams::Kind::hole_pressure) holes.push_back(c);
+  return holes;
+}
+
+}  // namespace
+
+bool search_models_hold(const DesignConfig& config) {
+  if (!config.optimize.search_models) return false;
+  const std::vector<LoadCaseParams> holes = hole_cases(config);
+  if (holes.empty()) return true;  // the shell holds every rim case
+  // The patch holds one hole_pressure case on a few holes (a local load).
+  return holes.size() == 1 && holes.front().pressure.holes > 0 && config.optimize.search_patch_radius_mm > 0;
+}
+
+double DesignEvaluator::displacement_limit(const std::string& case_name) const {
+  for (const LoadCaseParams& p : design_load_cases(base_))
+    if (p.name == case_name && p.max_displacement_mm) return *p.max_displacement_mm;
+  return base_.optimize.max_displacement_mm;
+}
+
 void DesignEvaluator::set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const {
-  e.min_safety_factor = fea.min_safety_factor;
-  e.max_displacement_mm = fea.max_displacement_mm;
   e.max_von_mises_mpa = fea.max_von_mises_gauss_mpa;
   e.max_von_mises_averaged_mpa = fea.max_von_mises_averaged_mpa;
   e.dofs = fea.solution().dofs;
-  e.governing_case = fea.governing().name;
-  double ratio = 0;
-  const std::vector<LoadCaseParams> params = design_load_cases(base_);
   for (const fem::CaseResult& c : fea.cases) {
-    double limit = base_.optimize.max_displacement_mm;
-    for (const LoadCaseParams& p : params)  // (the search patch names its one case "paper")
-      if ((p.name == c.name || params.size() == 1) && p.max_displacement_mm) limit = *p.max_displacement_mm;
-    if (c.max_displacement_mm / limit >= ratio) ratio = c.max_displacement_mm / limit, e.displacement_case = c.name;
+    CaseEvaluation& out = e.cases.emplace_back();
+    out.name = c.name;
+    out.kind = c.kind;
+    out.model = "whole cast";
+    out.min_safety_factor = c.min_safety_factor;
+    out.max_displacement_mm = c.max_displacement_mm;
+    out.displacement_limit_mm = displacement_limit(c.name);
   }
-  if (e.max_displacement_mm > 0) e.displacement_scale = ratio * base_.optimize.max_displacement_mm / e.max_displacement_mm;
-  apply_limits(e, base_.optimize);
+  summarize_cases(e, base_.optimize);
   e.stage_seconds.insert(e.stage_seconds.end(), {{"fe mesh", fea.mesh_s},
                                                  {"fe assemble", fea.solution().assemble_s},
                                                  {"fe solve", fea.solution().solve_s},
                                                  {"fe recover", fea.solution().recover_s}});
 }
 
-void DesignEvaluator::analyze_patch(const DesignConfig& case_config, DesignEvaluation& e) {
-  DesignConfig config = case_config;  // the patch loads the one hole_pressure case (config.load)
-  config.load = *single_hole_case(case_config);
+namespace {
+
+template <class Body>
+auto timed(DesignEvaluation& e, const char* stage, Body&& body) {
+  const double t0 = now_s();
+  auto value = body();
+  e.stage_seconds.emplace_back(stage, now_s() - t0);
+  return value;
+}
+
+}  // namespace
+
+void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEvaluation& e) {
   const DesignResult& design = prepared(config, false);
-  const std::array<geometry::Plane, 2> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
-  auto timed = [&](const char* stage, auto&& body) {
-    const double t0 = now_s();
-    auto value = body();
-    e.stage_seconds.emplace_back(stage, now_s() - t0);
-    return value;
-  };
-  const geometry::SurfacePattern pattern =
-      timed("surface pattern", [&] { return design_pattern(design, config); });
-  if (pattern.holes.empty())
-    throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
+  const geometry::SurfacePattern pattern = timed(e, "surface pattern", [&] { return design_pattern(design, config); });
   // The printed cast's mass from the offset volume of its surface (holes and gap cut): what build_solid
   // encloses, without building and checking the printable solid.
-  e.mass_g =
-      timed("cast volume",
-            [&] {
-              return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, {rims[0], rims[1]});
-            }) *
-      config.material.density_g_cm3 / 1000.0;
+  const std::vector<geometry::Plane> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
+  e.mass_g = timed(e, "cast volume",
+                   [&] { return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, rims); }) *
+             config.material.density_g_cm3 / 1000.0;
+  std::vector<std::string> models;
+  for (const LoadCaseParams& c : hole_cases(config)) {
+    analyze_patch(config, pattern, c, e);
+    models.push_back("patch");
+  }
+  const std::vector<LoadCaseParams> cases = design_load_cases(config);
+  if (std::any_of(cases.begin(), cases.end(), [](const LoadCaseParams& c) { return shell_holds(c); })) {
+    analyze_shell_cases(config, pattern, e);
+    models.push_back("shell");
+  }
+  e.valid_geometry = true;
+  // The cases in the config's order, as the whole cast lists them.
+  std::vector<CaseEvaluation> ordered;
+  for (const LoadCaseParams& p : cases)
+    for (const CaseEvaluation& c : e.cases)
+      if (c.name == p.name) ordered.push_back(c);
+  e.cases = std::move(ordered);
+  summarize_cases(e, base_.optimize);
+  e.model = models.size() == 2 ? "patch + shell" : models.front();
+}
+
+void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const geometry::SurfacePattern& pattern,
+                                    const LoadCaseParams& hole_case, DesignEvaluation& e) {
+  DesignConfig config = case_config;  // the patch loads the one hole_pressure case (config.load)
+  config.load = hole_case.pressure;
+  const DesignResult& design = prepared(config, false);
+  const std::array<geometry::Plane, 2> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
+  if (pattern.holes.empty())
+    throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
   // TetGen can still refuse a cut (a near-degenerate triangle where the sphere grazes a vertex): a sphere
   // a little larger cuts elsewhere.
   const double radius_mm = config.optimize.search_patch_radius_mm;
   const std::size_t stages_before = e.stage_seconds.size();
   for (int attempt = 0;; ++attempt) {
     try {
-      const SearchPatch patch = timed("patch solid", [&] {
+      const SearchPatch patch = timed(e, "patch solid", [&] {
         return search_patch(pattern, design.fine_clip.centerline, rims, config, radius_mm + 1.7 * attempt);
       });
-      e.valid_geometry = true;
       fem::AnalysisSpec spec = paper_analysis_spec(config, patch.load, pattern.holes);
       spec.hot_spot_check = false;
-      set_constraints(e, fem::analyze_surface(patch.solid.mesh.vertices, patch.solid.mesh.triangles, spec));
+      DesignEvaluation patch_figures;
+      set_constraints(patch_figures, fem::analyze_surface(patch.solid.mesh.vertices, patch.solid.mesh.triangles, spec));
+      CaseEvaluation c = patch_figures.cases.front();
+      c.name = hole_case.name;
+      c.model = "patch";
+      c.displacement_limit_mm = displacement_limit(hole_case.name);
+      e.cases.push_back(c);
+      e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, patch_figures.max_von_mises_mpa);
+      e.max_von_mises_averaged_mpa = std::max(e.max_von_mises_averaged_mpa, patch_figures.max_von_mises_averaged_mpa);
+      e.dofs += patch_figures.dofs;
+      e.stage_seconds.insert(e.stage_seconds.end(), patch_figures.stage_seconds.begin(),
+                             patch_figures.stage_seconds.end());
       break;
     } catch (const std::runtime_error&) {
       if (attempt == 2) throw;
       e.stage_seconds.resize(stages_before);  // the failed attempt's time stays in the total only
     }
   }
-  e.model = "patch";
+}
+
+void DesignEvaluator::analyze_shell_cases(const DesignConfig& config, const geometry::SurfacePattern& pattern,
+                                          DesignEvaluation& e) {
+  const DesignResult& design = prepared(config, false);
+  const ShellSearchModel model = timed(e, "shell model", [&] {
+    return shell_search_model(pattern.with_holes, design.fine_clip.centerline, design.fine_clip.ends, config);
+  });
+  const fem::ShellAnalysisResult shell = fem::analyze_shell(model.mesh, model.cases, model.options);
+  for (const fem::ShellCaseResult& r : shell.cases) {
+    CaseEvaluation& c = e.cases.emplace_back();
+    c.name = r.name;
+    c.kind = r.kind;
+    c.model = "shell";
+    c.min_safety_factor = r.min_safety_factor;
+    c.max_displacement_mm = r.max_displacement_mm;
+    c.displacement_limit_mm = displacement_limit(r.name);
+    e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, r.max_von_mises_mpa);
+  }
+  e.dofs += shell.free_dofs;
+  e.stage_seconds.insert(e.stage_seconds.end(), {{"shell assemble", shell.assemble_s},
+                                                 {"shell solve", shell.solve_s},
+                                                 {"shell recover", shell.recover_s}});
 }
 
 void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e,
                               DesignResult* keep_design, fem::AnalysisResult* keep_fea) {
-  const std::optional<LoadParams> hole_case = single_hole_case(config);
-  if (!full_mesh && !keep_design && !keep_fea && config.optimize.search_patch_radius_mm > 0 && hole_case &&
-      hole_case->holes > 0)
-    return analyze_patch(config, e);
+  if (!full_mesh && !keep_design && !keep_fea && search_models_hold(config)) return analyze_search_models(config, e);
   const double t0 = now_s();
   DesignResult design = complete_design(prepared(config, full_mesh), config);
   e.stage_seconds.emplace_back("design", now_s() - t0);

@@ -19,6 +19,20 @@
 
 namespace orthocast::optimize {
 
+/// One load case's figures in an evaluation, and the model that computed them.
+struct CaseEvaluation {
+  std::string name, kind;
+  /// "patch" (the hole_pressure case on search_patch.hpp's ball), "shell" (the rim cases on
+  /// shell_model.hpp's mid-surface) or "whole cast" (the solid fea model).
+  std::string model;
+  double min_safety_factor = 0;
+  double max_displacement_mm = 0;
+  double displacement_limit_mm = 0;  ///< the case's own max_displacement_mm, else optimize's
+  /// The factors the search multiplied this case's safety factor and displacement by (whole cast / search
+  /// model at the latest calibration); 1 for a whole-cast analysis.
+  double correction = 1, displacement_correction = 1;
+};
+
 /// What one analysis of a design says (a row of history.csv, a block of optimum.json).
 struct DesignEvaluation {
   DesignPoint variables;        ///< one value per row of design_variables()
@@ -48,14 +62,25 @@ struct DesignEvaluation {
   std::vector<std::pair<std::string, double>> stage_seconds;
   /// The FE model: "patch" (the search's ball round the loaded holes, search_patch.hpp) or "whole cast".
   std::string model;
-  /// The factor the search multiplied a patch's safety factor by (whole cast / patch at its latest
-  /// calibration; the displacement has its own); 1 for a whole-cast analysis.
+  /// The factor the search multiplied the governing case's safety factor by (cases[].correction); 1 for a
+  /// whole-cast analysis.
   double model_correction = 1;
+  /// Per load case, in the config's order: what the envelope above is the worst of.
+  std::vector<CaseEvaluation> cases;
 };
+
+/// Sets e's envelope (safety factor, governing case, displacement and its case) from e.cases, then the
+/// limits (apply_limits).
+void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits);
 
 /// The hole_pressure parameters of a design whose only load case is one hole_pressure case (the paper's):
 /// the search patch (round the loaded holes) holds that case; none when other cases need the whole cast.
 std::optional<LoadParams> single_hole_case(const DesignConfig& config);
+
+/// Whether the search's evaluations use the search models (optimize.search_model "auto": the patch for the
+/// one hole_pressure case on a few holes, the shell for the rim cases) rather than the whole cast: true when
+/// every case of the config is held by one of them.
+bool search_models_hold(const DesignConfig& config);
 
 /// The config a design point is analysed with: the search's (surface and FE at
 /// optimize.coarse_max_edge_mm) or the check's (the config's sizes, optimize.check_hole_edge_mm at the
@@ -96,8 +121,14 @@ class DesignEvaluator {
   // The constraints and the mass of a design that the pipeline built (throws for invalid geometry).
   void analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e, DesignResult* keep_design,
                fem::AnalysisResult* keep_fea);
-  // The search's evaluation on a patch: the pattern, the mass from the cast's offset volume, the patch's FE.
-  void analyze_patch(const DesignConfig& config, DesignEvaluation& e);
+  // The search's evaluation on its models: the pattern, the mass from the cast's offset volume, the patch's
+  // FE for the hole_pressure case and the shell's for the rim cases.
+  void analyze_search_models(const DesignConfig& config, DesignEvaluation& e);
+  void analyze_patch(const DesignConfig& config, const geometry::SurfacePattern& pattern, const LoadCaseParams& hole_case,
+                     DesignEvaluation& e);
+  void analyze_shell_cases(const DesignConfig& config, const geometry::SurfacePattern& pattern,
+                           DesignEvaluation& e);
+  double displacement_limit(const std::string& case_name) const;
   const DesignResult& prepared(const DesignConfig& config, bool full_mesh);
   // Safety factor, displacement and the constraint value from an analysis.
   void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;

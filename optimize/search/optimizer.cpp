@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -96,34 +97,50 @@ class Search {
     return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s;
   }
 
-  // The patch's answer scaled to the whole cast's (model_correction); whole-cast answers pass unchanged.
+  // The search models' answers scaled to the whole cast's, case by case (their latest calibration);
+  // whole-cast answers pass unchanged.
   DesignEvaluation corrected(DesignEvaluation e) const {
-    if (e.model != "patch" || !e.valid_geometry) return e;
-    e.model_correction = sf_scale_;
-    e.min_safety_factor *= sf_scale_;
-    e.max_von_mises_mpa /= sf_scale_;
-    e.max_von_mises_averaged_mpa /= sf_scale_;
-    e.max_displacement_mm *= u_scale_;
+    if (!e.valid_geometry || e.model == "whole cast") return e;
+    const double sf_before = e.min_safety_factor;
+    for (CaseEvaluation& c : e.cases) {
+      const auto it = scale_.find(c.name);
+      if (c.model == "whole cast" || it == scale_.end()) continue;
+      c.correction = it->second.first;
+      c.displacement_correction = it->second.second;
+      c.min_safety_factor *= c.correction;
+      c.max_displacement_mm *= c.displacement_correction;
+    }
     // The search asks a little more than the limits (kSearchSafetyMargin).
     OptimizeSettings search_limits = o_;
     search_limits.min_safety_factor *= 1 + kSearchSafetyMargin;
     search_limits.max_displacement_mm /= 1 + kSearchSafetyMargin;
-    apply_limits(e, search_limits);
+    summarize_cases(e, search_limits);
+    if (e.min_safety_factor > 0) {
+      e.max_von_mises_mpa *= sf_before / e.min_safety_factor;
+      e.max_von_mises_averaged_mpa *= sf_before / e.min_safety_factor;
+    }
     return e;
   }
 
-  // `search`: the patch's own (uncorrected) answer at the design `whole` analysed.
+  // `search`: the search models' own (uncorrected) answer at the design `whole` analysed; each case's
+  // factors are the whole cast's figure over its search model's.
   void calibrate(const DesignEvaluation& search, const DesignEvaluation& whole) {
-    if (search.model != "patch" || !search.valid_geometry || !whole.valid_geometry) return;
-    if (search.min_safety_factor > 0) sf_scale_ = whole.min_safety_factor / search.min_safety_factor;
-    if (search.max_displacement_mm > 0) u_scale_ = whole.max_displacement_mm / search.max_displacement_mm;
-    say(
-        fmt::format("search model calibrated at {}: safety factor x {:.3f}, displacement x {:.3f} "
-                    "(whole cast / patch)",
-                    describe(search.variables), sf_scale_, u_scale_));
+    if (search.model == "whole cast" || !search.valid_geometry || !whole.valid_geometry) return;
+    std::string line;
+    for (const CaseEvaluation& s : search.cases) {
+      const auto w = std::find_if(whole.cases.begin(), whole.cases.end(),
+                                  [&](const CaseEvaluation& c) { return c.name == s.name; });
+      if (s.model == "whole cast" || w == whole.cases.end()) continue;
+      auto& [sf, u] = scale_[s.name];
+      if (s.min_safety_factor > 0) sf = w->min_safety_factor / s.min_safety_factor;
+      if (s.max_displacement_mm > 0) u = w->max_displacement_mm / s.max_displacement_mm;
+      line += fmt::format("{}{} ({}) SF x {:.3f}, u x {:.3f}", line.empty() ? "" : "; ", s.name, s.model, sf, u);
+    }
+    say(fmt::format("search models calibrated at {} (whole cast / search model): {}", describe(search.variables),
+                    line));
     best_mass_ = std::numeric_limits<double>::infinity();  // the search's best, in the recalibrated model
     for (DesignEvaluation& e : result_.history) {
-      if (e.model != "patch") continue;
+      if (e.model == "whole cast") continue;
       e = corrected(evaluator_.cached_raw(e.variables));
       if (e.feasible) best_mass_ = std::min(best_mass_, e.mass_g);
     }
@@ -217,10 +234,11 @@ class Search {
     say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at the hot spot ({})",
                     describe(p), full.min_safety_factor, h->min_safety_factor,
                     h->method.empty() ? "whole cast" : "on the search patch"));
-    full.min_safety_factor = h->min_safety_factor;
+    for (CaseEvaluation& c : full.cases)  // the check refines the governing case's hot spot
+      if (c.name == full.governing_case) c.min_safety_factor = h->min_safety_factor;
     full.max_von_mises_mpa /= ratio;
     full.seconds += h->seconds;
-    apply_limits(full, o_);
+    summarize_cases(full, o_);
     hot_spots_.emplace_back(p, *h);
   }
 
@@ -299,7 +317,8 @@ class Search {
   int n_ = 0;
   double search_s_ = 0, whole_s_ = 0;
   double best_mass_ = std::numeric_limits<double>::infinity();
-  double sf_scale_ = 1, u_scale_ = 1;
+  // Per load case of a search model: (safety factor, displacement) factors, whole cast / search model.
+  std::map<std::string, std::pair<double, double>> scale_;
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
   ResponseSurfaceSearch strategy_;

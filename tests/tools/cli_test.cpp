@@ -415,6 +415,40 @@ TEST_F(Cli, RefusesBadLoadCasesBeforeWritingAnything) {
   expect_bad_input(tube, write("rim.json", base + R"("proximal_rim": "third"})"), "'proximal_rim' must be");
 }
 
+// Any cast can be checked: a plain tube (no marker, so no holes or gap) under a rim force and a rim torque.
+TEST_F(Cli, DesignAnalyzesACastWithoutHolesUnderRimCases) {
+  orthocast::geometry::write_stl(dir_ / "tube.stl", orthocast::test::open_cylinder(20, 80, 60, 40, 1e-3));
+  const std::string clip = R"("clip": [{"point": [0, 0, 5], "normal": [0, 0, 1]}, {"point": [0, 0, 75], "normal": [0, 0, -1]}],
+    "remesh": {"target_edge_mm": 2.5, "iterations": 2}, "fea": {"max_edge_mm": 3.0})";
+  const fs::path config = write("rim.json", "{" + clip + R"(, "load_cases": [
+    {"name": "push", "kind": "rim_force", "force_n": 50, "direction": [1, 0, 0]},
+    {"name": "twist", "kind": "rim_torque", "torque_nmm": 500}]})");
+  const fs::path out = dir_ / "out";
+  const CliRun r = run("design " + (dir_ / "tube.stl").string() + " --config " + config.string() + " -o " +
+                       out.string() + " --analyze");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "fea.json");
+  const nlohmann::json fea = nlohmann::json::parse(in);
+  ASSERT_EQ(fea["cases"].size(), 2u);
+  for (const auto& c : fea["cases"]) {
+    EXPECT_GT(c["results"]["min_safety_factor"].get<double>(), 0) << c.dump();
+    EXPECT_LT(c["results"]["equilibrium_error"].get<double>(), 1e-8) << c.dump();
+  }
+  EXPECT_EQ(fea["cases"][0]["name"], "push");
+  EXPECT_EQ(fea["cases"][1]["name"], "twist");
+  // Without a rim case there is nothing to analyse: one clear line.
+  const fs::path plain = write("plain.json", "{" + clip + "}");
+  const CliRun none = run("design " + (dir_ / "tube.stl").string() + " --config " + plain.string() + " -o " +
+                          (dir_ / "none").string() + " --analyze");
+  EXPECT_EQ(none.exit_code, 2) << none.err;
+  EXPECT_NE(none.err.find("name rim_force / rim_torque cases"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+  // A hole_pressure case on a cast without holes is refused by name.
+  fs::remove_all(out);
+  const fs::path holes = write("holes.json", "{" + clip + R"(, "load_cases": [{"name": "press", "kind": "hole_pressure"}]})");
+  expect_bad_input((dir_ / "tube.stl").string(), holes, "load case 'press' (hole_pressure)");
+}
+
 TEST_F(Cli, UsageErrorWithoutArguments) { EXPECT_NE(run("").exit_code, 0); }
 
 }  // namespace
