@@ -1,6 +1,5 @@
 #include "fem/shell.hpp"
 
-#include <Eigen/Sparse>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -81,21 +80,13 @@ FacetFrame facet_frame(const ShellVec3& a, const ShellVec3& b, const ShellVec3& 
   return f;
 }
 
-// K_global = Tᵀ K_local T, T = diag(R, R, R, R, R, R).
+// K_global = Tᵀ K_local T, T = diag(R, R, R, R, R, R): block by 3 x 3 block.
 Matrix18 to_global(const Matrix18& k, const Eigen::Matrix3d& R) {
-  Matrix18 T = Matrix18::Zero();
-  for (int b = 0; b < 6; ++b) T.block<3, 3>(3 * b, 3 * b) = R;
-  return T.transpose() * k * T;
-}
-
-// The symmetric matrix's lower triangle in CSC (the diagonal first in each column: rows ascend).
-SymmetricSparseMatrix lower_csc(const Eigen::SparseMatrix<double>& lower) {
-  SymmetricSparseMatrix K;
-  K.size = static_cast<int>(lower.rows());
-  K.column_start.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + lower.cols() + 1);
-  K.row_index.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
-  K.value.assign(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
-  return K;
+  Matrix18 g;
+  for (int bi = 0; bi < 6; ++bi)
+    for (int bj = 0; bj < 6; ++bj)
+      g.block<3, 3>(3 * bi, 3 * bj).noalias() = R.transpose() * k.block<3, 3>(3 * bi, 3 * bj) * R;
+  return g;
 }
 
 double von_mises(const Eigen::Matrix3d& s) {
@@ -160,11 +151,61 @@ void check_inputs(const ShellMesh& mesh, const std::vector<ShellLoadCase>& cases
   }
 }
 
+// The lower triangle of K in compressed columns, laid out in 6 x 6 node blocks: the column of dof a of point
+// j holds rows a..5 of j, then all six rows of each neighbour i > j (ascending), so each column's rows are
+// sorted with the diagonal first. Element entries are added in place (no triplet sort).
+class BlockMatrix {
+ public:
+  BlockMatrix(std::size_t points, const std::vector<std::array<int, 3>>& triangles) : upper_(points) {
+    for (const auto& t : triangles)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (t[i] > t[j]) upper_[t[j]].push_back(t[i]);
+    K.size = kDofsPerPoint * static_cast<int>(points);
+    K.column_start.assign(static_cast<std::size_t>(K.size) + 1, 0);
+    for (std::size_t j = 0; j < points; ++j) {
+      auto& n = upper_[j];
+      std::sort(n.begin(), n.end());
+      n.erase(std::unique(n.begin(), n.end()), n.end());
+      for (int a = 0; a < kDofsPerPoint; ++a) {
+        const int c = kDofsPerPoint * static_cast<int>(j) + a;
+        K.column_start[c + 1] = K.column_start[c] + (kDofsPerPoint - a) + kDofsPerPoint * static_cast<int>(n.size());
+        for (int b = a; b < kDofsPerPoint; ++b) K.row_index.push_back(c + b - a);
+        for (int i : n)
+          for (int b = 0; b < kDofsPerPoint; ++b) K.row_index.push_back(kDofsPerPoint * i + b);
+      }
+    }
+    K.value.assign(K.row_index.size(), 0.0);
+  }
+  // Adds the facet's global 18 x 18 matrix (corners `t`).
+  void add(const std::array<int, 3>& t, const Matrix18& k) {
+    for (int ci = 0; ci < 3; ++ci)
+      for (int cj = 0; cj < 3; ++cj) {
+        const int i = t[ci], j = t[cj];
+        if (i < j) continue;
+        const int rank = i == j ? -1
+                                : static_cast<int>(std::lower_bound(upper_[j].begin(), upper_[j].end(), i) -
+                                                   upper_[j].begin());
+        for (int a = 0; a < kDofsPerPoint; ++a) {
+          const int start = K.column_start[kDofsPerPoint * j + a];
+          for (int b = i == j ? a : 0; b < kDofsPerPoint; ++b) {
+            const int offset = i == j ? b - a : (kDofsPerPoint - a) + kDofsPerPoint * rank + b;
+            K.value[static_cast<std::size_t>(start + offset)] += k(6 * ci + b, 6 * cj + a);
+          }
+        }
+      }
+  }
+  SymmetricSparseMatrix K;
+
+ private:
+  std::vector<std::vector<int>> upper_;  // per point, its neighbours with a larger index
+};
+
 // Every facet's stiffness in global axes and its frame (kept for the reactions and stress recovery).
 struct Assembly {
   std::vector<Matrix18> element;
   std::vector<FacetFrame> frame;
-  Eigen::SparseMatrix<double> lower;  // the whole K's lower triangle, every dof
+  SymmetricSparseMatrix K;  // the whole K's lower triangle, every dof
 };
 Assembly assemble(const ShellMesh& mesh, const ShellOptions& options) {
   Assembly a;
@@ -180,42 +221,32 @@ Assembly assemble(const ShellMesh& mesh, const ShellOptions& options) {
         shell_facet_stiffness(a.frame[e].local, mesh.thickness_mm, options.material, options.drilling_factor),
         a.frame[e].R);
   }
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(ne * 171);
+  BlockMatrix K(mesh.points.size(), mesh.triangles);
   for (std::size_t e = 0; e < ne; ++e) {
     if (!(twice_area(a.frame[e].local) > 0))
       throw std::invalid_argument("shell facet " + std::to_string(e) + " is degenerate (zero area)");
-    const auto& t = mesh.triangles[e];
-    for (int i = 0; i < 18; ++i)
-      for (int j = 0; j < 18; ++j) {
-        const int gi = kDofsPerPoint * t[i / 6] + i % 6, gj = kDofsPerPoint * t[j / 6] + j % 6;
-        if (gi >= gj) entries.emplace_back(gi, gj, a.element[e](i, j));
-      }
+    K.add(mesh.triangles[e], a.element[e]);
   }
-  const int n = kDofsPerPoint * static_cast<int>(mesh.points.size());
-  a.lower.resize(n, n);
-  a.lower.setFromTriplets(entries.begin(), entries.end());
-  a.lower.makeCompressed();
+  a.K = std::move(K.K);
   return a;
 }
 
 // The lower triangle of K restricted to the free dofs (numbered by `free_index`, -1 for a clamped dof): free
 // dofs keep their order, so each column's rows stay sorted with the diagonal first.
-SymmetricSparseMatrix reduced(const Eigen::SparseMatrix<double>& lower, const std::vector<int>& free_index,
-                              int free_count) {
+SymmetricSparseMatrix reduced(const SymmetricSparseMatrix& full, const std::vector<int>& free_index, int free_count) {
   SymmetricSparseMatrix K;
   K.size = free_count;
   K.column_start.reserve(static_cast<std::size_t>(free_count) + 1);
-  K.row_index.reserve(static_cast<std::size_t>(lower.nonZeros()));
-  K.value.reserve(static_cast<std::size_t>(lower.nonZeros()));
+  K.row_index.reserve(full.row_index.size());
+  K.value.reserve(full.value.size());
   K.column_start.push_back(0);
-  for (int c = 0; c < lower.outerSize(); ++c) {
+  for (int c = 0; c < full.size; ++c) {
     if (free_index[c] < 0) continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
-      const int r = free_index[it.row()];
+    for (int k = full.column_start[c]; k < full.column_start[c + 1]; ++k) {
+      const int r = free_index[full.row_index[k]];
       if (r < 0) continue;
       K.row_index.push_back(r);
-      K.value.push_back(it.value());
+      K.value.push_back(full.value[k]);
     }
     K.column_start.push_back(static_cast<int>(K.row_index.size()));
   }
@@ -379,7 +410,7 @@ ShellAnalysisResult analyze_shell(const ShellMesh& mesh, const std::vector<Shell
   ShellAnalysisResult result;
   double t0 = now_s();
   const Assembly a = assemble(mesh, options);
-  const SymmetricSparseMatrix K_all = lower_csc(a.lower);
+  const SymmetricSparseMatrix& K_all = a.K;
   result.assemble_s = now_s() - t0;
   const int n = K_all.size;
   result.dofs = static_cast<std::size_t>(n);
@@ -404,7 +435,7 @@ ShellAnalysisResult analyze_shell(const ShellMesh& mesh, const std::vector<Shell
     for (int& f : free_index)
       if (f == 0) f = free_count++;
     const std::unique_ptr<LinearSolver> solver = make_cholmod_solver();
-    solver->factorize(reduced(a.lower, free_index, free_count), 0);
+    solver->factorize(reduced(K_all, free_index, free_count), 0);
     ++result.factorizations;
     result.free_dofs = std::max(result.free_dofs, static_cast<std::size_t>(free_count));
     for (std::size_t c : members) {

@@ -1,8 +1,8 @@
 // The search models against the whole cast, case by case (units: mm, N, MPa, s). Usage:
-//   search_model_agreement SCAN CONFIG.json --points "d,m,t;d,m,t;..." [--reference search|check]
+//   search_model_agreement SCAN CONFIG.json --points "d,m,t;d,m,t;..." [--reference search|check|none]
 // For each design point: the search's evaluation (the patch for the hole_pressure case, the thin-shell model
 // for the rim cases) and the whole solid cast at the search's mesh (`search`, the default) or at the check
-// mesh `optimize` verifies at (`check`). Prints one row per design and case: both safety factors and
+// mesh `optimize` verifies at (`check`; `none`: the search models alone). Prints one row per design and case: both safety factors and
 // displacements and their ratios, then per case the spread of the ratio over the designs - what is left of
 // the search model's error once it is calibrated at one design (the optimizer's one-point correction) - and
 // the evaluations' times.
@@ -17,6 +17,8 @@
 
 #include "geometry/scan_import.hpp"
 #include "optimize/config/config.hpp"
+#include "optimize/load_case/paper_load_case.hpp"
+#include "optimize/pipeline/design.hpp"
 #include "optimize/search/evaluator.hpp"
 
 int main(int argc, char** argv) {
@@ -26,10 +28,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::vector<optimize::DesignPoint> points;
-  bool check = false;
+  bool check = false, none = false;  // none: the search models alone (their figures and times)
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--reference") check = std::string(argv[i + 1]) == "check";
+    if (flag == "--reference") check = std::string(argv[i + 1]) == "check", none = std::string(argv[i + 1]) == "none";
     if (flag == "--points") {
       std::stringstream list(argv[i + 1]);
       for (std::string item; std::getline(list, item, ';');) {
@@ -53,11 +55,25 @@ int main(int argc, char** argv) {
     std::vector<std::string> order;
     std::vector<double> search_s, whole_s;
     fmt::print("reference: the whole cast at the {} mesh\n\n", check ? "check" : "search");
+    // The fixed rim's end plane, for where the hot spots are.
+    const optimize::DesignResult prepared = optimize::prepare_design(scan, search.config_for(points.front(), false));
+    const geometry::Plane proximal =
+        optimize::cast_frame(prepared.fine_clip.centerline, prepared.fine_clip.ends, config).proximal;
     fmt::print(
-        "| design | case | model | SF search | SF whole | ratio | u search (mm) | u whole (mm) | ratio |\n"
-        "|---|---|---|---|---|---|---|---|---|\n");
+        "| design | case | model | SF search | SF whole | ratio | u search (mm) | u whole (mm) | ratio | hot spots apart (mm) "
+        "| search / whole hot spot from the fixed rim (mm) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const optimize::DesignPoint& p : points) {
       const optimize::DesignEvaluation s = search.evaluate(optimize::rounded(p), false);
+      if (none) {
+        const optimize::DesignEvaluation s0 = search.evaluate(optimize::rounded(p), false);
+        for (const optimize::CaseEvaluation& c : s0.cases)
+          fmt::print("| {} | {} | {} | {:.3f} | - | - | {:.3f} | - | - | - | {:.1f} / - |\n", optimize::describe(p),
+                     c.name, c.model, c.min_safety_factor, c.max_displacement_mm,
+                     std::abs(proximal.signed_distance(c.hot_spot)));
+        search_s.push_back(s0.seconds);
+        continue;
+      }
       const optimize::DesignEvaluation w = whole.evaluate(optimize::rounded(p), check);
       if (!s.valid_geometry || !w.valid_geometry) {
         fmt::print("| {} | invalid: {} |\n", optimize::describe(p),
@@ -73,9 +89,10 @@ int main(int argc, char** argv) {
         const double sf = r->min_safety_factor / c.min_safety_factor, u = r->max_displacement_mm / c.max_displacement_mm;
         by_case[c.name].sf.push_back(sf);
         by_case[c.name].u.push_back(u);
-        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} |\n", optimize::describe(p),
-                   c.name, c.model, c.min_safety_factor, r->min_safety_factor, sf, c.max_displacement_mm,
-                   r->max_displacement_mm, u);
+        fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} | {:.1f} / {:.1f} |\n",
+                   optimize::describe(p), c.name, c.model, c.min_safety_factor, r->min_safety_factor, sf,
+                   c.max_displacement_mm, r->max_displacement_mm, u, (c.hot_spot - r->hot_spot).norm(),
+                   std::abs(proximal.signed_distance(c.hot_spot)), std::abs(proximal.signed_distance(r->hot_spot)));
       }
       std::fflush(stdout);
     }
@@ -98,7 +115,7 @@ int main(int argc, char** argv) {
     double ss = 0, ws = 0;
     for (double v : search_s) ss += v;
     for (double v : whole_s) ws += v;
-    if (!search_s.empty())
+    if (!search_s.empty() && !whole_s.empty())
       fmt::print("\nmean evaluation: search models {:.1f} s, whole cast {:.1f} s (ratio {:.3f})\n", ss / search_s.size(),
                  ws / whole_s.size(), ss / ws);
   } catch (const std::exception& ex) {

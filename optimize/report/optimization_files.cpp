@@ -32,6 +32,20 @@ nlohmann::json evaluation_json(const DesignEvaluation& e) {
   if (!e.valid_geometry) j["invalid_reason"] = e.invalid_reason;
   if (!e.governing_case.empty()) j["governing_case"] = e.governing_case;
   if (!e.displacement_case.empty()) j["displacement_case"] = e.displacement_case;
+  if (!e.model.empty()) j["model"] = e.model;
+  if (!e.cases.empty()) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (const CaseEvaluation& c : e.cases)
+      cases.push_back({{"name", c.name},
+                       {"kind", c.kind},
+                       {"model", c.model},
+                       {"min_safety_factor", c.min_safety_factor},
+                       {"max_displacement_mm", c.max_displacement_mm},
+                       {"max_displacement_limit_mm", c.displacement_limit_mm},
+                       {"safety_factor_correction", c.correction},
+                       {"displacement_correction", c.displacement_correction}});
+    j["cases"] = cases;
+  }
   return j;
 }
 
@@ -68,6 +82,18 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                   {"hot_spot_radius_mm", h.radius_mm}}}};
     // The verification's answer is the one with the check mesh halved at the hot spot.
     j["optimum"]["verified"]["check_mesh_min_safety_factor"] = r.best_fea.min_safety_factor;
+    // Per case: the check mesh's figures, the governing case's with its hot-spot check and error bar (the
+    // other cases carry no hot-spot check of their own: error null).
+    nlohmann::json cases = nlohmann::json::array();
+    for (const CaseEvaluation& c : r.optimum_full.cases) {
+      const bool governing = c.name == r.optimum_full.governing_case;
+      cases.push_back({{"name", c.name},
+                       {"kind", c.kind},
+                       {"min_safety_factor", c.min_safety_factor},
+                       {"error", governing ? nlohmann::json(h.safety_factor_change) : nlohmann::json()},
+                       {"max_displacement_mm", c.max_displacement_mm}});
+    }
+    j["optimum"]["verified"]["cases"] = cases;
     if (!h.method.empty()) j["optimum"]["verified"]["method"] = h.method;
   }
   j["evaluations"] = r.evaluations;

@@ -121,6 +121,46 @@ struct OptimizeReport {
     md += "\nConstraints: safety factor >= " + f(config.optimize.min_safety_factor) +
           ", max displacement <= " + f(config.optimize.max_displacement_mm) +
           " mm (the paper's allowable), ligaments >= " + f(config.ventilation.min_ligament_mm) + " mm.\n\n";
+    if (s1.cases.size() > 1) md += case_table();
+    return md;
+  }
+
+  // The chosen design's cases: the search model's (corrected) answer beside the whole cast's, the governing
+  // one named with what makes it govern.
+  std::string case_table() const {
+    const DesignEvaluation &search = r.optimum_coarse, &full = r.optimum_full;
+    std::string md =
+        "### Per load case (" + std::string(r.found_feasible ? "optimum" : "closest design") +
+        ")\n\n| case | kind | search model (calibrated) | search safety factor | whole-cast safety factor | "
+        "max displacement (mm) | its limit (mm) |\n|---|---|---|---|---|---|---|\n";
+    for (const CaseEvaluation& c : full.cases) {
+      const auto s = std::find_if(search.cases.begin(), search.cases.end(),
+                                  [&](const CaseEvaluation& x) { return x.name == c.name; });
+      const bool governing = c.name == full.governing_case;
+      md += "| " + c.name + (governing ? " (governing)" : "") + " | " + c.kind + " | " +
+            (s == search.cases.end() ? std::string("-") : s->model + " (x " + f(s->correction, 3) + ")") + " | " +
+            (s == search.cases.end() ? std::string("-") : f(s->min_safety_factor)) + " | " +
+            f(c.min_safety_factor) +
+            (governing && r.best_hot_spot ? " ± " + f(r.best_hot_spot->safety_factor_change) : std::string()) +
+            " | " + f(c.max_displacement_mm, 3) + " | " + f(c.displacement_limit_mm, 2) + " |\n";
+    }
+    const auto g = std::find_if(full.cases.begin(), full.cases.end(),
+                                [&](const CaseEvaluation& c) { return c.name == full.governing_case; });
+    if (g != full.cases.end()) {
+      md += "\n**" + g->name + " governs**: ";
+      if (g->kind == "rim_force")
+        md += "a force at the distal rim bends the cast as a cantilever from the fixed rim, so the bending moment "
+              "and the wall's stress are largest near the fixed rim";
+      else if (g->kind == "rim_torque")
+        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges";
+      else
+        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge";
+      if (have_design && !r.best_fea.cases.empty())
+        md += " (its peak at " + at(fem::safety_basis_peak(r.best_fea.governing(), config.fea.safety_factor_basis).at) +
+              ")";
+      md += ". Error bars: the governing case's hot-spot check only; the other cases' figures are at the check "
+            "mesh.\n\n";
+    }
     return md;
   }
 
@@ -190,19 +230,30 @@ struct OptimizeReport {
           std::to_string(fea.solution().dofs) + " dofs; TetGen `" + fea.meshing.switches +
           "`; equilibrium error " + sci(fea.solution().equilibrium_error) + "\n";
     const OptimizeSettings& o = config.optimize;
-    md += "- search model: " +
-          (o.search_patch_radius_mm > 0 && single_hole_case(config) && single_hole_case(config)->holes > 0
-               ? "the fea model within " + f(o.search_patch_radius_mm, 0) +
-                     " mm of the loaded holes, the cut clamped, its safety factor scaled by the whole cast's "
-                     "ratio (" +
-                     f(r.optimum_coarse.model_correction, 3) + " at the optimum's calibration)"
-               : std::string("the whole cast")) +
-          ", surface edge " + f(o.coarse_max_edge_mm) + " mm; check: the whole cast, surface edge " +
+    md += "- search model: " + search_model_text(r.optimum_coarse) + ", surface edge " + f(o.coarse_max_edge_mm) +
+          " mm; check: the whole cast, surface edge " +
           f(config.remesh.target_edge_mm) + " mm. Search vs check at the optimum: safety factor " +
           f(r.optimum_coarse.min_safety_factor) + " vs " + f(r.optimum_full.min_safety_factor) +
           ", displacement " + f(r.optimum_coarse.max_displacement_mm, 3) + " vs " +
           f(r.optimum_full.max_displacement_mm, 3) + " mm\n\n";
     return md;
+  }
+
+  // What the search's evaluations analysed, and each case's calibration factor at the optimum.
+  std::string search_model_text(const DesignEvaluation& e) const {
+    if (e.model == "whole cast" || e.model.empty()) return "the whole cast";
+    std::string text =
+        "per load case, a cheap model calibrated against the whole cast (its safety factor times the whole "
+        "cast's ratio at the latest verified design):";
+    for (const CaseEvaluation& c : e.cases)
+      text += " " + c.name + " on the " +
+              (c.model == "patch" ? "fea model within " + f(config.optimize.search_patch_radius_mm, 0) +
+                                        " mm of the loaded holes, the cut clamped"
+                                  : c.model == "shell" ? std::string("thin-shell mid-surface model")
+                                                       : c.model) +
+              " (x " + f(c.correction, 3) + ");";
+    text.pop_back();
+    return text;
   }
 
   std::string search() const {

@@ -126,6 +126,7 @@ void DesignEvaluator::set_constraints(DesignEvaluation& e, const fem::AnalysisRe
     out.min_safety_factor = c.min_safety_factor;
     out.max_displacement_mm = c.max_displacement_mm;
     out.displacement_limit_mm = displacement_limit(c.name);
+    out.hot_spot = fem::safety_basis_peak(c, base_.fea.safety_factor_basis).at;
   }
   summarize_cases(e, base_.optimize);
   e.stage_seconds.insert(e.stage_seconds.end(), {{"fe mesh", fea.mesh_s},
@@ -155,15 +156,23 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
   e.mass_g = timed(e, "cast volume",
                    [&] { return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, rims); }) *
              config.material.density_g_cm3 / 1000.0;
+  // The patch (the hole_pressure case) and the shell (the rim cases), each into its own part. One after
+  // the other: each factorization already keeps both cores busy (run at once, 5.9 s an evaluation
+  // against 4.8 s on the bundled cast).
+  const std::vector<LoadCaseParams> cases = design_load_cases(config), holes = hole_cases(config);
+  DesignEvaluation patch_part, shell_part;
+  if (!holes.empty()) analyze_patch(config, design, pattern, holes.front(), patch_part);
+  if (std::any_of(cases.begin(), cases.end(), [](const LoadCaseParams& c) { return shell_holds(c); }))
+    analyze_shell_cases(config, design, pattern, shell_part);
   std::vector<std::string> models;
-  for (const LoadCaseParams& c : hole_cases(config)) {
-    analyze_patch(config, pattern, c, e);
-    models.push_back("patch");
-  }
-  const std::vector<LoadCaseParams> cases = design_load_cases(config);
-  if (std::any_of(cases.begin(), cases.end(), [](const LoadCaseParams& c) { return shell_holds(c); })) {
-    analyze_shell_cases(config, pattern, e);
-    models.push_back("shell");
+  for (const DesignEvaluation* part : {&patch_part, &shell_part}) {
+    if (part->cases.empty()) continue;
+    models.push_back(part->cases.front().model);
+    e.cases.insert(e.cases.end(), part->cases.begin(), part->cases.end());
+    e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, part->max_von_mises_mpa);
+    e.max_von_mises_averaged_mpa = std::max(e.max_von_mises_averaged_mpa, part->max_von_mises_averaged_mpa);
+    e.dofs += part->dofs;
+    e.stage_seconds.insert(e.stage_seconds.end(), part->stage_seconds.begin(), part->stage_seconds.end());
   }
   e.valid_geometry = true;
   // The cases in the config's order, as the whole cast lists them.
@@ -176,11 +185,11 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
   e.model = models.size() == 2 ? "patch + shell" : models.front();
 }
 
-void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const geometry::SurfacePattern& pattern,
-                                    const LoadCaseParams& hole_case, DesignEvaluation& e) {
+void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const DesignResult& design,
+                                    const geometry::SurfacePattern& pattern, const LoadCaseParams& hole_case,
+                                    DesignEvaluation& e) const {
   DesignConfig config = case_config;  // the patch loads the one hole_pressure case (config.load)
   config.load = hole_case.pressure;
-  const DesignResult& design = prepared(config, false);
   const std::array<geometry::Plane, 2> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
   if (pattern.holes.empty())
     throw std::invalid_argument("the design has no ventilation holes, so the paper's load case is empty");
@@ -215,9 +224,8 @@ void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const geome
   }
 }
 
-void DesignEvaluator::analyze_shell_cases(const DesignConfig& config, const geometry::SurfacePattern& pattern,
-                                          DesignEvaluation& e) {
-  const DesignResult& design = prepared(config, false);
+void DesignEvaluator::analyze_shell_cases(const DesignConfig& config, const DesignResult& design,
+                                          const geometry::SurfacePattern& pattern, DesignEvaluation& e) const {
   const ShellSearchModel model = timed(e, "shell model", [&] {
     return shell_search_model(pattern.with_holes, design.fine_clip.centerline, design.fine_clip.ends, config);
   });
@@ -230,6 +238,7 @@ void DesignEvaluator::analyze_shell_cases(const DesignConfig& config, const geom
     c.min_safety_factor = r.min_safety_factor;
     c.max_displacement_mm = r.max_displacement_mm;
     c.displacement_limit_mm = displacement_limit(r.name);
+    c.hot_spot = r.max_von_mises_at;
     e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, r.max_von_mises_mpa);
   }
   e.dofs += shell.free_dofs;

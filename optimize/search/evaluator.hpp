@@ -28,6 +28,7 @@ struct CaseEvaluation {
   double min_safety_factor = 0;
   double max_displacement_mm = 0;
   double displacement_limit_mm = 0;  ///< the case's own max_displacement_mm, else optimize's
+  geometry::Vec3 hot_spot = geometry::Vec3::Zero();  ///< where the stress the safety factor divides is
   /// The factors the search multiplied this case's safety factor and displacement by (whole cast / search
   /// model at the latest calibration); 1 for a whole-cast analysis.
   double correction = 1, displacement_correction = 1;
@@ -124,10 +125,10 @@ class DesignEvaluator {
   // The search's evaluation on its models: the pattern, the mass from the cast's offset volume, the patch's
   // FE for the hole_pressure case and the shell's for the rim cases.
   void analyze_search_models(const DesignConfig& config, DesignEvaluation& e);
-  void analyze_patch(const DesignConfig& config, const geometry::SurfacePattern& pattern, const LoadCaseParams& hole_case,
-                     DesignEvaluation& e);
-  void analyze_shell_cases(const DesignConfig& config, const geometry::SurfacePattern& pattern,
-                           DesignEvaluation& e);
+  void analyze_patch(const DesignConfig& config, const DesignResult& design, const geometry::SurfacePattern& pattern,
+                     const LoadCaseParams& hole_case, DesignEvaluation& e) const;
+  void analyze_shell_cases(const DesignConfig& config, const DesignResult& design,
+                           const geometry::SurfacePattern& pattern, DesignEvaluation& e) const;
   double displacement_limit(const std::string& case_name) const;
   const DesignResult& prepared(const DesignConfig& config, bool full_mesh);
   // Safety factor, displacement and the constraint value from an analysis.
