@@ -555,6 +555,7 @@ HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<T
   const AnalysisResult second = analyze_surface(points, triangles, finer);
   check.dofs = second.solution().dofs;
   check.min_safety_factor = second.min_safety_factor;
+  for (const CaseResult& c : second.cases) check.case_safety_factors.push_back(c.min_safety_factor);
   const BasisPeak second_peak = safety_basis_peak(second, spec.safety_factor_basis);
   check.basis_mpa = second_peak.mpa;
   check.basis_at = second_peak.at;

@@ -172,6 +172,9 @@ struct HotSpotCheck {
   double radius_mm = 0;          ///< ball radius: 4 x edge_mm, at least 1 mm
   std::size_t dofs = 0;          ///< of the second mesh
   double min_safety_factor = 0;  ///< of the second mesh
+  /// Each case's safety factor on the second mesh, in the spec's order (its mesh is finer at the hot spot
+  /// and the same elsewhere, so it is every case's better answer).
+  std::vector<double> case_safety_factors;
   double basis_mpa = 0;          ///< the stress it divides
   Vec3 basis_at = Vec3::Zero();
   /// |second - first safety factor|: the error bar. For a converging measure the finer result is the

@@ -158,8 +158,8 @@ struct OptimizeReport {
       if (have_design && !r.best_fea.cases.empty())
         md += " (its peak at " + at(fem::safety_basis_peak(r.best_fea.governing(), config.fea.safety_factor_basis).at) +
               ")";
-      md += ". Error bars: the governing case's hot-spot check only; the other cases' figures are at the check "
-            "mesh.\n\n";
+      md += ". Whole-cast figures on the check mesh refined at the governing case's hot spot (the error bar is that "
+            "refinement's change; the other cases have no hot-spot check of their own).\n\n";
     }
     return md;
   }

@@ -108,6 +108,20 @@ bool search_models_hold(const DesignConfig& config) {
   return holes.size() == 1 && holes.front().pressure.holes > 0 && config.optimize.search_patch_radius_mm > 0;
 }
 
+CaseEvaluation DesignEvaluator::case_evaluation(const std::string& name, const std::string& kind,
+                                                const std::string& model, double min_safety_factor,
+                                                double max_displacement_mm, const geometry::Vec3& hot_spot) const {
+  CaseEvaluation c;
+  c.name = name;
+  c.kind = kind;
+  c.model = model;
+  c.min_safety_factor = min_safety_factor;
+  c.max_displacement_mm = max_displacement_mm;
+  c.displacement_limit_mm = displacement_limit(name);
+  c.hot_spot = hot_spot;
+  return c;
+}
+
 double DesignEvaluator::displacement_limit(const std::string& case_name) const {
   for (const LoadCaseParams& p : design_load_cases(base_))
     if (p.name == case_name && p.max_displacement_mm) return *p.max_displacement_mm;
@@ -118,16 +132,9 @@ void DesignEvaluator::set_constraints(DesignEvaluation& e, const fem::AnalysisRe
   e.max_von_mises_mpa = fea.max_von_mises_gauss_mpa;
   e.max_von_mises_averaged_mpa = fea.max_von_mises_averaged_mpa;
   e.dofs = fea.solution().dofs;
-  for (const fem::CaseResult& c : fea.cases) {
-    CaseEvaluation& out = e.cases.emplace_back();
-    out.name = c.name;
-    out.kind = c.kind;
-    out.model = "whole cast";
-    out.min_safety_factor = c.min_safety_factor;
-    out.max_displacement_mm = c.max_displacement_mm;
-    out.displacement_limit_mm = displacement_limit(c.name);
-    out.hot_spot = fem::safety_basis_peak(c, base_.fea.safety_factor_basis).at;
-  }
+  for (const fem::CaseResult& c : fea.cases)
+    e.cases.push_back(case_evaluation(c.name, c.kind, "whole cast", c.min_safety_factor, c.max_displacement_mm,
+                                      fem::safety_basis_peak(c, base_.fea.safety_factor_basis).at));
   summarize_cases(e, base_.optimize);
   e.stage_seconds.insert(e.stage_seconds.end(), {{"fe mesh", fea.mesh_s},
                                                  {"fe assemble", fea.solution().assemble_s},
@@ -231,14 +238,8 @@ void DesignEvaluator::analyze_shell_cases(const DesignConfig& config, const Desi
   });
   const fem::ShellAnalysisResult shell = fem::analyze_shell(model.mesh, model.cases, model.options);
   for (const fem::ShellCaseResult& r : shell.cases) {
-    CaseEvaluation& c = e.cases.emplace_back();
-    c.name = r.name;
-    c.kind = r.kind;
-    c.model = "shell";
-    c.min_safety_factor = r.min_safety_factor;
-    c.max_displacement_mm = r.max_displacement_mm;
-    c.displacement_limit_mm = displacement_limit(r.name);
-    c.hot_spot = r.max_von_mises_at;
+    e.cases.push_back(
+        case_evaluation(r.name, r.kind, "shell", r.min_safety_factor, r.max_displacement_mm, r.max_von_mises_at));
     e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, r.max_von_mises_mpa);
   }
   e.dofs += shell.free_dofs;

@@ -130,6 +130,9 @@ class DesignEvaluator {
   void analyze_shell_cases(const DesignConfig& config, const DesignResult& design,
                            const geometry::SurfacePattern& pattern, DesignEvaluation& e) const;
   double displacement_limit(const std::string& case_name) const;
+  CaseEvaluation case_evaluation(const std::string& name, const std::string& kind, const std::string& model,
+                                 double min_safety_factor, double max_displacement_mm,
+                                 const geometry::Vec3& hot_spot) const;
   const DesignResult& prepared(const DesignConfig& config, bool full_mesh);
   // Safety factor, displacement and the constraint value from an analysis.
   void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;

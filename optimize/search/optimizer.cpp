@@ -234,8 +234,13 @@ class Search {
     say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at the hot spot ({})",
                     describe(p), full.min_safety_factor, h->min_safety_factor,
                     h->method.empty() ? "whole cast" : "on the search patch"));
-    for (CaseEvaluation& c : full.cases)  // the check refines the governing case's hot spot
-      if (c.name == full.governing_case) c.min_safety_factor = h->min_safety_factor;
+    // The check's mesh is finer at the governing hot spot and the same elsewhere: every case's better answer.
+    if (h->case_safety_factors.size() == full.cases.size()) {
+      for (std::size_t k = 0; k < full.cases.size(); ++k) full.cases[k].min_safety_factor = h->case_safety_factors[k];
+    } else {
+      for (CaseEvaluation& c : full.cases)
+        if (c.name == full.governing_case) c.min_safety_factor = h->min_safety_factor;
+    }
     full.max_von_mises_mpa /= ratio;
     full.seconds += h->seconds;
     summarize_cases(full, o_);
@@ -294,6 +299,7 @@ class Search {
       fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);
       const double ratio = check.min_safety_factor / first.min_safety_factor;
       check.min_safety_factor = whole.min_safety_factor * ratio;
+      check.case_safety_factors = {check.min_safety_factor};  // the one hole_pressure case
       check.basis_mpa = fem::safety_basis_peak(whole, config.fea.safety_factor_basis).mpa / ratio;
       check.safety_factor_change = std::abs(check.min_safety_factor - whole.min_safety_factor);
       check.method = fmt::format(

@@ -105,6 +105,15 @@ TubeShell tube_shell(double r, double length, double t, int around, int along) {
   return tube;
 }
 
+// The tube's root clamped, a resultant on its tip's edges.
+ShellLoadCase tube_case(const TubeShell& tube, const std::string& name, const ShellVec3& force, double torque) {
+  ShellLoadCase c;
+  c.name = name;
+  c.clamped_points = tube.root;
+  c.edge_loads.push_back({tube.tip, force, torque, ShellVec3::UnitZ()});
+  return c;
+}
+
 Material test_material() {
   Material m;
   m.E_mpa = 1300;
@@ -115,10 +124,7 @@ Material test_material() {
 TEST(ShellAnalysis, ACantileverTubeBendsAsTimoshenkoSays) {
   const double r = 20, length = 200, t = 1, force = 10;
   const TubeShell tube = tube_shell(r, length, t, 48, 80);
-  ShellLoadCase bend;
-  bend.name = "bend";
-  bend.clamped_points = tube.root;
-  bend.edge_loads.push_back({tube.tip, ShellVec3(force, 0, 0), 0, ShellVec3::UnitZ()});
+  const ShellLoadCase bend = tube_case(tube, "bend", ShellVec3(force, 0, 0), 0);
   ShellOptions options;
   options.material = test_material();
   options.exclude_near_supports_mm = 30;  // the clamped and the loaded ends' local effects
@@ -143,13 +149,8 @@ TEST(ShellAnalysis, ACantileverTubeBendsAsTimoshenkoSays) {
 TEST(ShellAnalysis, ATwistedTubeTurnsAndShearsAsTorsionTheorySays) {
   const double r = 20, length = 200, t = 1, torque = 1000;
   const TubeShell tube = tube_shell(r, length, t, 48, 80);
-  ShellLoadCase twist;
-  twist.name = "twist";
-  twist.clamped_points = tube.root;
-  twist.edge_loads.push_back({tube.tip, ShellVec3::Zero(), torque, ShellVec3::UnitZ()});
-  ShellLoadCase opposite = twist;
-  opposite.name = "twist back";
-  opposite.edge_loads.front().torque_nmm = -torque;
+  const ShellLoadCase twist = tube_case(tube, "twist", ShellVec3::Zero(), torque);
+  const ShellLoadCase opposite = tube_case(tube, "twist back", ShellVec3::Zero(), -torque);
   ShellOptions options;
   options.material = test_material();
   options.exclude_near_supports_mm = 10;

@@ -69,10 +69,13 @@ TEST(ShellModel, RefusesAConfigWithoutRimCases) {
 // shell's facets at the search's 2.5 mm resolve less: their shell safety factor is higher, never lower.
 TEST(ShellModel, TheSearchEvaluationUsesThePatchAndTheShellAndAgreesWithTheWholeCast) {
   const geometry::ImportedScan scan = test::cylinder_scan();
+  auto search_evaluation = [&](const DesignConfig& config) {
+    DesignEvaluator evaluator(scan, config);
+    return evaluator.evaluate({4.0, 6, 2.0}, false);
+  };
   const DesignConfig config = clinical_tiny_config();
   ASSERT_TRUE(search_models_hold(config));
-  DesignEvaluator search(scan, config);
-  const DesignEvaluation s = search.evaluate({4.0, 6, 2.0}, false);
+  const DesignEvaluation s = search_evaluation(config);
   ASSERT_TRUE(s.valid_geometry) << s.invalid_reason;
   EXPECT_EQ(s.model, "patch + shell");
   ASSERT_EQ(s.cases.size(), 7u);
@@ -82,8 +85,7 @@ TEST(ShellModel, TheSearchEvaluationUsesThePatchAndTheShellAndAgreesWithTheWhole
   DesignConfig whole_config = config;
   whole_config.optimize.search_models = false;
   EXPECT_FALSE(search_models_hold(whole_config));
-  DesignEvaluator whole(scan, whole_config);
-  const DesignEvaluation w = whole.evaluate({4.0, 6, 2.0}, false);
+  const DesignEvaluation w = search_evaluation(whole_config);
   ASSERT_TRUE(w.valid_geometry) << w.invalid_reason;
   EXPECT_EQ(w.model, "whole cast");
   ASSERT_EQ(w.cases.size(), 7u);
