@@ -145,6 +145,26 @@ TEST(Config, FeaMeshSettings) {
   EXPECT_DOUBLE_EQ(b.fea.stress_average_radius_mm, 0.8);
 }
 
+TEST(Config, TheSearchModelChoice) {
+  EXPECT_TRUE(parse_design_config(with("")).optimize.search_models);  // the fast path is the default
+  const DesignConfig whole = parse_design_config(with(R"("optimize": {"search_model": "whole_cast"})"));
+  EXPECT_FALSE(whole.optimize.search_models);
+  EXPECT_EQ(design_config_json(parse_design_config(design_config_json(whole))), design_config_json(whole));
+  expect_error(with(R"("optimize": {"search_model": "shell"})"), "optimize.search_model");
+}
+
+// The bundled examples load as they are (the README's demo and the clinical question among them).
+TEST(Config, TheBundledExamplesLoad) {
+  for (const char* name : {"forearm.json", "forearm_optimize.json", "forearm_clinical.json"}) {
+    const DesignConfig c = load_design_config(std::string(ORTHOCAST_SOURCE_DIR) + "/tools/examples/" + name);
+    EXPECT_TRUE(c.marker.has_value()) << name;
+  }
+  const DesignConfig clinical =
+      load_design_config(std::string(ORTHOCAST_SOURCE_DIR) + "/tools/examples/forearm_clinical.json");
+  EXPECT_EQ(design_load_cases(clinical).size(), 7u);  // the paper's case and the preset's six
+  EXPECT_DOUBLE_EQ(clinical.optimize.min_safety_factor, 1.5);
+}
+
 TEST(Config, BadJsonAndMissingFile) {
   expect_error("{\"clip\": ", "not valid JSON");
   EXPECT_THROW(load_design_config("/nonexistent/config.json"), std::invalid_argument);
