@@ -201,23 +201,22 @@ class BlockMatrix {
   std::vector<std::vector<int>> upper_;  // per point, its neighbours with a larger index
 };
 
-// Every facet's stiffness in global axes and its frame (kept for the reactions and stress recovery).
+// The whole K (every dof) and each facet's frame (kept for the stress recovery).
 struct Assembly {
-  std::vector<Matrix18> element;
   std::vector<FacetFrame> frame;
-  SymmetricSparseMatrix K;  // the whole K's lower triangle, every dof
+  SymmetricSparseMatrix K;  // the lower triangle
 };
 Assembly assemble(const ShellMesh& mesh, const ShellOptions& options) {
   Assembly a;
   const std::size_t ne = mesh.triangles.size();
-  a.element.resize(ne);
+  std::vector<Matrix18> element(ne);  // computed in parallel, then added in order
   a.frame.resize(ne);
 #pragma omp parallel for schedule(static)
   for (std::size_t e = 0; e < ne; ++e) {
     const auto& t = mesh.triangles[e];
     a.frame[e] = facet_frame(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]);
     if (!(twice_area(a.frame[e].local) > 0)) continue;  // a degenerate facet carries nothing (checked below)
-    a.element[e] = to_global(
+    element[e] = to_global(
         shell_facet_stiffness(a.frame[e].local, mesh.thickness_mm, options.material, options.drilling_factor),
         a.frame[e].R);
   }
@@ -225,7 +224,7 @@ Assembly assemble(const ShellMesh& mesh, const ShellOptions& options) {
   for (std::size_t e = 0; e < ne; ++e) {
     if (!(twice_area(a.frame[e].local) > 0))
       throw std::invalid_argument("shell facet " + std::to_string(e) + " is degenerate (zero area)");
-    K.add(mesh.triangles[e], a.element[e]);
+    K.add(mesh.triangles[e], element[e]);
   }
   a.K = std::move(K.K);
   return a;
@@ -255,7 +254,7 @@ SymmetricSparseMatrix reduced(const SymmetricSparseMatrix& full, const std::vect
 
 // Nodal von Mises on both faces, the peaks beyond and within the band, and the displacement peak.
 void recover(const ShellMesh& mesh, const Assembly& a, const ShellOptions& options,
-             const std::vector<bool>& near_support, ShellCaseResult& r) {
+             const std::vector<char>& near_support, ShellCaseResult& r) {
   const std::size_t np = mesh.points.size();
   const double t = mesh.thickness_mm;
   const Eigen::Matrix3d C = plane_stress(options.material);
@@ -308,8 +307,8 @@ void recover(const ShellMesh& mesh, const Assembly& a, const ShellOptions& optio
 }
 
 // Points within the band of the case's clamped points and loaded edges.
-std::vector<bool> near_supports(const ShellMesh& mesh, const ShellLoadCase& c, double band_mm) {
-  std::vector<bool> near(mesh.points.size(), false);
+std::vector<char> near_supports(const ShellMesh& mesh, const ShellLoadCase& c, double band_mm) {
+  std::vector<char> near(mesh.points.size(), 0);  // char, not bool: written from several threads
   if (!(band_mm > 0)) return near;
   std::vector<ShellVec3> sources;
   for (int p : c.clamped_points) sources.push_back(mesh.points[p]);
@@ -320,7 +319,7 @@ std::vector<bool> near_supports(const ShellMesh& mesh, const ShellLoadCase& c, d
   for (std::size_t p = 0; p < mesh.points.size(); ++p)
     for (const ShellVec3& s : sources)
       if ((mesh.points[p] - s).squaredNorm() <= band2) {
-        near[p] = true;
+        near[p] = 1;
         break;
       }
   return near;

@@ -181,8 +181,8 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     if (result.cases.empty())
       throw std::invalid_argument(
           "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") the "
-          "paper's hole_pressure case is empty; name rim_force / rim_torque cases in \"load_cases\" or set "
-          "\"load_preset\": \"clinical\"");
+          "paper's hole_pressure case is empty; name rim_force / rim_torque cases in \"load_cases\" (directions as "
+          "[x, y, z]: the preset's named ones need a marker)");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }

@@ -46,7 +46,8 @@ double offset_to_mid_surface(geometry::SurfaceMesh& surface, const std::vector<i
     for (std::size_t v = 0; v < original.size(); ++v) surface.vertices[v] = original[v] + offset * normals[v];
     bool flipped = false;
     for (const geometry::Triangle& t : surface.triangles)
-      if (face_normal(surface.vertices, t).dot(face_normal(original, t)) <= 0) {
+      if (const geometry::Vec3 before = face_normal(original, t);
+          before.squaredNorm() > 0 && face_normal(surface.vertices, t).dot(before) <= 0) {
         flipped = true;
         break;
       }

@@ -82,8 +82,8 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                   {"hot_spot_radius_mm", h.radius_mm}}}};
     // The verification's answer is the one with the check mesh halved at the hot spot.
     j["optimum"]["verified"]["check_mesh_min_safety_factor"] = r.best_fea.min_safety_factor;
-    // Per case: the check mesh's figures, the governing case's with its hot-spot check and error bar (the
-    // other cases carry no hot-spot check of their own: error null).
+    // Per case: the figures on the check mesh refined at the governing case's hot spot; the error bar is that
+    // refinement's change, the governing case's (the other cases have no hot-spot check of their own: null).
     nlohmann::json cases = nlohmann::json::array();
     for (const CaseEvaluation& c : r.optimum_full.cases) {
       const bool governing = c.name == r.optimum_full.governing_case;

@@ -155,9 +155,7 @@ struct OptimizeReport {
         md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges";
       else
         md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge";
-      if (have_design && !r.best_fea.cases.empty())
-        md += " (its peak at " + at(fem::safety_basis_peak(r.best_fea.governing(), config.fea.safety_factor_basis).at) +
-              ")";
+      md += " (its peak at " + at(g->hot_spot) + " on the check mesh)";
       md += ". Whole-cast figures on the check mesh refined at the governing case's hot spot (the error bar is that "
             "refinement's change; the other cases have no hot-spot check of their own).\n\n";
     }
@@ -244,7 +242,8 @@ struct OptimizeReport {
     if (e.model == "whole cast" || e.model.empty()) return "the whole cast";
     std::string text =
         "per load case, a cheap model calibrated against the whole cast (its safety factor times the whole "
-        "cast's ratio at the latest verified design):";
+        "cast's ratio at the latest whole-cast analysis: the start's, and any candidate's that failed its "
+        "verification):";
     for (const CaseEvaluation& c : e.cases)
       text += " " + c.name + " on the " +
               (c.model == "patch" ? "fea model within " + f(config.optimize.search_patch_radius_mm, 0) +

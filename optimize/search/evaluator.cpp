@@ -22,12 +22,13 @@ void apply_limits(DesignEvaluation& e, const OptimizeSettings& o) {
   const double g_sf = 1.0 - e.min_safety_factor / o.min_safety_factor;  // <= 0 when safe
   const double g_u = e.displacement_scale * e.max_displacement_mm / o.max_displacement_mm - 1.0;  // <= 0: stiff
   e.constraint = std::max(g_sf, g_u);
+  if (std::isnan(e.constraint)) e.constraint = kInvalidDesignPenalty;  // never feasible by accident
   e.violation = std::max(0.0, e.constraint);
   e.feasible = e.violation == 0;
   e.binding = g_sf >= g_u ? "min_safety_factor" : "max_displacement_mm";
 }
 
-void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits) {
+void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits, double displacement_margin) {
   if (e.cases.empty()) return apply_limits(e, limits);
   const CaseEvaluation* governing = &e.cases.front();
   const CaseEvaluation* nearest = &e.cases.front();
@@ -42,8 +43,10 @@ void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits) {
   e.governing_case = governing->name;
   e.model_correction = governing->correction;
   e.displacement_case = nearest->name;
+  // u / its case's limit, against optimize's untightened limit: apply_limits then compares with the tightened one.
   const double ratio = nearest->max_displacement_mm / nearest->displacement_limit_mm;
-  e.displacement_scale = e.max_displacement_mm > 0 ? ratio * limits.max_displacement_mm / e.max_displacement_mm : 1;
+  const double untightened_mm = limits.max_displacement_mm * (1 + displacement_margin);
+  e.displacement_scale = e.max_displacement_mm > 0 ? ratio * untightened_mm / e.max_displacement_mm : 1;
   apply_limits(e, limits);
 }
 

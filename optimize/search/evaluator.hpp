@@ -71,8 +71,9 @@ struct DesignEvaluation {
 };
 
 /// Sets e's envelope (safety factor, governing case, displacement and its case) from e.cases, then the
-/// limits (apply_limits).
-void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits);
+/// limits (apply_limits). `displacement_margin`: how much `limits` tightened optimize's displacement limit
+/// (the search's kSearchSafetyMargin): each case's own limit is tightened by as much.
+void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits, double displacement_margin = 0);
 
 /// The hole_pressure parameters of a design whose only load case is one hole_pressure case (the paper's):
 /// the search patch (round the loaded holes) holds that case; none when other cases need the whole cast.

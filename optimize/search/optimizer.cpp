@@ -114,7 +114,7 @@ class Search {
     OptimizeSettings search_limits = o_;
     search_limits.min_safety_factor *= 1 + kSearchSafetyMargin;
     search_limits.max_displacement_mm /= 1 + kSearchSafetyMargin;
-    summarize_cases(e, search_limits);
+    summarize_cases(e, search_limits, kSearchSafetyMargin);
     if (e.min_safety_factor > 0) {
       e.max_von_mises_mpa *= sf_before / e.min_safety_factor;
       e.max_von_mises_averaged_mpa *= sf_before / e.min_safety_factor;
@@ -131,9 +131,12 @@ class Search {
       const auto w = std::find_if(whole.cases.begin(), whole.cases.end(),
                                   [&](const CaseEvaluation& c) { return c.name == s.name; });
       if (s.model == "whole cast" || w == whole.cases.end()) continue;
-      auto& [sf, u] = scale_[s.name];
-      if (s.min_safety_factor > 0) sf = w->min_safety_factor / s.min_safety_factor;
-      if (s.max_displacement_mm > 0) u = w->max_displacement_mm / s.max_displacement_mm;
+      auto& [sf, u] = scale_.try_emplace(s.name, 1.0, 1.0).first->second;
+      auto finite_positive = [](double v) { return std::isfinite(v) && v > 0; };
+      if (finite_positive(s.min_safety_factor) && finite_positive(w->min_safety_factor))
+        sf = w->min_safety_factor / s.min_safety_factor;
+      if (finite_positive(s.max_displacement_mm) && finite_positive(w->max_displacement_mm))
+        u = w->max_displacement_mm / s.max_displacement_mm;
       line += fmt::format("{}{} ({}) SF x {:.3f}, u x {:.3f}", line.empty() ? "" : "; ", s.name, s.model, sf, u);
     }
     say(fmt::format("search models calibrated at {} (whole cast / search model): {}", describe(search.variables),
