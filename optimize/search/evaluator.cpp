@@ -139,10 +139,16 @@ void DesignEvaluator::set_constraints(DesignEvaluation& e, const fem::AnalysisRe
     e.cases.push_back(case_evaluation(c.name, c.kind, "whole cast", c.min_safety_factor, c.max_displacement_mm,
                                       fem::safety_basis_peak(c, base_.fea.safety_factor_basis).at));
   summarize_cases(e, base_.optimize);
+  const fem::ElasticSolution& s = fea.solution();
+  const double listed = fea.mesh_s + s.assemble_s + s.factorize_s + s.solve_s + s.recover_s;
+  // "fe rest": the selections, the surface split and hole rounding, the load mapping, the other cases'
+  // solves and the stress measures (ball averages, the band).
   e.stage_seconds.insert(e.stage_seconds.end(), {{"fe mesh", fea.mesh_s},
-                                                 {"fe assemble", fea.solution().assemble_s},
-                                                 {"fe solve", fea.solution().solve_s},
-                                                 {"fe recover", fea.solution().recover_s}});
+                                                 {"fe assemble", s.assemble_s},
+                                                 {"fe factorize", s.factorize_s},
+                                                 {"fe solve", s.solve_s},
+                                                 {"fe recover", s.recover_s},
+                                                 {"fe rest", std::max(0.0, fea.total_s - listed)}});
 }
 
 namespace {

@@ -59,7 +59,8 @@ struct DesignEvaluation {
   double seconds = 0;
   std::size_t dofs = 0;
   /// Where the evaluation's time went, in order: the design stages, then the FE phases (mesh, assemble,
-  /// solve, recover).
+  /// factorize, the governing case's solve, recover, the rest of the analysis; the shell's assemble, solve,
+  /// recover).
   std::vector<std::pair<std::string, double>> stage_seconds;
   /// The FE model: "patch" (the search's ball round the loaded holes, search_patch.hpp) or "whole cast".
   std::string model;
