@@ -66,12 +66,11 @@ int main(int argc, char** argv) {
     for (const optimize::DesignPoint& p : points) {
       const optimize::DesignEvaluation s = search.evaluate(optimize::rounded(p), false);
       if (none) {
-        const optimize::DesignEvaluation s0 = search.evaluate(optimize::rounded(p), false);
-        for (const optimize::CaseEvaluation& c : s0.cases)
+        for (const optimize::CaseEvaluation& c : s.cases)
           fmt::print("| {} | {} | {} | {:.3f} | - | - | {:.3f} | - | - | - | {:.1f} / - |\n", optimize::describe(p),
                      c.name, c.model, c.min_safety_factor, c.max_displacement_mm,
                      std::abs(proximal.signed_distance(c.hot_spot)));
-        search_s.push_back(s0.seconds);
+        search_s.push_back(s.seconds);
         continue;
       }
       const optimize::DesignEvaluation w = whole.evaluate(optimize::rounded(p), check);

@@ -119,30 +119,28 @@ CastFrame cast_frame(const geometry::Centerline& cl, const geometry::EndPlanes& 
 
 RimLoads rim_loads(const geometry::CastSolid& fea, const geometry::Centerline& cl, const geometry::EndPlanes& ends,
                    const DesignConfig& config) {
-  const CastFrame frame = cast_frame(cl, ends, config);
   RimLoads rims;
+  static_cast<CastFrame&>(rims) = cast_frame(cl, ends, config);
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::wall || !fea.loop_is_rim[fea.wall_loop[f]]) continue;
     const auto& t = fea.mesh.triangles[f];
     const geometry::Vec3 c = (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
-    (std::abs(frame.proximal.signed_distance(c)) < std::abs(frame.distal.signed_distance(c))
+    (std::abs(rims.proximal.signed_distance(c)) < std::abs(rims.distal.signed_distance(c))
          ? rims.proximal_triangles
          : rims.distal_triangles)
         .push_back(static_cast<int>(f));
   }
-  rims.axis = frame.axis;
-  rims.toward_marker = frame.toward_marker;
   return rims;
 }
 
-geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const RimLoads& rims) {
+geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const CastFrame& frame) {
   geometry::Vec3 direction = c.direction_vector;
   if (!c.direction.empty()) {
-    if (!rims.toward_marker)
+    if (!frame.toward_marker)
       throw std::invalid_argument("load case '" + c.name + "': direction \"" + c.direction +
                                   "\" is named in the cast's frame, which needs a \"marker\"; give the "
                                   "direction as [x, y, z] instead");
-    const geometry::Vec3 m = *rims.toward_marker, across = rims.axis.cross(m);
+    const geometry::Vec3 m = *frame.toward_marker, across = frame.axis.cross(m);
     if (c.direction == "toward_marker")
       direction = m;
     else if (c.direction == "away_from_marker")
@@ -152,7 +150,7 @@ geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const RimLoads& rims) {
     else
       direction = -across;
   }
-  if (std::abs(direction.normalized().dot(rims.axis)) > std::cos(25.0 * M_PI / 180.0))
+  if (std::abs(direction.normalized().dot(frame.axis)) > std::cos(25.0 * M_PI / 180.0))
     throw std::invalid_argument("load case '" + c.name +
                                 "': its force is within 25 degrees of the cast's axis; a rim force bends "
                                 "the cast - give a direction across the axis");

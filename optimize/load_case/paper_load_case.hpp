@@ -55,13 +55,10 @@ struct CastFrame {
 CastFrame cast_frame(const geometry::Centerline& centerline, const geometry::EndPlanes& ends,
                      const DesignConfig& config);
 
-/// The two end rims' walls of the fea model and the cast's frame at the distal rim, where the rim cases
-/// load it (the proximal rim is config.proximal_rim's).
-struct RimLoads {
+/// The cast's frame and the two end rims' walls of the fea model, where the rim cases fix (proximal) and
+/// load (distal) it.
+struct RimLoads : CastFrame {
   std::vector<int> proximal_triangles, distal_triangles;
-  geometry::Vec3 axis = geometry::Vec3::UnitZ();  ///< unit, proximal to distal: the distal end plane's normal
-  /// Unit, across the axis towards the marker (the gap's side); none without a marker.
-  std::optional<geometry::Vec3> toward_marker;
 };
 RimLoads rim_loads(const geometry::CastSolid& fea_model, const geometry::Centerline& centerline,
                    const geometry::EndPlanes& ends, const DesignConfig& config);
@@ -69,7 +66,7 @@ RimLoads rim_loads(const geometry::CastSolid& fea_model, const geometry::Centerl
 /// A rim_force case's force in scan coordinates, N.
 /// @throws std::invalid_argument for a named direction without a marker, or a direction within 25 degrees
 ///         of the axis (a rim force is a bending case: an axial load is not one).
-geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const RimLoads& rims);
+geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const CastFrame& frame);
 
 /// One load case of a design on its fea model: the case and, for a hole_pressure case, its rings.
 struct DesignLoadCase {

@@ -93,9 +93,6 @@ ShellSearchModel shell_search_model(const geometry::SurfaceMesh& fea_surface, co
   model.options.material = config.material;
   model.options.exclude_near_supports_mm = config.fea.support_band_mm(config.solid.thickness_mm);
 
-  RimLoads rims;  // the frame rim_force_vector reads
-  rims.axis = frame.axis;
-  rims.toward_marker = frame.toward_marker;
   for (const LoadCaseParams& c : rim_cases) {
     fem::ShellLoadCase& out = model.cases.emplace_back();
     out.name = c.name;
@@ -105,7 +102,7 @@ ShellSearchModel shell_search_model(const geometry::SurfaceMesh& fea_surface, co
     load.edges = model.distal_edges;
     load.axis = frame.axis;
     if (c.kind == LoadCaseParams::Kind::rim_force)
-      load.force_n = rim_force_vector(c, rims);
+      load.force_n = rim_force_vector(c, frame);
     else
       load.torque_nmm = c.torque_nmm;
     out.edge_loads = {load};

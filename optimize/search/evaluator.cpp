@@ -172,24 +172,13 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
   e.mass_g = timed(e, "cast volume",
                    [&] { return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, rims); }) *
              config.material.density_g_cm3 / 1000.0;
-  // The patch (the hole_pressure case) and the shell (the rim cases), each into its own part. One after
-  // the other: each factorization already keeps both cores busy (run at once, 5.9 s an evaluation
-  // against 4.8 s on the bundled cast).
+  // The patch (the hole_pressure case), then the shell (the rim cases). One after the other: each
+  // factorization already keeps both cores busy (run at once, 5.9 s an evaluation against 4.8 s on the
+  // bundled cast).
   const std::vector<LoadCaseParams> cases = design_load_cases(config), holes = hole_cases(config);
-  DesignEvaluation patch_part, shell_part;
-  if (!holes.empty()) analyze_patch(config, design, pattern, holes.front(), patch_part);
-  if (std::any_of(cases.begin(), cases.end(), [](const LoadCaseParams& c) { return shell_holds(c); }))
-    analyze_shell_cases(config, design, pattern, shell_part);
-  std::vector<std::string> models;
-  for (const DesignEvaluation* part : {&patch_part, &shell_part}) {
-    if (part->cases.empty()) continue;
-    models.push_back(part->cases.front().model);
-    e.cases.insert(e.cases.end(), part->cases.begin(), part->cases.end());
-    e.max_von_mises_mpa = std::max(e.max_von_mises_mpa, part->max_von_mises_mpa);
-    e.max_von_mises_averaged_mpa = std::max(e.max_von_mises_averaged_mpa, part->max_von_mises_averaged_mpa);
-    e.dofs += part->dofs;
-    e.stage_seconds.insert(e.stage_seconds.end(), part->stage_seconds.begin(), part->stage_seconds.end());
-  }
+  const bool shell = std::any_of(cases.begin(), cases.end(), [](const LoadCaseParams& c) { return shell_holds(c); });
+  if (!holes.empty()) analyze_patch(config, design, pattern, holes.front(), e);
+  if (shell) analyze_shell_cases(config, design, pattern, e);
   e.valid_geometry = true;
   // The cases in the config's order, as the whole cast lists them.
   std::vector<CaseEvaluation> ordered;
@@ -198,7 +187,7 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
       if (c.name == p.name) ordered.push_back(c);
   e.cases = std::move(ordered);
   summarize_cases(e, base_.optimize);
-  e.model = models.size() == 2 ? "patch + shell" : models.front();
+  e.model = !holes.empty() && shell ? "patch + shell" : shell ? "shell" : "patch";
 }
 
 void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const DesignResult& design,

@@ -237,13 +237,10 @@ class Search {
     say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at the hot spot ({})",
                     describe(p), full.min_safety_factor, h->min_safety_factor,
                     h->method.empty() ? "whole cast" : "on the search patch"));
-    // The check's mesh is finer at the governing hot spot and the same elsewhere: every case's better answer.
-    if (h->case_safety_factors.size() == full.cases.size()) {
+    // The check's mesh is finer at the governing hot spot and the same elsewhere: every case's better answer
+    // (both checks give one figure per case, in the analysis's order).
+    if (h->case_safety_factors.size() == full.cases.size())
       for (std::size_t k = 0; k < full.cases.size(); ++k) full.cases[k].min_safety_factor = h->case_safety_factors[k];
-    } else {
-      for (CaseEvaluation& c : full.cases)
-        if (c.name == full.governing_case) c.min_safety_factor = h->min_safety_factor;
-    }
     full.max_von_mises_mpa /= ratio;
     full.seconds += h->seconds;
     summarize_cases(full, o_);
