@@ -65,16 +65,16 @@ struct FacetFrame {
   Eigen::Matrix3d R;
   std::array<Vec2, 3> local;
 };
-FacetFrame facet_frame(const ShellVec3& a, const ShellVec3& b, const ShellVec3& c) {
-  const ShellVec3 e1 = (b - a).normalized();
-  const ShellVec3 n = (b - a).cross(c - a).normalized();
-  const ShellVec3 e2 = n.cross(e1);
+FacetFrame facet_frame(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 e1 = (b - a).normalized();
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const Vec3 e2 = n.cross(e1);
   FacetFrame f;
   f.R.row(0) = e1;
   f.R.row(1) = e2;
   f.R.row(2) = n;
   for (int i = 0; i < 3; ++i) {
-    const ShellVec3 d = (i == 0 ? a : i == 1 ? b : c) - a;
+    const Vec3 d = (i == 0 ? a : i == 1 ? b : c) - a;
     f.local[static_cast<std::size_t>(i)] = Vec2(d.dot(e1), d.dot(e2));
   }
   return f;
@@ -98,7 +98,7 @@ double von_mises(const Eigen::Matrix3d& s) {
 // The consistent nodal forces of an edge load (exact: the line load is affine along each edge).
 void add_edge_load(const ShellMesh& mesh, const ShellEdgeLoad& load, Eigen::VectorXd& f) {
   double length = 0;
-  ShellVec3 centroid = ShellVec3::Zero();
+  Vec3 centroid = Vec3::Zero();
   for (const auto& e : load.edges) {
     const double l = (mesh.points[e[1]] - mesh.points[e[0]]).norm();
     length += l;
@@ -106,26 +106,26 @@ void add_edge_load(const ShellMesh& mesh, const ShellEdgeLoad& load, Eigen::Vect
   }
   if (!(length > 0)) throw std::invalid_argument("a shell edge load has no edges of positive length");
   centroid /= length;
-  const ShellVec3 axis = load.axis.normalized();
-  auto across = [&](const ShellVec3& x) {
-    const ShellVec3 r = x - centroid;
-    return ShellVec3(r - r.dot(axis) * axis);
+  const Vec3 axis = load.axis.normalized();
+  auto across = [&](const Vec3& x) {
+    const Vec3 r = x - centroid;
+    return Vec3(r - r.dot(axis) * axis);
   };
   double polar = 0;
   for (const auto& e : load.edges) {
-    const ShellVec3 ra = across(mesh.points[e[0]]), rb = across(mesh.points[e[1]]);
+    const Vec3 ra = across(mesh.points[e[0]]), rb = across(mesh.points[e[1]]);
     polar += (mesh.points[e[1]] - mesh.points[e[0]]).norm() / 3 * (ra.squaredNorm() + ra.dot(rb) + rb.squaredNorm());
   }
   if (load.torque_nmm != 0 && !(polar > 0)) throw std::invalid_argument("a shell torque's edges have no polar moment");
-  auto q = [&](const ShellVec3& x) -> ShellVec3 {
-    ShellVec3 v = load.force_n / length;
+  auto q = [&](const Vec3& x) -> Vec3 {
+    Vec3 v = load.force_n / length;
     if (load.torque_nmm != 0) v += load.torque_nmm / polar * axis.cross(across(x));
     return v;
   };
   for (const auto& e : load.edges) {
-    const ShellVec3 &a = mesh.points[e[0]], &b = mesh.points[e[1]];
+    const Vec3 &a = mesh.points[e[0]], &b = mesh.points[e[1]];
     const double l = (b - a).norm();
-    const ShellVec3 qa = q(a), qb = q(b);
+    const Vec3 qa = q(a), qb = q(b);
     f.segment<3>(kDofsPerPoint * e[0]) += l / 6 * (2 * qa + qb);
     f.segment<3>(kDofsPerPoint * e[1]) += l / 6 * (qa + 2 * qb);
   }
@@ -310,14 +310,14 @@ void recover(const ShellMesh& mesh, const Assembly& a, const ShellOptions& optio
 std::vector<char> near_supports(const ShellMesh& mesh, const ShellLoadCase& c, double band_mm) {
   std::vector<char> near(mesh.points.size(), 0);  // char, not bool: written from several threads
   if (!(band_mm > 0)) return near;
-  std::vector<ShellVec3> sources;
+  std::vector<Vec3> sources;
   for (int p : c.clamped_points) sources.push_back(mesh.points[p]);
   for (const ShellEdgeLoad& l : c.edge_loads)
     for (const auto& e : l.edges) sources.push_back(mesh.points[e[0]]), sources.push_back(mesh.points[e[1]]);
   const double band2 = band_mm * band_mm;
 #pragma omp parallel for schedule(static)
   for (std::size_t p = 0; p < mesh.points.size(); ++p)
-    for (const ShellVec3& s : sources)
+    for (const Vec3& s : sources)
       if ((mesh.points[p] - s).squaredNorm() <= band2) {
         near[p] = 1;
         break;
@@ -424,7 +424,7 @@ ShellAnalysisResult analyze_shell(const ShellMesh& mesh, const std::vector<Shell
     groups[key].push_back(c);
   }
   double size = 0;  // the mesh's size, for the moment equilibrium's scale
-  for (const ShellVec3& p : mesh.points) size = std::max(size, (p - mesh.points.front()).norm());
+  for (const Vec3& p : mesh.points) size = std::max(size, (p - mesh.points.front()).norm());
   for (const auto& [clamped, members] : groups) {
     t0 = now_s();
     std::vector<int> free_index(static_cast<std::size_t>(n), 0);
@@ -454,15 +454,15 @@ ShellAnalysisResult analyze_shell(const ShellMesh& mesh, const std::vector<Shell
       const Eigen::VectorXd residual = K_all.multiply(r.displacement) - f;
       double load_scale = 0;
       for (std::size_t p = 0; p < mesh.points.size(); ++p) {
-        const ShellVec3 fp = f.segment<3>(kDofsPerPoint * p);
+        const Vec3 fp = f.segment<3>(kDofsPerPoint * p);
         load_scale += fp.norm();
         r.applied_force += fp;
         r.applied_moment += mesh.points[p].cross(fp);
       }
       for (int p : clamped) {
-        const ShellVec3 rf = residual.segment<3>(kDofsPerPoint * p);
+        const Vec3 rf = residual.segment<3>(kDofsPerPoint * p);
         r.reaction_force += rf;
-        r.reaction_moment += mesh.points[p].cross(rf) + ShellVec3(residual.segment<3>(kDofsPerPoint * p + 3));
+        r.reaction_moment += mesh.points[p].cross(rf) + Vec3(residual.segment<3>(kDofsPerPoint * p + 3));
       }
       if (load_scale > 0) {
         r.equilibrium_error = (r.applied_force + r.reaction_force).norm() / load_scale;

@@ -24,14 +24,13 @@
 #include <vector>
 
 #include "fem/material.hpp"
+#include "fem/tet_mesh.hpp"
 
 namespace orthocast::fem {
 
-using ShellVec3 = Eigen::Vector3d;
-
 /// The mid-surface: triangles counter-clockwise seen from the side the `top` face of the wall looks to.
 struct ShellMesh {
-  std::vector<ShellVec3> points;  ///< mm
+  std::vector<Vec3> points;  ///< mm
   std::vector<std::array<int, 3>> triangles;
   double thickness_mm = 2.0;
 };
@@ -41,9 +40,9 @@ struct ShellMesh {
 /// `axis` through the edges' centroid (J = ∫ |r⊥|² ds).
 struct ShellEdgeLoad {
   std::vector<std::array<int, 2>> edges;  ///< point indices
-  ShellVec3 force_n = ShellVec3::Zero();
+  Vec3 force_n = Vec3::Zero();
   double torque_nmm = 0;
-  ShellVec3 axis = ShellVec3::UnitZ();  ///< unit
+  Vec3 axis = Vec3::UnitZ();  ///< unit
 };
 
 struct ShellLoadCase {
@@ -64,14 +63,14 @@ struct ShellOptions {
 struct ShellCaseResult {
   std::string name, kind;
   double max_displacement_mm = 0;
-  ShellVec3 max_displacement_at = ShellVec3::Zero();
+  Vec3 max_displacement_at = Vec3::Zero();
   /// Nodal (facet-averaged) von Mises peak over both faces beyond the band, and where.
   double max_von_mises_mpa = 0;
-  ShellVec3 max_von_mises_at = ShellVec3::Zero();
+  Vec3 max_von_mises_at = Vec3::Zero();
   double max_von_mises_near_supports_mpa = 0;  ///< within the band
   double min_safety_factor = 0;                ///< allowable / max_von_mises_mpa
-  ShellVec3 applied_force = ShellVec3::Zero(), reaction_force = ShellVec3::Zero();
-  ShellVec3 applied_moment = ShellVec3::Zero(), reaction_moment = ShellVec3::Zero();  ///< about the origin
+  Vec3 applied_force = Vec3::Zero(), reaction_force = Vec3::Zero();
+  Vec3 applied_moment = Vec3::Zero(), reaction_moment = Vec3::Zero();  ///< about the origin
   /// |applied + reaction| over Σ |nodal loads| (force), and over that times the mesh's size (moment).
   double equilibrium_error = 0, moment_equilibrium_error = 0;
   double compliance_nmm = 0;  ///< f·u

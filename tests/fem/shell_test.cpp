@@ -106,11 +106,11 @@ TubeShell tube_shell(double r, double length, double t, int around, int along) {
 }
 
 // The tube's root clamped, a resultant on its tip's edges.
-ShellLoadCase tube_case(const TubeShell& tube, const std::string& name, const ShellVec3& force, double torque) {
+ShellLoadCase tube_case(const TubeShell& tube, const std::string& name, const Vec3& force, double torque) {
   ShellLoadCase c;
   c.name = name;
   c.clamped_points = tube.root;
-  c.edge_loads.push_back({tube.tip, force, torque, ShellVec3::UnitZ()});
+  c.edge_loads.push_back({tube.tip, force, torque, Vec3::UnitZ()});
   return c;
 }
 
@@ -124,7 +124,7 @@ Material test_material() {
 TEST(ShellAnalysis, ACantileverTubeBendsAsTimoshenkoSays) {
   const double r = 20, length = 200, t = 1, force = 10;
   const TubeShell tube = tube_shell(r, length, t, 48, 80);
-  const ShellLoadCase bend = tube_case(tube, "bend", ShellVec3(force, 0, 0), 0);
+  const ShellLoadCase bend = tube_case(tube, "bend", Vec3(force, 0, 0), 0);
   ShellOptions options;
   options.material = test_material();
   options.exclude_near_supports_mm = 30;  // the clamped and the loaded ends' local effects
@@ -149,8 +149,8 @@ TEST(ShellAnalysis, ACantileverTubeBendsAsTimoshenkoSays) {
 TEST(ShellAnalysis, ATwistedTubeTurnsAndShearsAsTorsionTheorySays) {
   const double r = 20, length = 200, t = 1, torque = 1000;
   const TubeShell tube = tube_shell(r, length, t, 48, 80);
-  const ShellLoadCase twist = tube_case(tube, "twist", ShellVec3::Zero(), torque);
-  const ShellLoadCase opposite = tube_case(tube, "twist back", ShellVec3::Zero(), -torque);
+  const ShellLoadCase twist = tube_case(tube, "twist", Vec3::Zero(), torque);
+  const ShellLoadCase opposite = tube_case(tube, "twist back", Vec3::Zero(), -torque);
   ShellOptions options;
   options.material = test_material();
   options.exclude_near_supports_mm = 10;
@@ -191,7 +191,7 @@ TEST(ShellAnalysis, ABentPlateStripDeflectsAsABeam) {
   for (int j = 0; j <= ny; ++j) c.clamped_points.push_back(id(0, j));
   ShellEdgeLoad tip;
   for (int j = 0; j < ny; ++j) tip.edges.push_back({id(nx, j), id(nx, j + 1)});
-  tip.force_n = ShellVec3(0, 0, force);
+  tip.force_n = Vec3(0, 0, force);
   c.edge_loads = {tip};
   ShellOptions options;
   options.material = test_material();
@@ -208,7 +208,7 @@ TEST(ShellAnalysis, RefusesWhatItCannotSolve) {
   const TubeShell tube = tube_shell(10, 50, 1, 12, 10);
   ShellLoadCase free;
   free.name = "free";
-  free.edge_loads.push_back({tube.tip, ShellVec3(1, 0, 0), 0, ShellVec3::UnitZ()});
+  free.edge_loads.push_back({tube.tip, Vec3(1, 0, 0), 0, Vec3::UnitZ()});
   test::expect_invalid([&] { analyze_shell(tube.mesh, {free}, {}); }, "clamps no point");
   ShellMesh thin = tube.mesh;
   thin.thickness_mm = 0;

@@ -29,7 +29,7 @@ TEST(ShellModel, ClampsTheProximalRimAndLoadsTheDistalOneOnTheMidSurface) {
   EXPECT_DOUBLE_EQ(model.options.exclude_near_supports_mm, 3 * config.solid.thickness_mm);
   // The first clip plane (z = 5) is proximal; its loop is clamped, the one at z = 75 loaded. The mid-surface
   // lies half the wall outside the skin (radius 20).
-  const fem::ShellVec3 proximal_end = prepared.fine_clip.ends.first.point.z() < 40
+  const fem::Vec3 proximal_end = prepared.fine_clip.ends.first.point.z() < 40
                                           ? prepared.fine_clip.ends.first.point
                                           : prepared.fine_clip.ends.second.point;
   for (int p : model.proximal_loop) EXPECT_NEAR(model.mesh.points[p].z(), proximal_end.z(), 0.1);
