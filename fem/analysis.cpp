@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,10 +35,13 @@ void check_spec(const AnalysisSpec& spec) {
     throw std::invalid_argument("element order must be quadratic (10 nodes) or linear (4 nodes)");
   if (spec.cases.empty()) throw std::invalid_argument("the analysis has no load case");
   for (const LoadCaseSpec& c : spec.cases) {
-    if (c.fixed.empty() && c.roller.empty())
+    if (c.fixed.empty() && c.roller.empty() && c.prescribed.empty())
       throw std::invalid_argument("too few constraints: load case '" + c.name +
                                   "' has no \"fixed\" or \"roller\" selector");
-    if (c.pressure.empty() && c.resultants.empty())
+    for (const PrescribedDisplacement& p : c.prescribed)
+      if (!p.displacement_mm)
+        throw std::invalid_argument("load case '" + c.name + "': a prescribed displacement has no field");
+    if (c.pressure.empty() && c.resultants.empty() && c.tractions.empty() && c.prescribed.empty())
       throw std::invalid_argument("load case '" + c.name +
                                   "' has no load: give it a pressure, force or torque");
     for (const ResultantLoad& r : c.resultants)
@@ -60,7 +64,7 @@ void check_spec(const AnalysisSpec& spec) {
 // The input triangles each case's supports and loads select. Selected before meshing: a selector that
 // misses fails before the expensive part.
 struct SurfaceSelections {
-  std::vector<std::vector<int>> fixed, roller, pressure, resultant;
+  std::vector<std::vector<int>> fixed, roller, prescribed, pressure, resultant, traction;
 };
 
 std::vector<SurfaceSelections> select_on_surface(const std::vector<Vec3>& points,
@@ -78,6 +82,10 @@ std::vector<SurfaceSelections> select_on_surface(const std::vector<Vec3>& points
       s.pressure.push_back(select_required(points, triangles, p.faces, ("pressure" + in).c_str()));
     for (const ResultantLoad& r : c.resultants)
       s.resultant.push_back(select_required(points, triangles, r.faces, ("force/torque" + in).c_str()));
+    for (const PrescribedDisplacement& p : c.prescribed)
+      s.prescribed.push_back(select_required(points, triangles, p.faces, ("prescribed" + in).c_str()));
+    for (const TractionField& t : c.tractions)
+      s.traction.push_back(select_required(points, triangles, t.faces, ("traction" + in).c_str()));
   }
   return all;
 }
@@ -237,6 +245,17 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
   for (std::size_t v = 0; v < fixed_node.size(); ++v)
     if (fixed_node[v]) lc.fixed_nodes.push_back(static_cast<int>(v));
   lc.roller_nodes = roller_nodes(points, triangles, selected.roller, faces, face_nodes, fixed_node);
+  for (std::size_t i = 0; i < selected.prescribed.size(); ++i) {
+    std::vector<char> done(mesh.nodes.size(), 0);
+    for (int t : selected.prescribed[i])
+      for (const BoundaryFace* f : faces.of(t))
+        for (int k = 0; k < face_nodes; ++k) {
+          const int v = f->nodes[k];
+          if (fixed_node[v] || done[v]) continue;  // a fixed node stays fixed
+          done[v] = 1;
+          lc.prescribed_nodes.push_back({v, spec_case.prescribed[i].displacement_mm(mesh.nodes[v])});
+        }
+  }
   for (std::size_t i = 0; i < selected.pressure.size(); ++i) {
     const PressureLoad& load = spec_case.pressure[i];
     int region = -1;
@@ -267,7 +286,55 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
     }
     lc.tractions.push_back(resultant_traction(mesh, std::move(on), load.force_n, load.axis, load.torque_nmm));
   }
+  for (std::size_t i = 0; i < selected.traction.size(); ++i) {
+    const TractionField& field = spec_case.tractions[i];
+    TractionLoad& t = lc.tractions.emplace_back();
+    t.uniform_mpa = field.uniform_mpa;
+    t.gradient = field.gradient;
+    t.origin = field.origin;
+    for (int s : selected.traction[i]) {
+      for (const BoundaryFace* f : faces.of(s)) t.faces.push_back(*f);
+      r.loaded_area_mm2 += area(s);
+    }
+  }
   return lc;
+}
+
+// What the safety factor's band keeps its distance from: the supports and the faces a resultant loads - both
+// idealised (a clamp, a traction spread evenly over a rim), with a stress at their edges that depends on the
+// idealisation only - and a submodel's cut (its prescribed nodes), which only repeats the coarse field.
+std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
+  std::vector<Vec3> sources;
+  for (int v : load.fixed_nodes) sources.push_back(mesh.nodes[v]);
+  for (const RollerNode& v : load.roller_nodes) sources.push_back(mesh.nodes[v.node]);
+  for (const PrescribedNode& v : load.prescribed_nodes) sources.push_back(mesh.nodes[v.node]);
+  for (const TractionLoad& t : load.tractions)
+    for (const BoundaryFace& f : t.faces)
+      for (int k = 0; k < 3; ++k) sources.push_back(mesh.nodes[f.nodes[k]]);
+  return sources;
+}
+
+// The stress the safety factor divides (spec's basis, beyond its band round the supports), over the nodes or
+// Gauss points `where` accepts: summarize's rule on a region.
+BasisPeak basis_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const CaseResult& r,
+                           const std::function<bool(const Vec3&)>& where) {
+  const ElasticSolution& s = r.solution;
+  const std::vector<Vec3> supports = band_sources(mesh, r.load);
+  BasisPeak peak;
+  if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
+    const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
+    for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
+      if (!near[v] && where(mesh.nodes[v]) && s.von_mises_nodal[v] > peak.mpa)
+        peak = {s.von_mises_nodal[v], mesh.nodes[v]};
+    return peak;
+  }
+  const std::vector<double> values = spec.safety_factor_basis == SafetyBasis::gauss_peak
+                                         ? s.von_mises_gauss
+                                         : averaged_von_mises(s, spec.stress_average_radius_mm);
+  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
+  for (std::size_t q = 0; q < values.size(); ++q)
+    if (!near[q] && where(s.gauss_points[q]) && values[q] > peak.mpa) peak = {values[q], s.gauss_points[q]};
+  return peak;
 }
 
 // One case's maxima of displacement and von Mises stress (Gauss points, nodes, ball average), the safety
@@ -281,14 +348,7 @@ void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<
     if (s.von_mises_nodal[v] > r.max_von_mises_nodal_mpa)
       r.max_von_mises_nodal_mpa = s.von_mises_nodal[v], r.max_von_mises_nodal_at = mesh.nodes[v];
   }
-  // The band: round the supports and round the faces a resultant loads - both idealised (a clamp, a traction
-  // spread evenly over a rim), with a stress at their edges that depends on the idealisation only.
-  std::vector<Vec3> supports;
-  for (int v : r.load.fixed_nodes) supports.push_back(mesh.nodes[v]);
-  for (const RollerNode& v : r.load.roller_nodes) supports.push_back(mesh.nodes[v.node]);
-  for (const TractionLoad& t : r.load.tractions)
-    for (const BoundaryFace& f : t.faces)
-      for (int k = 0; k < 3; ++k) supports.push_back(mesh.nodes[f.nodes[k]]);
+  const std::vector<Vec3> supports = band_sources(mesh, r.load);
   const std::vector<char> node_near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
   for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
     if (!node_near[v] && s.von_mises_nodal[v] > r.max_von_mises_nodal_away_mpa)
@@ -525,33 +585,168 @@ BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
   return {};
 }
 
-HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                            const AnalysisSpec& spec, const AnalysisResult& first) {
-  const auto t_start = std::chrono::steady_clock::now();
-  HotSpotCheck check;
-  check.at = safety_basis_peak(first, spec.safety_factor_basis).at;
+HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index) {
+  const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
+  HotSpot h;
+  h.at = safety_basis_peak(c, basis).at;
   // The element whose Gauss point is nearest the hot spot: its mean corner edge.
-  const ElasticSolution& s = first.solution();
+  const ElasticSolution& s = c.solution;
   std::size_t hot = 0;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < s.gauss_points.size(); ++q) {
-    const double d = (s.gauss_points[q] - check.at).squaredNorm();
+    const double d = (s.gauss_points[q] - h.at).squaredNorm();
     if (d < nearest) nearest = d, hot = q;
   }
   const int* e = first.mesh.element(hot / std::max(1, s.gauss_points_per_element));
   static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
-  for (const auto& [a, b] : kEdges)
-    check.edge_mm += (first.mesh.nodes[e[a]] - first.mesh.nodes[e[b]]).norm() / 6;
-  check.refined_edge_mm = 0.5 * check.edge_mm;
-  check.radius_mm = std::max(4.0 * check.edge_mm, 1.0);
+  for (const auto& [a, b] : kEdges) h.edge_mm += (first.mesh.nodes[e[a]] - first.mesh.nodes[e[b]]).norm() / 6;
+  h.radius_mm = std::max(4.0 * h.edge_mm, 1.0);
+  return h;
+}
 
-  AnalysisSpec finer = spec;
+namespace {
+
+Selector ball_selector(const HotSpot& h) {
   Selector ball;
   ball.kind = Selector::Kind::sphere;
-  ball.point = check.at;
-  ball.radius_mm = check.radius_mm;
+  ball.point = h.at;
+  ball.radius_mm = h.radius_mm;
   ball.label = "hot spot";
-  finer.local_size.push_back({ball, check.refined_edge_mm});
+  return ball;
+}
+
+// A selector of the solid's surface as the part's triangles that lie in the triangles it selects there.
+class CarriedSelection {
+ public:
+  CarriedSelection(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const Submodel& part)
+      : points_(points), triangles_(triangles), part_(part) {}
+  Selector operator()(const Selector& on_solid) const {
+    std::vector<char> picked(triangles_.size(), 0);
+    for (int t : select_triangles(points_, triangles_, on_solid)) picked[t] = 1;
+    Selector out;
+    out.kind = Selector::Kind::triangles;
+    out.label = on_solid.label;
+    for (std::size_t i = 0; i < part_.source.size(); ++i)
+      if (part_.source[i] >= 0 && picked[part_.source[i]]) out.triangles.push_back(static_cast<int>(i));
+    return out;
+  }
+
+ private:
+  const std::vector<Vec3>& points_;
+  const std::vector<Triangle>& triangles_;
+  const Submodel& part_;
+};
+
+}  // namespace
+
+HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                        const Submodel& part, const AnalysisSpec& spec,
+                                        const AnalysisResult& first, int case_index, double cut_band_mm,
+                                        double refined_edge_mm) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const CaseResult& coarse = first.cases.at(static_cast<std::size_t>(case_index));
+  const LoadCaseSpec& on_solid = spec.cases.at(static_cast<std::size_t>(case_index));
+  if (part.source.size() != part.triangles.size())
+    throw std::invalid_argument("the submodel needs the source triangle of each of its triangles");
+  if (!(cut_band_mm >= 0)) throw std::invalid_argument("the submodel's cut band must be >= 0 mm");
+  if (!(refined_edge_mm >= 0)) throw std::invalid_argument("the submodel's refined edge must be >= 0 mm");
+  const HotSpot hot = find_hot_spot(first, spec.safety_factor_basis, case_index);
+  const Eigen::AlignedBox3d inner(part.box.min() + Vec3::Constant(cut_band_mm),
+                                  part.box.max() - Vec3::Constant(cut_band_mm));
+  if (inner.isEmpty() || !inner.contains(hot.at))
+    throw std::invalid_argument("the hot spot of case '" + coarse.name +
+                                "' is not inside the submodel's box less its cut band: cut a larger box");
+  const CarriedSelection carried(points, triangles, part);
+  auto reaches = [](const Selector& s) { return !s.triangles.empty(); };
+
+  AnalysisSpec sub = spec;
+  sub.cases.clear();
+  sub.local_size.clear();
+  sub.round_holes.clear();
+  sub.probes.clear();
+  for (const LocalSize& local : spec.local_size)
+    if (Selector s = carried(local.faces); reaches(s)) sub.local_size.push_back({std::move(s), local.max_edge_mm});
+  const double refined = refined_edge_mm > 0 ? refined_edge_mm : 0.5 * hot.edge_mm;
+  sub.local_size.push_back({ball_selector(hot), refined});
+  for (const RoundHole& hole : spec.round_holes) {
+    const std::vector<int> wall = select_triangles(points, triangles, hole.wall);
+    const bool whole = !wall.empty() && std::all_of(wall.begin(), wall.end(), [&](int t) {
+      return std::all_of(triangles[t].begin(), triangles[t].end(), [&](int v) { return inner.contains(points[v]); });
+    });
+    if (!whole) continue;
+    RoundHole moved = hole;
+    moved.wall = carried(hole.wall);
+    sub.round_holes.push_back(std::move(moved));
+  }
+  LoadCaseSpec& c = sub.cases.emplace_back();
+  c.name = on_solid.name;
+  c.kind = on_solid.kind;
+  for (const Selector& f : on_solid.fixed)
+    if (Selector s = carried(f); reaches(s)) c.fixed.push_back(std::move(s));
+  for (const Selector& f : on_solid.roller)
+    if (Selector s = carried(f); reaches(s)) c.roller.push_back(std::move(s));
+  for (const PrescribedDisplacement& p : on_solid.prescribed)
+    if (Selector s = carried(p.faces); reaches(s)) c.prescribed.push_back({std::move(s), p.displacement_mm});
+  for (const PressureLoad& p : on_solid.pressure)
+    if (Selector s = carried(p.faces); reaches(s)) c.pressure.push_back({p.mpa, std::move(s), p.rings});
+  // A resultant's traction as the coarse analysis spread it over its whole faces (build_load_case puts the
+  // resultants' tractions first, then the given fields').
+  for (std::size_t i = 0; i < on_solid.resultants.size() + on_solid.tractions.size(); ++i) {
+    const bool resultant = i < on_solid.resultants.size();
+    Selector s = carried(resultant ? on_solid.resultants[i].faces
+                                   : on_solid.tractions[i - on_solid.resultants.size()].faces);
+    if (!reaches(s)) continue;
+    const TractionLoad& spread = coarse.load.tractions.at(i);
+    c.tractions.push_back({std::move(s), spread.uniform_mpa, spread.gradient, spread.origin});
+  }
+  Selector cut;
+  cut.kind = Selector::Kind::triangles;
+  cut.label = "submodel cut";
+  for (std::size_t i = 0; i < part.source.size(); ++i)
+    if (part.source[i] < 0) cut.triangles.push_back(static_cast<int>(i));
+  if (cut.triangles.empty()) throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
+  Eigen::AlignedBox3d reach = part.box;
+  reach.extend(part.box.min() - Vec3::Constant(2 * hot.edge_mm)).extend(part.box.max() + Vec3::Constant(2 * hot.edge_mm));
+  const auto locator = std::make_shared<ElementLocator>(first.mesh, reach);
+  const Eigen::VectorXd& u = coarse.solution.displacement;
+  c.prescribed.push_back({cut, [locator, &u](const Vec3& x) { return locator->displacement_at(u, x); }});
+
+  const AnalysisResult second = analyze_surface(part.points, part.triangles, sub);
+  auto in_inner = [&](const Vec3& x) { return inner.contains(x); };
+  const BasisPeak inside = basis_peak_where(sub, second.mesh, second.cases.front(), in_inner);
+  const BasisPeak outside =
+      basis_peak_where(spec, first.mesh, coarse, [&](const Vec3& x) { return !inner.contains(x); });
+  const BasisPeak& peak = inside.mpa >= outside.mpa ? inside : outside;
+
+  HotSpotCheck check;
+  check.at = hot.at;
+  check.edge_mm = hot.edge_mm;
+  check.refined_edge_mm = refined;
+  check.radius_mm = hot.radius_mm;
+  check.dofs = second.cases.front().solution.dofs;
+  check.basis_mpa = peak.mpa;
+  check.basis_at = peak.at;
+  check.min_safety_factor =
+      peak.mpa > 0 ? spec.material.allowable() / peak.mpa : std::numeric_limits<double>::infinity();
+  check.case_safety_factors = {check.min_safety_factor};
+  check.safety_factor_change = std::abs(check.min_safety_factor - coarse.min_safety_factor);
+  check.method = "on a submodel round the hot spot";
+  check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return check;
+}
+
+HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                            const AnalysisSpec& spec, const AnalysisResult& first) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const HotSpot hot = find_hot_spot(first, spec.safety_factor_basis, first.governing_case);
+  HotSpotCheck check;
+  check.at = hot.at;
+  check.edge_mm = hot.edge_mm;
+  check.refined_edge_mm = 0.5 * hot.edge_mm;
+  check.radius_mm = hot.radius_mm;
+
+  AnalysisSpec finer = spec;
+  finer.local_size.push_back({ball_selector(hot), check.refined_edge_mm});
   const AnalysisResult second = analyze_surface(points, triangles, finer);
   check.dofs = second.solution().dofs;
   check.min_safety_factor = second.min_safety_factor;

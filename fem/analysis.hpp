@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,12 +36,31 @@ struct ResultantLoad {
   Vec3 axis = Vec3::UnitZ();
 };
 
+/// A traction given as a field on the selected faces, t(x) = uniform_mpa + gradient (x - origin): a
+/// resultant load's distribution carried onto a part of its faces (a submodel cut through a loaded rim
+/// keeps the traction its faces had, not the whole resultant).
+struct TractionField {
+  Selector faces;
+  Vec3 uniform_mpa = Vec3::Zero();
+  Eigen::Matrix3d gradient = Eigen::Matrix3d::Zero();  ///< MPa/mm
+  Vec3 origin = Vec3::Zero();
+};
+
+/// A displacement given on the selected faces' nodes (mm, as a function of position): a submodel's cut
+/// boundary carrying a coarser analysis's solution (check_hot_spot_on_submodel).
+struct PrescribedDisplacement {
+  Selector faces;
+  std::function<Vec3(const Vec3&)> displacement_mm;
+};
+
 /// One load case: its supports and loads, and the name and kind the reports give it.
 struct LoadCaseSpec {
   std::string name = "load", kind = "custom";
   std::vector<Selector> fixed, roller;
   std::vector<PressureLoad> pressure;
   std::vector<ResultantLoad> resultants;
+  std::vector<PrescribedDisplacement> prescribed;
+  std::vector<TractionField> tractions;
 };
 
 /// A finer target edge length on and near the selected surface triangles (their vertices get it in
@@ -210,6 +230,42 @@ double available_memory_gib();
 ///         bad parameters, a problem too large (the estimate); std::runtime_error if TetGen fails or crashes.
 AnalysisResult analyze_surface(const std::vector<Vec3>& points,
                                const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
+
+/// Where one case's safety factor is decided: the point of the stress its basis divides (away from the
+/// supports), the mean edge of the element there, and the ball a hot-spot check halves the mesh in.
+struct HotSpot {
+  Vec3 at = Vec3::Zero();
+  double edge_mm = 0;
+  double radius_mm = 0;  ///< 4 x edge_mm, at least 1 mm
+};
+/// @throws std::out_of_range for a case index `first` does not have.
+HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index);
+
+/// A part of an analysed solid cut out round a hot spot: its closed surface, and per triangle the triangle of
+/// the solid's surface it lies in (-1: on the cut, inside the solid).
+struct Submodel {
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> source;
+  Eigen::AlignedBox3d box;  ///< what it was cut with: the cut lies on the box's faces
+};
+
+/// The hot-spot check of one case on a submodel (cut-boundary displacement submodeling, e.g. Abaqus'
+/// "node-based submodel"): `part`, cut out of the analysed surface (points, triangles) round the case's hot
+/// spot, is meshed as `spec` says with the element size halved in the hot spot's ball; its cut carries
+/// `first`'s displacement of the case, its own surface the case's supports and loads that reach it (a
+/// resultant's traction as `first` spread it over the whole rim). Why it holds: the coarse displacement a few
+/// wall thicknesses from a stress raiser is converged long before the stress at it is (the error of a local
+/// feature's resolution is itself local). The case's safety factor is the smaller of the submodel's at least
+/// `cut_band_mm` inside the box (nearer the cut it only repeats the coarse field) and `first`'s outside that
+/// inner box; the change against `first`'s is the error bar, as check_hot_spot's. Round holes are rounded
+/// where their whole wall lies in that inner box. `refined_edge_mm` > 0 sets the ball's element size instead
+/// of the half (a convergence ladder at given sizes).
+/// @throws std::invalid_argument when the hot spot is not in the inner box, or as analyze_surface.
+HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points,
+                                        const std::vector<std::array<int, 3>>& triangles, const Submodel& part,
+                                        const AnalysisSpec& spec, const AnalysisResult& first, int case_index,
+                                        double cut_band_mm, double refined_edge_mm = 0);
 
 /// Re-analyzes with the mesh halved at `first`'s hot spot (the surface split there, kept elsewhere when the
 /// spec keeps it; round holes rounded as the spec says) and compares the safety factors.

@@ -71,6 +71,16 @@ DofMap setup_dofs(const TetMesh& mesh, const LoadCase& load) {
       directions.emplace_back(v, Vec3::Unit(k));
     }
   }
+  for (const PrescribedNode& p : load.prescribed_nodes) {
+    if (p.node < 0 || static_cast<std::size_t>(p.node) >= nodes)
+      throw std::invalid_argument("prescribed node index out of range");
+    if (!p.displacement_mm.allFinite())
+      throw std::invalid_argument("a prescribed displacement is not finite");
+    for (int k = 0; k < 3; ++k) {
+      map.constrained[3 * p.node + k] = 1;
+      directions.emplace_back(p.node, Vec3::Unit(k));
+    }
+  }
   for (const RollerNode& r : load.roller_nodes) {
     if (r.node < 0 || static_cast<std::size_t>(r.node) >= nodes)
       throw std::invalid_argument("roller node out of range");
@@ -102,6 +112,30 @@ Eigen::VectorXd assemble_loads(const TetMesh& mesh, const LoadCase& load, Elasti
   for (const TractionLoad& t : load.tractions)
     for (const BoundaryFace& face : t.faces) traction_face_forces(mesh, t, face, add);
   return f;
+}
+
+// The prescribed displacements u_p (zero at every other dof; fixed nodes stay at zero) and their lift K u_p,
+// which moves to the right-hand side: K_ff u_f = f_f - K_fp u_p. Element by element over the elements that
+// touch a prescribed node (a submodel's cut: a thin layer).
+Eigen::VectorXd prescribed_displacement(const TetMesh& mesh, const LoadCase& load) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(mesh.nodes.size()));
+  for (const PrescribedNode& p : load.prescribed_nodes) u.segment<3>(3 * p.node) = p.displacement_mm;
+  for (int v : load.fixed_nodes) u.segment<3>(3 * v).setZero();
+  return u;
+}
+
+Eigen::VectorXd prescribed_lift(const TetMesh& mesh, const Material& material, const Eigen::VectorXd& u_p) {
+  const int n = mesh.nodes_per_element;
+  Eigen::VectorXd lift = Eigen::VectorXd::Zero(u_p.size());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const int* el = mesh.element(e);
+    Eigen::VectorXd ue(3 * n);
+    for (int a = 0; a < n; ++a) ue.segment<3>(3 * a) = u_p.segment<3>(3 * el[a]);
+    if (ue.isZero(0)) continue;
+    const Eigen::VectorXd fe = element_stiffness(mesh, e, material) * ue;
+    for (int a = 0; a < n; ++a) lift.segment<3>(3 * el[a]) += fe.segment<3>(3 * a);
+  }
+  return lift;
 }
 
 // The sparsity pattern of the reduced system's lower triangle: every pair of free dofs of nodes that
@@ -564,8 +598,9 @@ std::vector<SupportGroup> group_by_supports(const std::vector<LoadCase>& cases, 
     std::sort(fixed.begin(), fixed.end());
     fixed.erase(std::unique(fixed.begin(), fixed.end()), fixed.end());
     SupportGroup* home = nullptr;
+    const auto prescribes = [&](int k) { return !cases[k].prescribed_nodes.empty(); };
     for (SupportGroup& g : groups)
-      if (same_rollers(cases[g.cases.front()], cases[c]) &&
+      if (!prescribes(c) && !prescribes(g.cases.front()) && same_rollers(cases[g.cases.front()], cases[c]) &&
           std::all_of(g.fixed_nodes.begin(), g.fixed_nodes.end(),
                       [&](const auto& f) { return nested(f, fixed); })) {
         home = &g;
@@ -678,7 +713,14 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
       sol.factorize_s = factorize_s;
       loads[c] = assemble_loads(mesh, cases[c], sol);
       t0 = std::chrono::steady_clock::now();
-      solve_reduced(K, map, loads[c], held[level], *solver, sol);
+      if (cases[c].prescribed_nodes.empty()) {
+        solve_reduced(K, map, loads[c], held[level], *solver, sol);
+      } else {  // its own group (group_by_supports): nothing held
+        const Eigen::VectorXd u_p = prescribed_displacement(mesh, cases[c]);
+        solve_reduced(K, map, loads[c] - prescribed_lift(mesh, material, u_p), 0, *solver, sol);
+        sol.displacement += u_p;  // zero at every free dof
+        sol.compliance_nmm = loads[c].dot(sol.displacement);
+      }
       sol.solve_s = seconds_since(t0);
       constrained[c] = map.constrained;
       for (std::size_t i = 0; i < constrained[c].size(); ++i)

@@ -60,9 +60,19 @@ struct TractionLoad {
   Vec3 origin = Vec3::Zero();
 };
 
+/// A node whose displacement is given (all three components): a submodel's cut boundary, which carries the
+/// displacement of a coarser analysis of the whole part (submodeling by cut-boundary interpolation).
+struct PrescribedNode {
+  int node = -1;
+  Vec3 displacement_mm = Vec3::Zero();
+};
+
 struct LoadCase {
   std::vector<int> fixed_nodes;          ///< all three displacement components zero
   std::vector<RollerNode> roller_nodes;  ///< one component zero
+  /// All three components given (a fixed node among them stays fixed). A case with any shares no
+  /// factorization: its lift K u_p is its own.
+  std::vector<PrescribedNode> prescribed_nodes;
   std::vector<PressureFace> pressure;
   std::vector<std::vector<PressureRing>> pressure_regions;  ///< see PressureFace::region
   std::vector<TractionLoad> tractions;
@@ -109,7 +119,9 @@ struct ElasticSolution {
   /// |applied + reaction moment| / (Σ |f_a| x the mesh's size): 0 when balanced.
   double equilibrium_error = 0, moment_equilibrium_error = 0;
   double relative_residual = 0;         ///< ||K u - f|| / ||f|| of the solved system
-  double compliance_nmm = 0;  ///< external work f·u = 2 x strain energy, N·mm (converges under refinement)
+  /// The loads' work f·u, N·mm: 2 x the strain energy without prescribed displacements (converges under
+  /// refinement)
+  double compliance_nmm = 0;
   std::size_t dofs = 0, free_dofs = 0;
   int gauss_points_per_element = 0;
   std::string solver;  ///< e.g. "CHOLMOD supernodal LLT"

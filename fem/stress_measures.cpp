@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace orthocast::fem {
@@ -153,6 +155,84 @@ ProbeResult probe(const TetMesh& m, const Material& mat, const ElasticSolution& 
     r.displacement_mm += N[a] * s.displacement.segment<3>(3 * el[a]);
   r.von_mises_mpa = von_mises(element_stress(m, best_e, mat, s.displacement, best_xi));
   return r;
+}
+
+ElementLocator::ElementLocator(const TetMesh& mesh, const Eigen::AlignedBox3d& region) : mesh_(mesh) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  std::vector<int> elements;
+  double size = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const int* el = mesh.element(e);
+    Eigen::AlignedBox3d b;
+    for (int k = 0; k < 4; ++k) b.extend(mesh.nodes[el[k]]);
+    if (!region.isEmpty() && !region.intersects(b)) continue;
+    boxes.push_back(b);
+    elements.push_back(static_cast<int>(e));
+    box_.extend(b);
+    size += b.sizes().maxCoeff();
+  }
+  if (elements.empty()) return;
+  cell_ = std::max(size / static_cast<double>(elements.size()), 1e-9);
+  const Vec3 extent = box_.sizes() / cell_;
+  for (int k = 0; k < 3; ++k) dims_[k] = std::clamp(static_cast<int>(std::ceil(extent[k])), 1, 1 << 10);
+  cell_ = std::max(cell_, (box_.sizes().array() / dims_.cast<double>().array()).maxCoeff());
+  cells_.resize(static_cast<std::size_t>(dims_.prod()));
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const Eigen::Vector3i lo = cell_of(boxes[i].min()), hi = cell_of(boxes[i].max());
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z)
+          cells_[(static_cast<std::size_t>(z) * dims_.y() + y) * dims_.x() + x].push_back(elements[i]);
+  }
+}
+
+Eigen::Vector3i ElementLocator::cell_of(const Vec3& x) const {
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k)
+    c[k] = std::clamp(static_cast<int>(std::floor((x[k] - box_.min()[k]) / cell_)), 0, dims_[k] - 1);
+  return c;
+}
+
+bool ElementLocator::test(std::size_t e, const Vec3& x, Hit& best, double& best_worst) const {
+  const int* el = mesh_.element(e);
+  Eigen::Matrix3d J;
+  for (int k = 0; k < 3; ++k) J.col(k) = mesh_.nodes[el[k + 1]] - mesh_.nodes[el[0]];
+  const Vec3 xi = J.inverse() * (x - mesh_.nodes[el[0]]);
+  const double worst = std::min({xi.x(), xi.y(), xi.z(), 1 - xi.sum()});  // >= 0 inside
+  if (worst > best_worst) best_worst = worst, best = {e, xi, worst > -1e-9};
+  return best.inside;
+}
+
+ElementLocator::Hit ElementLocator::locate(const Vec3& x) const {
+  if (cells_.empty()) throw std::invalid_argument("the element locator holds no element near the point");
+  Hit best;
+  double best_worst = -std::numeric_limits<double>::infinity();
+  const Eigen::Vector3i c = cell_of(x);
+  // Rings of cells round x's until one holds an element (a point outside the mesh, or in an empty cell).
+  for (int ring = 0; ring <= dims_.maxCoeff(); ++ring) {
+    bool any = false;
+    for (int i = c.x() - ring; i <= c.x() + ring; ++i)
+      for (int j = c.y() - ring; j <= c.y() + ring; ++j)
+        for (int k = c.z() - ring; k <= c.z() + ring; ++k) {
+          if (std::max({std::abs(i - c.x()), std::abs(j - c.y()), std::abs(k - c.z())}) != ring) continue;
+          if (i < 0 || j < 0 || k < 0 || i >= dims_.x() || j >= dims_.y() || k >= dims_.z()) continue;
+          for (int e : cells_[(static_cast<std::size_t>(k) * dims_.y() + j) * dims_.x() + i]) {
+            any = true;
+            if (test(static_cast<std::size_t>(e), x, best, best_worst)) return best;
+          }
+        }
+    if (any) return best;
+  }
+  return best;
+}
+
+Vec3 ElementLocator::displacement_at(const Eigen::VectorXd& displacement, const Vec3& x) const {
+  const Hit hit = locate(x);
+  const int* el = mesh_.element(hit.element);
+  const Eigen::VectorXd N = shape_values(mesh_.nodes_per_element, hit.natural);
+  Vec3 u = Vec3::Zero();
+  for (int a = 0; a < mesh_.nodes_per_element; ++a) u += N[a] * displacement.segment<3>(3 * el[a]);
+  return u;
 }
 
 }  // namespace orthocast::fem

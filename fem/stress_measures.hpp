@@ -2,6 +2,7 @@
 // values at probe points.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,35 @@ struct ProbeResult {
   bool inside = false;
   Vec3 displacement_mm = Vec3::Zero();
   double von_mises_mpa = 0;
+};
+
+/// Finds the element that holds a point, for sampling a solution at many points (a submodel's cut nodes):
+/// the elements in a uniform grid of their bounding boxes (cell: the mean box size), only those that reach
+/// into `region` when one is given. Straight-edged elements (natural coordinates from the corners).
+class ElementLocator {
+ public:
+  explicit ElementLocator(const TetMesh& mesh, const Eigen::AlignedBox3d& region = {});
+  struct Hit {
+    std::size_t element = 0;
+    Vec3 natural = Vec3::Zero();
+    bool inside = false;  ///< false: the point is outside every element; `element` is the nearest one
+  };
+  /// The element that holds x, else among those in x's cell or the nearest occupied cells the one x is
+  /// least outside of (its natural coordinates then extrapolate a little: a point a rounded hole's wall moved
+  /// off the faceted mesh).
+  /// @throws std::invalid_argument when the grid holds no element (x far outside `region`).
+  Hit locate(const Vec3& x) const;
+  /// The displacement (3 x #N, mm) interpolated at x with the element's shape functions.
+  Vec3 displacement_at(const Eigen::VectorXd& displacement, const Vec3& x) const;
+
+ private:
+  const TetMesh& mesh_;
+  Eigen::AlignedBox3d box_;
+  double cell_ = 1;
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
+  std::vector<std::vector<int>> cells_;
+  Eigen::Vector3i cell_of(const Vec3& x) const;
+  bool test(std::size_t e, const Vec3& x, Hit& best, double& best_worst) const;
 };
 
 /// Displacement and von Mises stress interpolated at a point, in the element that contains it (or the

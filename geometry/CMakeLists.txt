@@ -17,6 +17,7 @@ add_library(orthocast_geometry
   level_set_cut.cpp
   surface_pattern.cpp
   print_pose.cpp
+  box_cut.cpp
 )
 target_include_directories(orthocast_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orthocast_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX fmt::fmt)

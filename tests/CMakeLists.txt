@@ -31,6 +31,7 @@ orthocast_test(geometry_tests
   geometry/level_set_cut_test.cpp
   geometry/cut_feature_test.cpp
   geometry/print_pose_test.cpp
+  geometry/box_cut_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp

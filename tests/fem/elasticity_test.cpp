@@ -7,6 +7,7 @@
 
 #include "fem/fem_meshes.hpp"
 #include "fem/stress_measures.hpp"
+#include "fem/tet_element.hpp"
 
 namespace orthocast::fem {
 namespace {
@@ -286,6 +287,68 @@ TEST(Elasticity, CasesWithNestedSupportsShareOneFactorization) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("case 'loose': too few constraints"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace orthocast::fem
+
+namespace orthocast::fem {
+namespace {
+
+// A displacement prescribed on the whole boundary of an irregular box, u = G x + c with G a general
+// (non-symmetric) gradient: the quadratic elements hold the linear field exactly inside, the stress is the
+// uniform D ε of its symmetric part, and the reactions balance (no other load). A fixed node among the
+// prescribed stays at zero.
+TEST(Elasticity, APrescribedLinearFieldIsReproducedInside) {
+  const test::GridMesh g = test::box_mesh(4, 3, 2, 4, 3, 2, 0.25);
+  const TetMesh m = make_quadratic(g.nodes, g.tets);
+  Eigen::Matrix3d G;
+  G << 1e-3, 2e-4, -3e-4, 5e-4, -2e-3, 1e-4, 0, 4e-4, 1.5e-3;
+  const Vec3 c(0.01, -0.02, 0.03);
+  LoadCase lc;
+  std::vector<char> on_boundary(m.nodes.size(), 0);
+  for (const BoundaryFace& f : boundary_faces(m))
+    for (int k = 0; k < 6; ++k) on_boundary[f.nodes[k]] = 1;
+  for (std::size_t v = 0; v < m.nodes.size(); ++v)
+    if (on_boundary[v]) lc.prescribed_nodes.push_back({static_cast<int>(v), G * m.nodes[v] + c});
+  const ElasticSolution s = solve_elasticity(m, kPP, lc);
+  double worst = 0;
+  for (std::size_t v = 0; v < m.nodes.size(); ++v)
+    worst = std::max(worst, (s.displacement.segment<3>(3 * v) - (G * m.nodes[v] + c)).norm());
+  EXPECT_LT(worst, 1e-12);
+  const Eigen::Matrix3d eps = 0.5 * (G + G.transpose());
+  Vec6 strain;
+  strain << eps(0, 0), eps(1, 1), eps(2, 2), 2 * eps(0, 1), 2 * eps(1, 2), 2 * eps(2, 0);
+  const double expected = von_mises(elasticity_matrix(kPP) * strain);
+  for (double vm : s.von_mises_gauss) ASSERT_NEAR(vm, expected, 1e-9 * expected);
+  EXPECT_LT(s.equilibrium_error, 1e-12);
+  EXPECT_GT(s.reaction.norm(), 0);
+
+  lc.fixed_nodes = {lc.prescribed_nodes.front().node};
+  const ElasticSolution held = solve_elasticity(m, kPP, lc);
+  EXPECT_EQ(held.displacement.segment<3>(3 * lc.fixed_nodes.front()).norm(), 0.0);
+  lc.prescribed_nodes.front().displacement_mm = Vec3(std::nan(""), 0, 0);
+  EXPECT_THROW(solve_elasticity(m, kPP, lc), std::invalid_argument);
+}
+
+// The element locator finds the element of any point inside (the displacement it interpolates is the
+// quadratic field itself) and extrapolates from the nearest element for a point just outside.
+TEST(ElementLocator, InterpolatesAQuadraticFieldAnywhereInside) {
+  const test::GridMesh g = test::box_mesh(5, 4, 3, 5, 4, 3, 0.3);
+  const TetMesh m = make_quadratic(g.nodes, g.tets);
+  auto field = [](const Vec3& x) { return Vec3(x.x() * x.y(), x.z() * x.z() - x.x(), 0.5 * x.y() + x.x() * x.z()); };
+  Eigen::VectorXd u(3 * m.nodes.size());
+  for (std::size_t v = 0; v < m.nodes.size(); ++v) u.segment<3>(3 * v) = field(m.nodes[v]);
+  const ElementLocator locator(m);
+  for (const Vec3& x : {Vec3(0.1, 0.1, 0.1), Vec3(2.5, 2, 1.5), Vec3(4.9, 3.9, 2.9), Vec3(1.234, 3.21, 0.77)}) {
+    EXPECT_TRUE(locator.locate(x).inside) << x.transpose();
+    EXPECT_LT((locator.displacement_at(u, x) - field(x)).norm(), 1e-12) << x.transpose();
+  }
+  const ElementLocator::Hit outside = locator.locate(Vec3(5.001, 2, 1.5));
+  EXPECT_FALSE(outside.inside);
+  EXPECT_LT((locator.displacement_at(u, Vec3(5.001, 2, 1.5)) - field(Vec3(5.001, 2, 1.5))).norm(), 1e-9);
+  const ElementLocator none(m, Eigen::AlignedBox3d(Vec3(10, 10, 10), Vec3(11, 11, 11)));
+  EXPECT_THROW(none.locate(Vec3(1, 1, 1)), std::invalid_argument);
 }
 
 }  // namespace

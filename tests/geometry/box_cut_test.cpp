@@ -1,0 +1,68 @@
+// The submodel's part: a closed surface cut to a box and closed on the box's faces.
+#include "geometry/box_cut.hpp"
+
+#include <gtest/gtest.h>
+
+#include "geometry/mesh_checks.hpp"
+#include "geometry/remesh.hpp"
+#include "geometry/solid.hpp"
+#include "test_meshes.hpp"
+
+namespace orthocast::geometry {
+namespace {
+
+// A 2 mm tube wall (r 20 -> 22, 80 long, about z) cut by a 20 mm box on one side of the wall: one closed
+// piece, its volume the wall's inside the box (annulus sector x height, to the facets' error), its caps on
+// the box's faces and every other triangle on the wall's surface it came from.
+TEST(BoxCut, CutsOneSideOfATubeWallIntoAClosedPieceWithItsCapsOnTheBox) {
+  const double r = 20, L = 80, t = 2;
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(r, L, 120, 60, 1e-3), {1.0, 3});
+  const CastSolid wall = build_solid(tube, {t, 1.0, 3});
+  const Vec3 lo(10, -10, 30), hi(30, 10, 50);
+  const BoxCut cut = cut_to_box(wall.mesh, lo, hi, Vec3(21, 0, 40));
+  const SolidReport report = inspect_solid(cut.mesh);
+  EXPECT_TRUE(report.closed);
+  EXPECT_TRUE(report.manifold);
+  EXPECT_TRUE(report.outward);
+  EXPECT_EQ(report.components, 1);
+  // The wall inside |y| <= 10: the annulus r..r+t between the chords y = -10 and y = 10, 20 high.
+  auto segment = [](double R, double c) { return R * R * std::asin(c / R) + c * std::sqrt(R * R - c * c); };
+  const double expected = (segment(r + t, 10) - segment(r, 10)) * 20;
+  EXPECT_NEAR(report.volume_mm3, expected, 0.01 * expected);
+  ASSERT_EQ(cut.source.size(), cut.mesh.triangles.size());
+  double cap_area = 0;
+  for (std::size_t i = 0; i < cut.source.size(); ++i) {
+    const Triangle& f = cut.mesh.triangles[i];
+    const Vec3 c = (cut.mesh.vertices[f[0]] + cut.mesh.vertices[f[1]] + cut.mesh.vertices[f[2]]) / 3.0;
+    if (cut.source[i] < 0) {
+      cap_area += triangle_area(cut.mesh.vertices[f[0]], cut.mesh.vertices[f[1]], cut.mesh.vertices[f[2]]);
+      continue;
+    }
+    ASSERT_LT(cut.source[i], static_cast<int>(wall.mesh.triangles.size()));
+    const Triangle& s = wall.mesh.triangles[cut.source[i]];
+    const Vec3 n = (wall.mesh.vertices[s[1]] - wall.mesh.vertices[s[0]])
+                       .cross(wall.mesh.vertices[s[2]] - wall.mesh.vertices[s[0]])
+                       .normalized();
+    EXPECT_LT(std::abs(n.dot(c - wall.mesh.vertices[s[0]])), 1e-6);  // in its source's plane
+  }
+  // Caps: two wall sections y = +-10 (t / cos, 20 high) and two annulus sectors z = 30, 50.
+  const double sections = 2 * 20 * (std::sqrt((r + t) * (r + t) - 100) - std::sqrt(r * r - 100));
+  const double sectors = 2 * (segment(r + t, 10) - segment(r, 10));
+  EXPECT_NEAR(cap_area, sections + sectors, 0.02 * (sections + sectors));
+}
+
+// A box through both sides of the tube holds two pieces of wall: the one nearest the given point is kept.
+// A box beside the solid holds nothing; an empty box is refused.
+TEST(BoxCut, KeepsThePieceNearestThePointAndRefusesAnEmptyBox) {
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.5, 3});
+  const CastSolid wall = build_solid(tube, {2, 1.0, 3});
+  const BoxCut cut = cut_to_box(wall.mesh, Vec3(-30, -5, 30), Vec3(30, 5, 45), Vec3(-21, 0, 38));
+  for (const Vec3& v : cut.mesh.vertices) EXPECT_LT(v.x(), 0);
+  EXPECT_EQ(inspect_solid(cut.mesh).components, 1);
+  EXPECT_THROW(cut_to_box(wall.mesh, Vec3(100, 100, 0), Vec3(110, 110, 10), Vec3(105, 105, 5)),
+               std::invalid_argument);
+  EXPECT_THROW(cut_to_box(wall.mesh, Vec3(0, 0, 0), Vec3(0, 10, 10), Vec3::Zero()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace orthocast::geometry
