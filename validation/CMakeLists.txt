@@ -22,3 +22,6 @@ target_link_libraries(depth_camera_scan PRIVATE orthocast_geometry)
 # The search models (patch, shell) against the whole solid cast, case by case over a list of designs.
 add_executable(search_model_agreement search_model_agreement.cpp)
 target_link_libraries(search_model_agreement PRIVATE orthocast_optimize fmt::fmt)
+# Each case's hot-spot check on a submodel against the same check on the whole solid.
+add_executable(submodel_agreement submodel_agreement.cpp)
+target_link_libraries(submodel_agreement PRIVATE orthocast_optimize fmt::fmt)

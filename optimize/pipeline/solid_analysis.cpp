@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "fem/results_io.hpp"
+#include "geometry/box_cut.hpp"
 #include "geometry/mesh_checks.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/scan_import.hpp"
@@ -119,6 +120,48 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
     }
   }
   return a;
+}
+
+SubmodelReach submodel_reach(const geometry::SurfaceMesh& solid) {
+  double area = 0;
+  for (const geometry::Triangle& t : solid.triangles)
+    area += geometry::triangle_area(solid.vertices[t[0]], solid.vertices[t[1]], solid.vertices[t[2]]);
+  const double wall = area > 0 ? 2 * std::abs(geometry::signed_volume(solid)) / area : 0;
+  if (!(wall > 0)) throw std::invalid_argument("the solid has no volume: nothing to cut a submodel from");
+  return {4 * wall, 1.5 * wall};
+}
+
+std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
+                                                       const fem::AnalysisSpec& spec,
+                                                       const fem::AnalysisResult& fea, const SubmodelReach& reach,
+                                                       double refined_edge_mm) {
+  std::vector<fem::HotSpotCheck> checks(fea.cases.size());
+  std::optional<fem::HotSpotCheck> whole;  // the fallback, made once
+  for (std::size_t c = 0; c < fea.cases.size(); ++c) {
+    const fem::HotSpot hot = fem::find_hot_spot(fea, spec.safety_factor_basis, static_cast<int>(c));
+    const fem::Vec3 half = fem::Vec3::Constant(hot.radius_mm + reach.reach_mm);
+    std::string why;
+    try {
+      const geometry::BoxCut cut = geometry::cut_to_box(solid, hot.at - half, hot.at + half, hot.at);
+      fem::Submodel part;
+      part.points = cut.mesh.vertices;
+      part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
+      part.source = cut.source;
+      part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
+      checks[c] = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea,
+                                                  static_cast<int>(c), reach.band_mm, refined_edge_mm);
+      continue;
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (!whole) whole = fem::check_hot_spot(solid.vertices, solid.triangles, spec, fea);
+    checks[c] = *whole;
+    checks[c].min_safety_factor = whole->case_safety_factors.at(c);
+    checks[c].case_safety_factors = {checks[c].min_safety_factor};
+    checks[c].safety_factor_change = std::abs(checks[c].min_safety_factor - fea.cases[c].min_safety_factor);
+    checks[c].method = "the whole model halved at the governing hot spot (no submodel: " + why + ")";
+  }
+  return checks;
 }
 
 std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,

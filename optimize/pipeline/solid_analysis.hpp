@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fem/analysis.hpp"
+#include "geometry/mesh.hpp"
 
 namespace orthocast::optimize {
 
@@ -22,6 +24,27 @@ struct SolidAnalysis {
 /// @throws std::invalid_argument for a bad file, an open or self-intersecting solid, or a bad load case;
 ///         std::runtime_error if TetGen fails.
 SolidAnalysis analyze_solid_file(const std::filesystem::path& solid, const fem::AnalysisSpec& spec);
+
+/// How a case's submodel is cut round its hot spot: a box reaching `reach_mm` past the check's ball on every
+/// side, its outer `band_mm` left to the coarse answer (fem::check_hot_spot_on_submodel).
+struct SubmodelReach {
+  double reach_mm = 12;
+  double band_mm = 4.5;
+};
+/// From the solid's mean wall t = 2 V / A: reach 4 t, band 1.5 t - past the distance over which a thin wall's
+/// stress round a local feature settles (a few wall thicknesses, Saint-Venant), and the band far enough in
+/// that the coarse field at the cut no longer shows.
+SubmodelReach submodel_reach(const geometry::SurfaceMesh& solid);
+
+/// Every case's hot-spot check on a submodel round its own hot spot, in the analysis's case order: the
+/// part cut from `solid` (geometry::cut_to_box), meshed as `spec` with the element halved in the ball (or
+/// `refined_edge_mm` there when > 0), driven by `fea`'s displacement of that case at the cut. A case whose
+/// part cannot be cut or analysed gets the whole-model check instead (fem::check_hot_spot, one for all such
+/// cases: its mesh is finer at the governing hot spot), its method saying so.
+std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
+                                                       const fem::AnalysisSpec& spec,
+                                                       const fem::AnalysisResult& fea, const SubmodelReach& reach,
+                                                       double refined_edge_mm = 0);
 
 /// fea.json's content.
 std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,

@@ -82,17 +82,15 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                   {"hot_spot_radius_mm", h.radius_mm}}}};
     // The verification's answer is the one with the check mesh halved at the hot spot.
     j["optimum"]["verified"]["check_mesh_min_safety_factor"] = r.best_fea.min_safety_factor;
-    // Per case: the figures on the check mesh refined at the governing case's hot spot; the error bar is that
-    // refinement's change, the governing case's (the other cases have no hot-spot check of their own: null).
+    // Per case: the safety factor with the check mesh halved at that case's own hot spot, and its change (the
+    // error bar); null where a case had no check of its own.
     nlohmann::json cases = nlohmann::json::array();
-    for (const CaseEvaluation& c : r.optimum_full.cases) {
-      const bool governing = c.name == r.optimum_full.governing_case;
+    for (const CaseEvaluation& c : r.optimum_full.cases)
       cases.push_back({{"name", c.name},
                        {"kind", c.kind},
                        {"min_safety_factor", c.min_safety_factor},
-                       {"error", governing ? nlohmann::json(h.safety_factor_change) : nlohmann::json()},
+                       {"error", c.error ? nlohmann::json(*c.error) : nlohmann::json()},
                        {"max_displacement_mm", c.max_displacement_mm}});
-    }
     j["optimum"]["verified"]["cases"] = cases;
     if (!h.method.empty()) j["optimum"]["verified"]["method"] = h.method;
   }

@@ -111,7 +111,10 @@ struct OptimizeReport {
                  : " ± " + f(r.best_hot_spot->safety_factor_change) + " (with the check mesh halved to " +
                        f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot" +
                        (r.best_hot_spot->method.empty() ? ""
-                                                        : ", measured on a patch round the loaded holes") +
+                        : r.best_hot_spot->method.rfind("on a submodel", 0) == 0
+                            ? ", measured on a submodel round each case's hot spot driven by the check mesh's "
+                              "displacement at its cut"
+                            : ", measured on a patch round the loaded holes") +
                        "; " + f(r.best_fea.min_safety_factor) + " at the check mesh)"));
     if (design_load_cases(config).size() > 1) {
       row("governing load case (lowest safety factor)", s0.governing_case, s1.governing_case);
@@ -140,8 +143,7 @@ struct OptimizeReport {
       md += "| " + c.name + (governing ? " (governing)" : "") + " | " + c.kind + " | " +
             (s == search.cases.end() ? std::string("-") : s->model + " (x " + f(s->correction, 3) + ")") + " | " +
             (s == search.cases.end() ? std::string("-") : f(s->min_safety_factor)) + " | " +
-            f(c.min_safety_factor) +
-            (governing && r.best_hot_spot ? " ± " + f(r.best_hot_spot->safety_factor_change) : std::string()) +
+            f(c.min_safety_factor) + (c.error ? " ± " + f(*c.error) : std::string()) +
             " | " + f(c.max_displacement_mm, 3) + " | " + f(c.displacement_limit_mm, 2) + " |\n";
     }
     const auto g = std::find_if(full.cases.begin(), full.cases.end(),
@@ -156,8 +158,8 @@ struct OptimizeReport {
       else
         md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge";
       md += " (its peak at " + at(g->hot_spot) + " on the check mesh)";
-      md += ". Whole-cast figures on the check mesh refined at the governing case's hot spot (the error bar is that "
-            "refinement's change; the other cases have no hot-spot check of their own).\n\n";
+      md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
+            "refinement's change (none where a case had no check of its own).\n\n";
     }
     return md;
   }

@@ -32,6 +32,9 @@ struct CaseEvaluation {
   /// The factors the search multiplied this case's safety factor and displacement by (whole cast / search
   /// model at the latest calibration); 1 for a whole-cast analysis.
   double correction = 1, displacement_correction = 1;
+  /// A verified case's error bar: |its safety factor - the check mesh's| from its own hot-spot check (the
+  /// mesh halved round this case's peak); none before a check.
+  std::optional<double> error;
 };
 
 /// What one analysis of a design says (a row of history.csv, a block of optimum.json).

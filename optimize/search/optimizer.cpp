@@ -13,6 +13,7 @@
 
 #include "optimize/load_case/search_patch.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/pipeline/solid_analysis.hpp"
 #include "optimize/search/response_surface.hpp"
 
 namespace orthocast::optimize {
@@ -216,35 +217,49 @@ class Search {
     }
   }
 
-  // The verified safety factor is the one at the check mesh halved at its hot spot (the finer, better
-  // answer; the check mesh's own can be 5-15 % off where the holes are small against its edges), measured on
-  // the search patch of the checked cast when the hot spot is at a loaded hole (hot_spot_on_patch, a tenth
-  // of the cost), else on the whole cast; the change is the error bar.
+  // The verified safety factors are the check mesh's halved at each case's own hot spot (the finer, better
+  // answer; the check mesh's own can be 5-15 % off where the holes are small against its edges): on the
+  // search patch of the checked cast for the paper's case alone when its hot spot is at a loaded hole
+  // (hot_spot_on_patch), else on a submodel round each case's hot spot driven by the check mesh's solution
+  // (check_cases_on_submodels: a few % of the cast's unknowns each). Each change is that case's error bar.
   void at_halved_hot_spot(const DesignPoint& p, const DesignResult& design, const fem::AnalysisResult& fea,
                           DesignEvaluation& full) {
     const DesignConfig config = evaluator_.config_for(p, true);
-    std::optional<fem::HotSpotCheck> h = hot_spot_on_patch(config, design, fea);
+    std::vector<fem::HotSpotCheck> checks;
     try {
-      if (!h) {
-        h = fem::check_hot_spot(design.fea_model.mesh.vertices, design.fea_model.mesh.triangles,
-                                design_analysis_spec(config, design), fea);
+      if (std::optional<fem::HotSpotCheck> h = hot_spot_on_patch(config, design, fea)) {
+        checks = {*h};
+      } else {
+        const geometry::SurfaceMesh& solid = design.fea_model.mesh;
+        checks = check_cases_on_submodels(solid, design_analysis_spec(config, design), fea, submodel_reach(solid));
       }
     } catch (const std::exception& ex) {  // the check mesh's answer stands, without an error bar
       say(std::string("the hot-spot check failed: ") + ex.what());
       return;
     }
-    const double ratio = h->min_safety_factor / full.min_safety_factor;
-    say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at the hot spot ({})",
-                    describe(p), full.min_safety_factor, h->min_safety_factor,
-                    h->method.empty() ? "whole cast" : "on the search patch"));
-    // The check's mesh is finer at the governing hot spot and the same elsewhere: every case's better answer
-    // (both checks give one figure per case, in the analysis's order).
-    if (h->case_safety_factors.size() == full.cases.size())
-      for (std::size_t k = 0; k < full.cases.size(); ++k) full.cases[k].min_safety_factor = h->case_safety_factors[k];
-    full.max_von_mises_mpa /= ratio;
-    full.seconds += h->seconds;
+    if (checks.size() != full.cases.size()) {
+      say("the hot-spot check gave no figure per case: the check mesh's answer stands, without an error bar");
+      return;
+    }
+    double seconds = 0;
+    for (std::size_t k = 0; k < checks.size(); ++k) {
+      full.cases[k].min_safety_factor = checks[k].min_safety_factor;
+      full.cases[k].error = checks[k].safety_factor_change;
+      seconds += checks[k].seconds;
+    }
+    const double before = full.min_safety_factor;
+    const double before_mpa = full.max_von_mises_mpa;
+    full.seconds += seconds;
     summarize_cases(full, o_);
-    hot_spots_.emplace_back(p, *h);
+    const auto governing = std::find_if(full.cases.begin(), full.cases.end(),
+                                        [&](const CaseEvaluation& c) { return c.name == full.governing_case; });
+    const fem::HotSpotCheck& h =
+        checks[governing == full.cases.end() ? 0 : static_cast<std::size_t>(governing - full.cases.begin())];
+    if (full.min_safety_factor > 0) full.max_von_mises_mpa = before_mpa * before / full.min_safety_factor;
+    say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at each case's hot spot ({}; {:.0f} s)",
+                    describe(p), before, full.min_safety_factor,
+                    h.method.empty() ? "whole cast" : h.method, seconds));
+    hot_spots_.emplace_back(p, h);
   }
 
   // The lightest verified design; with none, the whole-cast-analysed design closest to feasibility (never

@@ -25,9 +25,14 @@ TEST(BoxCut, CutsOneSideOfATubeWallIntoAClosedPieceWithItsCapsOnTheBox) {
   EXPECT_TRUE(report.manifold);
   EXPECT_TRUE(report.outward);
   EXPECT_EQ(report.components, 1);
-  // The wall inside |y| <= 10: the annulus r..r+t between the chords y = -10 and y = 10, 20 high.
-  auto segment = [](double R, double c) { return R * R * std::asin(c / R) + c * std::sqrt(R * R - c * c); };
-  const double expected = (segment(r + t, 10) - segment(r, 10)) * 20;
+  // The box it cut with: within half an edge of the one asked for.
+  EXPECT_LT((cut.box_min - lo).cwiseAbs().maxCoeff(), 0.5 + 1e-9);
+  EXPECT_LT((cut.box_max - hi).cwiseAbs().maxCoeff(), 0.5 + 1e-9);
+  // The wall inside it: the annulus r..r+t (x > 0) between the chords y = y0 and y = y1, z1 - z0 high.
+  const double y0 = cut.box_min.y(), y1 = cut.box_max.y(), height = cut.box_max.z() - cut.box_min.z();
+  auto primitive = [](double R, double y) { return 0.5 * (y * std::sqrt(R * R - y * y) + R * R * std::asin(y / R)); };
+  auto band = [&](double R) { return primitive(R, y1) - primitive(R, y0); };
+  const double expected = (band(r + t) - band(r)) * height;
   EXPECT_NEAR(report.volume_mm3, expected, 0.01 * expected);
   ASSERT_EQ(cut.source.size(), cut.mesh.triangles.size());
   double cap_area = 0;
@@ -43,11 +48,13 @@ TEST(BoxCut, CutsOneSideOfATubeWallIntoAClosedPieceWithItsCapsOnTheBox) {
     const Vec3 n = (wall.mesh.vertices[s[1]] - wall.mesh.vertices[s[0]])
                        .cross(wall.mesh.vertices[s[2]] - wall.mesh.vertices[s[0]])
                        .normalized();
-    EXPECT_LT(std::abs(n.dot(c - wall.mesh.vertices[s[0]])), 1e-6);  // in its source's plane
+    // In its source's plane, to the needle repair's moves (1 % of the 1 mm edge).
+    EXPECT_LT(std::abs(n.dot(c - wall.mesh.vertices[s[0]])), 1e-2);
   }
-  // Caps: two wall sections y = +-10 (t / cos, 20 high) and two annulus sectors z = 30, 50.
-  const double sections = 2 * 20 * (std::sqrt((r + t) * (r + t) - 100) - std::sqrt(r * r - 100));
-  const double sectors = 2 * (segment(r + t, 10) - segment(r, 10));
+  // Caps: two wall sections y = y0, y1 and two annulus sectors z = z0, z1.
+  auto section = [&](double y) { return height * (std::sqrt((r + t) * (r + t) - y * y) - std::sqrt(r * r - y * y)); };
+  const double sections = section(y0) + section(y1);
+  const double sectors = 2 * (band(r + t) - band(r));
   EXPECT_NEAR(cap_area, sections + sectors, 0.02 * (sections + sectors));
 }
 

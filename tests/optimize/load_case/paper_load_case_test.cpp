@@ -143,7 +143,9 @@ TEST(DesignLoadCases, PutRimForcesAndTorquesInTheCastsFrame) {
   EXPECT_EQ(r.factorizations, 1);  // both rims fixed (the paper's) contains the proximal rim fixed
   for (const fem::CaseResult& c : r.cases) {
     EXPECT_LT(c.solution.equilibrium_error + c.solution.moment_equilibrium_error, 1e-8) << c.name;
-    if (c.kind == "rim_force") EXPECT_NEAR(c.solution.applied_force.norm(), 400.0, 1e-6) << c.name;
+    if (c.kind == "rim_force") {
+      EXPECT_NEAR(c.solution.applied_force.norm(), 400.0, 1e-6) << c.name;
+    }
   }
   // The torque about the axis: the moment's axial part about the proximal rim's centroid.
   EXPECT_NEAR(r.cases[5].solution.applied_moment.dot(design.rims.axis), 1000.0, 1e-6);

@@ -42,7 +42,9 @@ TEST(ShellModel, ClampsTheProximalRimAndLoadsTheDistalOneOnTheMidSurface) {
   for (const fem::ShellCaseResult& c : r.cases) {
     EXPECT_LT(c.equilibrium_error, 1e-9) << c.name;
     EXPECT_LT(c.moment_equilibrium_error, 1e-9) << c.name;
-    if (c.kind == "rim_force") EXPECT_NEAR(c.applied_force.norm(), 400, 1e-9) << c.name;
+    if (c.kind == "rim_force") {
+      EXPECT_NEAR(c.applied_force.norm(), 400, 1e-9) << c.name;
+    }
     if (c.kind == "rim_torque") {
       EXPECT_LT(c.applied_force.norm(), 1e-9);
       EXPECT_NEAR(std::abs(c.applied_moment.z()), 1000, 1e-6);  // about the cylinder's axis
