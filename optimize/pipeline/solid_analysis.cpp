@@ -139,21 +139,27 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
   std::optional<fem::HotSpotCheck> whole;  // the fallback, made once
   for (std::size_t c = 0; c < fea.cases.size(); ++c) {
     const fem::HotSpot hot = fem::find_hot_spot(fea, spec.safety_factor_basis, static_cast<int>(c));
-    const fem::Vec3 half = fem::Vec3::Constant(hot.radius_mm + reach.reach_mm);
+    // TetGen can still fail on a part (a needle the cut left): a box a little larger cuts elsewhere.
     std::string why;
-    try {
-      const geometry::BoxCut cut = geometry::cut_to_box(solid, hot.at - half, hot.at + half, hot.at);
-      fem::Submodel part;
-      part.points = cut.mesh.vertices;
-      part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
-      part.source = cut.source;
-      part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
-      checks[c] = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea,
-                                                  static_cast<int>(c), reach.band_mm, refined_edge_mm);
-      continue;
-    } catch (const std::exception& e) {
-      why = e.what();
+    bool done = false;
+    for (double scale : {1.0, 1.25, 1.5}) {
+      const fem::Vec3 half = fem::Vec3::Constant(hot.radius_mm + scale * reach.reach_mm);
+      try {
+        const geometry::BoxCut cut = geometry::cut_to_box(solid, hot.at - half, hot.at + half, hot.at);
+        fem::Submodel part;
+        part.points = cut.mesh.vertices;
+        part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
+        part.source = cut.source;
+        part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
+        checks[c] = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea,
+                                                    static_cast<int>(c), reach.band_mm, refined_edge_mm);
+        done = true;
+        break;
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
     }
+    if (done) continue;
     if (!whole) whole = fem::check_hot_spot(solid.vertices, solid.triangles, spec, fea);
     checks[c] = *whole;
     checks[c].min_safety_factor = whole->case_safety_factors.at(c);

@@ -64,3 +64,53 @@ TEST_F(SolidAnalysisFile, RefusesOpenAndSelfIntersectingSolidsBeforeMeshing) {
 
 }  // namespace
 }  // namespace orthocast::optimize
+
+#include "geometry/remesh.hpp"
+#include "geometry/solid.hpp"
+
+namespace orthocast::optimize {
+namespace {
+
+// A 2 mm tube wall (r 15 mm, 40 long) clamped at z = 0 under a 30 N side force on its far rim: each case's
+// hot-spot check on a submodel gives the whole tube's check (the same ball on the whole model) within 3 %, at a
+// fraction of its unknowns; the reach follows the wall (t = 2 V / A).
+TEST(CaseSubmodels, GiveTheWholeModelsHotSpotCheck) {
+  const geometry::SurfaceMesh tube =
+      geometry::remesh_isotropic(test::open_cylinder(15, 40, 96, 32, 1e-3), {1.5, 3});
+  const geometry::CastSolid wall = geometry::build_solid(tube, {2.0, 1.0, 3});
+  ASSERT_TRUE(wall.report.closed);
+  const SubmodelReach reach = submodel_reach(wall.mesh);
+  EXPECT_NEAR(reach.reach_mm, 8.0, 0.4);
+  EXPECT_NEAR(reach.band_mm, 3.0, 0.15);
+
+  fem::AnalysisSpec spec;
+  spec.mesh.max_edge_mm = 2.0;
+  spec.mesh.keep_surface = false;
+  spec.exclude_near_supports_mm = 6;
+  fem::Selector clamp, tip;
+  clamp.kind = tip.kind = fem::Selector::Kind::plane;
+  clamp.direction = tip.direction = fem::Vec3::UnitZ();
+  tip.point = fem::Vec3(0, 0, 40);
+  spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, fem::Vec3(30, 0, 0), 0, fem::Vec3::UnitZ()}}});
+  spec.cases.push_back({"twisted", "rim_torque", {clamp}, {}, {}, {{tip, fem::Vec3::Zero(), 2000, fem::Vec3::UnitZ()}}});
+  const fem::AnalysisResult fea = fem::analyze_surface(wall.mesh.vertices, wall.mesh.triangles, spec);
+  const std::vector<fem::HotSpotCheck> checks = check_cases_on_submodels(wall.mesh, spec, fea, reach);
+  ASSERT_EQ(checks.size(), 2u);
+  for (std::size_t c = 0; c < checks.size(); ++c) {
+    const fem::HotSpotCheck& sub = checks[c];
+    EXPECT_EQ(sub.method, "on a submodel round the hot spot") << c;
+    fem::AnalysisSpec finer = spec;
+    fem::Selector ball;
+    ball.kind = fem::Selector::Kind::sphere;
+    ball.point = sub.at;
+    ball.radius_mm = sub.radius_mm;
+    finer.local_size = {{ball, sub.refined_edge_mm}};
+    const fem::AnalysisResult whole = fem::analyze_surface(wall.mesh.vertices, wall.mesh.triangles, finer);
+    EXPECT_NEAR(sub.min_safety_factor, whole.cases[c].min_safety_factor, 0.03 * whole.cases[c].min_safety_factor)
+        << fea.cases[c].name;
+    EXPECT_LT(sub.dofs, whole.solution().dofs / 2) << fea.cases[c].name;
+  }
+}
+
+}  // namespace
+}  // namespace orthocast::optimize
