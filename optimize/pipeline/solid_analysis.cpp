@@ -114,7 +114,12 @@ SolidAnalysis analyze_solid_file(const std::filesystem::path& path, const fem::A
   a.fea = fem::analyze_surface(solid.mesh.vertices, triangles, spec);
   if (spec.hot_spot_check) {
     try {
-      a.hot_spot = fem::check_hot_spot(solid.mesh.vertices, triangles, spec, a.fea);
+      if (a.fea.cases.size() > 1) {
+        a.case_hot_spots = check_cases_on_submodels(solid.mesh, spec, a.fea, submodel_reach(solid.mesh));
+        a.hot_spot = a.case_hot_spots.at(static_cast<std::size_t>(a.fea.governing_case));
+      } else {
+        a.hot_spot = fem::check_hot_spot(solid.mesh.vertices, triangles, spec, a.fea);
+      }
     } catch (const fem::ProblemTooLarge& e) {
       a.hot_spot_skipped = e.what();  // the analysis stands; its error bar is missing, and fea.json says why
     }
@@ -210,13 +215,30 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
   j["envelope"] = results_json(spec, r, governing);
   j["envelope"]["governing_case"] = governing.name;
   j["cases"] = nlohmann::json::array();
-  for (const fem::CaseResult& c : r.cases)
-    j["cases"].push_back({{"name", c.name},
+  for (std::size_t k = 0; k < r.cases.size(); ++k) {
+    const fem::CaseResult& c = r.cases[k];
+    nlohmann::json one = {{"name", c.name},
                           {"kind", c.kind},
                           {"factorization", c.solution.factorization},
                           {"loads", loads_json(c)},
                           {"results", results_json(spec, c, c)},
-                          {"probes", probes_json(c.probes)}});
+                          {"probes", probes_json(c.probes)}};
+    if (k < a.case_hot_spots.size()) {
+      const fem::HotSpotCheck& h = a.case_hot_spots[k];
+      one["results"]["min_safety_factor_error"] = h.safety_factor_change;
+      one["hot_spot_check"] = {{"method", h.method},
+                               {"at", to_json(h.at)},
+                               {"edge_mm", h.edge_mm},
+                               {"refined_edge_mm", h.refined_edge_mm},
+                               {"radius_mm", h.radius_mm},
+                               {"dofs", h.dofs},
+                               {"min_safety_factor", h.min_safety_factor},
+                               {"basis_mpa", h.basis_mpa},
+                               {"basis_at", to_json(h.basis_at)},
+                               {"seconds", h.seconds}};
+    }
+    j["cases"].push_back(std::move(one));
+  }
   if (!a.hot_spot_skipped.empty()) j["hot_spot_check"] = {{"skipped", a.hot_spot_skipped}};
   if (a.hot_spot) {
     const fem::HotSpotCheck& h = *a.hot_spot;

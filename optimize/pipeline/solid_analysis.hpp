@@ -14,13 +14,17 @@ namespace orthocast::optimize {
 struct SolidAnalysis {
   fem::AnalysisResult fea;
   std::optional<fem::HotSpotCheck> hot_spot;  ///< the safety factor's error bar (spec.hot_spot_check)
+  /// With several cases, each case's own check on a submodel (check_cases_on_submodels), in the cases' order;
+  /// `hot_spot` is then the governing case's.
+  std::vector<fem::HotSpotCheck> case_hot_spots;
   std::string hot_spot_skipped;  ///< why the check was not run although asked for (its mesh cannot fit)
   std::size_t surface_triangles = 0;
   double solid_volume_mm3 = 0;
 };
 
 /// Reads a closed solid (STL/OBJ/PLY/OFF), checks it (closed, manifold, no self-intersections) and analyzes
-/// it; with spec.hot_spot_check also at the mesh halved at the hot spot, for the safety factor's error.
+/// it; with spec.hot_spot_check also at the mesh halved at the hot spot, for the safety factor's error - with
+/// several load cases at each case's own hot spot, on submodels (check_cases_on_submodels).
 /// @throws std::invalid_argument for a bad file, an open or self-intersecting solid, or a bad load case;
 ///         std::runtime_error if TetGen fails.
 SolidAnalysis analyze_solid_file(const std::filesystem::path& solid, const fem::AnalysisSpec& spec);

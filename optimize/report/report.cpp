@@ -29,22 +29,32 @@ void write_report(const std::filesystem::path& outdir, const std::string& markdo
 // What the optimize report says about one run.
 // Every load case: what it applies (force and moment about its supports' centroid) and what it gives; the
 // governing one (lowest safety factor) marked. The pictures show the envelope.
-std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r) {
+// `checks`: each case's own hot-spot check (empty: none), which adds its refined safety factor ± change.
+std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r,
+                            const std::vector<fem::HotSpotCheck>& checks = {}) {
+  const bool checked = checks.size() == r.cases.size();
   std::string md =
       "## Load cases\n\n| case | kind | loaded area (mm2) | applied force (N) | moment about the "
       "supports (N mm) | equilibrium error | max displacement (mm) | " +
-      std::string(fem::safety_basis_name(basis)) +
-      " (MPa) | safety factor |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const fem::CaseResult& c : r.cases) {
+      std::string(fem::safety_basis_name(basis)) + " (MPa) | safety factor |" +
+      (checked ? " halved at its hot spot |\n|---|---|---|---|---|---|---|---|---|---|\n"
+               : "\n|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t k = 0; k < r.cases.size(); ++k) {
+    const fem::CaseResult& c = r.cases[k];
     const fem::ElasticSolution& s = c.solution;
     md += "| " + c.name + (&c == &r.governing() && r.cases.size() > 1 ? " (governing)" : "") + " | " +
           c.kind + " | " + f(c.loaded_area_mm2, 1) + " | " + f(s.applied_force.norm(), 1) + " | " +
           f(s.applied_moment.norm(), 0) + " | " +
           sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
           f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) + " | " +
-          f(c.min_safety_factor) + " |\n";
+          f(c.min_safety_factor) + " |" +
+          (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |" : "") +
+          "\n";
   }
   md += "\n";
+  if (checked)
+    md += "- each case's safety factor again with the mesh halved round its own peak, on a submodel cut from the "
+          "solid there and driven by this analysis's displacement at its cut; ± the change (the error bar)\n";
   if (r.cases.size() > 1)
     md += "- " + std::to_string(r.cases.size()) + " cases on one mesh, " + std::to_string(r.factorizations) +
           " factorization(s) of the stiffness (cases whose supports nest share one)\n";
@@ -300,6 +310,7 @@ void write_best_design(const std::filesystem::path& best, const std::filesystem:
   SolidAnalysis a;
   a.fea = r.best_fea;
   a.hot_spot = r.best_hot_spot;
+  a.case_hot_spots = r.best_case_hot_spots;
   a.surface_triangles = r.best_design.fea_model.mesh.triangles.size();
   a.solid_volume_mm3 = r.best_design.fea_model.report.volume_mm3;
   write_analysis_outputs(best, best / "fea_model.stl", design_analysis_spec(config, r.best_design), a, false);
@@ -372,7 +383,7 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
           " (singular where a fixed face meets a free one; left out of the safety factor, Saint-Venant) |\n";
   md += "| mass (g) | " + f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) +
         " (about 1000 g for a plaster cast) |\n\n";
-  md += load_case_table(spec.safety_factor_basis, r);
+  md += load_case_table(spec.safety_factor_basis, r, a.case_hot_spots);
   md += "- material " + spec.material.name + ": E " + f(spec.material.E_mpa, 0) + " MPa, nu " +
         f(spec.material.nu) + ", yield " + f(spec.material.yield_mpa, 1) +
         " MPa; the safety factors divide " +

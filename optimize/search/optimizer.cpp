@@ -259,7 +259,7 @@ class Search {
     say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at each case's hot spot ({}; {:.0f} s)",
                     describe(p), before, full.min_safety_factor,
                     h.method.empty() ? "whole cast" : h.method, seconds));
-    hot_spots_.emplace_back(p, h);
+    hot_spots_.push_back({p, h, checks.size() > 1 ? checks : std::vector<fem::HotSpotCheck>{}});
   }
 
   // The lightest verified design; with none, the whole-cast-analysed design closest to feasibility (never
@@ -279,8 +279,11 @@ class Search {
 
   // The error bar of the chosen design's safety factor: its verification's hot-spot check.
   void check_best_hot_spot() {
-    for (const auto& [p, h] : hot_spots_)
-      if (p == result_.optimum_full.variables) result_.best_hot_spot = h;
+    for (const HotSpots& h : hot_spots_)
+      if (h.design == result_.optimum_full.variables) {
+        result_.best_hot_spot = h.governing;
+        result_.best_case_hot_spots = h.cases;
+      }
   }
 
   // The hot-spot check on the search patch cut from the checked cast (its surface and FE sizes; a tenth of
@@ -343,7 +346,12 @@ class Search {
   using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
   std::vector<Verified> verified_;
   ResponseSurfaceSearch strategy_;
-  std::vector<std::pair<DesignPoint, fem::HotSpotCheck>> hot_spots_;  // of the verified designs, on the patch
+  struct HotSpots {
+    DesignPoint design;
+    fem::HotSpotCheck governing;
+    std::vector<fem::HotSpotCheck> cases;  // every case's, with several
+  };
+  std::vector<HotSpots> hot_spots_;  // of the verified designs
   bool converged_ = false;
   static constexpr int kMaxVerifications = 3;
   std::optional<Verified> best_verified_, closest_;

@@ -40,6 +40,9 @@ struct OptimizationResult {
   /// best_fea re-solved with the mesh halved at its hot spot (on the search patch when its `method` says so):
   /// optimum_full's safety factor, and its change from best_fea's the error bar.
   std::optional<fem::HotSpotCheck> best_hot_spot;
+  /// With several load cases each case's own check (on a submodel round its peak), in best_fea's case order;
+  /// best_hot_spot is the governing one's.
+  std::vector<fem::HotSpotCheck> best_case_hot_spots;
 };
 
 /// Runs the search. `progress` receives one line per evaluation (n / max, current best, ETA). Each verified

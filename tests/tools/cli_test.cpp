@@ -433,6 +433,15 @@ TEST_F(Cli, DesignAnalyzesACastWithoutHolesUnderRimCases) {
   for (const auto& c : fea["cases"]) {
     EXPECT_GT(c["results"]["min_safety_factor"].get<double>(), 0) << c.dump();
     EXPECT_LT(c["results"]["equilibrium_error"].get<double>(), 1e-8) << c.dump();
+    // Each case checked at its own hot spot: on a submodel, smaller than the whole tube's mesh.
+    ASSERT_TRUE(c.contains("hot_spot_check")) << c["name"];
+    EXPECT_EQ(c["hot_spot_check"]["method"], "on a submodel round the hot spot") << c["name"];
+    EXPECT_LT(c["hot_spot_check"]["dofs"].get<double>(), fea["mesh"]["dofs"].get<double>()) << c["name"];
+    EXPECT_NEAR(c["results"]["min_safety_factor_error"].get<double>(),
+                std::abs(c["hot_spot_check"]["min_safety_factor"].get<double>() -
+                         c["results"]["min_safety_factor"].get<double>()),
+                1e-9)
+        << c["name"];
   }
   EXPECT_EQ(fea["cases"][0]["name"], "push");
   EXPECT_EQ(fea["cases"][1]["name"], "twist");
