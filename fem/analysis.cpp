@@ -587,8 +587,13 @@ BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
 
 HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index) {
   const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
+  return hot_spot_at(first, case_index, safety_basis_peak(c, basis).at);
+}
+
+HotSpot hot_spot_at(const AnalysisResult& first, int case_index, const Vec3& at) {
+  const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
   HotSpot h;
-  h.at = safety_basis_peak(c, basis).at;
+  h.at = at;
   // The element whose Gauss point is nearest the hot spot: its mean corner edge.
   const ElasticSolution& s = c.solution;
   std::size_t hot = 0;
@@ -642,7 +647,8 @@ class CarriedSelection {
 HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
                                         const Submodel& part, const AnalysisSpec& spec,
                                         const AnalysisResult& first, int case_index, double cut_band_mm,
-                                        double refined_edge_mm) {
+                                        double refined_edge_mm, const HotSpot* given,
+                                        const std::vector<Eigen::AlignedBox3d>& covered) {
   const auto t_start = std::chrono::steady_clock::now();
   const CaseResult& coarse = first.cases.at(static_cast<std::size_t>(case_index));
   const LoadCaseSpec& on_solid = spec.cases.at(static_cast<std::size_t>(case_index));
@@ -650,7 +656,7 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
     throw std::invalid_argument("the submodel needs the source triangle of each of its triangles");
   if (!(cut_band_mm >= 0)) throw std::invalid_argument("the submodel's cut band must be >= 0 mm");
   if (!(refined_edge_mm >= 0)) throw std::invalid_argument("the submodel's refined edge must be >= 0 mm");
-  const HotSpot hot = find_hot_spot(first, spec.safety_factor_basis, case_index);
+  const HotSpot hot = given ? *given : find_hot_spot(first, spec.safety_factor_basis, case_index);
   const Eigen::AlignedBox3d inner(part.box.min() + Vec3::Constant(cut_band_mm),
                                   part.box.max() - Vec3::Constant(cut_band_mm));
   if (inner.isEmpty() || !inner.contains(hot.at))
@@ -714,8 +720,10 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   const AnalysisResult second = analyze_surface(part.points, part.triangles, sub);
   auto in_inner = [&](const Vec3& x) { return inner.contains(x); };
   const BasisPeak inside = basis_peak_where(sub, second.mesh, second.cases.front(), in_inner);
-  const BasisPeak outside =
-      basis_peak_where(spec, first.mesh, coarse, [&](const Vec3& x) { return !inner.contains(x); });
+  const BasisPeak outside = basis_peak_where(spec, first.mesh, coarse, [&](const Vec3& x) {
+    return !inner.contains(x) &&
+           std::none_of(covered.begin(), covered.end(), [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
+  });
   const BasisPeak& peak = inside.mpa >= outside.mpa ? inside : outside;
 
   HotSpotCheck check;
@@ -731,6 +739,9 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   check.case_safety_factors = {check.min_safety_factor};
   check.safety_factor_change = std::abs(check.min_safety_factor - coarse.min_safety_factor);
   check.method = "on a submodel round the hot spot";
+  check.refined_region = inner;
+  check.inside = inside;
+  check.outside = outside;
   check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return check;
 }

@@ -205,6 +205,11 @@ struct HotSpotCheck {
   /// How the check was made when not by check_hot_spot on the analysed model itself (empty then): callers
   /// that estimate it on a part of the model say so here, and the writers print it.
   std::string method;
+  /// A submodel's check: its refined region (the box less its cut band), the peak the submodel has inside it
+  /// and the first analysis's peak outside it (and outside the other regions it was given); basis_mpa is the
+  /// larger. When the outside one is larger, the refinement moved the case's peak elsewhere.
+  Eigen::AlignedBox3d refined_region;
+  BasisPeak inside, outside;
 };
 
 /// tets ~ 16.5 x sum over the surface triangles of [a d / c(h) + a (t/2 - d) / c(H) + 0.15 a / e²]: t = 2 V / A
@@ -240,6 +245,8 @@ struct HotSpot {
 };
 /// @throws std::out_of_range for a case index `first` does not have.
 HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index);
+/// The same for a given point of the case (another peak): the element there and its ball.
+HotSpot hot_spot_at(const AnalysisResult& first, int case_index, const Vec3& at);
 
 /// A part of an analysed solid cut out round a hot spot: its closed surface, and per triangle the triangle of
 /// the solid's surface it lies in (-1: on the cut, inside the solid).
@@ -260,12 +267,15 @@ struct Submodel {
 /// `cut_band_mm` inside the box (nearer the cut it only repeats the coarse field) and `first`'s outside that
 /// inner box; the change against `first`'s is the error bar, as check_hot_spot's. Round holes are rounded
 /// where their whole wall lies in that inner box. `refined_edge_mm` > 0 sets the ball's element size instead
-/// of the half (a convergence ladder at given sizes).
+/// of the half (a convergence ladder at given sizes). `hot` (default: find_hot_spot's) is the spot to refine
+/// round; `covered`, regions other submodels of this case refined, are left out of the outside peak.
 /// @throws std::invalid_argument when the hot spot is not in the inner box, or as analyze_surface.
 HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points,
                                         const std::vector<std::array<int, 3>>& triangles, const Submodel& part,
                                         const AnalysisSpec& spec, const AnalysisResult& first, int case_index,
-                                        double cut_band_mm, double refined_edge_mm = 0);
+                                        double cut_band_mm, double refined_edge_mm = 0,
+                                        const HotSpot* hot = nullptr,
+                                        const std::vector<Eigen::AlignedBox3d>& covered = {});
 
 /// Re-analyzes with the mesh halved at `first`'s hot spot (the surface split there, kept elsewhere when the
 /// spec keeps it; round holes rounded as the spec says) and compares the safety factors.

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       fmt::print("| {} | {:.4g} | ({:.1f}, {:.1f}, {:.1f}) | {:.2f} / {:.2f} | {:.4g} | {} | {:.1f} {}\n",
                  fea.cases[c].name, fea.cases[c].min_safety_factor, s.at.x(), s.at.y(), s.at.z(), s.edge_mm,
                  s.refined_edge_mm, s.min_safety_factor, s.dofs, s.seconds, whole_cells);
-      if (!s.method.empty() && s.method.rfind("on a submodel", 0) != 0) fmt::print("  ({})\n", s.method);
+      if (s.method != "on a submodel round the hot spot") fmt::print("  ({})\n", s.method);
     }
     return 0;
   } catch (const std::exception& e) {

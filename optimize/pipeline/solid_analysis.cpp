@@ -1,10 +1,13 @@
 #include "optimize/pipeline/solid_analysis.hpp"
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "fem/results_io.hpp"
@@ -136,35 +139,92 @@ SubmodelReach submodel_reach(const geometry::SurfaceMesh& solid) {
   return {4 * wall, 1.5 * wall};
 }
 
+namespace {
+
+// One submodel round `hot` (re-cut 1.25 and 1.5 times as far when TetGen cannot mesh the part); none when
+// every cut fails (`why` says why).
+std::optional<fem::HotSpotCheck> submodel_check(const geometry::SurfaceMesh& solid, const fem::AnalysisSpec& spec,
+                                                const fem::AnalysisResult& fea, int c, const fem::HotSpot& hot,
+                                                const std::vector<Eigen::AlignedBox3d>& covered,
+                                                const SubmodelReach& reach, double refined_edge_mm,
+                                                std::string& why) {
+  for (double scale : {1.0, 1.25, 1.5}) {
+    const fem::Vec3 half = fem::Vec3::Constant(hot.radius_mm + scale * reach.reach_mm);
+    try {
+      const geometry::BoxCut cut = geometry::cut_to_box(solid, hot.at - half, hot.at + half, hot.at);
+      fem::Submodel part;
+      part.points = cut.mesh.vertices;
+      part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
+      part.source = cut.source;
+      part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
+      fem::HotSpotCheck check = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea, c,
+                                                                reach.band_mm, refined_edge_mm, &hot, covered);
+      if (scale > 1) check.method += fmt::format(" (cut {:g} x as far: a nearer cut failed: {})", scale, why);
+      return check;
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
                                                        const fem::AnalysisSpec& spec,
                                                        const fem::AnalysisResult& fea, const SubmodelReach& reach,
                                                        double refined_edge_mm) {
+  constexpr int kMaxSpots = 3;
   std::vector<fem::HotSpotCheck> checks(fea.cases.size());
   std::optional<fem::HotSpotCheck> whole;  // the fallback, made once
   for (std::size_t c = 0; c < fea.cases.size(); ++c) {
-    const fem::HotSpot hot = fem::find_hot_spot(fea, spec.safety_factor_basis, static_cast<int>(c));
-    // TetGen can still fail on a part (a needle the cut left): a box a little larger cuts elsewhere.
+    const int k = static_cast<int>(c);
+    fem::HotSpot hot = fem::find_hot_spot(fea, spec.safety_factor_basis, k);
+    // The refined peak can fall below the case's peak elsewhere, which then decides: that spot is refined in
+    // turn (up to three), each submodel's region left out of the next one's outside peak.
+    std::vector<Eigen::AlignedBox3d> covered;
+    std::optional<fem::HotSpotCheck> first;
+    fem::BasisPeak inside;
+    std::size_t dofs = 0;
+    double seconds = 0;
     std::string why;
-    bool done = false;
-    for (double scale : {1.0, 1.25, 1.5}) {
-      const fem::Vec3 half = fem::Vec3::Constant(hot.radius_mm + scale * reach.reach_mm);
-      try {
-        const geometry::BoxCut cut = geometry::cut_to_box(solid, hot.at - half, hot.at + half, hot.at);
-        fem::Submodel part;
-        part.points = cut.mesh.vertices;
-        part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
-        part.source = cut.source;
-        part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
-        checks[c] = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea,
-                                                    static_cast<int>(c), reach.band_mm, refined_edge_mm);
-        done = true;
+    bool failed = false;
+    for (int spot = 0; spot < kMaxSpots; ++spot) {
+      const std::optional<fem::HotSpotCheck> check =
+          submodel_check(solid, spec, fea, k, hot, covered, reach, refined_edge_mm, why);
+      if (!check) {
+        failed = true;
         break;
-      } catch (const std::exception& e) {
-        why = e.what();
       }
+      if (!first) first = check;
+      covered.push_back(check->refined_region);
+      if (check->inside.mpa > inside.mpa) inside = check->inside;
+      dofs = std::max(dofs, check->dofs);
+      seconds += check->seconds;
+      const fem::BasisPeak& outside = check->outside;
+      const bool elsewhere = outside.mpa > inside.mpa;
+      fem::HotSpotCheck& out = checks[c] = *first;
+      out.inside = inside;
+      out.outside = outside;
+      out.basis_mpa = std::max(inside.mpa, outside.mpa);
+      out.basis_at = elsewhere ? outside.at : inside.at;
+      out.min_safety_factor = out.basis_mpa > 0 ? spec.material.allowable() / out.basis_mpa
+                                                : std::numeric_limits<double>::infinity();
+      out.case_safety_factors = {out.min_safety_factor};
+      out.safety_factor_change = std::abs(out.min_safety_factor - fea.cases[c].min_safety_factor);
+      out.dofs = dofs;
+      out.seconds = seconds;
+      if (spot > 0) out.method += fmt::format("; {} hot spots refined (the peak moved when refined)", spot + 1);
+      if (!elsewhere) break;
+      if (spot + 1 == kMaxSpots)
+        out.method += "; the unrefined peak outside them decides";
+      else
+        hot = fem::hot_spot_at(fea, k, outside.at);
     }
-    if (done) continue;
+    if (!failed || first) {
+      if (failed) checks[c].method += " (a further submodel failed: " + why + ")";
+      continue;
+    }
     if (!whole) whole = fem::check_hot_spot(solid.vertices, solid.triangles, spec, fea);
     checks[c] = *whole;
     checks[c].min_safety_factor = whole->case_safety_factors.at(c);

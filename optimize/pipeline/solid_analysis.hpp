@@ -42,10 +42,12 @@ SubmodelReach submodel_reach(const geometry::SurfaceMesh& solid);
 
 /// Every case's hot-spot check on a submodel round its own hot spot, in the analysis's case order: the
 /// part cut from `solid` (geometry::cut_to_box), meshed as `spec` with the element halved in the ball (or
-/// `refined_edge_mm` there when > 0), driven by `fea`'s displacement of that case at the cut. A part that
-/// cannot be cut or meshed is cut again 1.25 and 1.5 times as far; a case whose part still fails gets the
-/// whole-model check instead (fem::check_hot_spot, one for all such cases: its mesh is finer at the governing
-/// hot spot), its method saying so.
+/// `refined_edge_mm` there when > 0), driven by `fea`'s displacement of that case at the cut. When the
+/// refined peak falls below the case's unrefined peak elsewhere, that spot is refined in turn (up to three
+/// spots; the case's figure is the largest refined peak or, beyond three, the unrefined one outside them). A
+/// part that cannot be cut or meshed is cut again 1.25 and 1.5 times as far; a case whose first part still
+/// fails gets the whole-model check instead (fem::check_hot_spot, one for all such cases: its mesh is finer at
+/// the governing hot spot), its method saying so.
 std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
                                                        const fem::AnalysisSpec& spec,
                                                        const fem::AnalysisResult& fea, const SubmodelReach& reach,
