@@ -102,7 +102,8 @@ BoxCut cut_to_box(const SurfaceMesh& closed, const Vec3& box_min, const Vec3& bo
 
   // The caps are the clipper's faces triangulated round the cut's polylines: long needles. Remeshed to the
   // surface's edge, each box face a patch of its own (the box's edges stay), the polylines kept (patch
-  // borders: split or collapsed, never moved off the surface).
+  // borders: split or collapsed, never moved off the surface). CGAL's isotropic remeshing does not give the
+  // same caps on every call (the clip does): the part, and a submodel's answer, vary a little from run to run.
   const double eps = 1e-9 * (hi - lo).norm();
   auto plane = part.add_property_map<CgalMesh::Face_index, int>("f:plane", -1).first;
   std::vector<CgalMesh::Face_index> caps;
