@@ -235,6 +235,24 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
   return checks;
 }
 
+namespace {
+
+// fea.json's block of one hot-spot check.
+nlohmann::json hot_spot_json(const fem::HotSpotCheck& h, const std::string& method) {
+  return {{"method", method},
+          {"at", to_json(h.at)},
+          {"edge_mm", h.edge_mm},
+          {"refined_edge_mm", h.refined_edge_mm},
+          {"radius_mm", h.radius_mm},
+          {"dofs", h.dofs},
+          {"min_safety_factor", h.min_safety_factor},
+          {"basis_mpa", h.basis_mpa},
+          {"basis_at", to_json(h.basis_at)},
+          {"seconds", h.seconds}};
+}
+
+}  // namespace
+
 std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,
                             const SolidAnalysis& a) {
   const fem::AnalysisResult& r = a.fea;
@@ -286,16 +304,7 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
     if (k < a.case_hot_spots.size()) {
       const fem::HotSpotCheck& h = a.case_hot_spots[k];
       one["results"]["min_safety_factor_error"] = h.safety_factor_change;
-      one["hot_spot_check"] = {{"method", h.method},
-                               {"at", to_json(h.at)},
-                               {"edge_mm", h.edge_mm},
-                               {"refined_edge_mm", h.refined_edge_mm},
-                               {"radius_mm", h.radius_mm},
-                               {"dofs", h.dofs},
-                               {"min_safety_factor", h.min_safety_factor},
-                               {"basis_mpa", h.basis_mpa},
-                               {"basis_at", to_json(h.basis_at)},
-                               {"seconds", h.seconds}};
+      one["hot_spot_check"] = hot_spot_json(h, h.method);
     }
     j["cases"].push_back(std::move(one));
   }
@@ -304,21 +313,11 @@ std::string fea_report_json(const std::filesystem::path& solid, const fem::Analy
     const fem::HotSpotCheck& h = *a.hot_spot;
     j["results"]["min_safety_factor_error"] = j["envelope"]["min_safety_factor_error"] =
         h.safety_factor_change;
-    j["hot_spot_check"] = {
-        {"method",
-         (h.method.empty() ? std::string("the same analysis with the element size halved within radius_mm "
-                                         "of the hot spot")
-                           : h.method) +
-             "; min_safety_factor_error = |its safety factor - this one's|"},
-        {"at", to_json(h.at)},
-        {"edge_mm", h.edge_mm},
-        {"refined_edge_mm", h.refined_edge_mm},
-        {"radius_mm", h.radius_mm},
-        {"dofs", h.dofs},
-        {"min_safety_factor", h.min_safety_factor},
-        {"basis_mpa", h.basis_mpa},
-        {"basis_at", to_json(h.basis_at)},
-        {"seconds", h.seconds}};
+    j["hot_spot_check"] = hot_spot_json(
+        h, (h.method.empty() ? std::string("the same analysis with the element size halved within radius_mm "
+                                           "of the hot spot")
+                             : h.method) +
+               "; min_safety_factor_error = |its safety factor - this one's|");
   }
   j["probes"] = probes_json(governing.probes);
   double solve_s = 0, recover_s = 0;
