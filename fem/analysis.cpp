@@ -302,12 +302,12 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
 
 // What the safety factor's band keeps its distance from: the supports and the faces a resultant loads - both
 // idealised (a clamp, a traction spread evenly over a rim), with a stress at their edges that depends on the
-// idealisation only - and a submodel's cut (its prescribed nodes), which only repeats the coarse field.
+// idealisation only. Not a submodel's cut (its prescribed nodes): check_hot_spot_on_submodel leaves its own
+// cut band to the coarse answer, and a wider support band there would leave a strip that neither counts.
 std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
   std::vector<Vec3> sources;
   for (int v : load.fixed_nodes) sources.push_back(mesh.nodes[v]);
   for (const RollerNode& v : load.roller_nodes) sources.push_back(mesh.nodes[v.node]);
-  for (const PrescribedNode& v : load.prescribed_nodes) sources.push_back(mesh.nodes[v.node]);
   for (const TractionLoad& t : load.tractions)
     for (const BoundaryFace& f : t.faces)
       for (int k = 0; k < 3; ++k) sources.push_back(mesh.nodes[f.nodes[k]]);
