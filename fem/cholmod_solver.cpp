@@ -29,6 +29,69 @@ cholmod_sparse view_of(const SymmetricSparseMatrix& K) {
   return A;
 }
 
+// A fill-reducing order of K's leading n1 unknowns by METIS nested dissection of the graph of K's nodes,
+// not of its unknowns. Why: an element node's unknowns (its three displacement components) have the same
+// neighbours, so the node graph gives the same fill with a ninth of the edges; on the unknowns METIS took
+// most of CHOLMOD's analysis (~20 s of the bundled cast's 1 M-unknown factorization, whose numeric part is
+// ~45 s). The nodes are found from the pattern - consecutive columns whose rows below them are the same - so
+// any numbering works: a wrong grouping costs fill, never correctness (every order factors the same K).
+// Empty when METIS is not available or fails: CHOLMOD's own analysis then chooses.
+std::vector<int> node_graph_order(const SymmetricSparseMatrix& K, int n1, cholmod_common& common) {
+  const auto rows_below = [&](int c) {  // column c's rows after its diagonal, within the leading block
+    const int* begin = K.row_index.data() + K.column_start[c] + 1;
+    const int* end = K.row_index.data() + K.column_start[c + 1];
+    return std::pair{begin, std::lower_bound(begin, end, n1)};
+  };
+  // group_of[c]: the node of column c; first_column[g]: node g's first column (a sentinel at the end).
+  std::vector<int> group_of(static_cast<std::size_t>(n1)), first_column;
+  for (int c = 0; c < n1; ++c) {
+    bool same_node = false;
+    if (c > 0) {
+      const auto [b0, e0] = rows_below(c - 1);
+      const auto [b1, e1] = rows_below(c);
+      same_node = b0 != e0 && *b0 == c && std::equal(b0 + 1, e0, b1, e1);
+    }
+    if (!same_node) first_column.push_back(c);
+    group_of[static_cast<std::size_t>(c)] = static_cast<int>(first_column.size()) - 1;
+  }
+  const int nodes = static_cast<int>(first_column.size());
+  first_column.push_back(n1);
+  // The node graph's lower triangle: node g's neighbours h > g, from its first column's rows.
+  std::vector<int> start{0}, neighbour;
+  neighbour.reserve(K.row_index.size() / 3);
+  for (int g = 0; g < nodes; ++g) {
+    const auto [begin, end] = rows_below(first_column[static_cast<std::size_t>(g)]);
+    int last = g;
+    for (const int* r = begin; r != end; ++r) {
+      const int h = group_of[static_cast<std::size_t>(*r)];
+      if (h != last) neighbour.push_back(last = h);
+    }
+    start.push_back(static_cast<int>(neighbour.size()));
+  }
+  cholmod_sparse graph{};
+  graph.nrow = graph.ncol = static_cast<std::size_t>(nodes);
+  graph.nzmax = neighbour.size();
+  graph.p = start.data();
+  graph.i = neighbour.data();
+  graph.stype = -1;
+  graph.itype = CHOLMOD_INT;
+  graph.xtype = CHOLMOD_PATTERN;
+  graph.dtype = CHOLMOD_DOUBLE;
+  graph.sorted = 1;
+  graph.packed = 1;
+  std::vector<int> node_order(static_cast<std::size_t>(nodes));
+  if (!cholmod_metis(&graph, nullptr, 0, 1, node_order.data(), &common) || common.status != CHOLMOD_OK) {
+    common.status = CHOLMOD_OK;
+    return {};
+  }
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(K.size));
+  for (const int g : node_order)
+    for (int c = first_column[static_cast<std::size_t>(g)]; c < first_column[static_cast<std::size_t>(g) + 1]; ++c)
+      order.push_back(c);
+  return order;
+}
+
 class CholmodSolver final : public LinearSolver {
  public:
   CholmodSolver() {
@@ -51,28 +114,28 @@ class CholmodSolver final : public LinearSolver {
     size_ = K.size;
     trailing_ = trailing;
     cholmod_sparse A = view_of(K);
-    if (trailing == 0) {
-      factor_ = cholmod_analyze(&A, &common_);
+    // A fill-reducing order of the leading block, the trailing unknowns after it as given; no postorder then,
+    // which could move a trailing unknown before a leading one.
+    const int n1 = K.size - trailing;
+    std::vector<int> order = n1 >= kNodeGraphOrderFrom ? node_graph_order(K, n1, common_) : std::vector<int>{};
+    if (order.empty() && trailing == 0) {
+      factor_ = cholmod_analyze(&A, &common_);  // CHOLMOD's own choice (AMD, else METIS on the unknowns)
     } else {
-      // A fill-reducing order of the leading block (CHOLMOD's own choice), the trailing unknowns after it
-      // as given; no postorder, which could move a trailing unknown before a leading one.
-      const int n1 = K.size - trailing;
-      std::vector<int> order(static_cast<std::size_t>(K.size));
-      std::iota(order.begin(), order.end(), 0);
-      if (n1 > 0) {
+      if (order.empty() && n1 > 0) {
         SymmetricSparseMatrix B = K.leading_block(n1);
         cholmod_sparse A1 = view_of(B);
         cholmod_factor* symbolic = cholmod_analyze(&A1, &common_);
         check_analysis(K.size);
         const int* perm = static_cast<const int*>(symbolic->Perm);
-        std::copy(perm, perm + n1, order.begin());
+        order.assign(perm, perm + n1);
         cholmod_free_factor(&symbolic, &common_);
       }
+      for (int k = n1; k < K.size; ++k) order.push_back(k);
       const int saved_methods = common_.nmethods, saved_ordering = common_.method[0].ordering;
       const int saved_postorder = common_.postorder;
       common_.nmethods = 1;
       common_.method[0].ordering = CHOLMOD_GIVEN;
-      common_.postorder = 0;
+      common_.postorder = trailing == 0;
       factor_ = cholmod_analyze_p(&A, order.data(), nullptr, 0, &common_);
       common_.nmethods = saved_methods;
       common_.method[0].ordering = saved_ordering;
@@ -144,6 +207,9 @@ class CholmodSolver final : public LinearSolver {
         (common_.status == CHOLMOD_OUT_OF_MEMORY ? "(out of memory)" : "(factor too large)") +
         "; use a larger mesh.max_edge_mm or coarser mesh.local sizes");
   }
+
+  // Below this many unknowns CHOLMOD's own analysis is fast and may pick AMD's better order for a small system.
+  static constexpr int kNodeGraphOrderFrom = 20000;
 
   mutable cholmod_common common_{};  // CHOLMOD's workspace and statistics (solves write to it)
   cholmod_factor* factor_ = nullptr;

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SparseCholesky>
+#include <array>
+#include <vector>
+
 namespace orthocast::fem {
 namespace {
 
@@ -80,6 +84,74 @@ TEST(DirectSolver, HoldsTrailingUnknownsAtZeroFromTheSameFactor) {
     EXPECT_EQ(u.tail(held).norm(), 0.0) << held;
   }
   EXPECT_THROW(solver->solve(f, trailing + 1), std::invalid_argument);
+}
+
+// A 3-D grid of "nodes" with three coupled unknowns each, (L + 0.1 I) (x) B with L the grid's Laplacian and B a
+// full SPD 3x3 block, like an elasticity stiffness; one node keeps two unknowns (a roller), the last four
+// unknowns trail (one node and part of another). Large enough (> 20,000 unknowns) for the solver's own order
+// of the node graph: the solves must be those of K and of its leading principal submatrices.
+TEST(DirectSolver, SolvesANodeBlockedSystemLargeEnoughForTheNodeGraphOrder) {
+  const int nx = 22, ny = 22, nz = 15, nodes = nx * ny * nz;
+  const Eigen::Matrix3d B = (Eigen::Matrix3d() << 2.0, 0.5, 0.2, 0.5, 2.0, 0.3, 0.2, 0.3, 2.0).finished();
+  const auto node = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
+  std::vector<Eigen::Triplet<double>> entries;
+  const auto couple = [&](int a, int b, double w) {
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) entries.emplace_back(3 * a + p, 3 * b + q, w * B(p, q));
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int a = node(i, j, k);
+        int degree = 0;
+        for (const auto& [di, dj, dk] : {std::array{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}) {
+          const int ii = i + di, jj = j + dj, kk = k + dk;
+          if (ii < 0 || jj < 0 || kk < 0 || ii >= nx || jj >= ny || kk >= nz) continue;
+          couple(a, node(ii, jj, kk), -1.0);
+          ++degree;
+        }
+        couple(a, a, degree + 0.1);
+      }
+  Eigen::SparseMatrix<double> full(3 * nodes, 3 * nodes);
+  full.setFromTriplets(entries.begin(), entries.end());
+  // Node 1000 loses its second unknown: keep every other row and column.
+  std::vector<int> kept;
+  for (int d = 0; d < 3 * nodes; ++d)
+    if (d != 3 * 1000 + 1) kept.push_back(d);
+  const int n = static_cast<int>(kept.size()), trailing = 4;
+  Eigen::SparseMatrix<double> S(n, n);
+  {
+    std::vector<int> index(3 * nodes, -1);
+    for (int r = 0; r < n; ++r) index[kept[r]] = r;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int c = 0; c < full.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(full, c); it; ++it)
+        if (index[it.row()] >= 0 && index[c] >= 0) t.emplace_back(index[it.row()], index[c], it.value());
+    S.setFromTriplets(t.begin(), t.end());
+  }
+  ASSERT_GT(n, 20000);
+  SymmetricSparseMatrix K;
+  K.size = n;
+  const Eigen::SparseMatrix<double> lower = S.triangularView<Eigen::Lower>();
+  for (int c = 0; c < n; ++c) {
+    K.column_start.push_back(static_cast<int>(K.row_index.size()));
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it)
+      K.row_index.push_back(static_cast<int>(it.row())), K.value.push_back(it.value());
+  }
+  K.column_start.push_back(static_cast<int>(K.row_index.size()));
+  const auto solver = make_linear_solver(LinearSolverKind::direct);
+  for (int held_last : {0, trailing}) {
+    solver->factorize(K, held_last);
+    const Eigen::VectorXd f = Eigen::VectorXd::Random(n);
+    EXPECT_LT((K.multiply(solver->solve(f, 0)) - f).norm(), 1e-10 * f.norm()) << held_last;
+    if (held_last == 0) continue;
+    const int m = n - trailing;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> reference(S.topLeftCorner(m, m));
+    const Eigen::VectorXd expected = reference.solve(f.head(m));
+    const Eigen::VectorXd u = solver->solve(f, trailing);
+    EXPECT_LT((u.head(m) - expected).norm(), 1e-10 * expected.norm());
+    EXPECT_EQ(u.tail(trailing).norm(), 0.0);
+  }
 }
 
 TEST(DirectSolver, RefusesAMatrixThatIsNotPositiveDefinite) {
