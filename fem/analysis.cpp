@@ -316,10 +316,12 @@ std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
 
 // The stress the safety factor divides (spec's basis, beyond its band round the supports), over the nodes or
 // Gauss points `where` accepts: summarize's rule on a region.
+// `band`: the points the band is measured from, when not the case's own supports (a submodel's supports are only
+// the part of the solid's inside its box: the band must reach in from the solid's whole rims).
 BasisPeak basis_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const CaseResult& r,
-                           const std::function<bool(const Vec3&)>& where) {
+                           const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>* band = nullptr) {
   const ElasticSolution& s = r.solution;
-  const std::vector<Vec3> supports = band_sources(mesh, r.load);
+  const std::vector<Vec3> supports = band ? *band : band_sources(mesh, r.load);
   BasisPeak peak;
   if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
     const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
@@ -719,11 +721,15 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
 
   const AnalysisResult second = analyze_surface(part.points, part.triangles, sub);
   auto in_inner = [&](const Vec3& x) { return inner.contains(x); };
-  const BasisPeak inside = basis_peak_where(sub, second.mesh, second.cases.front(), in_inner);
-  const BasisPeak outside = basis_peak_where(spec, first.mesh, coarse, [&](const Vec3& x) {
-    return !inner.contains(x) &&
-           std::none_of(covered.begin(), covered.end(), [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
-  });
+  const std::vector<Vec3> band = band_sources(first.mesh, coarse.load);  // the solid's own, not the part's
+  const BasisPeak inside = basis_peak_where(sub, second.mesh, second.cases.front(), in_inner, &band);
+  const BasisPeak outside = basis_peak_where(
+      spec, first.mesh, coarse,
+      [&](const Vec3& x) {
+        return !inner.contains(x) && std::none_of(covered.begin(), covered.end(),
+                                                  [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
+      },
+      &band);
   const BasisPeak& peak = inside.mpa >= outside.mpa ? inside : outside;
 
   HotSpotCheck check;
@@ -740,6 +746,7 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   check.safety_factor_change = std::abs(check.min_safety_factor - coarse.min_safety_factor);
   check.method = "on a submodel round the hot spot";
   check.refined_region = inner;
+  check.refined = {{hot.at, hot.radius_mm, refined}};
   check.inside = inside;
   check.outside = outside;
   check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -755,6 +762,7 @@ HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<T
   check.edge_mm = hot.edge_mm;
   check.refined_edge_mm = 0.5 * hot.edge_mm;
   check.radius_mm = hot.radius_mm;
+  check.refined = {{hot.at, hot.radius_mm, check.refined_edge_mm}};
 
   AnalysisSpec finer = spec;
   finer.local_size.push_back({ball_selector(hot), check.refined_edge_mm});

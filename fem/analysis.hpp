@@ -185,6 +185,12 @@ BasisPeak safety_basis_peak(const StressSummary& result, SafetyBasis basis);
 
 /// The discretisation error of a safety factor: the same analysis with the element size halved in a ball
 /// around the stress the safety factor divides (its node or Gauss point), everything else as it was.
+/// A ball a hot-spot check meshed finer: its centre, radius and the target edge inside it.
+struct RefinedBall {
+  Vec3 centre = Vec3::Zero();
+  double radius_mm = 0, edge_mm = 0;
+};
+
 struct HotSpotCheck {
   Vec3 at = Vec3::Zero();        ///< the first analysis's hot spot (its basis peak)
   double edge_mm = 0;            ///< mean edge of the element there
@@ -210,6 +216,9 @@ struct HotSpotCheck {
   /// larger. When the outside one is larger, the refinement moved the case's peak elsewhere.
   Eigen::AlignedBox3d refined_region;
   BasisPeak inside, outside;
+  /// Every ball the check refined (one; a check that followed its peak to further spots, one a spot): what a
+  /// re-analysis refines to reproduce the check's mesh (mesh.local spheres).
+  std::vector<RefinedBall> refined;
 };
 
 /// tets ~ 16.5 x sum over the surface triangles of [a d / c(h) + a (t/2 - d) / c(H) + 0.15 a / e²]: t = 2 V / A

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "optimize/config/json_schema.hpp"
@@ -290,6 +291,7 @@ Schema<OptimizeSettings> optimize_schema() {
            number<S>("coarse_max_edge_mm", &S::coarse_max_edge_mm, 0.1, 20.0),
            number<S>("search_patch_radius_mm", &S::search_patch_radius_mm, 0.0, 1000.0),
            number<S>("check_hole_edge_mm", &S::check_hole_edge_mm, 0.0, 10.0),
+           number<S>("check_max_edge_mm", &S::check_max_edge_mm, -1.0, 20.0),
            choice<S, bool>("search_model", &S::search_models, {{"auto", true}, {"whole_cast", false}},
                            "\"auto\" (the search patch and the shell model, calibrated) or \"whole_cast\"")}};
 }
@@ -391,6 +393,12 @@ const Schema<C>& design_config_schema() {
 }
 
 }  // namespace
+
+double OptimizeSettings::check_edge_mm(double thickness_mm, double remesh_mm, double fea_mm) const {
+  if (check_max_edge_mm > 0) return check_max_edge_mm;
+  if (check_max_edge_mm == 0) return 0;
+  return std::max({coarse_max_edge_mm, 0.8 * thickness_mm, remesh_mm, fea_mm});
+}
 
 std::string refine_surface_explanation() {
   return "\"keep\" (the solid's triangles are the FE boundary faces) or \"refine\" (TetGen splits them in "

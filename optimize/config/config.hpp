@@ -68,6 +68,16 @@ struct OptimizeSettings {
   /// > 0: the FE edge at the loaded holes of the whole-cast check (finer than the search's
   /// fea.hole_edge_mm, so that the verified safety factor is the converged one); 0: fea.hole_edge_mm.
   double check_hole_edge_mm = 0.0;
+  /// The check's whole-cast model: its surface remesh and FE edge. Negative (the default, "auto"): the largest
+  /// of coarse_max_edge_mm, 0.8 x the design's wall and the config's own sizes (remesh.target_edge_mm,
+  /// fea.max_edge_mm) - the whole cast places each case's hot spot and drives that case's submodel, where the
+  /// mesh is halved (the verified figure and its error bar), so the check's cost does not grow with a fine
+  /// remesh or a thick wall; 0: the config's own sizes; > 0: this edge. best/cast.stl is always built at the
+  /// config's own remesh.
+  double check_max_edge_mm = -1;
+  /// The check's edge for a design of wall `thickness_mm` whose config asks `remesh_mm` and `fea_mm`; 0 when
+  /// the config's own sizes apply (check_max_edge_mm = 0).
+  double check_edge_mm(double thickness_mm, double remesh_mm, double fea_mm) const;
   /// The search's models: true ("auto"): the patch for the one hole_pressure case on a few holes and the
   /// thin-shell model for the rim cases (shell_model.hpp), each calibrated against the whole cast; false
   /// ("whole_cast"): every search evaluation analyses the whole solid cast.

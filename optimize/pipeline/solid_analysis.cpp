@@ -187,6 +187,7 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
     fem::BasisPeak inside;
     std::size_t dofs = 0;
     double seconds = 0;
+    std::vector<fem::RefinedBall> refined;
     std::string why;
     bool failed = false;
     for (int spot = 0; spot < kMaxSpots; ++spot) {
@@ -201,6 +202,7 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
       if (check->inside.mpa > inside.mpa) inside = check->inside;
       dofs = std::max(dofs, check->dofs);
       seconds += check->seconds;
+      refined.insert(refined.end(), check->refined.begin(), check->refined.end());
       const fem::BasisPeak& outside = check->outside;
       const bool elsewhere = outside.mpa > inside.mpa;
       fem::HotSpotCheck& out = checks[c] = *first;
@@ -214,6 +216,7 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
       out.safety_factor_change = std::abs(out.min_safety_factor - fea.cases[c].min_safety_factor);
       out.dofs = dofs;
       out.seconds = seconds;
+      out.refined = refined;
       if (spot > 0) out.method += fmt::format("; {} hot spots refined (the peak moved when refined)", spot + 1);
       if (!elsewhere) break;
       if (spot + 1 == kMaxSpots)
@@ -235,7 +238,27 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
   return checks;
 }
 
+fem::AnalysisSpec with_refined_balls(fem::AnalysisSpec spec, const std::vector<fem::HotSpotCheck>& checks) {
+  for (const fem::HotSpotCheck& check : checks)
+    for (const fem::RefinedBall& b : check.refined) {
+      fem::Selector ball;
+      ball.kind = fem::Selector::Kind::sphere;
+      ball.point = b.centre;
+      ball.radius_mm = b.radius_mm;
+      ball.label = "hot spot";
+      spec.local_size.push_back({std::move(ball), b.edge_mm});
+    }
+  return spec;
+}
+
 namespace {
+
+nlohmann::json refined_json(const std::vector<fem::RefinedBall>& balls) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const fem::RefinedBall& b : balls)
+    j.push_back({{"center", to_json(b.centre)}, {"radius_mm", b.radius_mm}, {"max_edge_mm", b.edge_mm}});
+  return j;
+}
 
 // fea.json's block of one hot-spot check.
 nlohmann::json hot_spot_json(const fem::HotSpotCheck& h, const std::string& method) {
@@ -244,6 +267,7 @@ nlohmann::json hot_spot_json(const fem::HotSpotCheck& h, const std::string& meth
           {"edge_mm", h.edge_mm},
           {"refined_edge_mm", h.refined_edge_mm},
           {"radius_mm", h.radius_mm},
+          {"refined", refined_json(h.refined)},
           {"dofs", h.dofs},
           {"min_safety_factor", h.min_safety_factor},
           {"basis_mpa", h.basis_mpa},

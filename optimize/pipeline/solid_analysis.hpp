@@ -53,6 +53,10 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
                                                        const fem::AnalysisResult& fea, const SubmodelReach& reach,
                                                        double refined_edge_mm = 0);
 
+/// `spec` with every ball the checks refined added to its mesh.local (spheres at their edges): the mesh a
+/// re-analysis of the same solid needs to refine where the checks did (best/loads.json of `optimize`).
+fem::AnalysisSpec with_refined_balls(fem::AnalysisSpec spec, const std::vector<fem::HotSpotCheck>& checks);
+
 /// fea.json's content.
 std::string fea_report_json(const std::filesystem::path& solid, const fem::AnalysisSpec& spec,
                             const SolidAnalysis& a);

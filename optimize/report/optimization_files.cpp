@@ -94,6 +94,16 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
     j["optimum"]["verified"]["cases"] = cases;
     if (!h.method.empty()) j["optimum"]["verified"]["method"] = h.method;
   }
+  // The check's model and the printed cast (best/cast.stl) when their surface sizes differ.
+  const double check_edge = evaluation_config(config, r.optimum_full.variables, true).remesh.target_edge_mm;
+  j["optimum"]["checked_at_edge_mm"] = check_edge;
+  if (r.printed_design)
+    j["optimum"]["printed"] = {{"remesh_edge_mm", config.remesh.target_edge_mm},
+                               {"mass_g", r.printed_design->mass_g},
+                               {"note", "best/cast.stl at the config's remesh; the safety factors are the check's "
+                                        "model's (best/fea_model.stl, checked_at_edge_mm)"}};
+  else if (!r.printed_design_error.empty())
+    j["optimum"]["printed"] = {{"error", r.printed_design_error}};
   j["evaluations"] = r.evaluations;
   j["wall_s"] = r.wall_s;
   j["algorithm"] = r.algorithm;

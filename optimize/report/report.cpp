@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "geometry/mesh_io.hpp"
+#include "optimize/load_case/analysis_spec.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/report/stress_pictures.hpp"
@@ -240,9 +241,14 @@ struct OptimizeReport {
           std::to_string(fea.solution().dofs) + " dofs; TetGen `" + fea.meshing.switches +
           "`; equilibrium error " + sci(fea.solution().equilibrium_error) + "\n";
     const OptimizeSettings& o = config.optimize;
+    const DesignConfig checked = evaluation_config(config, r.optimum_full.variables, true);
     md += "- search model: " + search_model_text(r.optimum_coarse) + ", surface edge " + f(o.coarse_max_edge_mm) +
-          " mm; check: the whole cast, surface edge " +
-          f(config.remesh.target_edge_mm) + " mm. Search vs check at the optimum: safety factor " +
+          " mm; check: the whole cast, surface and FE edge " + f(checked.remesh.target_edge_mm) + " mm" +
+          (o.check_max_edge_mm < 0 ? " (optimize.check_max_edge_mm auto: the search's, 0.8 walls or the config's, the largest)" : "") +
+          (r.printed_design ? "; best/cast.stl is built at the config's remesh, " + f(config.remesh.target_edge_mm) +
+                                  " mm (" + f(r.printed_design->mass_g, 1) + " g)"
+                            : std::string()) +
+          ". Search vs check at the optimum: safety factor " +
           f(r.optimum_coarse.min_safety_factor) + " vs " + f(r.optimum_full.min_safety_factor) +
           ", displacement " + f(r.optimum_coarse.max_displacement_mm, 3) + " vs " +
           f(r.optimum_full.max_displacement_mm, 3) + " mm\n\n";
@@ -303,10 +309,22 @@ struct OptimizeReport {
   }
 };
 
-// best/: the chosen design's files, as `orthocast design` and `orthocast analyze` write them.
+// best/: the chosen design's files, as `orthocast design` and `orthocast analyze` write them: the cast for the
+// printer at the config's own remesh (printed_design, when the check's size differed), the analysed model
+// and its load case - every hot-spot check's refined balls in its mesh.local, so that a re-analysis of
+// fea_model.stl meshes finer where the checks did - as checked.
 void write_best_design(const std::filesystem::path& best, const std::filesystem::path& scan,
-                       const DesignConfig& config, const OptimizationResult& r) {
-  write_design_outputs(best, scan, config, r.best_design, false);
+                       const DesignConfig& printed_config, const DesignConfig& config, const OptimizationResult& r) {
+  if (r.printed_design) {
+    write_design_outputs(best, scan, printed_config, *r.printed_design, false);
+    geometry::write_stl(best / "fea_model.stl", r.best_design.fea_model.mesh);
+  } else {
+    write_design_outputs(best, scan, config, r.best_design, false);
+  }
+  std::vector<fem::HotSpotCheck> checks = r.best_case_hot_spots;
+  if (checks.empty() && r.best_hot_spot) checks = {*r.best_hot_spot};
+  const std::string loads = analysis_spec_json(with_refined_balls(design_analysis_spec(config, r.best_design), checks));
+  geometry::write_file_atomic(best / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
   SolidAnalysis a;
   a.fea = r.best_fea;
   a.hot_spot = r.best_hot_spot;
@@ -326,7 +344,8 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   if (ec) throw std::runtime_error("cannot create '" + best.string() + "': " + ec.message());
   const DesignConfig best_config = evaluation_config(config, r.optimum_full.variables, true);
   const bool have_design = r.optimum_full.valid_geometry;
-  if (have_design) write_best_design(best, scan, best_config, r);
+  if (have_design)
+    write_best_design(best, scan, with_design_point(config, r.optimum_full.variables), best_config, r);
   const std::string opt = optimum_json(config, r), csv = history_csv(r),
                     svg = history_svg(r, config.optimize.min_safety_factor);
   geometry::write_file_atomic(outdir / "optimum.json", [&](std::ostream& o) { o << opt << '\n'; });

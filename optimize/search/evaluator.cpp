@@ -58,8 +58,13 @@ DesignConfig evaluation_config(const DesignConfig& base, const DesignPoint& poin
   if (!check) {
     c.remesh.target_edge_mm = base.optimize.coarse_max_edge_mm;
     c.fea.max_edge_mm = base.optimize.coarse_max_edge_mm;
-  } else if (base.optimize.check_hole_edge_mm > 0) {
-    c.fea.hole_edge_mm = base.optimize.check_hole_edge_mm;
+  } else {
+    if (const double h = base.optimize.check_edge_mm(c.solid.thickness_mm, c.remesh.target_edge_mm, c.fea.max_edge_mm);
+        h > 0) {
+      c.remesh.target_edge_mm = h;
+      c.fea.max_edge_mm = h;
+    }
+    if (base.optimize.check_hole_edge_mm > 0) c.fea.hole_edge_mm = base.optimize.check_hole_edge_mm;
   }
   return c;
 }
@@ -79,9 +84,10 @@ const DesignEvaluation* DesignEvaluator::cached(const DesignPoint& point, bool f
   return it == cache_.end() ? nullptr : &it->second;
 }
 
-const DesignResult& DesignEvaluator::prepared(const DesignConfig& config, bool full_mesh) {
-  auto it = prepared_.find(full_mesh);
-  if (it == prepared_.end()) it = prepared_.emplace(full_mesh, prepare_design(scan_, config)).first;
+const DesignResult& DesignEvaluator::prepared(const DesignConfig& config) {
+  const long key = std::lround(config.remesh.target_edge_mm * 1000);
+  auto it = prepared_.find(key);
+  if (it == prepared_.end()) it = prepared_.emplace(key, prepare_design(scan_, config)).first;
   return it->second;
 }
 
@@ -164,7 +170,7 @@ auto timed(DesignEvaluation& e, const char* stage, Body&& body) {
 }  // namespace
 
 void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEvaluation& e) {
-  const DesignResult& design = prepared(config, false);
+  const DesignResult& design = prepared(config);
   const geometry::SurfacePattern pattern = timed(e, "surface pattern", [&] { return design_pattern(design, config); });
   // The printed cast's mass from the offset volume of its surface (holes and gap cut): what build_solid
   // encloses, without building and checking the printable solid.
@@ -250,7 +256,7 @@ void DesignEvaluator::analyze(const DesignConfig& config, bool full_mesh, Design
                               DesignResult* keep_design, fem::AnalysisResult* keep_fea) {
   if (!full_mesh && !keep_design && !keep_fea && search_models_hold(config)) return analyze_search_models(config, e);
   const double t0 = now_s();
-  DesignResult design = complete_design(prepared(config, full_mesh), config);
+  DesignResult design = complete_design(prepared(config), config);
   e.stage_seconds.emplace_back("design", now_s() - t0);
   // The full-mesh check demands a printable cast; the coarse search only needs a clean FEA model
   // (TetGen's input) - a coarse cast's few folded triangles at the gap change its mass by far less than

@@ -89,8 +89,8 @@ std::optional<LoadParams> single_hole_case(const DesignConfig& config);
 bool search_models_hold(const DesignConfig& config);
 
 /// The config a design point is analysed with: the search's (surface and FE at
-/// optimize.coarse_max_edge_mm) or the check's (the config's sizes, optimize.check_hole_edge_mm at the
-/// loaded holes when set) - also the one best/loads.json carries.
+/// optimize.coarse_max_edge_mm) or the check's (surface and FE at optimize.check_edge_mm,
+/// optimize.check_hole_edge_mm at the loaded holes when set) - also the one best/loads.json carries.
 DesignConfig evaluation_config(const DesignConfig& base, const DesignPoint& point, bool check);
 
 /// Sets e's constraint, violation, feasible and binding from its safety factor and displacement.
@@ -113,6 +113,8 @@ class DesignEvaluator {
   /// The config with the point applied (mesh size as for the coarse or full evaluation).
   DesignConfig config_for(const DesignPoint& point, bool full_mesh) const;
   std::size_t cache_hits() const { return hits_; }
+  /// The design pipeline alone (no analysis) on `config`: the stages before the pattern reused per remesh size.
+  DesignResult design_at(const DesignConfig& config) { return complete_design(prepared(config), config); }
   /// The cached evaluation of the point, if there is one.
   const DesignEvaluation* cached(const DesignPoint& point, bool full_mesh) const;
   /// The cached search evaluation of a point evaluated before.
@@ -138,13 +140,14 @@ class DesignEvaluator {
   CaseEvaluation case_evaluation(const std::string& name, const std::string& kind, const std::string& model,
                                  double min_safety_factor, double max_displacement_mm,
                                  const geometry::Vec3& hot_spot) const;
-  const DesignResult& prepared(const DesignConfig& config, bool full_mesh);
+  // The stages before the pattern at the config's remesh size, made once per size.
+  const DesignResult& prepared(const DesignConfig& config);
   // Safety factor, displacement and the constraint value from an analysis.
   void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;
 
   const geometry::ImportedScan& scan_;
   DesignConfig base_;
-  std::map<bool, DesignResult> prepared_;  // per mesh size
+  std::map<long, DesignResult> prepared_;  // by remesh.target_edge_mm in um
   std::map<CacheKey, DesignEvaluation> cache_;
   std::size_t hits_ = 0;
 };

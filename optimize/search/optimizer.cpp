@@ -85,6 +85,7 @@ class Search {
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
     check_best_hot_spot();
+    build_printed_design();
     result_.wall_s = now_s() - t_start_;
     return std::move(result_);
   }
@@ -284,6 +285,25 @@ class Search {
         result_.best_hot_spot = h.governing;
         result_.best_case_hot_spots = h.cases;
       }
+  }
+
+  // The chosen design at the config's own surface size, for the printer, when the check analysed it at another.
+  void build_printed_design() {
+    if (!result_.optimum_full.valid_geometry) return;
+    const DesignPoint& p = result_.optimum_full.variables;
+    const DesignConfig printed = with_design_point(config_, p), checked = evaluator_.config_for(p, true);
+    if (printed.remesh.target_edge_mm == checked.remesh.target_edge_mm) return;
+    say(fmt::format("building the chosen design at the config's remesh ({:g} mm; checked at {:g} mm)",
+                    printed.remesh.target_edge_mm, checked.remesh.target_edge_mm));
+    try {
+      DesignResult design = evaluator_.design_at(printed);
+      require_valid_solid(design);
+      result_.printed_design = std::move(design);
+    } catch (const std::exception& e) {
+      result_.printed_design_error = e.what();
+      say(std::string("the chosen design is not a valid cast at the config's remesh (best/ holds the checked "
+                      "one): ") + e.what());
+    }
   }
 
   // The hot-spot check on the search patch cut from the checked cast (its surface and FE sizes; a tenth of

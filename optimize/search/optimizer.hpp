@@ -35,8 +35,12 @@ struct OptimizationResult {
   double wall_s = 0;
   std::string algorithm = "trust-region response surface (NLopt LN_COBYLA on the fitted models)";
   std::string stop_reason;
-  DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design)
+  DesignResult best_design;  ///< of optimum_full (or, when none is feasible, of the closest design), as checked
   fem::AnalysisResult best_fea;
+  /// best_design built again at the config's own sizes when the check's differ (optimize.check_max_edge_mm):
+  /// best/cast.stl, cast_print.stl and design.json; best_design stays the analysed model (fea_model.stl).
+  std::optional<DesignResult> printed_design;
+  std::string printed_design_error;  ///< why the config's own sizes gave no valid cast (best_design's is printed)
   /// best_fea re-solved with the mesh halved at its hot spot (on the search patch when its `method` says so):
   /// optimum_full's safety factor, and its change from best_fea's the error bar.
   std::optional<fem::HotSpotCheck> best_hot_spot;

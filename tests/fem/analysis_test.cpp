@@ -398,5 +398,34 @@ TEST(Submodel, ACantileverCutAtItsMiddleGivesTheWholeBeamsHotSpotCheck) {
   EXPECT_THROW(check_hot_spot_on_submodel(pts, tris, unsourced, spec, first, 0, 3.0), std::invalid_argument);
 }
 
+// A part cut off the clamped end holds no support triangles, yet its band must reach in from the solid's rims:
+// the beam's peak nearest the clamp is at the band's edge (x ~ 8), never inside the band of a clamp
+// that is not in the part.
+TEST(Submodel, KeepsTheSolidsSupportBandWhenItsRimIsOutsideThePart) {
+  std::vector<Vec3> pts;
+  std::vector<std::array<int, 3>> tris;
+  box_surface(40, 4, 4, pts, tris);
+  AnalysisSpec spec;
+  spec.mesh = tetgen_params(4.0, false);
+  spec.exclude_near_supports_mm = 8;
+  Selector clamp, tip;
+  clamp.kind = tip.kind = Selector::Kind::plane;
+  clamp.direction = tip.direction = Vec3::UnitX();
+  tip.point = Vec3(40, 0, 0);
+  spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
+  const AnalysisResult first = analyze_surface(pts, tris, spec);
+
+  Submodel part;  // x from 4 to 24: both ends are cuts
+  box_surface(20, 4, 4, part.points, part.triangles);
+  for (Vec3& p : part.points) p.x() += 4;
+  part.source = sources_by_centroid(pts, tris, part.points, part.triangles);
+  part.box = Eigen::AlignedBox3d(Vec3(4, -4, -4), Vec3(24, 8, 8));
+  const HotSpotCheck sub = check_hot_spot_on_submodel(pts, tris, part, spec, first, 0, 1.0);
+  EXPECT_GT(sub.inside.at.x(), 7.5);  // the band is measured from the clamp's nodes
+  EXPECT_LT(sub.inside.at.x(), 10);
+  const double beam = 6 * 20 * (40 - sub.inside.at.x()) / (4 * 4 * 4);  // M c / I
+  EXPECT_NEAR(sub.inside.mpa, beam, 0.05 * beam);
+}
+
 }  // namespace
 }  // namespace orthocast::fem

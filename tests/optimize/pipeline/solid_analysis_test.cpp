@@ -99,12 +99,14 @@ TEST(CaseSubmodels, GiveTheWholeModelsHotSpotCheck) {
   for (std::size_t c = 0; c < checks.size(); ++c) {
     const fem::HotSpotCheck& sub = checks[c];
     EXPECT_EQ(sub.method, "on a submodel round the hot spot") << c;
-    fem::AnalysisSpec finer = spec;
-    fem::Selector ball;
-    ball.kind = fem::Selector::Kind::sphere;
-    ball.point = sub.at;
-    ball.radius_mm = sub.radius_mm;
-    finer.local_size = {{ball, sub.refined_edge_mm}};
+    // The whole tube meshed as the check's balls say (what best/loads.json carries for a re-analysis).
+    ASSERT_EQ(sub.refined.size(), 1u) << c;
+    EXPECT_EQ(sub.refined.front().centre, sub.at);
+    EXPECT_EQ(sub.refined.front().edge_mm, sub.refined_edge_mm);
+    const fem::AnalysisSpec finer = with_refined_balls(spec, {sub});
+    ASSERT_EQ(finer.local_size.size(), 1u);
+    EXPECT_EQ(finer.local_size.front().faces.kind, fem::Selector::Kind::sphere);
+    EXPECT_EQ(finer.local_size.front().faces.radius_mm, sub.radius_mm);
     const fem::AnalysisResult whole = fem::analyze_surface(wall.mesh.vertices, wall.mesh.triangles, finer);
     EXPECT_NEAR(sub.min_safety_factor, whole.cases[c].min_safety_factor, 0.03 * whole.cases[c].min_safety_factor)
         << fea.cases[c].name;

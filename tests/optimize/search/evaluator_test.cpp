@@ -39,14 +39,23 @@ TEST(Evaluator, InvalidGeometryIsInfeasibleWithAReasonNeverACrash) {
   EXPECT_DOUBLE_EQ(e.constraint, kInvalidDesignPenalty);
 }
 
-// The search analyses at the coarse sizes; the check (and best/loads.json) at the config's, with the finer
-// FE edge at the loaded holes when optimize.check_hole_edge_mm is set.
+// The search analyses at the coarse sizes; the check (and best/loads.json) at optimize.check_max_edge_mm's
+// (auto: the largest of the search's, 0.8 walls and the config's; 0: the config's own), with the finer FE
+// edge at the loaded holes when optimize.check_hole_edge_mm is set.
 TEST(Evaluator, SearchAndCheckConfigsDifferOnlyInTheirMeshes) {
   DesignConfig config = test::tiny_config(0.5);
   config.remesh.target_edge_mm = 2.0;
+  config.fea.max_edge_mm = 1.5;
   config.fea.hole_edge_mm = 0.4;
   config.optimize.coarse_max_edge_mm = 3.0;
   config.optimize.check_hole_edge_mm = 0.3;
+  EXPECT_LT(config.optimize.check_max_edge_mm, 0);  // auto by default
+  for (const auto& [wall, edge] : {std::pair{2.25, 3.0}, {5.0, 4.0}}) {
+    const DesignConfig auto_check = evaluation_config(config, {3.5, 6, wall}, true);
+    EXPECT_DOUBLE_EQ(auto_check.remesh.target_edge_mm, edge) << wall;
+    EXPECT_DOUBLE_EQ(auto_check.fea.max_edge_mm, edge) << wall;
+  }
+  config.optimize.check_max_edge_mm = 0;
   const DesignPoint p = {3.5, 6, 2.25};
   const DesignConfig search = evaluation_config(config, p, false), check = evaluation_config(config, p, true);
   EXPECT_EQ(design_point_of(search), p);
@@ -54,9 +63,12 @@ TEST(Evaluator, SearchAndCheckConfigsDifferOnlyInTheirMeshes) {
   EXPECT_EQ(search.remesh.target_edge_mm, 3.0);
   EXPECT_EQ(search.fea.hole_edge_mm, 0.4);
   EXPECT_EQ(check.remesh.target_edge_mm, 2.0);
+  EXPECT_EQ(check.fea.max_edge_mm, 1.5);
   EXPECT_EQ(check.fea.hole_edge_mm, 0.3);
   config.optimize.check_hole_edge_mm = 0;
   EXPECT_EQ(evaluation_config(config, p, true).fea.hole_edge_mm, 0.4);
+  config.optimize.check_max_edge_mm = 2.7;
+  EXPECT_EQ(evaluation_config(config, p, true).remesh.target_edge_mm, 2.7);
 }
 
 }  // namespace
