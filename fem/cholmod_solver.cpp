@@ -208,8 +208,9 @@ class CholmodSolver final : public LinearSolver {
         "; use a larger mesh.max_edge_mm or coarser mesh.local sizes");
   }
 
-  // Below this many unknowns CHOLMOD's own analysis is fast and may pick AMD's better order for a small system.
-  static constexpr int kNodeGraphOrderFrom = 20000;
+  // Below this many unknowns CHOLMOD's own analysis (AMD, then METIS on the unknowns) takes under a second and
+  // its order has a few per cent less fill than the node graph's (the search patch's 84 k, the shell's 0.1 M).
+  static constexpr int kNodeGraphOrderFrom = 200000;
 
   mutable cholmod_common common_{};  // CHOLMOD's workspace and statistics (solves write to it)
   cholmod_factor* factor_ = nullptr;

@@ -168,6 +168,49 @@ std::optional<fem::HotSpotCheck> submodel_check(const geometry::SurfaceMesh& sol
   return std::nullopt;
 }
 
+bool same_selector(const fem::Selector& a, const fem::Selector& b) {
+  if (a.kind != b.kind || a.point != b.point || a.direction != b.direction || a.radius_mm != b.radius_mm ||
+      a.tolerance_mm != b.tolerance_mm || a.box_min != b.box_min || a.box_max != b.box_max ||
+      a.triangles != b.triangles || a.any.size() != b.any.size())
+    return false;
+  for (std::size_t i = 0; i < a.any.size(); ++i)
+    if (!same_selector(a.any[i], b.any[i])) return false;
+  return true;
+}
+
+bool same_selectors(const std::vector<fem::Selector>& a, const std::vector<fem::Selector>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), same_selector);
+}
+
+bool same_rings(const std::vector<fem::PressureRing>& a, const std::vector<fem::PressureRing>& b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](const fem::PressureRing& p, const fem::PressureRing& q) {
+           return p.centre == q.centre && p.axis == q.axis && p.inner_radius_mm == q.inner_radius_mm &&
+                  p.outer_radius_mm == q.outer_radius_mm && p.along_min_mm == q.along_min_mm &&
+                  p.along_max_mm == q.along_max_mm;
+         });
+}
+
+// Whether case b is case a with every load negated and the same supports: its stress is a's negated, so its
+// von Mises field, peaks and hot-spot check are a's (the clinical set's +-force and +-torque pairs).
+bool negated_case(const fem::LoadCaseSpec& a, const fem::LoadCaseSpec& b) {
+  if (!same_selectors(a.fixed, b.fixed) || !same_selectors(a.roller, b.roller) || !a.prescribed.empty() ||
+      !b.prescribed.empty() || !a.tractions.empty() || !b.tractions.empty() ||
+      a.pressure.size() != b.pressure.size() || a.resultants.size() != b.resultants.size())
+    return false;
+  for (std::size_t i = 0; i < a.pressure.size(); ++i)
+    if (a.pressure[i].mpa != -b.pressure[i].mpa || !same_rings(a.pressure[i].rings, b.pressure[i].rings) ||
+        !same_selector(a.pressure[i].faces, b.pressure[i].faces))
+      return false;
+  for (std::size_t i = 0; i < a.resultants.size(); ++i) {
+    const fem::ResultantLoad &p = a.resultants[i], &q = b.resultants[i];
+    if (p.force_n != -q.force_n || p.torque_nmm != -q.torque_nmm || p.axis != q.axis ||
+        !same_selector(p.faces, q.faces))
+      return false;
+  }
+  return !a.pressure.empty() || !a.resultants.empty();
+}
+
 }  // namespace
 
 std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
@@ -179,6 +222,15 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
   std::optional<fem::HotSpotCheck> whole;  // the fallback, made once
   for (std::size_t c = 0; c < fea.cases.size(); ++c) {
     const int k = static_cast<int>(c);
+    const auto mirror = std::find_if(spec.cases.begin(), spec.cases.begin() + k,
+                                     [&](const fem::LoadCaseSpec& a) { return negated_case(a, spec.cases[c]); });
+    if (mirror != spec.cases.begin() + k) {
+      fem::HotSpotCheck& out = checks[c] = checks[static_cast<std::size_t>(mirror - spec.cases.begin())];
+      out.safety_factor_change = std::abs(out.min_safety_factor - fea.cases[c].min_safety_factor);
+      out.seconds = 0;
+      out.method += "; case '" + mirror->name + "' negated (the same supports): its check";
+      continue;
+    }
     fem::HotSpot hot = fem::find_hot_spot(fea, spec.safety_factor_basis, k);
     // The refined peak can fall below the case's peak elsewhere, which then decides: that spot is refined in
     // turn (up to three), each submodel's region left out of the next one's outside peak.

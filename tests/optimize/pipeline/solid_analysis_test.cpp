@@ -93,12 +93,18 @@ TEST(CaseSubmodels, GiveTheWholeModelsHotSpotCheck) {
   tip.point = fem::Vec3(0, 0, 40);
   spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, fem::Vec3(30, 0, 0), 0, fem::Vec3::UnitZ()}}});
   spec.cases.push_back({"twisted", "rim_torque", {clamp}, {}, {}, {{tip, fem::Vec3::Zero(), 2000, fem::Vec3::UnitZ()}}});
+  // The first case negated: the same von Mises field, so the first case's check, not a submodel of its own.
+  spec.cases.push_back({"bent back", "rim_force", {clamp}, {}, {}, {{tip, fem::Vec3(-30, 0, 0), 0, fem::Vec3::UnitZ()}}});
   const fem::AnalysisResult fea = fem::analyze_surface(wall.mesh.vertices, wall.mesh.triangles, spec);
   const std::vector<fem::HotSpotCheck> checks = check_cases_on_submodels(wall.mesh, spec, fea, reach);
-  ASSERT_EQ(checks.size(), 2u);
+  ASSERT_EQ(checks.size(), 3u);
+  EXPECT_EQ(checks[2].min_safety_factor, checks[0].min_safety_factor);
+  EXPECT_EQ(checks[2].method, "on a submodel round the hot spot; case 'bent' negated (the same supports): its check");
   for (std::size_t c = 0; c < checks.size(); ++c) {
     const fem::HotSpotCheck& sub = checks[c];
-    EXPECT_EQ(sub.method, "on a submodel round the hot spot") << c;
+    if (c < 2) {
+      EXPECT_EQ(sub.method, "on a submodel round the hot spot") << c;
+    }
     // The whole tube meshed as the check's balls say (what best/loads.json carries for a re-analysis).
     ASSERT_EQ(sub.refined.size(), 1u) << c;
     EXPECT_EQ(sub.refined.front().centre, sub.at);
