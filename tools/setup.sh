@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs the Debian packages orthocast needs, builds it
 # (Release, ccache), then either optimizes the bundled sample scan (demo) or runs the whole test suite (test).
-#   tools/setup.sh demo   ->  out/demo/report.html (optimization of the bundled scan), out/demo/best/cast.stl
+#   tools/setup.sh demo   ->  out/demo/report.html (the bundled scan optimized against the clinical load set),
+#                             out/demo/best/cast.stl
 #   tools/setup.sh test   ->  ctest over every unit test, then the FE tests again under AddressSanitizer +
 #                             UndefinedBehaviorSanitizer
 #   tools/setup.sh sanitize ->  every unit test under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
@@ -30,7 +31,7 @@ cmake --build build -j"$jobs"
 
 case "$mode" in
   demo)
-    ./build/tools/orthocast optimize tools/examples/forearm_hand_scan.stl --config tools/examples/forearm_optimize.json \
+    ./build/tools/orthocast optimize tools/examples/forearm_hand_scan.stl --config tools/examples/forearm_clinical.json \
       -o out/demo
     echo "demo: report in out/demo/report.html, lightest safe cast in out/demo/best/cast.stl (lengths mm, mass g)"
     ;;

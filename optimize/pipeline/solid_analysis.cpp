@@ -291,8 +291,15 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
 }
 
 fem::AnalysisSpec with_refined_balls(fem::AnalysisSpec spec, const std::vector<fem::HotSpotCheck>& checks) {
+  std::vector<fem::RefinedBall> added;
   for (const fem::HotSpotCheck& check : checks)
     for (const fem::RefinedBall& b : check.refined) {
+      // A negated case's check is its mirror's: one ball for both.
+      if (std::any_of(added.begin(), added.end(), [&](const fem::RefinedBall& a) {
+            return a.centre == b.centre && a.radius_mm == b.radius_mm && a.edge_mm == b.edge_mm;
+          }))
+        continue;
+      added.push_back(b);
       fem::Selector ball;
       ball.kind = fem::Selector::Kind::sphere;
       ball.point = b.centre;

@@ -161,14 +161,26 @@ struct OptimizeReport {
                                 [&](const CaseEvaluation& c) { return c.name == full.governing_case; });
     if (g != full.cases.end()) {
       md += "\n**" + g->name + " governs**: ";
-      if (g->kind == "rim_force")
-        md += "a force at the distal rim bends the cast as a cantilever from the fixed rim, so the bending moment "
-              "and the wall's stress are largest near the fixed rim";
+      // Where the verified peak is along the cast decides why: a rim force's bending moment grows from the
+      // loaded (distal) rim to the fixed one, so a peak near the loaded rim is where the load enters the wall.
+      const geometry::Vec3 peak = r.best_hot_spot ? r.best_hot_spot->basis_at : g->hot_spot;
+      const double from_fixed = std::abs(r.best_design.rims.proximal.signed_distance(peak));
+      const double from_loaded = std::abs(r.best_design.rims.distal.signed_distance(peak));
+      const std::string where = " (its peak at " + at(peak) + ", " + f(from_fixed, 1) + " mm from the fixed rim and " +
+                                f(from_loaded, 1) + " mm from the loaded one)";
+      if (g->kind == "rim_force" && from_loaded < from_fixed / 3)
+        md += "its peak is near the loaded rim" + where +
+              ", where the bending moment is small: the load enters the wall there (a traction on the rim's wall, "
+              "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how the "
+              "load is introduced rather than by the cast's bending - read it with that in mind";
+      else if (g->kind == "rim_force")
+        md += "a force at the distal rim bends the cast as a cantilever from the fixed rim, the bending moment "
+              "growing toward it" + where;
       else if (g->kind == "rim_torque")
-        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges";
+        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges" + where;
       else
-        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge";
-      md += " (its peak at " + at(g->hot_spot) + " on the check mesh)";
+        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge" +
+              where;
       md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
             "refinement's change (none where a case had no check of its own).\n\n";
     }

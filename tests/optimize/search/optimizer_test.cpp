@@ -46,6 +46,23 @@ TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
   EXPECT_NEAR(r.best_hot_spot->safety_factor_change,
               std::abs(r.best_fea.min_safety_factor - r.optimum_full.min_safety_factor), 1e-12);
   EXPECT_NE(json.find("\"check_mesh_min_safety_factor\""), std::string::npos);
+  EXPECT_FALSE(r.printed_design);  // checked at the config's own remesh: best/cast.stl is the checked cast
+}
+
+// A check at another surface size (optimize.check_max_edge_mm) analyses its own model; the chosen design is then
+// built again at the config's remesh for the printer, the same cast to within the remesh's faceting.
+TEST(Optimizer, BuildsTheChosenDesignAtTheConfigsRemeshWhenTheChecksDiffers) {
+  const geometry::ImportedScan scan = cylinder_scan();
+  DesignConfig config = tiny_config(0.5);
+  config.optimize.max_evaluations = 2;
+  config.optimize.check_max_edge_mm = 3.0;
+  const OptimizationResult r = optimize_design(scan, config);
+  ASSERT_TRUE(r.optimum_full.valid_geometry);
+  EXPECT_EQ(evaluation_config(config, r.optimum_full.variables, true).remesh.target_edge_mm, 3.0);
+  ASSERT_TRUE(r.printed_design) << r.printed_design_error;
+  EXPECT_TRUE(r.printed_design->solid.report.valid());
+  EXPECT_NEAR(r.printed_design->mass_g, r.optimum_full.mass_g, 0.05 * r.optimum_full.mass_g);
+  EXPECT_NE(optimum_json(config, r).find("\"printed\""), std::string::npos);
 }
 
 // Ctrl-C: the search stops at its next evaluation and the answer is the best verified design so far - here
