@@ -337,6 +337,26 @@ std::vector<int> sources_by_centroid(const std::vector<Vec3>& solid_pts, const s
   return source;
 }
 
+// A 40 x 4 x 4 mm cantilever clamped at x = 0 under a 20 N tip force (-z) on x = 40, on 4 mm elements, its
+// safety factor beyond an 8 mm band at the clamp.
+struct Cantilever {
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+  AnalysisSpec spec;
+};
+Cantilever cantilever() {
+  Cantilever beam;
+  box_surface(40, 4, 4, beam.points, beam.triangles);
+  beam.spec.mesh = tetgen_params(4.0, false);
+  beam.spec.exclude_near_supports_mm = 8;
+  Selector clamp, tip;
+  clamp.kind = tip.kind = Selector::Kind::plane;
+  clamp.direction = tip.direction = Vec3::UnitX();
+  tip.point = Vec3(40, 0, 0);
+  beam.spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
+  return beam;
+}
+
 // A 40 x 4 x 4 mm cantilever clamped at x = 0 under a 20 N tip force (-z) on x = 40, its safety factor beyond
 // an 8 mm band at the clamp (the hot spot on the top or bottom face at x = 8). The submodel is the first
 // 20 mm of the beam (its own clamp, the cut at x = 20 carrying the coarse displacement); halved at the hot
@@ -346,17 +366,10 @@ std::vector<int> sources_by_centroid(const std::vector<Vec3>& solid_pts, const s
 // the coarse model's stiffness error: the coarse beam is 1.3 % stiffer (compliance) than the finer one, and
 // the submodel's peak 1.6 % lower than the whole beam's.
 TEST(Submodel, ACantileverCutAtItsMiddleGivesTheWholeBeamsHotSpotCheck) {
-  std::vector<Vec3> pts, part_pts;
-  std::vector<std::array<int, 3>> tris, part_tris;
-  box_surface(40, 4, 4, pts, tris);
-  AnalysisSpec spec;
-  spec.mesh = tetgen_params(4.0, false);
-  spec.exclude_near_supports_mm = 8;
-  Selector clamp, tip;
-  clamp.kind = tip.kind = Selector::Kind::plane;
-  clamp.direction = tip.direction = Vec3::UnitX();
-  tip.point = Vec3(40, 0, 0);
-  spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
+  const Cantilever cantilevered = cantilever();
+  const std::vector<Vec3>& pts = cantilevered.points;
+  const std::vector<std::array<int, 3>>& tris = cantilevered.triangles;
+  const AnalysisSpec& spec = cantilevered.spec;
   const AnalysisResult first = analyze_surface(pts, tris, spec);
   const HotSpot hot = find_hot_spot(first, spec.safety_factor_basis, 0);
   EXPECT_NEAR(hot.at.x(), 8, 2.0);
@@ -402,17 +415,10 @@ TEST(Submodel, ACantileverCutAtItsMiddleGivesTheWholeBeamsHotSpotCheck) {
 // the beam's peak nearest the clamp is at the band's edge (x ~ 8), never inside the band of a clamp
 // that is not in the part.
 TEST(Submodel, KeepsTheSolidsSupportBandWhenItsRimIsOutsideThePart) {
-  std::vector<Vec3> pts;
-  std::vector<std::array<int, 3>> tris;
-  box_surface(40, 4, 4, pts, tris);
-  AnalysisSpec spec;
-  spec.mesh = tetgen_params(4.0, false);
-  spec.exclude_near_supports_mm = 8;
-  Selector clamp, tip;
-  clamp.kind = tip.kind = Selector::Kind::plane;
-  clamp.direction = tip.direction = Vec3::UnitX();
-  tip.point = Vec3(40, 0, 0);
-  spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
+  const Cantilever cantilevered = cantilever();
+  const std::vector<Vec3>& pts = cantilevered.points;
+  const std::vector<std::array<int, 3>>& tris = cantilevered.triangles;
+  const AnalysisSpec& spec = cantilevered.spec;
   const AnalysisResult first = analyze_surface(pts, tris, spec);
 
   Submodel part;  // x from 4 to 24: both ends are cuts
