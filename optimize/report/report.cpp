@@ -31,15 +31,25 @@ void write_report(const std::filesystem::path& outdir, const std::string& markdo
 // Every load case: what it applies (force and moment about its supports' centroid) and what it gives; the
 // governing one (lowest safety factor) marked. The pictures show the envelope.
 // `checks`: each case's own hot-spot check (empty: none), which adds its refined safety factor ± change.
+// The case's peak on the basis over the whole solid, the band round its supports and loaded rims included.
+double peak_with_band(const fem::CaseResult& c, fem::SafetyBasis basis) {
+  switch (basis) {
+    case fem::SafetyBasis::nodal_peak: return c.max_von_mises_nodal_mpa;
+    case fem::SafetyBasis::gauss_peak: return c.max_von_mises_gauss_mpa;
+    case fem::SafetyBasis::ball_average: return c.max_von_mises_averaged_mpa;
+  }
+  return 0;
+}
+
 std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r,
                             const std::vector<fem::HotSpotCheck>& checks = {}) {
   const bool checked = checks.size() == r.cases.size();
   std::string md =
       "## Load cases\n\n| case | kind | loaded area (mm2) | applied force (N) | moment about the "
       "supports (N mm) | equilibrium error | max displacement (mm) | " +
-      std::string(fem::safety_basis_name(basis)) + " (MPa) | safety factor |" +
-      (checked ? " halved at its hot spot |\n|---|---|---|---|---|---|---|---|---|---|\n"
-               : "\n|---|---|---|---|---|---|---|---|---|\n");
+      std::string(fem::safety_basis_name(basis)) + " (MPa) | safety factor | with the band counted |" +
+      (checked ? " halved at its hot spot |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
+               : "\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t k = 0; k < r.cases.size(); ++k) {
     const fem::CaseResult& c = r.cases[k];
     const fem::ElasticSolution& s = c.solution;
@@ -48,11 +58,18 @@ std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r
           f(s.applied_moment.norm(), 0) + " | " +
           sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
           f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) + " | " +
-          f(c.min_safety_factor) + " |" +
+          f(c.min_safety_factor) + " | " +
+          (peak_with_band(c, basis) > 0
+               ? f(c.min_safety_factor * fem::safety_basis_peak(c, basis).mpa / peak_with_band(c, basis))
+               : std::string("-")) +
+          " |" +
           (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |" : "") +
           "\n";
   }
-  md += "\n";
+  md += "\n- with the band counted: the same safety factor over the whole solid, the band round the supports and "
+        "the loaded rims (fea.exclude_near_supports_mm) included - where a clamp or a rim's traction meets the "
+        "wall, which the models of support and load make stiffer or sharper than a patient's arm does; the gap "
+        "between the two columns is how much the band decides\n";
   if (checked)
     md += "- each case's safety factor again with the mesh halved round its own peak, on a submodel cut from the "
           "solid there and driven by this analysis's displacement at its cut; ± the change (the error bar)\n";
@@ -179,8 +196,8 @@ struct OptimizeReport {
       else if (g->kind == "rim_torque")
         md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges" + where;
       else
-        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge" +
-              where;
+        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge (at " +
+              at(peak) + ")";
       md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
             "refinement's change (none where a case had no check of its own).\n\n";
     }
