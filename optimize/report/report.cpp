@@ -183,7 +183,7 @@ struct OptimizeReport {
       const geometry::Vec3 peak = r.best_hot_spot ? r.best_hot_spot->basis_at : g->hot_spot;
       const double from_fixed = std::abs(r.best_design.rims.proximal.signed_distance(peak));
       const double from_loaded = std::abs(r.best_design.rims.distal.signed_distance(peak));
-      const std::string where = " (its peak at " + at(peak) + ", " + f(from_fixed, 1) + " mm from the fixed rim and " +
+      const std::string where = " (at " + at(peak) + ", " + f(from_fixed, 1) + " mm from the fixed rim and " +
                                 f(from_loaded, 1) + " mm from the loaded one)";
       if (g->kind == "rim_force" && from_loaded < from_fixed / 3)
         md += "its peak is near the loaded rim" + where +
@@ -192,9 +192,9 @@ struct OptimizeReport {
               "load is introduced rather than by the cast's bending - read it with that in mind";
       else if (g->kind == "rim_force")
         md += "a force at the distal rim bends the cast as a cantilever from the fixed rim, the bending moment "
-              "growing toward it" + where;
+              "growing toward it; its peak" + where;
       else if (g->kind == "rim_torque")
-        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges" + where;
+        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges; its peak" + where;
       else
         md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge (at " +
               at(peak) + ")";
