@@ -153,7 +153,7 @@ TEST(Config, TheSearchModelChoice) {
   expect_error(with(R"("optimize": {"search_model": "shell"})"), "optimize.search_model");
 }
 
-// The bundled examples load as they are (the README's demo and the clinical question among them).
+// The bundled examples load as they are (the README's demo, the clinical question, among them).
 TEST(Config, TheBundledExamplesLoad) {
   for (const char* name : {"forearm.json", "forearm_optimize.json", "forearm_clinical.json"}) {
     const DesignConfig c = load_design_config(std::string(ORTHOCAST_SOURCE_DIR) + "/tools/examples/" + name);
