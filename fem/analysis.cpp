@@ -587,6 +587,18 @@ BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
   return {};
 }
 
+BasisPeak safety_basis_peak_with_band(const StressSummary& r, SafetyBasis basis) {
+  switch (basis) {
+    case SafetyBasis::nodal_peak:
+      return {r.max_von_mises_nodal_mpa, r.max_von_mises_nodal_at};
+    case SafetyBasis::gauss_peak:
+      return {r.max_von_mises_gauss_mpa, r.max_von_mises_gauss_at};
+    case SafetyBasis::ball_average:
+      return {r.max_von_mises_averaged_mpa, r.max_von_mises_averaged_at};
+  }
+  return {};
+}
+
 HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index) {
   const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
   return hot_spot_at(first, case_index, safety_basis_peak(c, basis).at);

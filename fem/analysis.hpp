@@ -182,15 +182,17 @@ struct BasisPeak {
   Vec3 at = Vec3::Zero();
 };
 BasisPeak safety_basis_peak(const StressSummary& result, SafetyBasis basis);
+/// The same peak over the whole solid, the band round the supports included (how much the band decides).
+BasisPeak safety_basis_peak_with_band(const StressSummary& result, SafetyBasis basis);
 
-/// The discretisation error of a safety factor: the same analysis with the element size halved in a ball
-/// around the stress the safety factor divides (its node or Gauss point), everything else as it was.
 /// A ball a hot-spot check meshed finer: its centre, radius and the target edge inside it.
 struct RefinedBall {
   Vec3 centre = Vec3::Zero();
   double radius_mm = 0, edge_mm = 0;
 };
 
+/// The discretisation error of a safety factor: the same analysis with the element size halved in a ball
+/// around the stress the safety factor divides (its node or Gauss point), everything else as it was.
 struct HotSpotCheck {
   Vec3 at = Vec3::Zero();        ///< the first analysis's hot spot (its basis peak)
   double edge_mm = 0;            ///< mean edge of the element there

@@ -290,7 +290,8 @@ void slice_design(DesignResult& r, const DesignConfig& config, const std::filesy
 }
 
 void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
-                          const DesignConfig& config, const DesignResult& r, bool keep_stages) {
+                          const DesignConfig& config, const DesignResult& r, bool keep_stages,
+                          const AnalysedModel* analysed) {
   require_valid_solid(r);
   std::error_code ec;
   std::filesystem::create_directories(outdir, ec);
@@ -298,9 +299,9 @@ void write_design_outputs(const std::filesystem::path& outdir, const std::filesy
   if (keep_stages) write_stage_meshes(outdir, r);
   geometry::write_stl(outdir / "cast.stl", r.solid.mesh);
   geometry::write_stl(outdir / "cast_print.stl", r.print.mesh);
-  geometry::write_stl(outdir / "fea_model.stl", r.fea_model.mesh);
-  if (!r.cases.empty()) {
-    const std::string loads = paper_loads_json(config, r);
+  geometry::write_stl(outdir / "fea_model.stl", analysed ? analysed->mesh : r.fea_model.mesh);
+  if (analysed || !r.cases.empty()) {
+    const std::string loads = analysed ? analysed->loads_json : paper_loads_json(config, r);
     geometry::write_file_atomic(outdir / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
   }
   const std::string report = design_report_json(scan, config, r);

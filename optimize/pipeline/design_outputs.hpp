@@ -25,11 +25,19 @@ fem::AnalysisSpec design_analysis_spec(const DesignConfig& config, const DesignR
 /// @throws std::runtime_error when the slicer refuses the part.
 void slice_design(DesignResult& result, const DesignConfig& config, const std::filesystem::path& slicer);
 
+/// The analysed model to write as fea_model.stl and loads.json instead of the design's own (optimize's best/:
+/// the model that was checked, at the check's sizes, and its load case with the checks' refined balls).
+struct AnalysedModel {
+  const geometry::SurfaceMesh& mesh;
+  std::string loads_json;
+};
+
 /// Writes cast.stl, cast_print.stl (the cast standing on a rim, design.json "print"), fea_model.stl,
 /// loads.json and design.json (and with keep_stages every stage mesh, centerline.vtk and the pattern's points
 /// and loops) into `outdir`, creating it; each file is written atomically. Calls require_valid_solid first,
-/// so an invalid design writes nothing.
+/// so an invalid design writes nothing. `analysed`: fea_model.stl and loads.json from it instead.
 void write_design_outputs(const std::filesystem::path& outdir, const std::filesystem::path& scan,
-                          const DesignConfig& config, const DesignResult& result, bool keep_stages);
+                          const DesignConfig& config, const DesignResult& result, bool keep_stages,
+                          const AnalysedModel* analysed = nullptr);
 
 }  // namespace orthocast::optimize

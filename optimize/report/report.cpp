@@ -31,16 +31,6 @@ void write_report(const std::filesystem::path& outdir, const std::string& markdo
 // Every load case: what it applies (force and moment about its supports' centroid) and what it gives; the
 // governing one (lowest safety factor) marked. The pictures show the envelope.
 // `checks`: each case's own hot-spot check (empty: none), which adds its refined safety factor ± change.
-// The case's peak on the basis over the whole solid, the band round its supports and loaded rims included.
-double peak_with_band(const fem::CaseResult& c, fem::SafetyBasis basis) {
-  switch (basis) {
-    case fem::SafetyBasis::nodal_peak: return c.max_von_mises_nodal_mpa;
-    case fem::SafetyBasis::gauss_peak: return c.max_von_mises_gauss_mpa;
-    case fem::SafetyBasis::ball_average: return c.max_von_mises_averaged_mpa;
-  }
-  return 0;
-}
-
 std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r,
                             const std::vector<fem::HotSpotCheck>& checks = {}) {
   const bool checked = checks.size() == r.cases.size();
@@ -59,8 +49,9 @@ std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r
           sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
           f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) + " | " +
           f(c.min_safety_factor) + " | " +
-          (peak_with_band(c, basis) > 0
-               ? f(c.min_safety_factor * fem::safety_basis_peak(c, basis).mpa / peak_with_band(c, basis))
+          (fem::safety_basis_peak_with_band(c, basis).mpa > 0
+               ? f(c.min_safety_factor * fem::safety_basis_peak(c, basis).mpa /
+                   fem::safety_basis_peak_with_band(c, basis).mpa)
                : std::string("-")) +
           " |" +
           (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |" : "") +
@@ -344,16 +335,15 @@ struct OptimizeReport {
 // fea_model.stl meshes finer where the checks did - as checked.
 void write_best_design(const std::filesystem::path& best, const std::filesystem::path& scan,
                        const DesignConfig& printed_config, const DesignConfig& config, const OptimizationResult& r) {
-  if (r.printed_design) {
-    write_design_outputs(best, scan, printed_config, *r.printed_design, false);
-    geometry::write_stl(best / "fea_model.stl", r.best_design.fea_model.mesh);
-  } else {
-    write_design_outputs(best, scan, config, r.best_design, false);
-  }
   std::vector<fem::HotSpotCheck> checks = r.best_case_hot_spots;
   if (checks.empty() && r.best_hot_spot) checks = {*r.best_hot_spot};
-  const std::string loads = analysis_spec_json(with_refined_balls(design_analysis_spec(config, r.best_design), checks));
-  geometry::write_file_atomic(best / "loads.json", [&](std::ostream& out) { out << loads << '\n'; });
+  const AnalysedModel checked{
+      r.best_design.fea_model.mesh,
+      analysis_spec_json(with_refined_balls(design_analysis_spec(config, r.best_design), checks))};
+  if (r.printed_design)
+    write_design_outputs(best, scan, printed_config, *r.printed_design, false, &checked);
+  else
+    write_design_outputs(best, scan, config, r.best_design, false, &checked);
   SolidAnalysis a;
   a.fea = r.best_fea;
   a.hot_spot = r.best_hot_spot;
