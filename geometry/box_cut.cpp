@@ -99,11 +99,15 @@ BoxCut cut_to_box(const SurfaceMesh& closed, const Vec3& box_min, const Vec3& bo
   }
   PMP::keep_connected_components(part, std::vector<std::size_t>{keep}, component);
   part.collect_garbage();
+  // The clip gives the same vertices and faces on every call but not always the same halfedges (CGAL's
+  // corefinement identifies its intersection boxes by address, ID_FROM_BOX_ADDRESS), and the remeshing below
+  // walks halfedges: rebuilt from its faces, the part is the same mesh on every call, and so are its caps and
+  // a submodel's answer.
+  part = to_cgal(from_cgal(part));
 
   // The caps are the clipper's faces triangulated round the cut's polylines: long needles. Remeshed to the
   // surface's edge, each box face a patch of its own (the box's edges stay), the polylines kept (patch
-  // borders: split or collapsed, never moved off the surface). CGAL's isotropic remeshing does not give the
-  // same caps on every call (the clip does): the part, and a submodel's answer, vary a little from run to run.
+  // borders: split or collapsed, never moved off the surface).
   const double eps = 1e-9 * (hi - lo).norm();
   auto plane = part.add_property_map<CgalMesh::Face_index, int>("f:plane", -1).first;
   std::vector<CgalMesh::Face_index> caps;

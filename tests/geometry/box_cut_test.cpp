@@ -71,5 +71,19 @@ TEST(BoxCut, KeepsThePieceNearestThePointAndRefusesAnEmptyBox) {
   EXPECT_THROW(cut_to_box(wall.mesh, Vec3(0, 0, 0), Vec3(0, 10, 10), Vec3::Zero()), std::invalid_argument);
 }
 
+// The same surface and box give the same part on every call (a submodel's answer must be reproducible).
+TEST(BoxCut, GivesTheSamePartOnEveryCall) {
+  const SurfaceMesh tube = remesh_isotropic(test::open_cylinder(20, 80, 120, 60, 1e-3), {1.0, 3});
+  const CastSolid wall = build_solid(tube, {2, 1.0, 3});
+  const BoxCut first = cut_to_box(wall.mesh, Vec3(10, -10, 30), Vec3(30, 10, 50), Vec3(21, 0, 40));
+  for (int call = 0; call < 3; ++call) {
+    const BoxCut again = cut_to_box(wall.mesh, Vec3(10, -10, 30), Vec3(30, 10, 50), Vec3(21, 0, 40));
+    ASSERT_EQ(again.mesh.vertices.size(), first.mesh.vertices.size());
+    ASSERT_EQ(again.mesh.triangles, first.mesh.triangles);
+    for (std::size_t i = 0; i < first.mesh.vertices.size(); ++i)
+      ASSERT_EQ(again.mesh.vertices[i], first.mesh.vertices[i]) << "vertex " << i;
+  }
+}
+
 }  // namespace
 }  // namespace orthocast::geometry
