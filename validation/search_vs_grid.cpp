@@ -137,10 +137,14 @@ int main(int argc, char** argv) {
           search_at.empty() ? std::string("none") : optimize::describe(search_at), search_mass,
           search_mass / best_mass);
     };
-    const double k_start = r.start_coarse.model_correction;  // whole cast / patch at the start
-    compare(k_start, "start's");
-    const double k_final = r.history.empty() ? k_start : r.history.back().model_correction;
-    if (std::abs(k_final - k_start) > 1e-9) compare(k_final, "final");
+    // Each verification's calibration: whole cast / the patch's own answer there (the search's answer divided
+    // by the correction it carried).
+    for (std::size_t i = 0; i < r.verifications.size(); ++i) {
+      const optimize::Verification& v = r.verifications[i];
+      if (!(v.search.min_safety_factor > 0) || !(v.search.model_correction > 0)) continue;
+      const double k = v.whole_cast.min_safety_factor * v.search.model_correction / v.search.min_safety_factor;
+      compare(k, fmt::format("verification {}'s", i + 1).c_str());
+    }
   } catch (const std::exception& ex) {
     std::fprintf(stderr, "search_vs_grid: error: %s\n", ex.what());
     return 1;

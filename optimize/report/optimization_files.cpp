@@ -104,6 +104,17 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
                                         "model's (best/fea_model.stl, checked_at_edge_mm)"}};
   else if (!r.printed_design_error.empty())
     j["optimum"]["printed"] = {{"error", r.printed_design_error}};
+  // Each whole-cast analysis beside the search models' answer there: how far the calibrated search was off.
+  nlohmann::json verifications = nlohmann::json::array();
+  for (const Verification& v : r.verifications)
+    verifications.push_back({{"variables", variables_json(v.whole_cast.variables)},
+                             {"mass_g", v.whole_cast.mass_g},
+                             {"search_model", v.search.model},
+                             {"search_min_safety_factor", v.search.min_safety_factor},
+                             {"min_safety_factor", v.whole_cast.min_safety_factor},
+                             {"governing_case", v.whole_cast.governing_case},
+                             {"feasible", v.whole_cast.feasible}});
+  j["verifications"] = verifications;
   j["evaluations"] = r.evaluations;
   j["wall_s"] = r.wall_s;
   j["algorithm"] = r.algorithm;

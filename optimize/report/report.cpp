@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <stdexcept>
 
 #include "geometry/mesh_io.hpp"
@@ -144,6 +145,30 @@ struct OptimizeReport {
           ", max displacement <= " + f(config.optimize.max_displacement_mm) +
           " mm (the paper's allowable), ligaments >= " + f(config.ventilation.min_ligament_mm) + " mm.\n\n";
     if (s1.cases.size() > 1) md += case_table();
+    md += verification_table();
+    return md;
+  }
+
+  // The designs analysed on the whole cast in the search's order, each beside the search models' answer there
+  // as the search saw it when it chose the design (the start's uncalibrated); the ratios are measured at each.
+  std::string verification_table() const {
+    if (r.verifications.empty()) return "";
+    std::string md =
+        "\n### Designs verified on the whole cast\n\nThe start, then each design the search converges on (or the "
+        "lightest it calls safe when its budget runs out), beside the search models' answer there as the search "
+        "saw it (the start's before any calibration); the models are calibrated at each, and the search goes "
+        "on from it with the budget left.\n\n| # | design | mass (g) | search model's safety factor | whole cast's | ratio | "
+        "passed |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < r.verifications.size(); ++i) {
+      const Verification& v = r.verifications[i];
+      const double ratio = v.search.min_safety_factor > 0
+                               ? v.whole_cast.min_safety_factor / v.search.min_safety_factor
+                               : std::numeric_limits<double>::quiet_NaN();
+      md += "| " + std::to_string(i + 1) + " | " + describe(v.whole_cast.variables) + " | " +
+            f(v.whole_cast.mass_g, 1) + " | " + f(v.search.min_safety_factor) + " (" + v.search.model + ") | " +
+            f(v.whole_cast.min_safety_factor) + " | " + f(ratio, 3) + " | " + (v.whole_cast.feasible ? "yes" : "no") +
+            " |\n";
+    }
     return md;
   }
 

@@ -26,12 +26,15 @@ double now_s() {
 // The search's state: the evaluator, the model correction, the history, the budget, the progress lines.
 //
 // Strategy (ARCHITECTURE.md, "Search"): a trust-region response-surface search (response_surface.hpp) on the
-// cheap search model (a patch of the cast round the loaded holes, search_patch.hpp), its safety factor and
-// displacement scaled by their whole-cast / patch ratios at the latest whole-cast analysis (first the
-// start's: a one-point multi-fidelity correction, as the patch's clamped cut is a little stiffer than the
-// cast it stands for). The lightest design the search calls feasible is verified on the whole cast at the
-// check mesh; if it fails, the ratios are recalibrated at it and the search goes on from there, until one
-// verifies or the budget is spent.
+// cheap search models (a patch of the cast round the loaded holes, search_patch.hpp; a shell of the whole
+// cast for the rim cases, shell_model.hpp), each case's safety factor and displacement scaled by their
+// whole-cast / search-model ratios measured at the verified designs (a multi-fidelity correction: the patch's
+// clamped cut is a little stiffer than the cast it stands for, the shell's facets cut the holes' rims as
+// polygons, and both by amounts that move with the design; ratio_at blends them). The start is analysed on
+// the whole cast first. Each design the search converges on is verified on the whole cast at the check mesh;
+// the ratios are measured there too and, with budget left, the search goes on (lighter if it passed with room,
+// thicker if it failed), until the budget is spent or kMaxVerifications designs past the start are verified.
+// The answer is the lightest design that passed its verification (the start included).
 class Search {
  public:
   Search(const geometry::ImportedScan& scan, const DesignConfig& config,
@@ -53,37 +56,49 @@ class Search {
     result_.start_coarse = evaluate_search(start);
     if (!result_.start_coarse.valid_geometry)
       throw std::invalid_argument("the start design is not valid: " + result_.start_coarse.invalid_reason);
-    say("analysing the start design on the whole cast at the check mesh (calibrates the search model)");
-    verify(start, result_.start_coarse, result_.start_full);
-    calibrate(result_.start_coarse, result_.start_full);  // also corrects the history, the start's included
-    result_.start_coarse = result_.history.front();
+    say("analysing the start design on the whole cast at the check mesh (calibrates the search models)");
+    DesignEvaluation start_full;
+    verify(start, result_.start_coarse, start_full);
+    calibrate(result_.start_coarse, start_full);
 
+    using Stop = ResponseSurfaceSearch::Stop;
     std::vector<DesignPoint> rejected;
     const auto more = [this] { return !search_budget_spent() && !interrupted(); };
-    for (int verification = 1; !interrupted(); ++verification) {
-      converged_ = !strategy_.run(start, more);
+    Stop stop = Stop::budget;
+    for (int verification = 0; verification < kMaxVerifications && !interrupted();) {
+      stop = strategy_.run(start, more);
       const DesignEvaluation* candidate = lightest_unverified(rejected);
-      if (!candidate || interrupted()) break;
+      if (interrupted()) break;
+      if (!candidate) {
+        if (stop == Stop::converged) continue;  // nothing lighter than the verified: explore the budget left
+        break;
+      }
+      ++verification;
       const DesignEvaluation coarse = *candidate;
-      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast",
-                      describe(coarse.variables), coarse.mass_g, coarse.min_safety_factor));
+      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast", describe(coarse.variables),
+                      coarse.mass_g, coarse.min_safety_factor));
       DesignEvaluation full;
       verify(coarse.variables, coarse, full);
-      if (full.feasible || verification == kMaxVerifications) break;
-      rejected.push_back(coarse.variables);
+      if (!full.feasible) rejected.push_back(coarse.variables);
       if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
+      // Budget spent: a failed candidate gives way to the next lightest in the recalibrated model; a passed one
+      // is the answer.
+      if (stop != Stop::converged && full.feasible) break;
       strategy_.reopen();
-      say(fmt::format("not verified (SF {:.3g}); the search goes on with the model recalibrated there",
-                      full.min_safety_factor));
+      say(fmt::format("{} (SF {:.3g}); the search goes on with the model recalibrated there",
+                      full.feasible ? "verified" : "not verified", full.min_safety_factor));
     }
     result_.evaluations = n_;
-    result_.stop_reason = converged_ ? "converged, nothing left to explore" : "max_evaluations reached";
-    if (!converged_ && now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
-    if (strategy_.converged_after() > 0 && !converged_)
-      result_.stop_reason +=
-          fmt::format(" (converged after {} designs; the rest explored)", strategy_.converged_after());
+    result_.stop_reason = stop == Stop::budget      ? "max_evaluations reached"
+                          : stop == Stop::exhausted ? "converged, nothing left to explore"
+                                                    : fmt::format("converged; {} designs verified, the most it verifies",
+                                                                  kMaxVerifications);
+    if (stop == Stop::budget && now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
+    if (strategy_.converged_after() > 0 && stop == Stop::budget)
+      result_.stop_reason += fmt::format(" (first converged after {} designs)", strategy_.converged_after());
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
     choose_optimum();
+    report_start();
     check_best_hot_spot();
     build_printed_design();
     result_.wall_s = now_s() - t_start_;
@@ -99,16 +114,17 @@ class Search {
     return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s;
   }
 
-  // The search models' answers scaled to the whole cast's, case by case (their latest calibration);
-  // whole-cast answers pass unchanged.
+  // The search models' answers scaled to the whole cast's, case by case, by the ratios measured at the
+  // verified designs (ratio_at); whole-cast answers pass unchanged.
   DesignEvaluation corrected(DesignEvaluation e) const {
     if (!e.valid_geometry || e.model == "whole cast") return e;
     const double sf_before = e.min_safety_factor;
     for (CaseEvaluation& c : e.cases) {
-      const auto it = scale_.find(c.name);
-      if (c.model == "whole cast" || it == scale_.end()) continue;
-      c.correction = it->second.first;
-      c.displacement_correction = it->second.second;
+      if (c.model == "whole cast") continue;
+      const std::optional<Ratio> r = ratio_at(e.variables, c.name);
+      if (!r) continue;
+      c.correction = r->safety_factor;
+      c.displacement_correction = r->displacement;
       c.min_safety_factor *= c.correction;
       c.max_displacement_mm *= c.displacement_correction;
     }
@@ -124,23 +140,60 @@ class Search {
     return e;
   }
 
+  // Whole cast / search model, safety factor and displacement, for one case.
+  struct Ratio {
+    double safety_factor = 1, displacement = 1;
+  };
+  // The ratios measured at one verified design.
+  struct Calibration {
+    std::vector<double> at;  // the design, encoded in [0, 1]^n
+    std::map<std::string, Ratio> cases;
+  };
+
+  // A case's ratios at design p: the measured ones at a verified design, elsewhere their inverse-square-distance
+  // blend in log space (Shepard's interpolation over the designs in [0, 1]^n). Why a blend and not the latest:
+  // the ratio moves with the design (the shell under-resolves big holes near the loaded rim, the patch's clamped
+  // cut stiffens a thin wall more), by up to ~30 % across the ranges (validation/README.md); each verified design
+  // corrects the search near itself and leaves the rest of the space to the others. None before any calibration.
+  std::optional<Ratio> ratio_at(const DesignPoint& p, const std::string& name) const {
+    const std::vector<double> x = encode(p, o_);
+    double weights = 0, log_sf = 0, log_u = 0;
+    for (const Calibration& cal : calibrations_) {
+      const auto it = cal.cases.find(name);
+      if (it == cal.cases.end()) continue;
+      double d2 = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) d2 += (x[i] - cal.at[i]) * (x[i] - cal.at[i]);
+      if (d2 < 1e-18) return it->second;
+      const double w = 1 / d2;
+      weights += w;
+      log_sf += w * std::log(it->second.safety_factor);
+      log_u += w * std::log(it->second.displacement);
+    }
+    if (weights == 0) return std::nullopt;
+    return Ratio{std::exp(log_sf / weights), std::exp(log_u / weights)};
+  }
+
   // `search`: the search models' own (uncorrected) answer at the design `whole` analysed; each case's
-  // factors are the whole cast's figure over its search model's.
+  // ratios are the whole cast's figure over its search model's there.
   void calibrate(const DesignEvaluation& search, const DesignEvaluation& whole) {
     if (search.model == "whole cast" || !search.valid_geometry || !whole.valid_geometry) return;
+    Calibration cal{encode(search.variables, o_), {}};
     std::string line;
+    auto finite_positive = [](double v) { return std::isfinite(v) && v > 0; };
     for (const CaseEvaluation& s : search.cases) {
       const auto w = std::find_if(whole.cases.begin(), whole.cases.end(),
                                   [&](const CaseEvaluation& c) { return c.name == s.name; });
       if (s.model == "whole cast" || w == whole.cases.end()) continue;
-      auto& [sf, u] = scale_.try_emplace(s.name, 1.0, 1.0).first->second;
-      auto finite_positive = [](double v) { return std::isfinite(v) && v > 0; };
+      Ratio r = ratio_at(search.variables, s.name).value_or(Ratio{});
       if (finite_positive(s.min_safety_factor) && finite_positive(w->min_safety_factor))
-        sf = w->min_safety_factor / s.min_safety_factor;
+        r.safety_factor = w->min_safety_factor / s.min_safety_factor;
       if (finite_positive(s.max_displacement_mm) && finite_positive(w->max_displacement_mm))
-        u = w->max_displacement_mm / s.max_displacement_mm;
-      line += fmt::format("{}{} ({}) SF x {:.3f}, u x {:.3f}", line.empty() ? "" : "; ", s.name, s.model, sf, u);
+        r.displacement = w->max_displacement_mm / s.max_displacement_mm;
+      cal.cases[s.name] = r;
+      line += fmt::format("{}{} ({}) SF x {:.3f}, u x {:.3f}", line.empty() ? "" : "; ", s.name, s.model,
+                          r.safety_factor, r.displacement);
     }
+    calibrations_.push_back(std::move(cal));
     say(fmt::format("search models calibrated at {} (whole cast / search model): {}", describe(search.variables),
                     line));
     best_mass_ = std::numeric_limits<double>::infinity();  // the search's best, in the recalibrated model
@@ -177,8 +230,8 @@ class Search {
   }
 
   // The remaining search evaluations at their mean cost and one verification (the last whole-cast analysis
-  // with its hot-spot check, a little longer for the lighter design's finer holes) - before the first,
-  // fifteen search evaluations each for the start's and the candidate's.
+  // with its hot-spot check, a little longer for the lighter design's finer holes) - before the first, fifteen
+  // search evaluations each for the start's and the answer's.
   double eta_s() const {
     const double per = n_ ? search_s_ / n_ : 0;
     const double whole = whole_s_ > 0 ? 1.3 * whole_s_ : 15 * per;
@@ -187,16 +240,26 @@ class Search {
     return search_left + (whole_s_ > 0 ? 1 : 2) * whole;
   }
 
-  // The lightest design the (current) corrected search model calls feasible, not yet rejected.
+  // The lightest design the (current) corrected search model calls feasible, not yet verified, and lighter
+  // than the lightest verified one.
   const DesignEvaluation* lightest_unverified(const std::vector<DesignPoint>& rejected) {
     const DesignEvaluation* best = nullptr;
+    const double verified_mass =
+        best_verified_ ? best_verified_->whole_cast.mass_g : std::numeric_limits<double>::infinity();
     for (DesignEvaluation& e : result_.history) {
       e = corrected(evaluator_.cached_raw(e.variables));
       if (!e.feasible || std::find(rejected.begin(), rejected.end(), e.variables) != rejected.end()) continue;
-      if (evaluator_.cached(e.variables, true)) continue;  // verified already (the start)
+      if (evaluator_.cached(e.variables, true) || e.mass_g >= verified_mass) continue;
       if (!best || e.mass_g < best->mass_g) best = &e;
     }
     return best;
+  }
+
+  // The start as the report shows it: the search models' answer there under the final calibration (exact at
+  // the start, which was verified) and its whole-cast analysis.
+  void report_start() {
+    result_.start_coarse = result_.history.front();
+    result_.start_full = result_.verifications.front().whole_cast;
   }
 
   // The whole-cast analysis at the check mesh; the lightest verified design's outputs are kept.
@@ -206,13 +269,13 @@ class Search {
     full = evaluator_.evaluate(p, true, &design, &fea);
     if (full.valid_geometry) at_halved_hot_spot(p, design, fea, full);
     whole_s_ = full.seconds;
-    verified_.push_back({search, full});
-    if (full.feasible && (!best_verified_ || full.mass_g < best_verified_->second.mass_g)) {
-      best_verified_ = verified_.back();
+    result_.verifications.push_back({search, full});
+    if (full.feasible && (!best_verified_ || full.mass_g < best_verified_->whole_cast.mass_g)) {
+      best_verified_ = result_.verifications.back();
       result_.best_design = std::move(design);
       result_.best_fea = std::move(fea);
-    } else if (!best_verified_ && (!closest_ || full.violation < closest_->second.violation)) {
-      closest_ = verified_.back();
+    } else if (!best_verified_ && (!closest_ || full.violation < closest_->whole_cast.violation)) {
+      closest_ = result_.verifications.back();
       closest_design_ = std::move(design);
       closest_fea_ = std::move(fea);
     }
@@ -268,12 +331,12 @@ class Search {
   void choose_optimum() {
     if (best_verified_) {
       result_.found_feasible = true;
-      result_.optimum_coarse = best_verified_->first;
-      result_.optimum_full = best_verified_->second;
+      result_.optimum_coarse = best_verified_->search;
+      result_.optimum_full = best_verified_->whole_cast;
       return;
     }
-    result_.optimum_coarse = closest_->first;
-    result_.optimum_full = closest_->second;
+    result_.optimum_coarse = closest_->search;
+    result_.optimum_full = closest_->whole_cast;
     result_.best_design = std::move(closest_design_);
     result_.best_fea = std::move(closest_fea_);
   }
@@ -361,10 +424,7 @@ class Search {
   int n_ = 0;
   double search_s_ = 0, whole_s_ = 0;
   double best_mass_ = std::numeric_limits<double>::infinity();
-  // Per load case of a search model: (safety factor, displacement) factors, whole cast / search model.
-  std::map<std::string, std::pair<double, double>> scale_;
-  using Verified = std::pair<DesignEvaluation, DesignEvaluation>;  // search, whole cast
-  std::vector<Verified> verified_;
+  std::vector<Calibration> calibrations_;  // one per verified design with valid geometry
   ResponseSurfaceSearch strategy_;
   struct HotSpots {
     DesignPoint design;
@@ -372,9 +432,8 @@ class Search {
     std::vector<fem::HotSpotCheck> cases;  // every case's, with several
   };
   std::vector<HotSpots> hot_spots_;  // of the verified designs
-  bool converged_ = false;
   static constexpr int kMaxVerifications = 3;
-  std::optional<Verified> best_verified_, closest_;
+  std::optional<Verification> best_verified_, closest_;
   DesignResult closest_design_;
   fem::AnalysisResult closest_fea_;
 };

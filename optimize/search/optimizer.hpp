@@ -1,9 +1,9 @@
 // `orthocast optimize`: the lightest cast that stays safe. A trust-region response-surface search
 // (response_surface.hpp: fitted power laws in the wall, NLopt's COBYLA on the fitted models) tunes the design
 // variables (design_variables(): hole diameter, holes per row, wall thickness) on the search model (a patch
-// of the cast round the loaded holes, calibrated against the whole cast); the start and the lightest
-// search-feasible design are analysed on the whole cast at the check mesh, and only a design that passes
-// there is called the optimum.
+// of the cast round the loaded holes and a shell for the rim cases, calibrated against the whole cast at the
+// designs it verifies); the start and each design the search converges on are analysed on the whole cast at
+// the check mesh, and only a design that passes there is called the optimum.
 #pragma once
 
 #include <atomic>
@@ -25,12 +25,21 @@ namespace orthocast::optimize {
 /// candidate that fails its whole-cast verification costs ten search evaluations.
 constexpr double kSearchSafetyMargin = 0.03;
 
+/// One design analysed on the whole cast at the check mesh: the search models' answer there (corrected by the
+/// calibration in force when the search chose it) and the whole cast's, each case halved at its hot spot.
+struct Verification {
+  DesignEvaluation search, whole_cast;
+};
+
 struct OptimizationResult {
   /// The full (whole-cast) results carry the safety factor with the check mesh halved at the hot spot
   /// (best_fea: the check mesh's own analysis).
   DesignEvaluation start_coarse, start_full, optimum_coarse, optimum_full;
   bool found_feasible = false;            ///< a design feasible at the full mesh was found
   std::vector<DesignEvaluation> history;  ///< every coarse evaluation in order (cache hits included once)
+  /// Every whole-cast analysis in order: each design the search converged on (or chose when its budget ran
+  /// out); the search models are recalibrated at each.
+  std::vector<Verification> verifications;
   int evaluations = 0;
   double wall_s = 0;
   std::string algorithm = "trust-region response surface (NLopt LN_COBYLA on the fitted models)";

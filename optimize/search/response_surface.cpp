@@ -323,7 +323,7 @@ std::optional<DesignPoint> ResponseSurfaceSearch::thinner(
   return std::nullopt;
 }
 
-bool ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bool()>& more) {
+ResponseSurfaceSearch::Stop ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bool()>& more) {
   if (!started_) {
     started_ = true;
     const DesignEvaluation first = evaluate(start);
@@ -336,11 +336,11 @@ bool ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bo
     if (std::abs(std::log(t / start[kT])) < 0.1) t = start[kT] * (t < start[kT] ? 0.9 : 1.1);
     DesignPoint second = start;
     second[kT] = t;
-    if (!more()) return true;
+    if (!more()) return Stop::budget;
     evaluate(decode(encode(second, o_), o_));
     for (const auto& [fd, fm] :
          std::vector<std::pair<double, double>>{{0.25, 0.25}, {0.75, 0.75}, {0.25, 0.75}, {0.75, 0.25}}) {
-      if (!more()) return true;
+      if (!more()) return Stop::budget;
       std::vector<double> x = encode(start, o_);
       x[kD] = fd, x[kM] = fm, x[kT] = scaled(o_, kT, t);
       evaluate(decode(x, o_));
@@ -355,7 +355,7 @@ bool ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bo
     if (!centre)
       for (const DesignEvaluation& e : now)
         if (e.valid_geometry && (!centre || e.violation < centre->violation)) centre = &e;
-    if (!centre) return false;  // nothing valid to model
+    if (!centre) return Stop::exhausted;  // nothing valid to model
     const double best_mass = centre->feasible ? centre->mass_g : std::numeric_limits<double>::infinity();
     const DesignPoint c = centre->variables;
     fit(now, c);
@@ -369,14 +369,18 @@ bool ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bo
                                             : fitted_ ? propose(now, c)
                                                       : std::nullopt;
     if (!next && thinning) {
-      // Converged: neither the model nor a thinner wall has a lighter design here. The budget left goes to
-      // the (d, m) farthest from every design evaluated, at the model's wall: the fit gains where it knows
-      // least, and a lighter design there moves the trust region.
-      if (converged_after_ == 0) converged_after_ = static_cast<int>(points_.size());
+      // Converged: neither the model nor a thinner wall has a lighter design here; the caller verifies it.
+      // Called again, the budget left goes to the (d, m) farthest from every design evaluated, at the
+      // model's wall: the fit gains where it knows least, and a lighter design there moves the trust region.
+      if (!converged_) {
+        converged_ = true;
+        if (converged_after_ == 0) converged_after_ = static_cast<int>(points_.size());
+        return Stop::converged;
+      }
       const std::optional<DesignPoint> far = explore(now);
-      if (!far) return false;
+      if (!far) return Stop::exhausted;
       const DesignEvaluation e = evaluate(*far);
-      if (e.feasible && e.mass_g < best_mass - 1e-9) failures_ = 0, radius_ = 0.25;
+      if (e.feasible && e.mass_g < best_mass - 1e-9) failures_ = 0, radius_ = 0.25, converged_ = false;
       continue;
     }
     if (!next) {
@@ -396,7 +400,7 @@ bool ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bo
       ++failures_;
     }
   }
-  return true;
+  return Stop::budget;
 }
 
 }  // namespace orthocast::optimize

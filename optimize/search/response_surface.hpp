@@ -54,15 +54,24 @@ class ResponseSurfaceSearch {
 
   ResponseSurfaceSearch(const OptimizeSettings& o, SearchLimits limits, Evaluate evaluate);
 
+  /// Why run() returned.
+  enum class Stop {
+    budget,     ///< more() said stop
+    converged,  ///< the trust region at its smallest, no lighter feasible design proposed in three tries, and
+                ///< none a step thinner in wall for the three lightest feasible (d, m)
+    exhausted,  ///< converged before, and no design left to explore (or nothing valid to model)
+  };
   /// Evaluates `start` and the initial design (the start's (d, m) and four others at the thickness the
-  /// start's safety factor asks for), then one proposal after another while `more()` is true. Returns false
-  /// once converged: the trust region at its smallest, no lighter feasible design proposed in three tries,
-  /// and no lighter one a step thinner in wall for the three lightest feasible (d, m). May be called again
-  /// (after a recalibration of the caller's model) to go on from its state.
-  bool run(const DesignPoint& start, const std::function<bool()>& more);
-  /// After the caller's model changed (a recalibration): the search may go on although it had converged.
+  /// start's safety factor asks for), then one proposal after another while `more()` is true, until it
+  /// converges. Called again, it goes on from its state: after reopen() (the caller's model recalibrated) it
+  /// searches afresh round the lightest feasible design; else a converged search spends the budget on the
+  /// (d, m) farthest from every design evaluated, and stops as converged again once one of them is lighter
+  /// and the search round it converges.
+  Stop run(const DesignPoint& start, const std::function<bool()>& more);
+  /// After the caller's model changed (a recalibration): the search goes on although it had converged.
   void reopen() {
     failures_ = 0;
+    converged_ = false;
     radius_ = std::max(radius_, 0.125);
   }
 
@@ -99,6 +108,7 @@ class ResponseSurfaceSearch {
   double radius_ = 0.5;  // trust region half-width in [0, 1] units of d and m
   int failures_ = 0;     // proposals in a row that found no lighter feasible design
   int converged_after_ = 0;
+  bool converged_ = false;  // since the last reopen() or lighter design found by exploring
   bool fitted_ = false;
   int c_level_ = 0, e_level_ = 0, mass_level_ = 0;  // the fit's feature sets (poly, mass_features)
   // Fitted coefficients (feature vectors in response_surface.cpp) and the fit's residual (ln SF).

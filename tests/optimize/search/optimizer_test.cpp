@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -79,15 +80,28 @@ TEST(Optimizer, StopsWhenInterruptedWithTheBestVerifiedDesign) {
   EXPECT_TRUE(r.best_hot_spot);  // its verification's error bar
 }
 
-// The search runs on the patch, corrected to the whole cast at the start; the start's search answer then
-// equals its whole-cast answer.
-TEST(Optimizer, CalibratesThePatchAgainstTheWholeCastAtTheStart) {
-  const DesignConfig config = tiny_config(0.5);
+// The search runs on the patch, calibrated against the whole cast at the start and again at every design it
+// verifies: at each of them the corrected search answer equals the whole cast's (the blend of the ratios is
+// exact at the designs they were measured at), and optimum.json lists every verification.
+TEST(Optimizer, CalibratesThePatchAtEveryDesignItVerifies) {
+  DesignConfig config = tiny_config(0.5);
+  config.optimize.max_evaluations = 8;
   const OptimizationResult r = optimize_design(cylinder_scan(), config);
+  ASSERT_GE(r.verifications.size(), 2u);
+  EXPECT_EQ(r.verifications.front().whole_cast.variables, r.start_coarse.variables);
   EXPECT_EQ(r.start_coarse.model, "patch");
   EXPECT_NE(r.start_coarse.model_correction, 1.0);
-  EXPECT_NEAR(r.start_coarse.min_safety_factor, r.start_full.min_safety_factor,
-              1e-9 * r.start_full.min_safety_factor);
+  for (const Verification& v : r.verifications) {
+    const auto at = std::find_if(r.history.begin(), r.history.end(), [&](const DesignEvaluation& e) {
+      return e.variables == v.whole_cast.variables;
+    });
+    ASSERT_NE(at, r.history.end());
+    EXPECT_NEAR(at->min_safety_factor, v.whole_cast.min_safety_factor, 1e-9 * v.whole_cast.min_safety_factor)
+        << describe(v.whole_cast.variables);
+  }
+  const std::string json = optimum_json(config, r);
+  EXPECT_NE(json.find("\"verifications\""), std::string::npos);
+  EXPECT_NE(json.find("\"search_min_safety_factor\""), std::string::npos);
 }
 
 TEST(Optimizer, SaysPlainlyWhenNothingIsFeasible) {

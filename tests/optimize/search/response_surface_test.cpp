@@ -66,7 +66,10 @@ double grid_optimum(const StandIn& model, const OptimizeSettings& o, DesignPoint
 double search_optimum(Counted& problem, int budget, int* used) {
   ResponseSurfaceSearch search(problem.o, {problem.o.min_safety_factor, problem.o.max_displacement_mm},
                                std::ref(problem));
-  search.run({3, 10, 2}, [&] { return static_cast<int>(problem.seen.size()) < budget; });
+  // Converged, it is called again, as the optimizer does, to spend the budget left exploring.
+  const auto more = [&] { return static_cast<int>(problem.seen.size()) < budget; };
+  while (search.run({3, 10, 2}, more) == ResponseSurfaceSearch::Stop::converged) {
+  }
   *used = static_cast<int>(problem.seen.size());
   const std::optional<DesignEvaluation> best = search.best();
   EXPECT_TRUE(best.has_value());
@@ -109,7 +112,9 @@ TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
     return e;
   };
   ResponseSurfaceSearch search(problem.o, {3, 1e9}, evaluate);
-  search.run({3, 10, 2}, [&] { return problem.seen.size() < 30; });
+  while (search.run({3, 10, 2}, [&] { return problem.seen.size() < 30; }) ==
+         ResponseSurfaceSearch::Stop::converged) {
+  }
   ASSERT_TRUE(search.best());
   EXPECT_TRUE(search.best()->feasible);
   EXPECT_FALSE(invalid(search.best()->variables));
@@ -118,6 +123,22 @@ TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
   int asked_there = 0;
   for (const auto& [p, e] : problem.seen) asked_there += invalid(p) ? 1 : 0;
   EXPECT_LE(asked_there, 4);
+}
+
+// The search stops when it converges (the caller verifies there); called again it explores the budget left.
+TEST(ResponseSurfaceSearch, StopsWhenItConvergesAndExploresWhenCalledAgain) {
+  Counted problem;
+  ResponseSurfaceSearch search(problem.o, {problem.o.min_safety_factor, problem.o.max_displacement_mm},
+                               std::ref(problem));
+  const auto more = [&] { return problem.seen.size() < 80; };
+  ASSERT_EQ(search.run({3, 10, 2}, more), ResponseSurfaceSearch::Stop::converged);
+  const std::size_t at_convergence = problem.seen.size();
+  EXPECT_LT(at_convergence, 80u);
+  EXPECT_GT(search.converged_after(), 0);
+  const double converged_mass = search.best()->mass_g;
+  search.run({3, 10, 2}, more);
+  EXPECT_GT(problem.seen.size(), at_convergence);  // it explored
+  EXPECT_LE(search.best()->mass_g, converged_mass);
 }
 
 }  // namespace
