@@ -1,8 +1,10 @@
 // The direct solver: CHOLMOD's supernodal Cholesky. The only file that includes CHOLMOD.
 #include <cholmod.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 
@@ -92,6 +94,44 @@ std::vector<int> node_graph_order(const SymmetricSparseMatrix& K, int n1, cholmo
   return order;
 }
 
+// CHOLMOD's supernodal factorization opens an OpenMP region per supernode for its scatter and copy loops,
+// with num_threads fixed at build time (4 in Debian's build), so on a small machine each of thousands of tiny
+// regions wakes and parks an oversubscribed team: ~0.5 M futex calls for an 80 k-unknown patch, 10-30 % of
+// the factorization's wall time. Its dense work is the BLAS's, which has its own threads; so while a
+// factorization runs, OpenMP regions run inactive (max-active-levels 0: one thread, no team). The level is a
+// process-wide setting, hence the count of factorizations in flight: the first in sets it, the last out
+// restores it.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (active()++ == 0) {
+      saved() = omp_get_max_active_levels();
+      omp_set_max_active_levels(0);
+    }
+  }
+  ~SerialOpenMp() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--active() == 0) omp_set_max_active_levels(saved());
+  }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& active() {
+    static int n = 0;
+    return n;
+  }
+  static int& saved() {
+    static int levels = 1;
+    return levels;
+  }
+};
+
 class CholmodSolver final : public LinearSolver {
  public:
   CholmodSolver() {
@@ -146,7 +186,10 @@ class CholmodSolver final : public LinearSolver {
         if (perm[k] != k) throw std::logic_error("CHOLMOD moved a trailing unknown of the given order");
     }
     check_analysis(K.size);
-    cholmod_factorize(&A, factor_, &common_);
+    {
+      const SerialOpenMp serial;  // CHOLMOD's own OpenMP loops (see SerialOpenMp)
+      cholmod_factorize(&A, factor_, &common_);
+    }
     const bool not_positive = common_.status == CHOLMOD_NOT_POSDEF || factor_->minor < factor_->n;
     if (not_positive || common_.status != CHOLMOD_OK) {
       const SystemTooLarge large = too_large(K.size);

@@ -33,7 +33,7 @@ double now_s() {
 // polygons, and both by amounts that move with the design; ratio_at blends them). The start is analysed on
 // the whole cast first. Each design the search converges on is verified on the whole cast at the check mesh;
 // the ratios are measured there too and, with budget left, the search goes on (lighter if it passed with room,
-// thicker if it failed), until the budget is spent or kMaxVerifications designs past the start are verified.
+// thicker if it failed), until the budget is spent or max_verifications() designs past the start are verified.
 // The answer is the lightest design that passed its verification (the start included).
 class Search {
  public:
@@ -65,7 +65,7 @@ class Search {
     std::vector<DesignPoint> rejected;
     const auto more = [this] { return !search_budget_spent() && !interrupted(); };
     Stop stop = Stop::budget;
-    for (int verification = 0; verification < kMaxVerifications && !interrupted();) {
+    for (int verification = 0; verification < max_verifications() && !interrupted();) {
       stop = strategy_.run(start, more);
       const DesignEvaluation* candidate = lightest_unverified(rejected);
       if (interrupted()) break;
@@ -92,7 +92,7 @@ class Search {
     result_.stop_reason = stop == Stop::budget      ? "max_evaluations reached"
                           : stop == Stop::exhausted ? "converged, nothing left to explore"
                                                     : fmt::format("converged; {} designs verified, the most it verifies",
-                                                                  kMaxVerifications);
+                                                                  max_verifications());
     if (stop == Stop::budget && now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
     if (strategy_.converged_after() > 0 && stop == Stop::budget)
       result_.stop_reason += fmt::format(" (first converged after {} designs)", strategy_.converged_after());
@@ -110,6 +110,9 @@ class Search {
     if (progress_) progress_(line);
   }
   bool interrupted() const { return interrupt_ && interrupt_->load(); }
+  // Whole-cast verifications past the start: one costs about fifteen search evaluations, so one for every
+  // twenty of the budget (two to five) keeps the search the larger share.
+  int max_verifications() const { return std::clamp(o_.max_evaluations / 20, 2, 5); }
   bool search_budget_spent() const {
     return n_ >= o_.max_evaluations || now_s() - t_start_ > o_.time_limit_s;
   }
@@ -432,7 +435,6 @@ class Search {
     std::vector<fem::HotSpotCheck> cases;  // every case's, with several
   };
   std::vector<HotSpots> hot_spots_;  // of the verified designs
-  static constexpr int kMaxVerifications = 3;
   std::optional<Verification> best_verified_, closest_;
   DesignResult closest_design_;
   fem::AnalysisResult closest_fea_;
