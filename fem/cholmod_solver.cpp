@@ -94,12 +94,12 @@ std::vector<int> node_graph_order(const SymmetricSparseMatrix& K, int n1, cholmo
   return order;
 }
 
-// CHOLMOD's supernodal factorization opens an OpenMP region per supernode for its scatter and copy loops,
-// with num_threads fixed at build time (4 in Debian's build), so on a small machine each of thousands of tiny
-// regions wakes and parks an oversubscribed team: ~0.5 M futex calls for an 80 k-unknown patch, 10-30 % of
-// the factorization's wall time. Its dense work is the BLAS's, which has its own threads; so while a
-// factorization runs, OpenMP regions run inactive (max-active-levels 0: one thread, no team). The level is a
-// process-wide setting, hence the count of factorizations in flight: the first in sets it, the last out
+// CHOLMOD's supernodal factorization opens an OpenMP region per supernode for its scatter and copy loops, with
+// num_threads fixed at build time (CHOLMOD_OMP_NUM_THREADS, 4 by cholmod_core.h), so on a small machine each of
+// thousands of tiny regions wakes and parks an oversubscribed team: ~0.5 M futex calls for an 80 k-unknown
+// patch, 10-30 % of the factorization's wall time. Its dense work is the BLAS's, which has its own threads; so
+// while a factorization runs, OpenMP regions run inactive (max-active-levels 0: one thread, no team). The level
+// is a process-wide setting, hence the count of factorizations in flight: the first in sets it, the last out
 // restores it.
 class SerialOpenMp {
  public:

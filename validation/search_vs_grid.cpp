@@ -3,8 +3,8 @@
 //   search_vs_grid --tiny [--d-step MM]                the tests' clipped cylinder and tiny config
 // --verbose prints the search's progress lines; --search-only stops after the search; --points "d,m,t;..."
 // prints the search model's answers at those points instead.
-// Runs `optimize_design`, then, with the search model calibrated as the optimizer calibrated it at its start
-// (the whole-cast / patch safety-factor ratio) and again as at its end (after recalibrations), sweeps every
+// Runs `optimize_design`, then, with the search model scaled by the whole-cast / patch safety-factor ratio
+// measured at each design the optimizer verified (the start first; the optimizer itself blends them), sweeps every
 // hole diameter (step --d-step, default 0.25 mm) and every holes-per-row count, bisecting the thickness (at
 // the search's 0.05 mm resolution) for the thinnest wall that meets the search's limit: the grid's lightest
 // design. Prints, per calibration, the grid's and the search's lightest feasible design on that model.

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <Eigen/SparseCholesky>
 #include <array>
 #include <vector>
@@ -157,6 +159,20 @@ TEST(DirectSolver, SolvesANodeBlockedSystemLargeEnoughForTheNodeGraphOrder) {
 TEST(DirectSolver, RefusesAMatrixThatIsNotPositiveDefinite) {
   const auto solver = make_linear_solver();
   EXPECT_THROW(solver->factorize(laplacian(10, -3.0), 0), std::invalid_argument);  // eigenvalues below zero
+}
+
+// CHOLMOD's own OpenMP loops run inactive while it factorizes (cholmod_solver.cpp, SerialOpenMp); the
+// process's nesting level is as it was afterwards, after a failed factorization too - else every later OpenMP
+// loop of the program would run on one thread.
+TEST(DirectSolver, LeavesTheOpenMpNestingLevelAsItFoundIt) {
+  const int before = omp_get_max_active_levels();
+  omp_set_max_active_levels(2);
+  const auto solver = make_linear_solver(LinearSolverKind::direct);
+  solver->factorize(laplacian(3000, 0.0), 0);
+  EXPECT_EQ(omp_get_max_active_levels(), 2);
+  EXPECT_THROW(solver->factorize(laplacian(10, -3.0), 0), std::invalid_argument);
+  EXPECT_EQ(omp_get_max_active_levels(), 2);
+  omp_set_max_active_levels(before);
 }
 
 }  // namespace
