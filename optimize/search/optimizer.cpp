@@ -83,7 +83,7 @@ class Search {
       if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
       // Budget spent: a failed candidate gives way to the next lightest in the recalibrated model; a passed one
       // is the answer.
-      if (stop != Stop::converged && full.feasible) break;
+      if ((stop != Stop::converged && full.feasible) || verification == max_verifications()) break;
       strategy_.reopen();
       say(fmt::format("{} (SF {:.3g}); the search goes on with the model recalibrated there",
                       full.feasible ? "verified" : "not verified", full.min_safety_factor));
