@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "geometry/mesh_io.hpp"
@@ -22,7 +23,9 @@ const char* kClampedBlock = R"({"mesh": {"max_edge_mm": 1.0, "element": "linear"
 class SolidAnalysisFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "orthocast_solid_analysis";
+    // One folder a test: ctest runs this suite's tests at once, and one's TearDown must not empty another's.
+    dir_ = fs::path(::testing::TempDir()) /
+           (std::string("orthocast_solid_analysis_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
