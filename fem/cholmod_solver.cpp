@@ -104,31 +104,30 @@ std::vector<int> node_graph_order(const SymmetricSparseMatrix& K, int n1, cholmo
 class SerialOpenMp {
  public:
   SerialOpenMp() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (active()++ == 0) {
-      saved() = omp_get_max_active_levels();
+    State& s = state();
+    const std::lock_guard<std::mutex> lock(s.mutex);
+    if (s.active++ == 0) {
+      s.saved_levels = omp_get_max_active_levels();
       omp_set_max_active_levels(0);
     }
   }
   ~SerialOpenMp() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (--active() == 0) omp_set_max_active_levels(saved());
+    State& s = state();
+    const std::lock_guard<std::mutex> lock(s.mutex);
+    if (--s.active == 0) omp_set_max_active_levels(s.saved_levels);
   }
   SerialOpenMp(const SerialOpenMp&) = delete;
   SerialOpenMp& operator=(const SerialOpenMp&) = delete;
 
  private:
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static int& active() {
-    static int n = 0;
-    return n;
-  }
-  static int& saved() {
-    static int levels = 1;
-    return levels;
+  struct State {
+    std::mutex mutex;
+    int active = 0;        // factorizations in flight
+    int saved_levels = 1;  // the level before the first of them
+  };
+  static State& state() {
+    static State s;
+    return s;
   }
 };
 

@@ -44,17 +44,14 @@ std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r
   for (std::size_t k = 0; k < r.cases.size(); ++k) {
     const fem::CaseResult& c = r.cases[k];
     const fem::ElasticSolution& s = c.solution;
+    const double peak = fem::safety_basis_peak(c, basis).mpa;
+    const double with_band = fem::safety_basis_peak_with_band(c, basis).mpa;
     md += "| " + c.name + (&c == &r.governing() && r.cases.size() > 1 ? " (governing)" : "") + " | " +
           c.kind + " | " + f(c.loaded_area_mm2, 1) + " | " + f(s.applied_force.norm(), 1) + " | " +
           f(s.applied_moment.norm(), 0) + " | " +
           sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
-          f(c.max_displacement_mm, 3) + " | " + f(fem::safety_basis_peak(c, basis).mpa) + " | " +
-          f(c.min_safety_factor) + " | " +
-          (fem::safety_basis_peak_with_band(c, basis).mpa > 0
-               ? f(c.min_safety_factor * fem::safety_basis_peak(c, basis).mpa /
-                   fem::safety_basis_peak_with_band(c, basis).mpa)
-               : std::string("-")) +
-          " |" +
+          f(c.max_displacement_mm, 3) + " | " + f(peak) + " | " + f(c.min_safety_factor) + " | " +
+          (with_band > 0 ? f(c.min_safety_factor * peak / with_band) : std::string("-")) + " |" +
           (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |" : "") +
           "\n";
   }

@@ -243,14 +243,13 @@ class Search {
     return search_left + (whole_s_ > 0 ? 1 : 2) * whole;
   }
 
-  // The lightest design the (current) corrected search model calls feasible, not yet verified, and lighter
-  // than the lightest verified one.
-  const DesignEvaluation* lightest_unverified(const std::vector<DesignPoint>& rejected) {
+  // The lightest design the corrected search model calls feasible, not yet verified, and lighter than the
+  // lightest verified one (the history holds the current correction: calibrate() re-corrects it).
+  const DesignEvaluation* lightest_unverified(const std::vector<DesignPoint>& rejected) const {
     const DesignEvaluation* best = nullptr;
     const double verified_mass =
         best_verified_ ? best_verified_->whole_cast.mass_g : std::numeric_limits<double>::infinity();
-    for (DesignEvaluation& e : result_.history) {
-      e = corrected(evaluator_.cached_raw(e.variables));
+    for (const DesignEvaluation& e : result_.history) {
       if (!e.feasible || std::find(rejected.begin(), rejected.end(), e.variables) != rejected.end()) continue;
       if (evaluator_.cached(e.variables, true) || e.mass_g >= verified_mass) continue;
       if (!best || e.mass_g < best->mass_g) best = &e;
