@@ -656,6 +656,45 @@ class CarriedSelection {
   const Submodel& part_;
 };
 
+// The solid's load case on the part: each selector carried over (those that miss the part dropped), each
+// resultant's traction as the coarse analysis spread it over its whole faces (`coarse_load`: build_load_case
+// puts the resultants' tractions first, then the given fields').
+LoadCaseSpec carried_load_case(const LoadCaseSpec& on_solid, const LoadCase& coarse_load,
+                               const CarriedSelection& carried) {
+  auto reaches = [](const Selector& s) { return !s.triangles.empty(); };
+  LoadCaseSpec c;
+  c.name = on_solid.name;
+  c.kind = on_solid.kind;
+  for (const Selector& f : on_solid.fixed)
+    if (Selector s = carried(f); reaches(s)) c.fixed.push_back(std::move(s));
+  for (const Selector& f : on_solid.roller)
+    if (Selector s = carried(f); reaches(s)) c.roller.push_back(std::move(s));
+  for (const PrescribedDisplacement& p : on_solid.prescribed)
+    if (Selector s = carried(p.faces); reaches(s)) c.prescribed.push_back({std::move(s), p.displacement_mm});
+  for (const PressureLoad& p : on_solid.pressure)
+    if (Selector s = carried(p.faces); reaches(s)) c.pressure.push_back({p.mpa, std::move(s), p.rings});
+  for (std::size_t i = 0; i < on_solid.resultants.size() + on_solid.tractions.size(); ++i) {
+    const bool resultant = i < on_solid.resultants.size();
+    Selector s = carried(resultant ? on_solid.resultants[i].faces
+                                   : on_solid.tractions[i - on_solid.resultants.size()].faces);
+    if (!reaches(s)) continue;
+    const TractionLoad& spread = coarse_load.tractions.at(i);
+    c.tractions.push_back({std::move(s), spread.uniform_mpa, spread.gradient, spread.origin});
+  }
+  return c;
+}
+
+// The part's triangles on its box's cut (no source triangle): where the coarse field drives it.
+Selector submodel_cut(const Submodel& part) {
+  Selector cut;
+  cut.kind = Selector::Kind::triangles;
+  cut.label = "submodel cut";
+  for (std::size_t i = 0; i < part.source.size(); ++i)
+    if (part.source[i] < 0) cut.triangles.push_back(static_cast<int>(i));
+  if (cut.triangles.empty()) throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
+  return cut;
+}
+
 }  // namespace
 
 HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
@@ -698,33 +737,8 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
     moved.wall = carried(hole.wall);
     sub.round_holes.push_back(std::move(moved));
   }
-  LoadCaseSpec& c = sub.cases.emplace_back();
-  c.name = on_solid.name;
-  c.kind = on_solid.kind;
-  for (const Selector& f : on_solid.fixed)
-    if (Selector s = carried(f); reaches(s)) c.fixed.push_back(std::move(s));
-  for (const Selector& f : on_solid.roller)
-    if (Selector s = carried(f); reaches(s)) c.roller.push_back(std::move(s));
-  for (const PrescribedDisplacement& p : on_solid.prescribed)
-    if (Selector s = carried(p.faces); reaches(s)) c.prescribed.push_back({std::move(s), p.displacement_mm});
-  for (const PressureLoad& p : on_solid.pressure)
-    if (Selector s = carried(p.faces); reaches(s)) c.pressure.push_back({p.mpa, std::move(s), p.rings});
-  // A resultant's traction as the coarse analysis spread it over its whole faces (build_load_case puts the
-  // resultants' tractions first, then the given fields').
-  for (std::size_t i = 0; i < on_solid.resultants.size() + on_solid.tractions.size(); ++i) {
-    const bool resultant = i < on_solid.resultants.size();
-    Selector s = carried(resultant ? on_solid.resultants[i].faces
-                                   : on_solid.tractions[i - on_solid.resultants.size()].faces);
-    if (!reaches(s)) continue;
-    const TractionLoad& spread = coarse.load.tractions.at(i);
-    c.tractions.push_back({std::move(s), spread.uniform_mpa, spread.gradient, spread.origin});
-  }
-  Selector cut;
-  cut.kind = Selector::Kind::triangles;
-  cut.label = "submodel cut";
-  for (std::size_t i = 0; i < part.source.size(); ++i)
-    if (part.source[i] < 0) cut.triangles.push_back(static_cast<int>(i));
-  if (cut.triangles.empty()) throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
+  LoadCaseSpec& c = sub.cases.emplace_back(carried_load_case(on_solid, coarse.load, carried));
+  const Selector cut = submodel_cut(part);
   Eigen::AlignedBox3d reach = part.box;
   reach.extend(part.box.min() - Vec3::Constant(2 * hot.edge_mm)).extend(part.box.max() + Vec3::Constant(2 * hot.edge_mm));
   const auto locator = std::make_shared<ElementLocator>(first.mesh, reach);

@@ -42,6 +42,35 @@ double HoleRounding::Rim::chord_radius(double phi) const {
   return std::abs(denom) < 1e-300 ? radius[i] : cross2(px, py, dx, dy) / denom;
 }
 
+double HoleRounding::Rim::longest_side() const {
+  double longest = 0;
+  for (std::size_t i = 0; i < angle.size(); ++i) {
+    const std::size_t j = (i + 1) % angle.size();
+    longest = std::max(longest, std::hypot(radius[j] * std::cos(angle[j]) - radius[i] * std::cos(angle[i]),
+                                           radius[j] * std::sin(angle[j]) - radius[i] * std::sin(angle[i])));
+  }
+  return longest;
+}
+
+std::optional<HoleRounding::Rim> HoleRounding::rim_through(std::vector<std::pair<double, double>> corners,
+                                                           double height) {
+  std::sort(corners.begin(), corners.end());
+  const std::size_t n = corners.size();
+  double widest_turn = n > 0 ? corners[0].first + 2 * kPi - corners[n - 1].first : 2 * kPi;
+  for (std::size_t i = 1; i < n; ++i) widest_turn = std::max(widest_turn, corners[i].first - corners[i - 1].first);
+  if (n < 3 || widest_turn >= kPi ||
+      !std::all_of(corners.begin(), corners.end(), [](const auto& c) { return c.second > 1e-9; }))
+    return std::nullopt;
+  Rim r;
+  r.height = height;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && corners[i].first - r.angle.back() < 1e-12) continue;  // one corner per angle
+    r.angle.push_back(corners[i].first);
+    r.radius.push_back(corners[i].second);
+  }
+  return r;
+}
+
 HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                            const std::vector<RoundHole>& holes)
     : hole_of_wall_triangle_(triangles.size(), -1) {
@@ -79,32 +108,13 @@ HoleRounding::HoleRounding(const std::vector<Vec3>& points, const std::vector<st
     double longest_side = 0;
     bool ring = true;
     for (int rim = 0; rim < 2 && ring; ++rim) {
-      auto& corners_polar = polar[rim];
-      std::sort(corners_polar.begin(), corners_polar.end());
-      const std::size_t n = corners_polar.size();
-      double widest_turn = n > 0 ? corners_polar[0].first + 2 * kPi - corners_polar[n - 1].first : 2 * kPi;
-      for (std::size_t i = 1; i < n; ++i)
-        widest_turn = std::max(widest_turn, corners_polar[i].first - corners_polar[i - 1].first);
-      // No polygon round the axis to map from (too few corners, or all on one side): left faceted.
-      ring = n >= 3 && widest_turn < kPi &&
-             std::all_of(corners_polar.begin(), corners_polar.end(),
-                         [](const auto& c) { return c.second > 1e-9; });
-      if (!ring) break;
-      Rim& r = hole.rims[rim];
-      r.height = height_sum[rim] / n;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i > 0 && corners_polar[i].first - r.angle.back() < 1e-12) continue;  // one corner per angle
-        r.angle.push_back(corners_polar[i].first);
-        r.radius.push_back(corners_polar[i].second);
-        hole.max_radius = std::max(hole.max_radius, corners_polar[i].second);
-      }
-      for (std::size_t i = 0; i < r.angle.size(); ++i) {
-        const std::size_t j = (i + 1) % r.angle.size();
-        const double ai = r.angle[i], aj = r.angle[j];
-        longest_side =
-            std::max(longest_side, std::hypot(r.radius[j] * std::cos(aj) - r.radius[i] * std::cos(ai),
-                                              r.radius[j] * std::sin(aj) - r.radius[i] * std::sin(ai)));
-      }
+      const double height = polar[rim].empty() ? 0 : height_sum[rim] / static_cast<double>(polar[rim].size());
+      std::optional<Rim> r = rim_through(std::move(polar[rim]), height);
+      ring = r.has_value();
+      if (!ring) break;  // no polygon round the axis to map from: left faceted
+      for (double rho : r->radius) hole.max_radius = std::max(hole.max_radius, rho);
+      longest_side = std::max(longest_side, r->longest_side());
+      hole.rims[rim] = std::move(*r);
     }
     hole.falloff_mm = ring ? longest_side : 0;
     holes_.push_back(std::move(hole));

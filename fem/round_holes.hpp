@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -72,7 +73,11 @@ class HoleRounding {
     std::vector<double> angle, radius;  ///< corners sorted by angle in [-π, π)
     double height = 0;                  ///< mean height of the corners along the axis
     double chord_radius(double phi) const;
+    double longest_side() const;
   };
+  /// The rim through corners given as (angle, radius) about the axis, one corner an angle; none when they
+  /// do not go round the axis (fewer than three, all on one side, or one on it).
+  static std::optional<Rim> rim_through(std::vector<std::pair<double, double>> corners, double height);
   struct Hole {
     Vec3 centre, axis, e1, e2;
     double radius = 0;

@@ -352,26 +352,11 @@ void join_overlapping_shells(CastSolid& solid) {
   }
 }
 
-// Each wall quad (a, b, b', a') of a listed hole spanning more than 2π / segments about its axis becomes
-// `pieces` quads: the inner corners on the circle at equal angles (heights interpolated), each outer corner
-// its inner one plus the offset interpolated between a -> a' and b -> b'; the inner- and outer-shell
-// triangles on the split edges become fans to their third corners. The arc bulges from the chord into
-// that triangle; an edge whose triangle is too narrow at its ends to hold the arc stays a chord.
-void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) {
-  if (rims.segments <= 0 || rims.centres.empty()) return;
-  SurfaceMesh& m = solid.mesh;
-  const int n = inner_count;
-  std::unordered_map<std::uint64_t, int> shell_triangle;  // edge -> the inner or outer triangle on it
-  std::size_t first_wall = m.triangles.size();
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    if (solid.face_kind[t] == SolidFace::wall) {
-      first_wall = std::min(first_wall, t);
-      continue;
-    }
-    for (int k = 0; k < 3; ++k)
-      shell_triangle[edge_key(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = static_cast<int>(t);
-  }
-  // The hole each wall loop goes round (its inner corners' centroid within r / 2 of the hole's centre).
+// The hole each wall loop goes round (its inner corners' centroid within r / 2 of the hole's centre); the
+// walls are the faces from `first_wall` on, two a quad, the first's corner 0 on the inner shell.
+std::unordered_map<int, int> hole_of_wall_loop(const CastSolid& solid, const RoundRims& rims,
+                                               std::size_t first_wall) {
+  const SurfaceMesh& m = solid.mesh;
   std::unordered_map<int, std::pair<Vec3, int>> loop_sum;
   for (std::size_t f = first_wall; f < m.triangles.size(); f += 2) {
     auto& [sum, count] = loop_sum.try_emplace(solid.wall_loop[f], Vec3::Zero(), 0).first->second;
@@ -381,25 +366,78 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
   std::unordered_map<int, int> hole_of_loop;
   for (const auto& [loop, sc] : loop_sum)
     for (std::size_t h = 0; h < rims.centres.size(); ++h)
-      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radius_mm) hole_of_loop[loop] = h;
+      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radius_mm)
+        hole_of_loop[loop] = static_cast<int>(h);
+  return hole_of_loop;
+}
+
+// Faces with their kind and wall loop, as CastSolid keeps them.
+struct SolidFaces {
+  std::vector<Triangle> triangles;
+  std::vector<SolidFace> kind;
+  std::vector<int> loop;
+};
+
+// The solid's faces less the `replaced` ones, then the `added` ones.
+void replace_faces(CastSolid& solid, const std::vector<bool>& replaced, const SolidFaces& added) {
+  SolidFaces kept;
+  for (std::size_t t = 0; t < solid.mesh.triangles.size(); ++t)
+    if (!replaced[t])
+      kept.triangles.push_back(solid.mesh.triangles[t]), kept.kind.push_back(solid.face_kind[t]),
+          kept.loop.push_back(solid.wall_loop[t]);
+  kept.triangles.insert(kept.triangles.end(), added.triangles.begin(), added.triangles.end());
+  kept.kind.insert(kept.kind.end(), added.kind.begin(), added.kind.end());
+  kept.loop.insert(kept.loop.end(), added.loop.begin(), added.loop.end());
+  solid.mesh.triangles = std::move(kept.triangles);
+  solid.face_kind = std::move(kept.kind);
+  solid.wall_loop = std::move(kept.loop);
+}
+
+// Edge -> the inner- or outer-shell triangle on it (wall faces left out).
+std::unordered_map<std::uint64_t, int> shell_triangle_on_edge(const CastSolid& solid) {
+  std::unordered_map<std::uint64_t, int> shell_triangle;
+  for (std::size_t t = 0; t < solid.mesh.triangles.size(); ++t) {
+    if (solid.face_kind[t] == SolidFace::wall) continue;
+    const Triangle& tri = solid.mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) shell_triangle[edge_key(tri[k], tri[(k + 1) % 3])] = static_cast<int>(t);
+  }
+  return shell_triangle;
+}
+
+// The arc from x to y leaves the chord at half the angle it turns; it stays inside the triangle `tri` on the
+// edge (x, y) (so a fan through the arc cannot reach a neighbour) when the triangle's angles at x and y are
+// wider.
+bool arc_fits_in_triangle(const SurfaceMesh& m, const Triangle& tri, int x, int y, double half_turn) {
+  const int apex = tri[0] != x && tri[0] != y ? tri[0] : tri[1] != x && tri[1] != y ? tri[1] : tri[2];
+  auto angle = [&](int at, int other) {
+    const Vec3 u = m.vertices[other] - m.vertices[at], w = m.vertices[apex] - m.vertices[at];
+    return std::atan2(u.cross(w).norm(), u.dot(w));
+  };
+  return std::min(angle(x, y), angle(y, x)) > 1.5 * half_turn;
+}
+
+// Each wall quad (a, b, b', a') of a listed hole spanning more than 2π / segments about its axis becomes
+// `pieces` quads: the inner corners on the circle at equal angles (heights interpolated), each outer corner
+// its inner one plus the offset interpolated between a -> a' and b -> b'; the inner- and outer-shell
+// triangles on the split edges become fans to their third corners. The arc bulges from the chord into
+// that triangle; an edge whose triangle is too narrow at its ends to hold the arc stays a chord.
+void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) {
+  if (rims.segments <= 0 || rims.centres.empty()) return;
+  SurfaceMesh& m = solid.mesh;
+  const int n = inner_count;
+  const std::unordered_map<std::uint64_t, int> shell_triangle = shell_triangle_on_edge(solid);
+  std::size_t first_wall = m.triangles.size();
+  for (std::size_t t = 0; t < m.triangles.size() && first_wall == m.triangles.size(); ++t)
+    if (solid.face_kind[t] == SolidFace::wall) first_wall = t;
+  const std::unordered_map<int, int> hole_of_loop = hole_of_wall_loop(solid, rims, first_wall);
 
   std::vector<bool> replaced(m.triangles.size(), false);
-  std::vector<Triangle> added;
-  std::vector<SolidFace> added_kind;
-  std::vector<int> added_loop;
+  SolidFaces added;
   auto emit = [&](int a, int b, int c, SolidFace kind, int loop) {
-    added.push_back({a, b, c}), added_kind.push_back(kind), added_loop.push_back(loop);
+    added.triangles.push_back({a, b, c}), added.kind.push_back(kind), added.loop.push_back(loop);
   };
-  // The arc from x to y leaves the chord at half the angle it turns; it stays inside the shell triangle on
-  // the edge (so the fan cannot reach a neighbour) when the triangle's angles at x and y are wider.
   auto room_for_arc = [&](int x, int y, double half_turn) {
-    const Triangle& tri = m.triangles[shell_triangle.at(edge_key(x, y))];
-    const int apex = tri[0] != x && tri[0] != y ? tri[0] : tri[1] != x && tri[1] != y ? tri[1] : tri[2];
-    auto angle = [&](int at, int other) {
-      const Vec3 u = m.vertices[other] - m.vertices[at], w = m.vertices[apex] - m.vertices[at];
-      return std::atan2(u.cross(w).norm(), u.dot(w));
-    };
-    return std::min(angle(x, y), angle(y, x)) > 1.5 * half_turn;
+    return arc_fits_in_triangle(m, m.triangles[shell_triangle.at(edge_key(x, y))], x, y, half_turn);
   };
   // The shell triangle on edge (x, y) as a fan through `chain` (x ... y) to its third corner.
   auto fan = [&](const std::vector<int>& chain) {
@@ -451,19 +489,7 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
     fan(inner);
     fan(outer);
   }
-  std::vector<Triangle> triangles;
-  std::vector<SolidFace> kinds;
-  std::vector<int> loops;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    if (!replaced[t])
-      triangles.push_back(m.triangles[t]), kinds.push_back(solid.face_kind[t]),
-          loops.push_back(solid.wall_loop[t]);
-  triangles.insert(triangles.end(), added.begin(), added.end());
-  kinds.insert(kinds.end(), added_kind.begin(), added_kind.end());
-  loops.insert(loops.end(), added_loop.begin(), added_loop.end());
-  m.triangles.swap(triangles);
-  solid.face_kind.swap(kinds);
-  solid.wall_loop.swap(loops);
+  replace_faces(solid, replaced, added);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_library(orthocast_optimize
   pipeline/solid_analysis.cpp
   pipeline/slicer.cpp
   pipeline/output_folder.cpp
+  pipeline/subprocess.cpp
   load_case/paper_load_case.cpp
   load_case/analysis_spec.cpp
   load_case/search_patch.cpp

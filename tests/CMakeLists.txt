@@ -32,6 +32,7 @@ orthocast_test(geometry_tests
   geometry/cut_feature_test.cpp
   geometry/print_pose_test.cpp
   geometry/box_cut_test.cpp
+  geometry/cgal_types_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp
@@ -43,6 +44,9 @@ orthocast_test(optimize_tests
   optimize/pipeline/shared_scans_test.cpp
   optimize/pipeline/scan_defects_test.cpp
   optimize/pipeline/print_ready_test.cpp
+  optimize/pipeline/output_folder_test.cpp
+  optimize/pipeline/subprocess_test.cpp
+  optimize/pipeline/slicer_test.cpp
   optimize/load_case/paper_load_case_test.cpp
   optimize/load_case/analysis_spec_test.cpp
   optimize/load_case/search_patch_test.cpp
@@ -52,11 +56,12 @@ orthocast_test(optimize_tests
   optimize/search/optimizer_test.cpp
   optimize/search/response_surface_test.cpp
   optimize/report/optimization_files_test.cpp
+  optimize/report/report_test.cpp
   optimize/report/markdown_html_test.cpp
   optimize/report/stress_pictures_test.cpp
   fuzz/corpus_replay_test.cpp
 )
-orthocast_test(tools_tests tools/cli_test.cpp)
+orthocast_test(tools_tests tools/orthocast_main_test.cpp)
 target_link_libraries(tools_tests PRIVATE nlohmann_json::nlohmann_json)
 if(ORTHOCAST_PETSC)  # `mpirun -n 2 orthocast analyze` in the CLI tests
   target_compile_definitions(tools_tests PRIVATE ORTHOCAST_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -1,39 +1,14 @@
 #include "optimize/report/stress_pictures.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 
-extern char** environ;
+#include "optimize/pipeline/subprocess.hpp"
 
 namespace orthocast::optimize {
 namespace {
-
-// Runs a program found on PATH with these arguments (no shell), output discarded; true if it exited 0.
-bool run_quietly(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return false;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return false;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
 
 std::string triple(const fem::Vec3& v) { return fmt::format("{:g},{:g},{:g}", v.x(), v.y(), v.z()); }
 
@@ -45,10 +20,11 @@ std::vector<std::string> render_stress(const std::filesystem::path& dir, const f
   const std::pair<const char*, double> views[] = {{"stress_side_a.png", 1.0}, {"stress_side_b.png", -1.0}};
   for (const auto& [name, sign] : views) {
     const fem::Vec3 eye = focus + sign * distance * side;
-    const bool ok = run_quietly({"xvfb-run", "-a", "f3d", "--output=" + (dir / name).string(),
-                                 "--resolution=900,560", "--scalars=" + field, "--bar",
-                                 "--camera-position=" + triple(eye), "--camera-focal-point=" + triple(focus),
-                                 "--camera-view-up=" + triple(up), (dir / "fea.vtu").string()});
+    const bool ok =
+        run_program({"xvfb-run", "-a", "f3d", "--output=" + (dir / name).string(), "--resolution=900,560",
+                     "--scalars=" + field, "--bar", "--camera-position=" + triple(eye),
+                     "--camera-focal-point=" + triple(focus), "--camera-view-up=" + triple(up),
+                     (dir / "fea.vtu").string()}) == 0;
     if (!ok) break;  // not installed, or no display: the report says so
     if (std::filesystem::exists(dir / name)) made.push_back(name);
   }

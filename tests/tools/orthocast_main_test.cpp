@@ -1,9 +1,7 @@
 // The orthocast command line: bad input gets one clear line on stderr, a non-zero exit code and no
 // output files; good input writes cast.stl and design.json.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -20,10 +18,9 @@
 #include <thread>
 
 #include "geometry/mesh_io.hpp"
+#include "optimize/pipeline/subprocess.hpp"
 #include "shared_data.hpp"
 #include "test_meshes.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -40,14 +37,18 @@ fs::path test_dir() {
   return fs::path(::testing::TempDir()) / (std::string("cli_") + info->name());
 }
 
+// `orthocast args` (the arguments split at spaces: the tests' paths have none), no shell; its exit code (-1
+// when it did not run to its end) and its stderr.
 CliRun run(const std::string& args) {
   const fs::path err = test_dir() / "stderr.txt";
-  const std::string cmd = std::string(ORTHOCAST_CLI) + " " + args + " 2>" + err.string() + " >/dev/null";
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> argv = {ORTHOCAST_CLI};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  const int exit_code = orthocast::optimize::run_program(argv, {"", err});
   std::ifstream in(err);
   std::stringstream s;
   s << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  return {exit_code, s.str()};
 }
 
 class Cli : public ::testing::Test {
@@ -156,15 +157,8 @@ std::map<std::string, std::string> folder_content(const fs::path& dir) {
 pid_t spawn_cli(const std::vector<std::string>& args) {
   std::vector<std::string> all = {ORTHOCAST_CLI};
   all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = orthocast::optimize::start_program(all);
+  EXPECT_GT(pid, 0);
   return pid;
 }
 
@@ -285,11 +279,21 @@ TEST_F(Cli, AnalyzesWithTheIterativeSolverOnOneAndOnTwoMpiRanks) {
   ASSERT_EQ(run("analyze " + solid + " --loads " + direct.string() + " -o " + (dir_ / "d").string()).exit_code, 0);
   CliRun r = run("analyze " + solid + " --loads " + iterative.string() + " -o " + (dir_ / "i1").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string mpirun = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
-                             ORTHOCAST_MPIEXEC + " -n 2 --oversubscribe " + ORTHOCAST_CLI;
-  const std::string cmd = mpirun + " analyze " + solid + " --loads " + iterative.string() + " -o " +
-                          (dir_ / "i2").string() + " 2>" + (dir_ / "mpi_err.txt").string() + " >/dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::vector<std::string> mpirun = {"env",
+                                           "OMPI_ALLOW_RUN_AS_ROOT=1",
+                                           "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+                                           ORTHOCAST_MPIEXEC,
+                                           "-n",
+                                           "2",
+                                           "--oversubscribe",
+                                           ORTHOCAST_CLI,
+                                           "analyze",
+                                           solid,
+                                           "--loads",
+                                           iterative.string(),
+                                           "-o",
+                                           (dir_ / "i2").string()};
+  ASSERT_EQ(orthocast::optimize::run_program(mpirun, {"", dir_ / "mpi_err.txt"}), 0);
   const auto results = [&](const char* out) {
     return nlohmann::json::parse(std::ifstream(dir_ / out / "fea.json"))["results"];
   };
