@@ -1,7 +1,8 @@
 # orthocast_optimize: everything above geometry/ and fem/, one room per responsibility:
 #   config/     the design config, one schema table per section (parse, range checks, echo)
 #   pipeline/   the design pipeline (stages + clock) and the analysis of a solid file, with their outputs
-#   load_case/  the paper's load case and the load-case file format of `orthocast analyze`
+#   load_case/  the load-case kinds (one file each, registered in load_case_kinds.cpp), the paper's case on the
+#               fea model, the search models, and the load-case file format of `orthocast analyze`
 #   search/     the design-variable table, the evaluator and the optimizer (NLopt)
 #   report/     optimum.json, history, the Markdown/HTML report and its stress pictures
 find_package(PkgConfig REQUIRED)
@@ -20,6 +21,11 @@ add_library(orthocast_optimize
   load_case/analysis_spec.cpp
   load_case/search_patch.cpp
   load_case/shell_model.cpp
+  load_case/load_case_kinds.cpp
+  load_case/hole_pressure.cpp
+  load_case/rim_case_kind.cpp
+  load_case/rim_force.cpp
+  load_case/rim_torque.cpp
   search/design_variables.cpp
   search/evaluator.cpp
   search/optimizer.cpp

@@ -23,6 +23,7 @@
 #include "fem/parallel.hpp"
 #include "optimize/config/config.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 #include "optimize/pipeline/design.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/pipeline/output_folder.hpp"
@@ -151,7 +152,7 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
       std::string cases;
       for (const auto& c : result.cases) {
         cases += (cases.empty() ? "" : ", ") + c.params.name;
-        if (c.params.kind == orthocast::optimize::LoadCaseParams::Kind::hole_pressure) {
+        if (c.params.loads_hole_rings()) {
           char loaded[80];
           std::snprintf(loaded, sizeof loaded, " (%.1f mm2 loaded, %.0f N)", c.holes.loaded_area_mm2,
                         c.holes.total_force_n);
@@ -181,8 +182,8 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     if (result.cases.empty())
       throw std::invalid_argument(
           "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") the "
-          "paper's hole_pressure case is empty; name rim_force / rim_torque cases in \"load_cases\" (directions as "
-          "[x, y, z]: the preset's named ones need a marker)");
+          "paper's case on the holes is empty; name cases on the rims in \"load_cases\" (" +
+          orthocast::optimize::load_case_kind_list(orthocast::optimize::LoadedPart::rims) + "; directions as [x, y, z]: the preset's named ones need a marker)");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }

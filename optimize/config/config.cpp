@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "optimize/config/json_schema.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 
 namespace orthocast::optimize {
 
@@ -133,98 +134,37 @@ Schema<LoadParams> load_schema() {
            optional_point<S>("center", &S::center)}};
 }
 
-const std::vector<std::pair<std::string, LoadCaseParams::Kind>>& load_case_kinds() {
-  static const std::vector<std::pair<std::string, LoadCaseParams::Kind>> kinds = {
-      {"hole_pressure", LoadCaseParams::Kind::hole_pressure},
-      {"rim_force", LoadCaseParams::Kind::rim_force},
-      {"rim_torque", LoadCaseParams::Kind::rim_torque}};
-  return kinds;
-}
-
-const std::vector<std::string>& named_directions() {
-  static const std::vector<std::string> names = {"toward_marker", "away_from_marker", "across_positive",
-                                                 "across_negative"};
-  return names;
-}
-
-// One item of "load_cases"; `defaults` are the "load" section's (for hole_pressure).
+// One item of "load_cases": the keys every case has, then its kind's (load_case_kind.hpp); `defaults` are the
+// "load" section's.
 LoadCaseParams read_load_case(const json& j, const std::string& path, const LoadParams& defaults) {
   const JsonReader r(j, path);
   LoadCaseParams c;
   if (!r.has("name") || !r.has("kind"))
-    throw std::invalid_argument("'" + path +
-                                "' needs a \"name\" and a \"kind\" (hole_pressure, rim_force, rim_torque)");
+    throw std::invalid_argument("'" + path + "' needs a \"name\" and a \"kind\" (" + load_case_kind_list() + ")");
   r.string("name", c.name);
   check_case_name(c.name, path + ".name");
   std::string kind;
   r.string("kind", kind);
-  auto k = std::find_if(load_case_kinds().begin(), load_case_kinds().end(),
-                        [&](const auto& p) { return p.first == kind; });
-  if (k == load_case_kinds().end())
-    throw std::invalid_argument(
-        "'" + path + ".kind' \"" + kind +
-        "\" is not a load case kind: use \"hole_pressure\", \"rim_force\" or \"rim_torque\"");
-  c.kind = k->second;
+  c.kind = find_load_case_kind(kind);
+  if (!c.kind)
+    throw std::invalid_argument("'" + path + ".kind' \"" + kind + "\" is not a load case kind: use " +
+                                load_case_kind_list());
+  std::vector<std::string> allowed = {"name", "kind", "max_displacement_mm"};
+  for (const std::string& key : c.kind->keys()) allowed.push_back(key);
+  r.allow_only(allowed);
   if (r.has("max_displacement_mm")) {
     double limit = 0;
     r.number("max_displacement_mm", limit, 0.0, 1e3, true);
     c.max_displacement_mm = limit;
   }
-  switch (c.kind) {
-    case LoadCaseParams::Kind::hole_pressure: {
-      r.allow_only({"name", "kind", "pressure_mpa", "ring_mm", "holes", "center", "max_displacement_mm"});
-      c.pressure = defaults;
-      json section = json::object();
-      for (const char* key : {"pressure_mpa", "ring_mm", "holes", "center"})
-        if (r.has(key)) section[key] = r.at(key);
-      read_section(JsonReader(section, path), load_schema(), c.pressure);
-      break;
-    }
-    case LoadCaseParams::Kind::rim_force: {
-      r.allow_only({"name", "kind", "force_n", "direction", "max_displacement_mm"});
-      if (!r.has("force_n") || !r.has("direction"))
-        throw std::invalid_argument("'" + path + "' (rim_force) needs \"force_n\" (N) and a \"direction\"");
-      r.number("force_n", c.force_n, 0.0, 1e6, true);
-      const json& d = r.at("direction");
-      if (d.is_string()) {
-        c.direction = d.get<std::string>();
-        if (std::find(named_directions().begin(), named_directions().end(), c.direction) ==
-            named_directions().end())
-          throw std::invalid_argument("'" + path + ".direction' \"" + c.direction +
-                                      "\" is not a direction: use [x, y, z] or \"toward_marker\", "
-                                      "\"away_from_marker\", \"across_positive\", \"across_negative\"");
-      } else {
-        r.vec3("direction", c.direction_vector, true);
-        c.direction_vector.normalize();
-      }
-      break;
-    }
-    case LoadCaseParams::Kind::rim_torque:
-      r.allow_only({"name", "kind", "torque_nmm", "max_displacement_mm"});
-      if (!r.has("torque_nmm"))
-        throw std::invalid_argument("'" + path + "' (rim_torque) needs \"torque_nmm\" (N mm)");
-      r.number("torque_nmm", c.torque_nmm, -1e9, 1e9);
-      if (c.torque_nmm == 0) throw std::invalid_argument("'" + path + ".torque_nmm' must not be 0");
-      break;
-  }
+  c.kind->read(r, defaults, c);
   return c;
 }
 
 json load_case_json(const LoadCaseParams& c) {
-  json j{{"name", c.name}, {"kind", load_case_kind_name(c.kind)}};
+  json j{{"name", c.name}, {"kind", c.kind_name()}};
   if (c.max_displacement_mm) j["max_displacement_mm"] = *c.max_displacement_mm;
-  switch (c.kind) {
-    case LoadCaseParams::Kind::hole_pressure:
-      j.update(write_section(load_schema(), c.pressure));
-      break;
-    case LoadCaseParams::Kind::rim_force:
-      j["force_n"] = c.force_n;
-      j["direction"] = c.direction.empty() ? to_json(c.direction_vector) : json(c.direction);
-      break;
-    case LoadCaseParams::Kind::rim_torque:
-      j["torque_nmm"] = c.torque_nmm;
-      break;
-  }
+  c.kind->write(c, j);
   return j;
 }
 
@@ -361,7 +301,7 @@ const Schema<C>& design_config_schema() {
              const json& items = r.at("load_cases");
              if (!items.is_array() || items.empty())
                throw std::invalid_argument("'load_cases' must be a non-empty array of load cases");
-             // "load" is read before: the hole_pressure cases' defaults.
+             // "load" is read before: the defaults of the cases on the holes.
              for (std::size_t i = 0; i < items.size(); ++i) {
                const std::string path = "load_cases[" + std::to_string(i) + "]";
                LoadCaseParams lc = read_load_case(items[i], path, c.load);
@@ -394,6 +334,13 @@ const Schema<C>& design_config_schema() {
 
 }  // namespace
 
+LoadParams read_load_params(const JsonReader& section, LoadParams defaults) {
+  read_section(section, load_schema(), defaults);
+  return defaults;
+}
+
+json load_params_json(const LoadParams& load) { return write_section(load_schema(), load); }
+
 double OptimizeSettings::check_edge_mm(double thickness_mm, double remesh_mm, double fea_mm) const {
   if (check_max_edge_mm > 0) return check_max_edge_mm;
   if (check_max_edge_mm == 0) return 0;
@@ -418,39 +365,12 @@ std::string safety_basis_explanation() {
          "averaged over a small ball: mesh-independent)";
 }
 
-const char* load_case_kind_name(LoadCaseParams::Kind kind) {
-  for (const auto& [name, k] : load_case_kinds())
-    if (k == kind) return name.c_str();
-  return "?";
-}
-
 std::vector<LoadCaseParams> design_load_cases(const DesignConfig& config) {
   std::vector<LoadCaseParams> cases = config.load_cases;
-  if (cases.empty()) {
-    LoadCaseParams paper;
-    paper.name = "paper";
-    paper.pressure = config.load;
-    cases.push_back(paper);
-  }
-  if (config.load_preset == "clinical") {
-    // 400 N at the hand in flexion, extension, radial and ulnar deviation and +-1 N m of pronation and
-    // supination (Chen et al. 2020 and the lattice-cast studies after it), here on the distal rim.
-    for (const std::string& d : named_directions()) {
-      LoadCaseParams f;
-      f.name = "force_" + d;
-      f.kind = LoadCaseParams::Kind::rim_force;
-      f.force_n = 400;
-      f.direction = d;
-      cases.push_back(f);
-    }
-    for (double sign : {1.0, -1.0}) {
-      LoadCaseParams t;
-      t.name = sign > 0 ? "torque_positive" : "torque_negative";
-      t.kind = LoadCaseParams::Kind::rim_torque;
-      t.torque_nmm = sign * 1000;
-      cases.push_back(t);
-    }
-  }
+  if (cases.empty()) cases.push_back(paper_case_params(config.load));
+  if (config.load_preset != "none")
+    for (const LoadCaseKind* kind : load_case_kinds())
+      for (LoadCaseParams& c : kind->preset_cases(config.load_preset)) cases.push_back(std::move(c));
   for (std::size_t i = 0; i < cases.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (cases[i].name == cases[j].name)

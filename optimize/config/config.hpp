@@ -2,6 +2,8 @@
 // checks, and written back (defaults filled in) into every output so each result can be reproduced.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <array>
 #include <filesystem>
 #include <map>
@@ -33,24 +35,34 @@ struct LoadParams {
   std::optional<geometry::Vec3> center;  ///< for `holes` = N; default: the middle of the centerline
 };
 
-/// One named load case of a design (config "load_cases"). hole_pressure: the paper's case (a pressure on
-/// rings round the holes, both rims fixed; its keys default to the "load" section's). rim_force / rim_torque:
-/// a force (N) or a torque about the centerline (N mm) on the distal rim's wall, the proximal rim fixed.
+class LoadCaseKind;  // optimize/load_case/load_case_kind.hpp
+class JsonReader;    // optimize/config/json_schema.hpp
+
+/// The "load" section's keys (pressure_mpa, ring_mm, holes, center) read from `section` over `defaults`
+/// (range-checked, named by their key path), and written back: a case on the holes takes them in its item.
+LoadParams read_load_params(const JsonReader& section, LoadParams defaults);
+nlohmann::json load_params_json(const LoadParams& load);
+
+/// One named load case of a design (config "load_cases"): its kind (load_case_kind.hpp: what each kind applies
+/// and which of these parameters it reads and writes) and the kinds' parameters.
 struct LoadCaseParams {
-  enum class Kind { hole_pressure, rim_force, rim_torque };
   std::string name;
-  Kind kind = Kind::hole_pressure;
-  LoadParams pressure;  ///< hole_pressure: pressure_mpa, ring_mm, holes, center
-  double force_n = 0;   ///< rim_force: magnitude, N
-  /// rim_force: a named direction in the cast's frame at the distal rim ("toward_marker",
-  /// "away_from_marker", "across_positive" = axis x toward_marker, "across_negative"; axis from the
-  /// proximal to the distal end), or, when empty, `direction_vector` in scan coordinates.
+  const LoadCaseKind* kind = nullptr;  ///< one of load_case_kinds(); set by whoever makes the case
+  LoadParams pressure;                 ///< a case on the holes: pressure_mpa, ring_mm, holes, center
+  double force_n = 0;                  ///< a rim force's magnitude, N
+  /// A rim force's direction named in the cast's frame at the distal rim ("toward_marker", "away_from_marker",
+  /// "across_positive" = axis x toward_marker, "across_negative"; axis from the proximal to the distal end), or,
+  /// when empty, `direction_vector` in scan coordinates.
   std::string direction;
   geometry::Vec3 direction_vector = geometry::Vec3::Zero();
-  double torque_nmm = 0;                      ///< rim_torque: about the axis (right-handed), N mm
+  double torque_nmm = 0;                      ///< a rim torque about the axis (right-handed), N mm
   std::optional<double> max_displacement_mm;  ///< this case's own limit in `optimize` (default: optimize's)
+
+  /// Whether it loads rings round the ventilation holes (the paper's kind of case) rather than the rims.
+  bool loads_hole_rings() const;
+  /// Its kind's name.
+  const char* kind_name() const;
 };
-const char* load_case_kind_name(LoadCaseParams::Kind kind);
 
 /// `orthocast optimize`: minimum cast mass subject to the safety factor and displacement limits.
 struct OptimizeSettings {
@@ -78,7 +90,7 @@ struct OptimizeSettings {
   /// The check's edge for a design of wall `thickness_mm` whose config asks `remesh_mm` and `fea_mm`; 0 when
   /// the config's own sizes apply (check_max_edge_mm = 0).
   double check_edge_mm(double thickness_mm, double remesh_mm, double fea_mm) const;
-  /// The search's models: true ("auto"): the patch for the one hole_pressure case on a few holes and the
+  /// The search's models: true ("auto"): the patch for the one case on a few holes and the
   /// thin-shell model for the rim cases (shell_model.hpp), each calibrated against the whole cast; false
   /// ("whole_cast"): every search evaluation analyses the whole solid cast.
   bool search_models = true;

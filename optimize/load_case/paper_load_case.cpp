@@ -1,5 +1,7 @@
 #include "optimize/load_case/paper_load_case.hpp"
 
+#include "optimize/load_case/load_case_kind.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -133,30 +135,6 @@ RimLoads rim_loads(const geometry::CastSolid& fea, const geometry::Centerline& c
   return rims;
 }
 
-geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const CastFrame& frame) {
-  geometry::Vec3 direction = c.direction_vector;
-  if (!c.direction.empty()) {
-    if (!frame.toward_marker)
-      throw std::invalid_argument("load case '" + c.name + "': direction \"" + c.direction +
-                                  "\" is named in the cast's frame, which needs a \"marker\"; give the "
-                                  "direction as [x, y, z] instead");
-    const geometry::Vec3 m = *frame.toward_marker, across = frame.axis.cross(m);
-    if (c.direction == "toward_marker")
-      direction = m;
-    else if (c.direction == "away_from_marker")
-      direction = -m;
-    else if (c.direction == "across_positive")
-      direction = across;
-    else
-      direction = -across;
-  }
-  if (std::abs(direction.normalized().dot(frame.axis)) > std::cos(25.0 * M_PI / 180.0))
-    throw std::invalid_argument("load case '" + c.name +
-                                "': its force is within 25 degrees of the cast's axis; a rim force bends "
-                                "the cast - give a direction across the axis");
-  return c.force_n * direction.normalized();
-}
-
 std::vector<DesignLoadCase> design_load_case_set(const geometry::CastSolid& fea,
                                                  const std::vector<geometry::Hole>& holes,
                                                  const geometry::Centerline& cl, const DesignConfig& config) {
@@ -164,7 +142,7 @@ std::vector<DesignLoadCase> design_load_case_set(const geometry::CastSolid& fea,
   for (const LoadCaseParams& c : design_load_cases(config)) {
     DesignLoadCase& d = set.emplace_back();
     d.params = c;
-    if (c.kind == LoadCaseParams::Kind::hole_pressure) d.holes = paper_load_case(fea, holes, cl, config, c.pressure);
+    if (c.loads_hole_rings()) d.holes = paper_load_case(fea, holes, cl, config, c.pressure);
   }
   return set;
 }
@@ -176,7 +154,7 @@ fem::AnalysisSpec design_cases_spec(const DesignConfig& config, const std::vecto
   PaperLoadCase loaded = base;
   DesignConfig sizes = config;  // the refinement balls reach past the widest ring
   for (const DesignLoadCase& c : cases) {
-    if (c.params.kind != LoadCaseParams::Kind::hole_pressure) continue;
+    if (!c.params.loads_hole_rings()) continue;
     sizes.load.ring_mm = std::max(sizes.load.ring_mm, c.params.pressure.ring_mm);
     for (int h : c.holes.loaded_holes)
       if (std::find(loaded.loaded_holes.begin(), loaded.loaded_holes.end(), h) == loaded.loaded_holes.end())
@@ -184,36 +162,11 @@ fem::AnalysisSpec design_cases_spec(const DesignConfig& config, const std::vecto
   }
   fem::AnalysisSpec spec = paper_analysis_spec(sizes, loaded, holes);
   spec.cases.clear();
-  auto triangles = [](std::vector<int> list, const char* label) {
-    fem::Selector s;
-    s.kind = fem::Selector::Kind::triangles;
-    s.triangles = std::move(list);
-    s.label = label;
-    return s;
-  };
   for (const DesignLoadCase& c : cases) {
     fem::LoadCaseSpec& out = spec.cases.emplace_back();
     out.name = c.params.name;
-    out.kind = load_case_kind_name(c.params.kind);
-    if (c.params.kind == LoadCaseParams::Kind::hole_pressure) {
-      out.fixed = {triangles(c.holes.fixed_triangles, "fixed rims")};
-      out.pressure = {{c.params.pressure.pressure_mpa, triangles(c.holes.pressure_triangles, "hole rings"),
-                       c.holes.rings}};
-      continue;
-    }
-    if (rims.proximal_triangles.empty() || rims.distal_triangles.empty())
-      throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
-                                  (rims.proximal_triangles.empty() ? "proximal" : "distal") +
-                                  " rim wall to load; check the clip planes");
-    out.fixed = {triangles(rims.proximal_triangles, "proximal rim")};
-    fem::ResultantLoad load;
-    load.faces = triangles(rims.distal_triangles, "distal rim");
-    load.axis = rims.axis;
-    if (c.params.kind == LoadCaseParams::Kind::rim_force)
-      load.force_n = rim_force_vector(c.params, rims);
-    else
-      load.torque_nmm = c.params.torque_nmm;
-    out.resultants = {load};
+    out.kind = c.params.kind_name();
+    c.params.kind->build(c, rims, out);
   }
   return spec;
 }
@@ -237,7 +190,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
   loaded.label = "hole rings";
   fem::LoadCaseSpec& paper = spec.cases.emplace_back();
   paper.name = "paper";
-  paper.kind = "hole_pressure";
+  paper.kind = paper_case_params(config.load).kind_name();
   paper.fixed = {fixed};
   paper.pressure = {{config.load.pressure_mpa, loaded, load.rings}};
   if (config.fea.hole_edge_mm > 0) {

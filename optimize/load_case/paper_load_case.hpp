@@ -29,7 +29,7 @@ struct PaperLoadCase {
 /// middle of the centerline), nearest first, or all.
 std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes,
                                      const geometry::Centerline& centerline, const DesignConfig& config);
-/// The same for the holes and centre of `load` (a hole_pressure case of config.load_cases).
+/// The same for the holes and centre of `load` (a case on the holes in config.load_cases).
 std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes,
                                      const geometry::Centerline& centerline, const DesignConfig& config,
                                      const LoadParams& load);
@@ -40,7 +40,7 @@ std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes,
 PaperLoadCase paper_load_case(const geometry::CastSolid& fea_model, const std::vector<geometry::Hole>& holes,
                               const geometry::Centerline& centerline, const DesignConfig& config);
 
-/// The same with the pressure, ring and holes of `load` (a hole_pressure case of config.load_cases).
+/// The same with the pressure, ring and holes of `load` (a case on the holes in config.load_cases).
 PaperLoadCase paper_load_case(const geometry::CastSolid& fea_model, const std::vector<geometry::Hole>& holes,
                               const geometry::Centerline& centerline, const DesignConfig& config,
                               const LoadParams& load);
@@ -63,24 +63,19 @@ struct RimLoads : CastFrame {
 RimLoads rim_loads(const geometry::CastSolid& fea_model, const geometry::Centerline& centerline,
                    const geometry::EndPlanes& ends, const DesignConfig& config);
 
-/// A rim_force case's force in scan coordinates, N.
-/// @throws std::invalid_argument for a named direction without a marker, or a direction within 25 degrees
-///         of the axis (a rim force is a bending case: an axial load is not one).
-geometry::Vec3 rim_force_vector(const LoadCaseParams& c, const CastFrame& frame);
-
-/// One load case of a design on its fea model: the case and, for a hole_pressure case, its rings.
+/// One load case of a design on its fea model: the case and, for a case on the holes, its rings.
 struct DesignLoadCase {
   LoadCaseParams params;
-  PaperLoadCase holes;  ///< hole_pressure only
+  PaperLoadCase holes;  ///< a case on the holes only (LoadCaseParams::loads_hole_rings)
 };
 std::vector<DesignLoadCase> design_load_case_set(const geometry::CastSolid& fea_model,
                                                  const std::vector<geometry::Hole>& holes,
                                                  const geometry::Centerline& centerline, const DesignConfig& config);
 
 /// Every case as `orthocast analyze` takes it: paper_analysis_spec's material, mesh (finer at every hole
-/// case's loaded holes) and round holes, with one fem::LoadCaseSpec per case - hole_pressure: both rims
-/// fixed, the rings loaded; rim_force / rim_torque: the proximal rim fixed, the resultant on the distal rim.
-/// @throws std::invalid_argument as rim_force_vector.
+/// case's loaded holes) and round holes, with one fem::LoadCaseSpec per case, as its kind builds it
+/// (LoadCaseKind::build).
+/// @throws std::invalid_argument as the kinds' build.
 fem::AnalysisSpec design_cases_spec(const DesignConfig& config, const std::vector<DesignLoadCase>& cases,
                                     const RimLoads& rims, const PaperLoadCase& base,
                                     const std::vector<geometry::Hole>& holes);

@@ -1,5 +1,7 @@
 #include "optimize/load_case/shell_model.hpp"
 
+#include "optimize/load_case/load_case_kind.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -59,16 +61,16 @@ double offset_to_mid_surface(geometry::SurfaceMesh& surface, const std::vector<i
 
 }  // namespace
 
-bool shell_holds(const LoadCaseParams& c) {
-  return c.kind == LoadCaseParams::Kind::rim_force || c.kind == LoadCaseParams::Kind::rim_torque;
-}
+bool shell_holds(const LoadCaseParams& c) { return c.kind->loads() == LoadedPart::rims; }
 
 ShellSearchModel shell_search_model(const geometry::SurfaceMesh& fea_surface, const geometry::Centerline& centerline,
                                     const geometry::EndPlanes& ends, const DesignConfig& config) {
   std::vector<LoadCaseParams> rim_cases;
   for (const LoadCaseParams& c : design_load_cases(config))
     if (shell_holds(c)) rim_cases.push_back(c);
-  if (rim_cases.empty()) throw std::invalid_argument("the config has no rim_force or rim_torque case for the shell model");
+  if (rim_cases.empty())
+    throw std::invalid_argument("the config has no case on the rims (" + load_case_kind_list(LoadedPart::rims) +
+                                ") for the shell model");
 
   const CastFrame frame = cast_frame(centerline, ends, config);
   geometry::SurfaceMesh surface = fea_surface;
@@ -96,15 +98,14 @@ ShellSearchModel shell_search_model(const geometry::SurfaceMesh& fea_surface, co
   for (const LoadCaseParams& c : rim_cases) {
     fem::ShellLoadCase& out = model.cases.emplace_back();
     out.name = c.name;
-    out.kind = load_case_kind_name(c.kind);
+    out.kind = c.kind_name();
     out.clamped_points = model.proximal_loop;
     fem::ShellEdgeLoad load;
     load.edges = model.distal_edges;
     load.axis = frame.axis;
-    if (c.kind == LoadCaseParams::Kind::rim_force)
-      load.force_n = rim_force_vector(c, frame);
-    else
-      load.torque_nmm = c.torque_nmm;
+    const DistalLoad applied = c.kind->distal_load(c, frame).value();
+    load.force_n = applied.force_n;
+    load.torque_nmm = applied.torque_nmm;
     out.edge_loads = {load};
   }
   return model;

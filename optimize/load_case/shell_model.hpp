@@ -27,7 +27,7 @@ struct ShellSearchModel {
   double offset_mm = 0;
 };
 
-/// Whether a load case is one the shell model holds (rim_force, rim_torque).
+/// Whether a load case is one the shell model holds (a case on the rims).
 bool shell_holds(const LoadCaseParams& c);
 
 /// The shell model of `fea_surface` (pattern.with_holes: holes open, the two rims its only other boundary

@@ -12,6 +12,7 @@
 #include "geometry/flare.hpp"
 #include "geometry/print_pose.hpp"
 #include "geometry/remesh.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -100,21 +101,20 @@ geometry::PatternParams pattern_params(const DesignConfig& config) {
   return p;
 }
 
-// The load cases on the fea model and the rims' frame. A cast without holes has no hole_pressure case: the
+// The load cases on the fea model and the rims' frame. A cast without holes has no case on the holes: the
 // paper's default case is dropped there (the rim cases need no holes), one the config names is refused.
 void set_load_cases(const DesignConfig& config, const std::vector<geometry::Hole>& holes, DesignResult& r) {
   r.cases = design_load_case_set(r.fea_model, holes, r.fine_clip.centerline, config);
   if (holes.empty()) {
     for (const DesignLoadCase& c : r.cases)
-      if (c.params.kind == LoadCaseParams::Kind::hole_pressure && !config.load_cases.empty())
-        throw std::invalid_argument("load case '" + c.params.name +
-                                    "' (hole_pressure) loads the rings round ventilation holes, and this cast "
+      if (c.params.loads_hole_rings() && !config.load_cases.empty())
+        throw std::invalid_argument("load case '" + c.params.name + "' (" + c.params.kind_name() +
+                                    ") loads the rings round ventilation holes, and this cast "
                                     "has none: add a \"marker\" with ventilation, or remove the case");
-    std::erase_if(r.cases, [](const DesignLoadCase& c) { return c.params.kind == LoadCaseParams::Kind::hole_pressure; });
+    std::erase_if(r.cases, [](const DesignLoadCase& c) { return c.params.loads_hole_rings(); });
   }
-  const auto hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
-    return c.params.kind == LoadCaseParams::Kind::hole_pressure;
-  });
+  const auto hole_case = std::find_if(r.cases.begin(), r.cases.end(),
+                                      [](const DesignLoadCase& c) { return c.params.loads_hole_rings(); });
   if (hole_case != r.cases.end())
     r.load = hole_case->holes;
   else if (!holes.empty())
@@ -122,12 +122,12 @@ void set_load_cases(const DesignConfig& config, const std::vector<geometry::Hole
   r.rims = rim_loads(r.fea_model, r.fine_clip.centerline, r.fine_clip.ends, config);
   // A bad direction or a missing rim is bad input: refused here, before any output is written.
   for (const DesignLoadCase& c : r.cases) {
-    if (c.params.kind == LoadCaseParams::Kind::hole_pressure) continue;
+    if (c.params.loads_hole_rings()) continue;
     if (r.rims.proximal_triangles.empty() || r.rims.distal_triangles.empty())
       throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
                                   (r.rims.proximal_triangles.empty() ? "proximal" : "distal") +
                                   " rim wall to load; check the clip planes");
-    if (c.params.kind == LoadCaseParams::Kind::rim_force) rim_force_vector(c.params, r.rims);
+    c.params.kind->distal_load(c.params, r.rims);
   }
 }
 

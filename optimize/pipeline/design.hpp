@@ -48,7 +48,7 @@ struct DesignResult {
   double mass_g = 0;              ///< cast volume x material density
   double solid_mass_g = 0;        ///< mass of the same cast without holes or gap (for the removed volume)
   double unpatterned_volume_mm3 = 0;
-  PaperLoadCase load;  ///< the first hole_pressure case (else config.load's) on fea_model: rings, hole walls
+  PaperLoadCase load;  ///< the first case on the holes (else config.load's) on fea_model: rings, hole walls
   std::vector<DesignLoadCase> cases;  ///< every load case (design_load_cases) on fea_model (loads.json)
   RimLoads rims;                      ///< the rims' walls and the frame the rim cases use
   geometry::PrintPose print;          ///< the cast standing on a rim for the printer (cast_print.stl)

@@ -7,6 +7,7 @@
 #include "geometry/mesh_io.hpp"
 #include "optimize/config/json_schema.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -118,31 +119,14 @@ json holes_json(const DesignConfig& config, const DesignResult& r) {
           {"centers", centres}};
 }
 
-// The load cases on the fea model: the first hole_pressure case's figures at the top (the paper's), then
+// The load cases on the fea model: the first case on the holes' figures at the top (the paper's), then
 // every case with what it applies.
 json load_json(const DesignConfig& config, const DesignResult& r) {
   const PaperLoadCase& load = r.load;
   json cases = json::array();
   for (const DesignLoadCase& c : r.cases) {
-    json j{{"name", c.params.name}, {"kind", load_case_kind_name(c.params.kind)}};
-    switch (c.params.kind) {
-      case LoadCaseParams::Kind::hole_pressure:
-        j.update({{"pressure_mpa", c.params.pressure.pressure_mpa},
-                  {"ring_mm", c.params.pressure.ring_mm},
-                  {"holes_loaded", c.holes.loaded_holes.size()},
-                  {"loaded_area_mm2", c.holes.loaded_area_mm2},
-                  {"total_force_n", c.holes.total_force_n},
-                  {"fixed", "both rims"}});
-        break;
-      case LoadCaseParams::Kind::rim_force:
-        j.update({{"force_n", to_json(rim_force_vector(c.params, r.rims))},
-                  {"direction", c.params.direction.empty() ? json("given") : json(c.params.direction)},
-                  {"fixed", "proximal rim"}});
-        break;
-      case LoadCaseParams::Kind::rim_torque:
-        j.update({{"torque_nmm", c.params.torque_nmm}, {"about", "the axis"}, {"fixed", "proximal rim"}});
-        break;
-    }
+    json j{{"name", c.params.name}, {"kind", c.params.kind_name()}};
+    j.update(c.params.kind->applied_json(c, r.rims));
     cases.push_back(j);
   }
   json frame{{"axis", to_json(r.rims.axis)},
@@ -153,9 +137,8 @@ json load_json(const DesignConfig& config, const DesignResult& r) {
     frame["toward_marker"] = to_json(*r.rims.toward_marker);
     frame["across_positive"] = to_json(r.rims.axis.cross(*r.rims.toward_marker));
   }
-  const auto first_hole_case = std::find_if(r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) {
-    return c.params.kind == LoadCaseParams::Kind::hole_pressure;
-  });
+  const auto first_hole_case = std::find_if(r.cases.begin(), r.cases.end(),
+                                            [](const DesignLoadCase& c) { return c.params.loads_hole_rings(); });
   const LoadParams& pressure =
       first_hole_case != r.cases.end() ? first_hole_case->params.pressure : config.load;
   return {{"file", "loads.json"},

@@ -7,6 +7,7 @@
 
 #include "geometry/mesh_io.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/report/stress_pictures.hpp"
@@ -198,19 +199,8 @@ struct OptimizeReport {
       const double from_loaded = std::abs(r.best_design.rims.distal.signed_distance(peak));
       const std::string where = " (at " + at(peak) + ", " + f(from_fixed, 1) + " mm from the fixed rim and " +
                                 f(from_loaded, 1) + " mm from the loaded one)";
-      if (g->kind == "rim_force" && from_loaded < from_fixed / 3)
-        md += "its peak is near the loaded rim" + where +
-              ", where the bending moment is small: the load enters the wall there (a traction on the rim's wall, "
-              "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how the "
-              "load is introduced rather than by the cast's bending - read it with that in mind";
-      else if (g->kind == "rim_force")
-        md += "a force at the distal rim bends the cast as a cantilever from the fixed rim, the bending moment "
-              "growing toward it; its peak" + where;
-      else if (g->kind == "rim_torque")
-        md += "a twist about the axis shears the wall; the shear concentrates at the holes' edges; its peak" + where;
-      else
-        md += "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge (at " +
-              at(peak) + ")";
+      const LoadCaseKind* kind = find_load_case_kind(g->kind);
+      md += kind ? kind->why_it_governs(from_fixed, from_loaded, where) : "its peak" + where;
       md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
             "refinement's change (none where a case had no check of its own).\n\n";
     }
@@ -221,28 +211,10 @@ struct OptimizeReport {
     std::string md = "## Load cases\n\n";
     for (const LoadCaseParams& c : design_load_cases(config)) {
       md += "- **" + c.name + "**: ";
-      switch (c.kind) {
-        case LoadCaseParams::Kind::hole_pressure:
-          md += f(c.pressure.pressure_mpa) + " MPa on the outer surface in rings " + f(c.pressure.ring_mm) +
-                " mm wide around the edges of " +
-                (c.pressure.holes < 0 ? std::string("all") : std::to_string(c.pressure.holes)) +
-                " hole(s), the two end rims fixed (the paper's Velcro-strapped opening edges; the paper: \"a "
-                "3 MPa "
-                "pressure applied on areas near ventilated holes\", without the area)\n";
-          break;
-        case LoadCaseParams::Kind::rim_force:
-          md += f(c.force_n, 0) + " N on the distal rim, " +
-                (c.direction.empty() ? std::string("along the given vector") : c.direction) +
-                ", the proximal rim fixed\n";
-          break;
-        case LoadCaseParams::Kind::rim_torque:
-          md +=
-              f(c.torque_nmm, 0) + " N mm about the cast's axis on the distal rim, the proximal rim fixed\n";
-          break;
-      }
+      md += c.kind->describe(c) + "\n";
     }
     if (have_design && !r.best_design.load.pressure_triangles.empty())
-      md += "- the chosen design's first hole_pressure case: loaded area " +
+      md += "- the chosen design's first case on the holes: loaded area " +
             f(r.best_design.load.loaded_area_mm2, 1) + " mm2, total force (pressure x area) " +
             f(r.best_design.load.total_force_n, 1) + " N, " +
             std::to_string(r.best_design.load.fixed_triangles.size()) + " rim triangles fixed\n";

@@ -93,17 +93,17 @@ const DesignResult& DesignEvaluator::prepared(const DesignConfig& config) {
 
 std::optional<LoadParams> single_hole_case(const DesignConfig& config) {
   const std::vector<LoadCaseParams> cases = design_load_cases(config);
-  if (cases.size() != 1 || cases.front().kind != LoadCaseParams::Kind::hole_pressure) return std::nullopt;
+  if (cases.size() != 1 || !cases.front().loads_hole_rings()) return std::nullopt;
   return cases.front().pressure;
 }
 
 namespace {
 
-// The config's hole_pressure cases.
+// The config's cases on the holes.
 std::vector<LoadCaseParams> hole_cases(const DesignConfig& config) {
   std::vector<LoadCaseParams> holes;
   for (const LoadCaseParams& c : design_load_cases(config))
-    if (c.kind == LoadCaseParams::Kind::hole_pressure) holes.push_back(c);
+    if (c.loads_hole_rings()) holes.push_back(c);
   return holes;
 }
 
@@ -113,7 +113,7 @@ bool search_models_hold(const DesignConfig& config) {
   if (!config.optimize.search_models) return false;
   const std::vector<LoadCaseParams> holes = hole_cases(config);
   if (holes.empty()) return true;  // the shell holds every rim case
-  // The patch holds one hole_pressure case on a few holes (a local load).
+  // The patch holds one case on a few holes (a local load).
   return holes.size() == 1 && holes.front().pressure.holes > 0 && config.optimize.search_patch_radius_mm > 0;
 }
 
@@ -178,7 +178,7 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
   e.mass_g = timed(e, "cast volume",
                    [&] { return geometry::solid_volume(pattern.with_holes_and_gap, config.solid, rims); }) *
              config.material.density_g_cm3 / 1000.0;
-  // The patch (the hole_pressure case), then the shell (the rim cases). One after the other: each
+  // The patch (the case on the holes), then the shell (the rim cases). One after the other: each
   // factorization already keeps both cores busy (run at once, 5.9 s an evaluation against 4.8 s on the
   // bundled cast).
   const std::vector<LoadCaseParams> cases = design_load_cases(config), holes = hole_cases(config);
@@ -199,7 +199,7 @@ void DesignEvaluator::analyze_search_models(const DesignConfig& config, DesignEv
 void DesignEvaluator::analyze_patch(const DesignConfig& case_config, const DesignResult& design,
                                     const geometry::SurfacePattern& pattern, const LoadCaseParams& hole_case,
                                     DesignEvaluation& e) const {
-  DesignConfig config = case_config;  // the patch loads the one hole_pressure case (config.load)
+  DesignConfig config = case_config;  // the patch loads the one case on the holes (config.load)
   config.load = hole_case.pressure;
   const std::array<geometry::Plane, 2> rims = {design.fine_clip.ends.first, design.fine_clip.ends.second};
   if (pattern.holes.empty())

@@ -22,7 +22,7 @@ namespace orthocast::optimize {
 /// One load case's figures in an evaluation, and the model that computed them.
 struct CaseEvaluation {
   std::string name, kind;
-  /// "patch" (the hole_pressure case on search_patch.hpp's ball), "shell" (the rim cases on
+  /// "patch" (the case on the holes, on search_patch.hpp's ball), "shell" (the rim cases on
   /// shell_model.hpp's mid-surface) or "whole cast" (the solid fea model).
   std::string model;
   double min_safety_factor = 0;
@@ -79,12 +79,12 @@ struct DesignEvaluation {
 /// (the search's kSearchSafetyMargin): each case's own limit is tightened by as much.
 void summarize_cases(DesignEvaluation& e, const OptimizeSettings& limits, double displacement_margin = 0);
 
-/// The hole_pressure parameters of a design whose only load case is one hole_pressure case (the paper's):
+/// The pressure parameters of a design whose only load case is one case on the holes (the paper's):
 /// the search patch (round the loaded holes) holds that case; none when other cases need the whole cast.
 std::optional<LoadParams> single_hole_case(const DesignConfig& config);
 
 /// Whether the search's evaluations use the search models (optimize.search_model "auto": the patch for the
-/// one hole_pressure case on a few holes, the shell for the rim cases) rather than the whole cast: true when
+/// one case on a few holes, the shell for the rim cases) rather than the whole cast: true when
 /// every case of the config is held by one of them.
 bool search_models_hold(const DesignConfig& config);
 
@@ -130,7 +130,7 @@ class DesignEvaluator {
   void analyze(const DesignConfig& config, bool full_mesh, DesignEvaluation& e, DesignResult* keep_design,
                fem::AnalysisResult* keep_fea);
   // The search's evaluation on its models: the pattern, the mass from the cast's offset volume, the patch's
-  // FE for the hole_pressure case and the shell's for the rim cases.
+  // FE for the case on the holes and the shell's for the rim cases.
   void analyze_search_models(const DesignConfig& config, DesignEvaluation& e);
   void analyze_patch(const DesignConfig& config, const DesignResult& design, const geometry::SurfacePattern& pattern,
                      const LoadCaseParams& hole_case, DesignEvaluation& e) const;

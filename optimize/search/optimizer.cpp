@@ -379,7 +379,7 @@ class Search {
   std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& case_config, const DesignResult& design,
                                                      const fem::AnalysisResult& whole) const {
     const double radius = case_config.optimize.search_patch_radius_mm;
-    // The patch holds the one hole_pressure case; with other cases the whole cast is checked.
+    // The patch holds the one case on the holes; with other cases the whole cast is checked.
     const std::optional<LoadParams> hole_case = single_hole_case(case_config);
     if (!(radius > 0) || !hole_case || hole_case->holes <= 0 || !design.pattern) return std::nullopt;
     DesignConfig config = case_config;
@@ -402,7 +402,7 @@ class Search {
       fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);
       const double ratio = check.min_safety_factor / first.min_safety_factor;
       check.min_safety_factor = whole.min_safety_factor * ratio;
-      check.case_safety_factors = {check.min_safety_factor};  // the one hole_pressure case
+      check.case_safety_factors = {check.min_safety_factor};  // the one case on the holes
       check.basis_mpa = fem::safety_basis_peak(whole, config.fea.safety_factor_basis).mpa / ratio;
       check.safety_factor_change = std::abs(check.min_safety_factor - whole.min_safety_factor);
       check.method = fmt::format(

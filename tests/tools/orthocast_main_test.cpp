@@ -454,7 +454,7 @@ TEST_F(Cli, DesignAnalyzesACastWithoutHolesUnderRimCases) {
   const CliRun none = run("design " + (dir_ / "tube.stl").string() + " --config " + plain.string() + " -o " +
                           (dir_ / "none").string() + " --analyze");
   EXPECT_EQ(none.exit_code, 2) << none.err;
-  EXPECT_NE(none.err.find("name rim_force / rim_torque cases"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("name cases on the rims in \"load_cases\" (\"rim_force\" or \"rim_torque\""), std::string::npos) << none.err;
   EXPECT_FALSE(fs::exists(dir_ / "none"));
   // A hole_pressure case on a cast without holes is refused by name.
   fs::remove_all(out);

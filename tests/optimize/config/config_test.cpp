@@ -91,7 +91,7 @@ TEST(Config, LoadCasesAndThePreset) {
   EXPECT_EQ(cases[1].direction, "away_from_marker");
   EXPECT_EQ(*cases[1].max_displacement_mm, 10.0);
   EXPECT_EQ(cases[2].direction_vector, geometry::Vec3(0, 1, 0));
-  EXPECT_EQ(cases[3].kind, LoadCaseParams::Kind::rim_torque);
+  EXPECT_STREQ(cases[3].kind_name(), "rim_torque");
   EXPECT_EQ(cases[4].name, "force_toward_marker");
   EXPECT_DOUBLE_EQ(cases[4].force_n, 400);
   EXPECT_DOUBLE_EQ(cases[9].torque_nmm, -1000);

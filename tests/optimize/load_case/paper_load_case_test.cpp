@@ -1,5 +1,6 @@
 // The paper's load case on a design: fixed rims, pressure rings, and the FE mesh refined at the loaded holes.
 #include "optimize/load_case/paper_load_case.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 
 #include <gtest/gtest.h>
 
@@ -154,14 +155,14 @@ TEST(DesignLoadCases, PutRimForcesAndTorquesInTheCastsFrame) {
 
   LoadCaseParams axial;
   axial.name = "pull";
-  axial.kind = LoadCaseParams::Kind::rim_force;
+  axial.kind = find_load_case_kind("rim_force");
   axial.force_n = 10;
   axial.direction_vector = geometry::Vec3(0.1, 0, 1).normalized();
-  test::expect_invalid([&] { rim_force_vector(axial, design.rims); }, "within 25 degrees of the cast's axis");
+  test::expect_invalid([&] { axial.kind->distal_load(axial, design.rims); }, "within 25 degrees of the cast's axis");
   RimLoads no_marker = design.rims;
   no_marker.toward_marker.reset();
   LoadCaseParams named = design.cases[1].params;
-  test::expect_invalid([&] { rim_force_vector(named, no_marker); }, "needs a \"marker\"");
+  test::expect_invalid([&] { named.kind->distal_load(named, no_marker); }, "needs a \"marker\"");
 }
 
 }  // namespace

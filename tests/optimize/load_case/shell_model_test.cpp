@@ -61,7 +61,7 @@ TEST(ShellModel, RefusesAConfigWithoutRimCases) {
   const geometry::SurfacePattern pattern = design_pattern(prepared, config);
   test::expect_invalid(
       [&] { shell_search_model(pattern.with_holes, prepared.fine_clip.centerline, prepared.fine_clip.ends, config); },
-      "rim_force or rim_torque");
+      "no case on the rims (\"rim_force\" or \"rim_torque\")");
 }
 
 // The search's evaluation with the clinical set uses the patch and the shell; the whole solid cast at the

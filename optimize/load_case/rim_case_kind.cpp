@@ -1,0 +1,37 @@
+#include "optimize/load_case/rim_case_kind.hpp"
+
+#include <stdexcept>
+
+#include "optimize/load_case/paper_load_case.hpp"
+
+namespace orthocast::optimize {
+
+void RimCaseKind::build(const DesignLoadCase& c, const RimLoads& rims, fem::LoadCaseSpec& out) const {
+  if (rims.proximal_triangles.empty() || rims.distal_triangles.empty())
+    throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
+                                (rims.proximal_triangles.empty() ? "proximal" : "distal") +
+                                " rim wall to load; check the clip planes");
+  auto triangles = [](const std::vector<int>& list, const char* label) {
+    fem::Selector s;
+    s.kind = fem::Selector::Kind::triangles;
+    s.triangles = list;
+    s.label = label;
+    return s;
+  };
+  out.fixed = {triangles(rims.proximal_triangles, "proximal rim")};
+  const DistalLoad applied = distal_load(c.params, rims).value();
+  fem::ResultantLoad load;
+  load.faces = triangles(rims.distal_triangles, "distal rim");
+  load.axis = rims.axis;
+  load.force_n = applied.force_n;
+  load.torque_nmm = applied.torque_nmm;
+  out.resultants = {load};
+}
+
+nlohmann::json RimCaseKind::applied_json(const DesignLoadCase& c, const RimLoads& rims) const {
+  nlohmann::json j = load_json(c.params, rims);
+  j["fixed"] = "proximal rim";
+  return j;
+}
+
+}  // namespace orthocast::optimize
