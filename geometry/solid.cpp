@@ -366,7 +366,7 @@ std::unordered_map<int, int> hole_of_wall_loop(const CastSolid& solid, const Rou
   std::unordered_map<int, int> hole_of_loop;
   for (const auto& [loop, sc] : loop_sum)
     for (std::size_t h = 0; h < rims.centres.size(); ++h)
-      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radius_mm)
+      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radii_mm[h])
         hole_of_loop[loop] = static_cast<int>(h);
   return hole_of_loop;
 }
@@ -423,6 +423,8 @@ bool arc_fits_in_triangle(const SurfaceMesh& m, const Triangle& tri, int x, int 
 // that triangle; an edge whose triangle is too narrow at its ends to hold the arc stays a chord.
 void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) {
   if (rims.segments <= 0 || rims.centres.empty()) return;
+  if (rims.axes.size() != rims.centres.size() || rims.radii_mm.size() != rims.centres.size())
+    throw std::invalid_argument("round rims need an axis and a radius for each hole centre");
   SurfaceMesh& m = solid.mesh;
   const int n = inner_count;
   const std::unordered_map<std::uint64_t, int> shell_triangle = shell_triangle_on_edge(solid);
@@ -474,7 +476,7 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
     for (int p = 1; p < pieces; ++p) {
       const double s = static_cast<double>(p) / pieces, angle = angle_a + s * turn;
       const Vec3 on_circle = c + ((1 - s) * da.dot(axis) + s * db.dot(axis)) * axis +
-                             rims.radius_mm * (std::cos(angle) * e1 + std::sin(angle) * e2);
+                             rims.radii_mm[hole->second] * (std::cos(angle) * e1 + std::sin(angle) * e2);
       m.vertices.push_back(on_circle);
       inner.push_back(static_cast<int>(m.vertices.size()) - 1);
       m.vertices.push_back(on_circle + (1 - s) * offset_a + s * offset_b);

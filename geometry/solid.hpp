@@ -18,8 +18,8 @@ struct SolidParams {
 /// its circle (radius about the axis; the outer rim follows the offset): the printable cast's round holes.
 struct RoundRims {
   std::vector<Vec3> centres, axes;  ///< per hole: a point on its axis (on the skin) and the axis
-  double radius_mm = 0;
-  int segments = 0;  ///< 0: no splitting
+  std::vector<double> radii_mm;     ///< per hole: its radius about the axis
+  int segments = 0;                 ///< 0: no splitting
 };
 
 /// Which part of the solid a triangle belongs to.

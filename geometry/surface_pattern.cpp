@@ -282,7 +282,7 @@ void place_holes(const SurfaceMesh& surface, const std::array<Plane, 2>& ends, c
         ++pattern.holes_dropped;
         continue;
       }
-      pattern.holes.push_back({c, normals[nearest_vertex(surface, c)], static_cast<int>(k)});
+      pattern.holes.push_back({c, normals[nearest_vertex(surface, c)], static_cast<int>(k), r});
       hole_features.push_back(std::make_unique<SphereHole>(c, r));
       kept.push_back(hole_features.back().get());
     }
@@ -313,7 +313,7 @@ LocalEdgeLength round_hole_refinement(const std::vector<Hole>& holes, const Vent
 // (radially about the hole's axis, keeping its angle and its height along the axis: the skin's sag over that
 // move is ~Δr r / R, a few hundredths of a mm); a hole whose move would turn one of its triangles by more
 // than 60° keeps its rim as cut.
-void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes, double radius_mm) {
+void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
   std::vector<std::vector<int>> triangles_of(mesh.vertices.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int v : mesh.triangles[t]) triangles_of[v].push_back(static_cast<int>(t));
@@ -326,8 +326,9 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes, doub
     centroid /= static_cast<double>(loop.size());
     const Hole* hole = nullptr;
     for (const Hole& h : holes)
-      if ((h.centre - centroid).norm() < 0.5 * radius_mm) hole = &h;
+      if ((h.centre - centroid).norm() < 0.5 * h.radius_mm) hole = &h;
     if (!hole) continue;  // an end rim (or the gap)
+    const double radius_mm = hole->radius_mm;
     std::vector<Vec3> moved = mesh.vertices;
     for (int v : loop) {
       const Vec3 d = mesh.vertices[v] - hole->centre;
@@ -384,11 +385,10 @@ SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern
   const bool refined = !plan.hole_rims.levels.empty();
   const SurfaceMesh& cut_surface = refined ? plan.refined : surface;
   const double edge = mean_edge_length(surface);
-  const double r = 0.5 * params.ventilation.hole_diameter_mm;
   CutFeatures features;
   if (which == PatternCut::holes_and_gap && params.gap.enabled)
     features.push_back(gap_tube(plan.gap, params.gap));
-  for (const Hole& h : plan.holes) features.push_back(std::make_unique<SphereHole>(h.centre, r));
+  for (const Hole& h : plan.holes) features.push_back(std::make_unique<SphereHole>(h.centre, h.radius_mm));
   std::vector<const CutFeature*> cuts;
   for (const auto& f : features) cuts.push_back(f.get());
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
@@ -398,7 +398,7 @@ SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern
   const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
   const SurfaceMesh cut = cut_features(cut_surface, cuts, snap);
   SurfaceMesh out = refined ? remesh_isotropic(cut, clean, plan.hole_rims) : remesh_isotropic(cut, clean);
-  put_rims_on_circles(out, plan.holes, r);
+  put_rims_on_circles(out, plan.holes);
   return out;
 }
 

@@ -92,6 +92,7 @@ struct Hole {
   Vec3 centre = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();  ///< outward surface normal at the centre: the hole's axis
   int row = 0;
+  double radius_mm = 0;  ///< its ball's radius (the sphere boolean's, Fig. 4): the hole's radius on the skin
 };
 
 struct SurfacePattern {

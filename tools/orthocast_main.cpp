@@ -332,6 +332,11 @@ int main(int argc, char** argv) {
   optimize->add_option("-o,--output", opt_out, "output folder (created if missing)")->required();
   optimize->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
+  CLI::App* reference = app.add_subcommand(
+      "config", "the design config's reference: every key, its default, what it accepts and what it means");
+  bool as_markdown = false;
+  reference->add_flag("--reference", as_markdown, "print it as a Markdown table (README.md's)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -344,6 +349,10 @@ int main(int argc, char** argv) {
     if (*analyze)
       return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
+    if (*reference) {
+      std::cout << orthocast::optimize::config_reference_markdown();
+      return 0;
+    }
   } catch (const std::invalid_argument& e) {
     std::cerr << "\northocast: error: " << e.what() << '\n';
     return 2;

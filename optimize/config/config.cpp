@@ -380,6 +380,8 @@ std::vector<LoadCaseParams> design_load_cases(const DesignConfig& config) {
   return cases;
 }
 
+std::vector<KeyReference> config_keys() { return schema_keys(design_config_schema()); }
+
 DesignConfig parse_design_config(const std::string& json_text) {
   DesignConfig c;
   read_section(JsonReader(parse_json_text(json_text, "config"), ""), design_config_schema(), c);

@@ -169,6 +169,13 @@ geometry::ImportParams scan_import_params(const DesignConfig& config);
 /// the preset's cases after them.
 std::vector<LoadCaseParams> design_load_cases(const DesignConfig& config);
 
+struct KeyReference;  // optimize/config/json_schema.hpp
+/// Every config key (nested ones by their dotted path) with what it accepts, in the schema's order.
+std::vector<KeyReference> config_keys();
+/// The config reference as a Markdown table - key, default, accepted values, meaning - README.md's table, made
+/// from the schema (config_reference.cpp). @throws std::logic_error if a key has no meaning written for it.
+std::string config_reference_markdown();
+
 /// Parses a JSON config. Every key except "clip" is optional; unknown keys are rejected by name.
 /// @throws std::invalid_argument naming the key, the problem and the accepted range.
 DesignConfig parse_design_config(const std::string& json_text);

@@ -78,6 +78,13 @@ void JsonReader::vec3(const char* key, geometry::Vec3& value, bool nonzero) cons
   value = x;
 }
 
+std::string range_text(double lo, double hi, bool open_lo) {
+  const auto bound = [](double v) {  // whole bounds in full (2000000, not 2e+06)
+    return std::abs(v) < 1e15 && v == std::round(v) ? fmt::format("{}", static_cast<long long>(v)) : fmt::format("{:g}", v);
+  };
+  return fmt::format("{}{}, {}]", open_lo ? "(" : "[", bound(lo), bound(hi));
+}
+
 bool whole_number_in(const nlohmann::json& v, long long lo, long long hi) {
   if (!v.is_number_integer()) return false;
   if (v.is_number_unsigned())

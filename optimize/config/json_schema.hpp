@@ -51,12 +51,21 @@ bool whole_number_in(const nlohmann::json& v, long long lo, long long hi);
 nlohmann::json to_json(const geometry::Vec3& v);
 nlohmann::json to_json(const geometry::Plane& p);
 
-/// One key of a config section of type S: how it is read into S and written back from it.
+/// A key as the config reference lists it: its dotted path and the values it accepts.
+struct KeyReference {
+  std::string key;       ///< e.g. "flare.band_mm"
+  std::string accepted;  ///< e.g. "(0, 100]", "true or false", "\"auto\" or \"whole_cast\""; empty: see its meaning
+};
+
+/// One key of a config section of type S: how it is read into S and written back from it, and what it accepts
+/// (for the reference); a nested section lists its own keys instead.
 template <class S>
 struct Field {
   std::string key;
   std::function<void(const JsonReader&, S&)> read;
   std::function<void(const S&, nlohmann::json&)> write;
+  std::string accepted;
+  std::function<std::vector<KeyReference>()> section_keys;  ///< set for a nested section
 };
 
 /// A section's fields, in the order they are read, and a check of the whole section after reading.
@@ -75,6 +84,23 @@ void read_section(const JsonReader& r, const Schema<S>& schema, S& value) {
   for (const Field<S>& f : schema.fields) f.read(r, value);
   if (schema.check) schema.check(value, r);
 }
+
+/// Every key of the schema, nested sections' keys under their dotted paths, in the schema's order.
+template <class S>
+std::vector<KeyReference> schema_keys(const Schema<S>& schema) {
+  std::vector<KeyReference> keys;
+  for (const Field<S>& f : schema.fields) {
+    if (!f.section_keys) {
+      keys.push_back({f.key, f.accepted});
+      continue;
+    }
+    for (KeyReference k : f.section_keys()) keys.push_back({f.key + "." + k.key, k.accepted});
+  }
+  return keys;
+}
+
+/// "[lo, hi]" ("(lo, hi]" when lo is open), the bounds as the range check takes them.
+std::string range_text(double lo, double hi, bool open_lo);
 
 /// Every field of `value` as JSON (the echo: defaults filled in; round-trips through read_section).
 template <class S>
@@ -100,28 +126,28 @@ template <class S, class At>
 Field<S> number(const char* key, At at_, double lo, double hi, bool open_lo = false) {
   auto at = accessor<S>(at_);
   return {key, [=](const JsonReader& r, S& s) { r.number(key, at(s), lo, hi, open_lo); },
-          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }, range_text(lo, hi, open_lo)};
 }
 
 template <class S, class At>
 Field<S> integer(const char* key, At at_, int lo, int hi) {
   auto at = accessor<S>(at_);
   return {key, [=](const JsonReader& r, S& s) { r.integer(key, at(s), lo, hi); },
-          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }, "whole number in " + range_text(lo, hi, false)};
 }
 
 template <class S, class At>
 Field<S> boolean(const char* key, At at_) {
   auto at = accessor<S>(at_);
   return {key, [=](const JsonReader& r, S& s) { r.boolean(key, at(s)); },
-          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }, "true or false"};
 }
 
 template <class S, class At>
 Field<S> text(const char* key, At at_) {
   auto at = accessor<S>(at_);
   return {key, [=](const JsonReader& r, S& s) { r.string(key, at(s)); },
-          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }};
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }, "text"};
 }
 
 /// An optional point [x, y, z]: absent in the JSON, absent in S, and written only when present.
@@ -137,7 +163,17 @@ Field<S> optional_point(const char* key, At at_) {
           },
           [=](const S& s, nlohmann::json& j) {
             if (at(s)) j[key] = to_json(*at(s));
-          }};
+          },
+          "[x, y, z] (mm)"};
+}
+
+/// "\"a\", \"b\" or \"c\"": the names a choice accepts.
+template <class V>
+std::string choice_text(const std::vector<std::pair<std::string, V>>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i].first + "\"");
+  return text;
 }
 
 /// A value named by one of a few strings; anything else is the error "'<path>' must be <explanation>".
@@ -160,7 +196,8 @@ Field<S> choice(const char* key, At at_, std::vector<std::pair<std::string, V>> 
           [=](const S& s, nlohmann::json& j) {
             for (const auto& [n, v] : names)
               if (v == at(s)) j[key] = n;
-          }};
+          },
+          choice_text(names)};
 }
 
 /// A nested section: the object under `key` read with its own schema into the sub-struct `at` selects.
@@ -171,7 +208,9 @@ Field<S> section(const char* key, At at_, Schema<T> schema) {
           [=](const JsonReader& r, S& s) {
             if (r.has(key)) read_section(r.child(key), schema, at(s));
           },
-          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, at(s)); }};
+          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, at(s)); },
+          "",
+          [schema] { return schema_keys(schema); }};
 }
 
 /// Anything else: a reader that is called whether or not the key is present (it checks), and a writer.

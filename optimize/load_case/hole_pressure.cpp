@@ -36,6 +36,11 @@ class HolePressure final : public LoadCaseKind {
     item.update(load_params_json(c.pressure));
   }
 
+  std::string summary() const override {
+    return "the paper's case: `pressure_mpa` on the outer surface in rings `ring_mm` wide round the edges of the "
+           "`holes` nearest `center`, both rims fixed; the keys default to the `load` section's";
+  }
+
   std::string describe(const LoadCaseParams& c) const override {
     return fmt::format(
         "{:.2f} MPa on the outer surface in rings {:.2f} mm wide around the edges of {} hole(s), the two end rims "

@@ -53,6 +53,8 @@ class LoadCaseKind {
   virtual void write(const LoadCaseParams& c, nlohmann::json& item) const = 0;
   /// The cases it adds to a named "load_preset" (none by default).
   virtual std::vector<LoadCaseParams> preset_cases(const std::string& preset) const;
+  /// What any case of this kind applies and what holds the cast, one clause (the config reference).
+  virtual std::string summary() const = 0;
   /// One line for the report's list of cases: what it applies and what holds the cast.
   virtual std::string describe(const LoadCaseParams& c) const = 0;
   /// A rim case's resultant on this design (none for a case on the holes).

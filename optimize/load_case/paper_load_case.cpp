@@ -3,6 +3,7 @@
 #include "optimize/load_case/load_case_kind.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace orthocast::optimize {
@@ -43,14 +44,13 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   lc.loaded_holes = order;
   // The loaded area: on the outer shell, within ring_mm of each loaded hole's edge (fem::PressureRing;
   // exact whatever the mesh). Candidates: outer faces that reach into a ring.
-  const double r_hole = 0.5 * config.ventilation.hole_diameter_mm;
   const double depth = config.solid.thickness_mm + 1.0;
   for (int h : order) {
     fem::PressureRing ring;
     ring.centre = holes[h].centre;
     ring.axis = holes[h].normal.normalized();
-    ring.inner_radius_mm = r_hole;  // from the designed edge, where the fea model's facets fall short of it
-    ring.outer_radius_mm = r_hole + load.ring_mm;
+    ring.inner_radius_mm = holes[h].radius_mm;  // from the designed edge, where the fea model's facets fall short of it
+    ring.outer_radius_mm = holes[h].radius_mm + load.ring_mm;
     ring.along_min_mm = -0.5, ring.along_max_mm = depth;
     lc.rings.push_back(ring);
   }
@@ -76,19 +76,18 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   // Each hole wall quad belongs to the hole whose axis it lies nearest (within 1.5 r + 0.5 mm of it: the
   // outer rim leans out a little on a convex skin; neighbouring holes are d + ligament apart).
   lc.hole_walls.resize(holes.size());
-  const double r = r_hole, wall_reach = 1.5 * r + 0.5;
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
     if (fea.face_kind[f] != geometry::SolidFace::wall || fea.loop_is_rim[fea.wall_loop[f]]) continue;
     const auto& t = fea.mesh.triangles[f];
     const geometry::Vec3 c =
         (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
     int nearest = -1;
-    double nearest_mm = wall_reach;
+    double nearest_mm = std::numeric_limits<double>::infinity();
     for (std::size_t h = 0; h < holes.size(); ++h) {
       const geometry::Vec3 d = c - holes[h].centre;
       const double along = d.dot(holes[h].normal);
       const double across = (d - along * holes[h].normal).norm();
-      if (along < -0.5 || along > depth || across > nearest_mm) continue;
+      if (along < -0.5 || along > depth || across > nearest_mm || across > 1.5 * holes[h].radius_mm + 0.5) continue;
       nearest = static_cast<int>(h), nearest_mm = across;
     }
     if (nearest >= 0) lc.hole_walls[nearest].push_back(static_cast<int>(f));
@@ -202,7 +201,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
       fem::Selector ball;
       ball.kind = fem::Selector::Kind::sphere;
       ball.point = holes[h].centre;
-      ball.radius_mm = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm + 1.0;
+      ball.radius_mm = holes[h].radius_mm + config.load.ring_mm + 1.0;
       near_holes.any.push_back(ball);
     }
     if (!near_holes.any.empty()) spec.local_size = {{near_holes, config.fea.hole_edge_mm}};
@@ -213,7 +212,7 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
       fem::RoundHole round;
       round.centre = holes[h].centre;
       round.axis = holes[h].normal;
-      round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
+      round.radius_mm = holes[h].radius_mm;
       round.wall.kind = fem::Selector::Kind::triangles;
       round.wall.triangles = load.hole_walls[h];
       round.wall.label = "wall of hole " + std::to_string(h);

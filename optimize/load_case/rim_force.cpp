@@ -62,6 +62,12 @@ class RimForce final : public RimCaseKind {
     return cases;
   }
 
+  std::string summary() const override {
+    return "`force_n` N on the distal rim's wall along `direction` ([x, y, z] in scan coordinates, or one of "
+           "\"toward_marker\", \"away_from_marker\", \"across_positive\", \"across_negative\" in the cast's "
+           "frame), the proximal rim fixed";
+  }
+
   std::string describe(const LoadCaseParams& c) const override {
     return fmt::format("{:.0f} N on the distal rim, {}, the proximal rim fixed", c.force_n,
                        c.direction.empty() ? std::string("along the given vector") : c.direction);

@@ -38,6 +38,10 @@ class RimTorque final : public RimCaseKind {
     return cases;
   }
 
+  std::string summary() const override {
+    return "`torque_nmm` N·mm about the cast's axis (right-handed) on the distal rim's wall, the proximal rim fixed";
+  }
+
   std::string describe(const LoadCaseParams& c) const override {
     return fmt::format("{:.0f} N mm about the cast's axis on the distal rim, the proximal rim fixed", c.torque_nmm);
   }

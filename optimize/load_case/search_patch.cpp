@@ -18,7 +18,11 @@ SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geome
   if (loaded.empty()) throw std::invalid_argument("the design has no holes to load");
   SearchPatch patch;
   patch.radius_mm = radius_mm;
-  for (int h : loaded) patch.centres.push_back(pattern.holes[h].centre);
+  double loaded_radius_mm = 0;  // the largest loaded hole's
+  for (int h : loaded) {
+    patch.centres.push_back(pattern.holes[h].centre);
+    loaded_radius_mm = std::max(loaded_radius_mm, pattern.holes[h].radius_mm);
+  }
   const auto distance = [&](const geometry::Vec3& x) {  // to the nearest loaded hole
     double d = std::numeric_limits<double>::infinity();
     for (const geometry::Vec3& c : patch.centres) d = std::min(d, (x - c).norm());
@@ -35,7 +39,7 @@ SearchPatch patch_of_radius(const geometry::SurfacePattern& pattern, const geome
   const std::vector<int> component = geometry::triangle_components(ball, &count);
   if (count == 0) throw std::runtime_error("the search patch is empty");
   if (count > 1) {
-    const double near_mm = 0.5 * config.ventilation.hole_diameter_mm + config.load.ring_mm + 1.0;
+    const double near_mm = loaded_radius_mm + config.load.ring_mm + 1.0;
     std::vector<bool> loaded_component(count, false);
     for (std::size_t f = 0; f < ball.triangles.size(); ++f)
       if (distance(ball.vertices[ball.triangles[f][0]]) < near_mm) loaded_component[component[f]] = true;
@@ -82,7 +86,9 @@ SearchPatch search_patch(const geometry::SurfacePattern& pattern, const geometry
         "analyse the whole cast");
   // A sphere through a hole's edge can still leave a boundary that touches itself; a sphere a little larger
   // misses that edge.
-  const double step_mm = 0.37 * config.ventilation.hole_diameter_mm + 0.5;
+  double largest_radius_mm = 0;
+  for (const geometry::Hole& h : pattern.holes) largest_radius_mm = std::max(largest_radius_mm, h.radius_mm);
+  const double step_mm = 0.74 * largest_radius_mm + 0.5;
   for (int attempt = 0;; ++attempt) {
     try {
       return patch_of_radius(pattern, centerline, rims, config, radius_mm + attempt * step_mm);

@@ -149,8 +149,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
     });
     geometry::SurfacePattern& pattern = *r.pattern;
     for (const geometry::Hole& h : pattern.holes)
-      round.centres.push_back(h.centre), round.axes.push_back(h.normal);
-    round.radius_mm = 0.5 * config.ventilation.hole_diameter_mm;
+      round.centres.push_back(h.centre), round.axes.push_back(h.normal), round.radii_mm.push_back(h.radius_mm);
     round.segments = config.ventilation.cast_rim_segments;
     // Two independent chains from the planned pattern (its cut, then the solid from it) and the reference
     // solid: built at once.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <stdexcept>
 
 #include "geometry/mesh_io.hpp"
@@ -98,17 +99,26 @@ json solid_json(const DesignConfig& config, const DesignResult& r) {
   return solid;
 }
 
-// The holes against their nominal size: removed volume vs count x πd²/4 x t.
+// The holes against their nominal size: removed volume vs the holes' πd²/4 x t. "diameter_mm" is the holes'
+// diameter, or the list of their diameters where they differ.
 json holes_json(const DesignConfig& config, const DesignResult& r) {
   const geometry::SurfacePattern& p = *r.pattern;
-  const double d = config.ventilation.hole_diameter_mm;
+  std::map<double, int> holes_of_diameter;
   json centres = json::array();
-  for (const auto& h : p.holes) centres.push_back(to_json(h.centre));
-  const double hole_area = static_cast<double>(p.holes.size()) * M_PI * d * d / 4.0;
+  for (const auto& h : p.holes) {
+    centres.push_back(to_json(h.centre));
+    ++holes_of_diameter[2 * h.radius_mm];
+  }
+  double hole_area = 0;
+  json diameters = json::array();
+  for (const auto& [d, count] : holes_of_diameter) {
+    hole_area += static_cast<double>(count) * M_PI * d * d / 4.0;
+    diameters.push_back(d);
+  }
   return {{"count", p.holes.size()},
           {"dropped", p.holes_dropped},
           {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
-          {"diameter_mm", d},
+          {"diameter_mm", diameters.size() == 1 ? diameters.front() : diameters},
           {"rows", p.layout.rows.size()},
           {"holes_per_row", config.ventilation.holes_per_row},
           {"beta_deg", p.layout.beta_deg},

@@ -398,7 +398,9 @@ class Search {
       const auto& triangles = patch.solid.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
       const fem::AnalysisResult first = fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec);
       // The same hot spot: on the same hole's edge (the peak node can move round the edge between meshes).
-      if ((hot_spot(first) - hot_spot(whole)).norm() > config.ventilation.hole_diameter_mm + 1.0) return std::nullopt;
+      double widest_hole_mm = 0;
+      for (const geometry::Hole& h : design.pattern->holes) widest_hole_mm = std::max(widest_hole_mm, 2 * h.radius_mm);
+      if ((hot_spot(first) - hot_spot(whole)).norm() > widest_hole_mm + 1.0) return std::nullopt;
       fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);
       const double ratio = check.min_safety_factor / first.min_safety_factor;
       check.min_safety_factor = whole.min_safety_factor * ratio;

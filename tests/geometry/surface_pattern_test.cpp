@@ -223,8 +223,8 @@ TEST(SurfacePattern, HoleRimsLieOnTheirCirclesAndTheCastsHaveCastRimSegmentsCorn
   check(pattern.with_holes_and_gap, 8);
   // The printable cast: every hole's wall split to cast_rim_segments quads at least, corners on the circle.
   RoundRims round;
-  for (const Hole& h : pattern.holes) round.centres.push_back(h.centre), round.axes.push_back(h.normal);
-  round.radius_mm = r;
+  for (const Hole& h : pattern.holes)
+    round.centres.push_back(h.centre), round.axes.push_back(h.normal), round.radii_mm.push_back(h.radius_mm);
   round.segments = p.ventilation.cast_rim_segments;
   const std::vector<Plane> rims(kEnds.begin(), kEnds.end());
   const CastSolid cast = build_solid(pattern.with_holes_and_gap, {2.0, 1.0, 3}, rims, round);
