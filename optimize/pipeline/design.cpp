@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <functional>
 #include <stdexcept>
@@ -12,6 +14,7 @@
 #include "geometry/flare.hpp"
 #include "geometry/print_pose.hpp"
 #include "geometry/remesh.hpp"
+#include "optimize/config/json_schema.hpp"
 #include "optimize/load_case/load_case_kind.hpp"
 
 namespace orthocast::optimize {
@@ -235,6 +238,17 @@ void require_valid_solid(const DesignResult& r) {
                     name, s.self_intersections, at.x(), at.y(),
                     at.z(), to_rim, fix));
   }
+}
+
+std::string prepared_stage_key(const DesignConfig& config) {
+  // What design_after_import reads (the import's own settings are the scan's, fixed for an evaluator).
+  const nlohmann::json all = design_config_to_json(config);
+  nlohmann::json key = nlohmann::json::object();
+  for (const char* section : {"units", "clip", "centerline", "fine_clip", "flare", "remesh", "clearance_mm"})
+    key[section] = all.at(section);
+  // The clearance's offset takes the solid's step and smoothing (not its thickness: the pattern's stage).
+  key["solid"] = {{"step_mm", config.solid.step_mm}, {"smoothing_iterations", config.solid.smoothing_iterations}};
+  return key.dump();
 }
 
 DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config,

@@ -85,7 +85,7 @@ const DesignEvaluation* DesignEvaluator::cached(const DesignPoint& point, bool f
 }
 
 const DesignResult& DesignEvaluator::prepared(const DesignConfig& config) {
-  const long key = std::lround(config.remesh.target_edge_mm * 1000);
+  const std::string key = prepared_stage_key(config);
   auto it = prepared_.find(key);
   if (it == prepared_.end()) it = prepared_.emplace(key, prepare_design(scan_, config)).first;
   return it->second;

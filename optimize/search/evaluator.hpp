@@ -101,7 +101,8 @@ void apply_limits(DesignEvaluation& e, const OptimizeSettings& limits);
 constexpr double kInvalidDesignPenalty = 10.0;
 
 /// Evaluates designs of one scan; reuses the stages before the pattern (clip ... remesh) for every
-/// evaluation at the same mesh size, and caches evaluations by their rounded design points.
+/// evaluation whose config gives those stages the same values (prepared_stage_key), and caches evaluations by
+/// their rounded design points.
 class DesignEvaluator {
  public:
   DesignEvaluator(const geometry::ImportedScan& scan, const DesignConfig& config);
@@ -113,7 +114,8 @@ class DesignEvaluator {
   /// The config with the point applied (mesh size as for the coarse or full evaluation).
   DesignConfig config_for(const DesignPoint& point, bool full_mesh) const;
   std::size_t cache_hits() const { return hits_; }
-  /// The design pipeline alone (no analysis) on `config`: the stages before the pattern reused per remesh size.
+  /// The design pipeline alone (no analysis) on `config`: the stages before the pattern reused per
+  /// prepared_stage_key.
   DesignResult design_at(const DesignConfig& config) { return complete_design(prepared(config), config); }
   /// The cached evaluation of the point, if there is one.
   const DesignEvaluation* cached(const DesignPoint& point, bool full_mesh) const;
@@ -140,14 +142,15 @@ class DesignEvaluator {
   CaseEvaluation case_evaluation(const std::string& name, const std::string& kind, const std::string& model,
                                  double min_safety_factor, double max_displacement_mm,
                                  const geometry::Vec3& hot_spot) const;
-  // The stages before the pattern at the config's remesh size, made once per size.
+  // The stages before the pattern for the config, made once per prepared_stage_key (the remesh size, and any
+  // value of those stages a variable sets).
   const DesignResult& prepared(const DesignConfig& config);
   // Safety factor, displacement and the constraint value from an analysis.
   void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;
 
   const geometry::ImportedScan& scan_;
   DesignConfig base_;
-  std::map<long, DesignResult> prepared_;  // by remesh.target_edge_mm in um
+  std::map<std::string, DesignResult> prepared_;  // by prepared_stage_key
   std::map<CacheKey, DesignEvaluation> cache_;
   std::size_t hits_ = 0;
 };

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "optimize/optimize_fixtures.hpp"
 
 namespace orthocast::optimize {
@@ -26,6 +28,32 @@ TEST(Evaluator, CachesByTheRoundedPointAndNamesTheBindingConstraint) {
   EXPECT_EQ(evaluator.cached({4.0, 6, 2.0}, true), nullptr);  // the full mesh is another cache line
   EXPECT_DOUBLE_EQ(evaluator.config_for({4.0, 6, 2.0}, false).remesh.target_edge_mm,
                    config.optimize.coarse_max_edge_mm);
+}
+
+// The stages before the pattern are reused only for configs that give them the same values: a value those
+// stages read (the clearance, the flare band) is never served the design of another.
+TEST(Evaluator, ReusesThePreparedStagesOnlyWhereTheirSettingsAgree) {
+  const geometry::ImportedScan scan = test::cylinder_scan();
+  const DesignConfig config = test::tiny_config(1.0);
+  DesignConfig clearance = config, thicker = config;
+  clearance.clearance_mm = 1.0;
+  thicker.solid.thickness_mm = config.solid.thickness_mm + 1.0;
+  EXPECT_NE(prepared_stage_key(clearance), prepared_stage_key(config));
+  EXPECT_EQ(prepared_stage_key(thicker), prepared_stage_key(config));  // the wall is the pattern's stage
+  DesignConfig band = config;
+  band.flare.band_mm = config.flare.band_mm + 1.0;
+  EXPECT_NE(prepared_stage_key(band), prepared_stage_key(config));
+  DesignEvaluator evaluator(scan, config);
+  const DesignResult plain = evaluator.design_at(config);
+  const DesignResult padded = evaluator.design_at(clearance);
+  // 1 mm of clearance moves the skin out: the cast's volume inside grows.
+  double plain_radius = 0, padded_radius = 0;
+  for (const geometry::Vec3& v : plain.remeshed.vertices) plain_radius += std::hypot(v.x(), v.y());
+  for (const geometry::Vec3& v : padded.remeshed.vertices) padded_radius += std::hypot(v.x(), v.y());
+  plain_radius /= static_cast<double>(plain.remeshed.vertices.size());
+  padded_radius /= static_cast<double>(padded.remeshed.vertices.size());
+  EXPECT_NEAR(padded_radius - plain_radius, 1.0, 0.2);
+  EXPECT_GT(padded.solid.report.volume_mm3, 0);
 }
 
 TEST(Evaluator, InvalidGeometryIsInfeasibleWithAReasonNeverACrash) {
