@@ -37,6 +37,7 @@ orthocast_test(geometry_tests
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp
   optimize/config/config_test.cpp
+  optimize/config/config_reference_test.cpp
   optimize/pipeline/design_test.cpp
   optimize/pipeline/design_outputs_test.cpp
   optimize/pipeline/solid_analysis_test.cpp
@@ -51,6 +52,10 @@ orthocast_test(optimize_tests
   optimize/load_case/analysis_spec_test.cpp
   optimize/load_case/search_patch_test.cpp
   optimize/load_case/shell_model_test.cpp
+  optimize/load_case/load_case_kinds_test.cpp
+  optimize/load_case/hole_pressure_test.cpp
+  optimize/load_case/rim_force_test.cpp
+  optimize/load_case/rim_torque_test.cpp
   optimize/search/design_variables_test.cpp
   optimize/search/evaluator_test.cpp
   optimize/search/optimizer_test.cpp
@@ -74,7 +79,7 @@ add_executable(fem_tests
   fem/tet_mesh_test.cpp
   fem/tet_element_test.cpp
   fem/linear_solver_test.cpp
-  fem/iterative_solver_test.cpp
+  fem/petsc_solver_test.cpp
   fem/elasticity_test.cpp
   fem/shell_test.cpp
   fem/selectors_test.cpp
@@ -90,7 +95,7 @@ gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)
 
 # The iterative solver on two MPI ranks (root may run them only with OpenMPI's two consent variables).
 if(ORTHOCAST_PETSC)
-  add_executable(fem_parallel_tests fem/iterative_solver_test.cpp fem/parallel_test_main.cpp)
+  add_executable(fem_parallel_tests fem/petsc_solver_test.cpp fem/parallel_test_main.cpp)
   target_include_directories(fem_parallel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fem_parallel_tests PRIVATE orthocast_fem GTest::gtest)
   add_test(NAME IterativeSolver.OnTwoMpiRanks

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -274,6 +275,23 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
 
 }  // namespace
 
+// The command's exit code; its error, if it throws, as one line with the exit code of its kind: 2 bad input
+// (std::invalid_argument), 3 the pipeline could not make it (std::runtime_error), 4 anything else.
+int exit_code_of(const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "\northocast: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "\northocast: failed: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "\northocast: internal error: " << e.what() << '\n';
+    return 4;
+  }
+}
+
 int main(int argc, char** argv) {
   // Under `mpirun -n N`, ranks 1..N-1 only serve the iterative solver's distributed solves (fem/parallel.hpp).
   const orthocast::fem::ParallelSession session;
@@ -342,26 +360,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  try {
+  return exit_code_of([&] {
     if (*design)
       return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
                                 design_slice, design_time_limit);
-    if (*analyze)
-      return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
+    if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
-    if (*reference) {
-      std::cout << orthocast::optimize::config_reference_markdown();
-      return 0;
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "\northocast: error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::runtime_error& e) {
-    std::cerr << "\northocast: failed: " << e.what() << '\n';
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "\northocast: internal error: " << e.what() << '\n';
-    return 4;
-  }
-  return 1;
+    std::cout << orthocast::optimize::config_reference_markdown();
+    return 0;
+  });
 }

@@ -1,4 +1,5 @@
-// The linear-solver seam: the compressed lower-triangle matrix and the direct solver behind it.
+// The linear-solver seam (linear_solver.cpp) and the direct solver behind it (cholmod_solver.cpp): the compressed
+// lower-triangle matrix, CHOLMOD's factorization with held trailing unknowns, its node-graph order, its OpenMP state.
 #include "fem/linear_solver.hpp"
 
 #include <gtest/gtest.h>
