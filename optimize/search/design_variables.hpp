@@ -1,8 +1,9 @@
 // The variables `orthocast optimize` tunes, as one table: what each is called (the config key, in
-// `optimize.variables` and in its stage's section), its resolution, the widest range a config may ask
-// for and its default range, and how it sets a config. Encoding, the evaluation cache, history.csv,
-// optimum.json, the report and the config's range checks all read this table, so a fourth variable is
-// one more row.
+// `optimize.variables` and in its stage's section), its resolution, the stage it changes, the widest range a
+// config may ask for and its default range, and how it sets a config. Encoding, the evaluation cache,
+// history.csv, optimum.json, the report and the config's range checks all read this table; the
+// response-surface strategy asks for its shape (two pattern variables, a count among them, then the wall:
+// response_surface.hpp), which a fourth row does not have yet.
 #pragma once
 
 #include <array>
@@ -14,6 +15,11 @@ namespace orthocast::optimize {
 
 struct DesignConfig;
 
+/// The first stage of the design pipeline a variable changes: what a new value must re-run. `prepared`: the
+/// stages before the pattern (clip ... remesh; the evaluator re-runs them per prepared_stage_key); `pattern`: the
+/// surface pattern and everything after it; `wall`: the solid's offset (the pattern's cut surface stays).
+enum class DesignStage { prepared, pattern, wall };
+
 struct DesignVariable {
   const char* name;    ///< key, e.g. "hole_diameter_mm"
   const char* label;   ///< report row, e.g. "hole diameter (mm)"
@@ -21,6 +27,7 @@ struct DesignVariable {
   const char* unit;    ///< "mm", or "" for a count
   double per_unit;     ///< resolution: values are rounded to multiples of 1 / per_unit (20: 0.05 mm)
   bool integer;        ///< a count: relaxed to a real variable in the search and rounded
+  DesignStage stage;   ///< the first stage it changes
   std::array<double, 2> limits;    ///< the widest range a config may give
   std::array<double, 2> defaults;  ///< the range when the config gives none
   double (*get)(const DesignConfig&);

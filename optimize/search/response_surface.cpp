@@ -99,10 +99,13 @@ double SurfacePrediction::displacement_mm(double t) const { return std::exp(u_at
 ResponseSurfaceSearch::ResponseSurfaceSearch(const OptimizeSettings& o, SearchLimits limits,
                                              Evaluate evaluate)
     : o_(o), limits_(limits), evaluate_(std::move(evaluate)) {
+  // Its models are written on this shape: a continuous and an integer pattern variable (the fits' quadratic),
+  // then the wall (the power law); the table says which is which.
   const auto& v = design_variables();
-  if (v.size() != 3 || std::string(v[kD].name) != "hole_diameter_mm" ||
-      std::string(v[kM].name) != "holes_per_row" || std::string(v[kT].name) != "thickness_mm")
-    throw std::logic_error("the response-surface search models (hole diameter, holes per row, thickness)");
+  if (v.size() != 3 || v[kD].stage != DesignStage::pattern || v[kD].integer || v[kM].stage != DesignStage::pattern ||
+      !v[kM].integer || v[kT].stage != DesignStage::wall || v[kT].integer)
+    throw std::logic_error(
+        "the response-surface search models two pattern variables (a size and a count) and the wall");
 }
 
 DesignEvaluation ResponseSurfaceSearch::evaluate(const DesignPoint& p) {
