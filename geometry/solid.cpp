@@ -352,25 +352,6 @@ void join_overlapping_shells(CastSolid& solid) {
   }
 }
 
-// The hole each wall loop goes round (its inner corners' centroid within r / 2 of the hole's centre); the
-// walls are the faces from `first_wall` on, two a quad, the first's corner 0 on the inner shell.
-std::unordered_map<int, int> hole_of_wall_loop(const CastSolid& solid, const RoundRims& rims,
-                                               std::size_t first_wall) {
-  const SurfaceMesh& m = solid.mesh;
-  std::unordered_map<int, std::pair<Vec3, int>> loop_sum;
-  for (std::size_t f = first_wall; f < m.triangles.size(); f += 2) {
-    auto& [sum, count] = loop_sum.try_emplace(solid.wall_loop[f], Vec3::Zero(), 0).first->second;
-    sum += m.vertices[m.triangles[f][0]];
-    ++count;
-  }
-  std::unordered_map<int, int> hole_of_loop;
-  for (const auto& [loop, sc] : loop_sum)
-    for (std::size_t h = 0; h < rims.centres.size(); ++h)
-      if ((sc.first / sc.second - rims.centres[h]).norm() < 0.5 * rims.radii_mm[h])
-        hole_of_loop[loop] = static_cast<int>(h);
-  return hole_of_loop;
-}
-
 // Faces with their kind and wall loop, as CastSolid keeps them.
 struct SolidFaces {
   std::vector<Triangle> triangles;
@@ -425,13 +406,14 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
   if (rims.segments <= 0 || rims.centres.empty()) return;
   if (rims.axes.size() != rims.centres.size() || rims.radii_mm.size() != rims.centres.size())
     throw std::invalid_argument("round rims need an axis and a radius for each hole centre");
+  if (rims.hole_of_loop.size() != solid.loop_is_rim.size())
+    throw std::invalid_argument("round rims need the hole of each of the surface's boundary loops");
   SurfaceMesh& m = solid.mesh;
   const int n = inner_count;
   const std::unordered_map<std::uint64_t, int> shell_triangle = shell_triangle_on_edge(solid);
   std::size_t first_wall = m.triangles.size();
   for (std::size_t t = 0; t < m.triangles.size() && first_wall == m.triangles.size(); ++t)
     if (solid.face_kind[t] == SolidFace::wall) first_wall = t;
-  const std::unordered_map<int, int> hole_of_loop = hole_of_wall_loop(solid, rims, first_wall);
 
   std::vector<bool> replaced(m.triangles.size(), false);
   SolidFaces added;
@@ -457,10 +439,10 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
     replaced[t] = true;
   };
   for (std::size_t f = first_wall; f + 1 < m.triangles.size(); f += 2) {
-    const auto hole = hole_of_loop.find(solid.wall_loop[f]);
-    if (hole == hole_of_loop.end()) continue;
+    const int hole = rims.hole_of_loop[solid.wall_loop[f]];
+    if (hole < 0 || hole >= static_cast<int>(rims.centres.size())) continue;
     const int a = m.triangles[f][0], b = m.triangles[f][1];  // the quad (a, b, b + n), (a, b + n, a + n)
-    const Vec3 c = rims.centres[hole->second], axis = rims.axes[hole->second].normalized();
+    const Vec3 c = rims.centres[hole], axis = rims.axes[hole].normalized();
     const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
     const Vec3 da = m.vertices[a] - c, db = m.vertices[b] - c;
     const double angle_a = std::atan2(da.dot(e2), da.dot(e1));
@@ -476,7 +458,7 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
     for (int p = 1; p < pieces; ++p) {
       const double s = static_cast<double>(p) / pieces, angle = angle_a + s * turn;
       const Vec3 on_circle = c + ((1 - s) * da.dot(axis) + s * db.dot(axis)) * axis +
-                             rims.radii_mm[hole->second] * (std::cos(angle) * e1 + std::sin(angle) * e2);
+                             rims.radii_mm[hole] * (std::cos(angle) * e1 + std::sin(angle) * e2);
       m.vertices.push_back(on_circle);
       inner.push_back(static_cast<int>(m.vertices.size()) - 1);
       m.vertices.push_back(on_circle + (1 - s) * offset_a + s * offset_b);

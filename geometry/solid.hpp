@@ -19,7 +19,10 @@ struct SolidParams {
 struct RoundRims {
   std::vector<Vec3> centres, axes;  ///< per hole: a point on its axis (on the skin) and the axis
   std::vector<double> radii_mm;     ///< per hole: its radius about the axis
-  int segments = 0;                 ///< 0: no splitting
+  /// Per boundary loop of the surface (boundary_loops' order): the hole it is the rim of, or -1
+  /// (geometry::hole_of_boundary_loops): the walls to split are found by what made them, not by position.
+  std::vector<int> hole_of_loop;
+  int segments = 0;  ///< 0: no splitting
 };
 
 /// Which part of the solid a triangle belongs to.

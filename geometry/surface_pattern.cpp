@@ -320,14 +320,12 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
   auto normal = [&](const Triangle& t, const std::vector<Vec3>& x) {
     return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
   };
-  for (const std::vector<int>& loop : boundary_loops(mesh)) {
-    Vec3 centroid = Vec3::Zero();
-    for (int v : loop) centroid += mesh.vertices[v];
-    centroid /= static_cast<double>(loop.size());
-    const Hole* hole = nullptr;
-    for (const Hole& h : holes)
-      if ((h.centre - centroid).norm() < 0.5 * h.radius_mm) hole = &h;
-    if (!hole) continue;  // an end rim (or the gap)
+  const std::vector<std::vector<int>> loops = boundary_loops(mesh);
+  const std::vector<int> hole_of = hole_of_boundary_loops(mesh, holes);
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    const std::vector<int>& loop = loops[l];
+    if (hole_of[l] < 0) continue;  // an end rim (or the gap)
+    const Hole* hole = &holes[hole_of[l]];
     const double radius_mm = hole->radius_mm;
     std::vector<Vec3> moved = mesh.vertices;
     for (int v : loop) {
@@ -350,6 +348,30 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
 }
 
 }  // namespace
+
+std::vector<int> hole_of_loops(const std::vector<std::vector<Vec3>>& loops, const std::vector<Hole>& holes) {
+  std::vector<int> hole_of(loops.size(), -1);
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    if (loops[l].empty()) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t h = 0; h < holes.size(); ++h) {
+      double off = 0;  // mean distance of the loop's points from the hole's sphere
+      for (const Vec3& x : loops[l]) off += std::abs((x - holes[h].centre).norm() - holes[h].radius_mm);
+      off /= static_cast<double>(loops[l].size());
+      if (off < 0.5 * holes[h].radius_mm && off < best) best = off, hole_of[l] = static_cast<int>(h);
+    }
+  }
+  return hole_of;
+}
+
+std::vector<int> hole_of_boundary_loops(const SurfaceMesh& mesh, const std::vector<Hole>& holes) {
+  std::vector<std::vector<Vec3>> points;
+  for (const std::vector<int>& loop : boundary_loops(mesh)) {
+    std::vector<Vec3>& p = points.emplace_back();
+    for (int v : loop) p.push_back(mesh.vertices[v]);
+  }
+  return hole_of_loops(points, holes);
+}
 
 SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,
                                     const std::array<Plane, 2>& ends, const PatternParams& params) {

@@ -110,6 +110,16 @@ struct SurfacePattern {
   SurfaceMesh refined;
 };
 
+/// The hole each loop is the rim of, by what made it: the hole on whose ball's sphere (the cut's zero set,
+/// Fig. 4) the loop's points lie nearest, on average within half its radius - the cut puts its crossings there;
+/// the remesh after it keeps rim vertices on their cut curves but can collapse a short rim edge to a point up to
+/// a third of the radius inside; the rims' rounding moves them by the skin's sag only. -1 for a loop on no
+/// hole's sphere (an end rim, the gap).
+std::vector<int> hole_of_loops(const std::vector<std::vector<Vec3>>& loops, const std::vector<Hole>& holes);
+
+/// hole_of_loops for the boundary loops of `mesh`, in boundary_loops' order (CastSolid::wall_loop's indices).
+std::vector<int> hole_of_boundary_loops(const SurfaceMesh& mesh, const std::vector<Hole>& holes);
+
 /// Which of the pattern's two cut surfaces.
 enum class PatternCut { holes, holes_and_gap };
 

@@ -28,6 +28,34 @@ std::vector<int> loaded_hole_indices(const std::vector<geometry::Hole>& holes, c
   return order;
 }
 
+namespace {
+
+// Per hole, its wall's triangles: the walls of the boundary loop that is the hole's rim (geometry::hole_of_loops
+// on the loop's points on the inner shell, the skin the holes were cut from).
+std::vector<std::vector<int>> hole_walls(const geometry::CastSolid& fea, const std::vector<geometry::Hole>& holes) {
+  std::vector<bool> on_skin(fea.mesh.vertices.size(), false);
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f)
+    if (fea.face_kind[f] == geometry::SolidFace::inner)
+      for (int v : fea.mesh.triangles[f]) on_skin[v] = true;
+  std::vector<std::vector<geometry::Vec3>> loop_points(fea.loop_is_rim.size());
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    const int loop = fea.wall_loop[f];
+    if (fea.face_kind[f] != geometry::SolidFace::wall || loop < 0 || fea.loop_is_rim[loop]) continue;
+    for (int v : fea.mesh.triangles[f])
+      if (on_skin[v]) loop_points[loop].push_back(fea.mesh.vertices[v]);
+  }
+  const std::vector<int> hole_of = geometry::hole_of_loops(loop_points, holes);
+  std::vector<std::vector<int>> walls(holes.size());
+  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
+    const int loop = fea.wall_loop[f];
+    if (fea.face_kind[f] == geometry::SolidFace::wall && loop >= 0 && hole_of[loop] >= 0)
+      walls[hole_of[loop]].push_back(static_cast<int>(f));
+  }
+  return walls;
+}
+
+}  // namespace
+
 PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<geometry::Hole>& holes,
                               const geometry::Centerline& cl, const DesignConfig& config) {
   return paper_load_case(fea, holes, cl, config, config.load);
@@ -73,25 +101,7 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     }
   }
   lc.total_force_n = load.pressure_mpa * lc.loaded_area_mm2;
-  // Each hole wall quad belongs to the hole whose axis it lies nearest (within 1.5 r + 0.5 mm of it: the
-  // outer rim leans out a little on a convex skin; neighbouring holes are d + ligament apart).
-  lc.hole_walls.resize(holes.size());
-  for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {
-    if (fea.face_kind[f] != geometry::SolidFace::wall || fea.loop_is_rim[fea.wall_loop[f]]) continue;
-    const auto& t = fea.mesh.triangles[f];
-    const geometry::Vec3 c =
-        (fea.mesh.vertices[t[0]] + fea.mesh.vertices[t[1]] + fea.mesh.vertices[t[2]]) / 3.0;
-    int nearest = -1;
-    double nearest_mm = std::numeric_limits<double>::infinity();
-    for (std::size_t h = 0; h < holes.size(); ++h) {
-      const geometry::Vec3 d = c - holes[h].centre;
-      const double along = d.dot(holes[h].normal);
-      const double across = (d - along * holes[h].normal).norm();
-      if (along < -0.5 || along > depth || across > nearest_mm || across > 1.5 * holes[h].radius_mm + 0.5) continue;
-      nearest = static_cast<int>(h), nearest_mm = across;
-    }
-    if (nearest >= 0) lc.hole_walls[nearest].push_back(static_cast<int>(f));
-  }
+  lc.hole_walls = hole_walls(fea, holes);
   return lc;
 }
 

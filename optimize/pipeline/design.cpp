@@ -162,6 +162,7 @@ void design_pattern_and_solids(const DesignConfig& config, DesignResult& r, Stag
           [&] {
             pattern.with_holes_and_gap = geometry::cut_surface_pattern(r.remeshed, pattern, params,
                                                                        geometry::PatternCut::holes_and_gap);
+            round.hole_of_loop = geometry::hole_of_boundary_loops(pattern.with_holes_and_gap, pattern.holes);
             r.solid = geometry::build_solid(pattern.with_holes_and_gap, config.solid, rims, round);
           }},
          {"fea model",

@@ -125,6 +125,39 @@ TEST(SurfacePattern, HolesAreThroughHolesAndTheGapOpensTheCast) {
   EXPECT_GT(fea.report.volume_mm3 - cast.report.volume_mm3, 0.5 * p.gap.width_mm * kL * sp.thickness_mm);
 }
 
+// Each boundary loop is matched to the hole that cut it - every hole's rim to its own hole, each once, the end
+// rims and the gap to none - and a loop whose corners the remesh pulled inside its circle still to its hole.
+TEST(SurfacePattern, EachLoopIsTheRimOfTheHoleThatCutIt) {
+  const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, params());
+  for (const SurfaceMesh* cut : {&pattern.with_holes, &pattern.with_holes_and_gap}) {
+    const std::vector<std::vector<int>> loops = boundary_loops(*cut);
+    const std::vector<int> hole_of = hole_of_boundary_loops(*cut, pattern.holes);
+    ASSERT_EQ(hole_of.size(), loops.size());
+    std::map<int, int> loops_of_hole;
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      if (hole_of[l] < 0) continue;
+      ++loops_of_hole[hole_of[l]];
+      Vec3 centroid = Vec3::Zero();  // the rim goes round its hole's centre
+      for (int v : loops[l]) centroid += cut->vertices[v] / static_cast<double>(loops[l].size());
+      EXPECT_LT((centroid - pattern.holes[hole_of[l]].centre).norm(), 0.3 * pattern.holes[hole_of[l]].radius_mm);
+    }
+    EXPECT_EQ(loops_of_hole.size(), pattern.holes.size());
+    for (const auto& [hole, count] : loops_of_hole) EXPECT_EQ(count, 1) << "hole " << hole;
+    EXPECT_EQ(loops.size() - pattern.holes.size(), cut == &pattern.with_holes ? 2u : 1u);  // rims (and gap)
+  }
+  // A square inscribed in a hole's circle, one corner pulled a third of the radius in: still that hole's.
+  const Hole& h = pattern.holes.front();
+  const Vec3 e1 = h.normal.unitOrthogonal(), e2 = h.normal.cross(e1);
+  std::vector<Vec3> square;
+  for (int k = 0; k < 4; ++k) {
+    const double r = k == 0 ? 2.0 / 3.0 * h.radius_mm : h.radius_mm;
+    square.push_back(h.centre + r * (std::cos(k * M_PI / 2) * e1 + std::sin(k * M_PI / 2) * e2));
+  }
+  std::vector<Vec3> far = square;
+  for (Vec3& x : far) x += 50.0 * h.normal;
+  EXPECT_EQ(hole_of_loops({square, far, {}}, pattern.holes), (std::vector<int>{0, -1, -1}));
+}
+
 TEST(SurfacePattern, HolesTooCloseToTheGapAreDroppedAndCounted) {
   PatternParams p = params();
   p.ventilation.blank_angle_deg = 3;  // the first and last holes of each row sit on the gap
@@ -225,6 +258,7 @@ TEST(SurfacePattern, HoleRimsLieOnTheirCirclesAndTheCastsHaveCastRimSegmentsCorn
   RoundRims round;
   for (const Hole& h : pattern.holes)
     round.centres.push_back(h.centre), round.axes.push_back(h.normal), round.radii_mm.push_back(h.radius_mm);
+  round.hole_of_loop = hole_of_boundary_loops(pattern.with_holes_and_gap, pattern.holes);
   round.segments = p.ventilation.cast_rim_segments;
   const std::vector<Plane> rims(kEnds.begin(), kEnds.end());
   const CastSolid cast = build_solid(pattern.with_holes_and_gap, {2.0, 1.0, 3}, rims, round);
