@@ -28,6 +28,8 @@ add_library(orthocast_fem
   tetgen_mesher.cpp
   round_holes.cpp
   analysis.cpp
+  size_estimate.cpp
+  hot_spot.cpp
   results_io.cpp
 )
 target_include_directories(orthocast_fem PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CHOLMOD_INCLUDE_DIR})

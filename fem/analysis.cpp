@@ -3,31 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
+#include "fem/analysis_internal.hpp"
 #include "fem/parallel.hpp"
 
 namespace orthocast::fem {
 namespace {
-
-using Triangle = std::array<int, 3>;
-
-// Each input point's target edge: mesh.max_edge_mm (none with a kept surface), the finest local size on it.
-std::vector<double> point_targets(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                  const AnalysisSpec& spec) {
-  const double elsewhere_mm =
-      spec.mesh.keep_surface ? std::numeric_limits<double>::infinity() : spec.mesh.max_edge_mm;
-  std::vector<double> point_edge_mm(points.size(), elsewhere_mm);
-  for (const LocalSize& local : spec.local_size)
-    for (int t : select_required(points, triangles, local.faces, "local mesh size"))
-      for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
-  return point_edge_mm;
-}
 
 void check_spec(const AnalysisSpec& spec) {
   validate(spec.material);
@@ -300,45 +285,6 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
   return lc;
 }
 
-// What the safety factor's band keeps its distance from: the supports and the faces a resultant loads - both
-// idealised (a clamp, a traction spread evenly over a rim), with a stress at their edges that depends on the
-// idealisation only. Not a submodel's cut (its prescribed nodes): check_hot_spot_on_submodel leaves its own
-// cut band to the coarse answer, and a wider support band there would leave a strip that neither counts.
-std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
-  std::vector<Vec3> sources;
-  for (int v : load.fixed_nodes) sources.push_back(mesh.nodes[v]);
-  for (const RollerNode& v : load.roller_nodes) sources.push_back(mesh.nodes[v.node]);
-  for (const TractionLoad& t : load.tractions)
-    for (const BoundaryFace& f : t.faces)
-      for (int k = 0; k < 3; ++k) sources.push_back(mesh.nodes[f.nodes[k]]);
-  return sources;
-}
-
-// The stress the safety factor divides (spec's basis, beyond its band round the supports), over the nodes or
-// Gauss points `where` accepts: summarize's rule on a region.
-// `band`: the points the band is measured from, when not the case's own supports (a submodel's supports are only
-// the part of the solid's inside its box: the band must reach in from the solid's whole rims).
-BasisPeak basis_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const CaseResult& r,
-                           const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>* band = nullptr) {
-  const ElasticSolution& s = r.solution;
-  const std::vector<Vec3> supports = band ? *band : band_sources(mesh, r.load);
-  BasisPeak peak;
-  if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
-    const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
-    for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
-      if (!near[v] && where(mesh.nodes[v]) && s.von_mises_nodal[v] > peak.mpa)
-        peak = {s.von_mises_nodal[v], mesh.nodes[v]};
-    return peak;
-  }
-  const std::vector<double> values = spec.safety_factor_basis == SafetyBasis::gauss_peak
-                                         ? s.von_mises_gauss
-                                         : averaged_von_mises(s, spec.stress_average_radius_mm);
-  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
-  for (std::size_t q = 0; q < values.size(); ++q)
-    if (!near[q] && where(s.gauss_points[q]) && values[q] > peak.mpa) peak = {values[q], s.gauss_points[q]};
-  return peak;
-}
-
 // One case's maxima of displacement and von Mises stress (Gauss points, nodes, ball average), the safety
 // factor on the spec's basis, and the probes.
 void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<double>& averaged,
@@ -402,108 +348,55 @@ void take_worst(const StressSummary& c, StressSummary& e) {
 
 }  // namespace
 
-namespace {
+// Each input point's target edge: mesh.max_edge_mm (none with a kept surface), the finest local size on it.
+std::vector<double> point_targets(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                                  const AnalysisSpec& spec) {
+  const double elsewhere_mm =
+      spec.mesh.keep_surface ? std::numeric_limits<double>::infinity() : spec.mesh.max_edge_mm;
+  std::vector<double> point_edge_mm(points.size(), elsewhere_mm);
+  for (const LocalSize& local : spec.local_size)
+    for (int t : select_required(points, triangles, local.faces, "local mesh size"))
+      for (int v : triangles[t]) point_edge_mm[v] = std::min(point_edge_mm[v], local.max_edge_mm);
+  return point_edge_mm;
+}
 
-// Tets per cell of the estimate: a regular tet of edge h fills h³ / 8.5, TetGen's volume bound makes them
-// smaller than that; fitted on the bundled cast's fea models (validation/README.md, "size estimate").
-constexpr double kTetsPerCell = 16.5;
+// What the safety factor's band keeps its distance from: the supports and the faces a resultant loads - both
+// idealised (a clamp, a traction spread evenly over a rim), with a stress at their edges that depends on the
+// idealisation only. Not a submodel's cut (its prescribed nodes): check_hot_spot_on_submodel leaves its own
+// cut band to the coarse answer, and a wider support band there would leave a strip that neither counts.
+std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
+  std::vector<Vec3> sources;
+  for (int v : load.fixed_nodes) sources.push_back(mesh.nodes[v]);
+  for (const RollerNode& v : load.roller_nodes) sources.push_back(mesh.nodes[v.node]);
+  for (const TractionLoad& t : load.tractions)
+    for (const BoundaryFace& f : t.faces)
+      for (int k = 0; k < 3; ++k) sources.push_back(mesh.nodes[f.nodes[k]]);
+  return sources;
+}
 
-// The estimate with every target edge scaled by `scale`.
-FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                               const AnalysisSpec& spec, const std::vector<double>& targets, double scale) {
-  double area = 0, volume = 0;
-  for (const Triangle& t : triangles) {
-    const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
-    area += 0.5 * (b - a).cross(c - a).norm();
-    volume += a.dot(b.cross(c)) / 6.0;
+// The stress the safety factor divides (spec's basis, beyond its band round the supports), over the nodes or
+// Gauss points `where` accepts: summarize's rule on a region.
+// `band`: the points the band is measured from, when not the case's own supports (a submodel's supports are only
+// the part of the solid's inside its box: the band must reach in from the solid's whole rims).
+BasisPeak basis_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const CaseResult& r,
+                           const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>* band) {
+  const ElasticSolution& s = r.solution;
+  const std::vector<Vec3> supports = band ? *band : band_sources(mesh, r.load);
+  BasisPeak peak;
+  if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
+    const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
+    for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
+      if (!near[v] && where(mesh.nodes[v]) && s.von_mises_nodal[v] > peak.mpa)
+        peak = {s.von_mises_nodal[v], mesh.nodes[v]};
+    return peak;
   }
-  const double wall = std::max(1e-6, area > 0 ? 2.0 * std::abs(volume) / area : 0);
-  // Each triangle stands for the half wall behind it (volume a t/2) in cells of h³ (h² min(h, t) where the
-  // wall is thinner than the tets: it is one flat layer thick). Where a local size h is finer than the mesh
-  // elsewhere (H), TetGen's quality bound grows the tets back to H within a few layers, so only a layer
-  // kFineLayers h deep is at h and the rest of the half wall at H.
-  constexpr double kFineLayers = 1.3;
-  const double elsewhere = spec.mesh.max_edge_mm * scale;
-  const auto cell = [wall](double h) { return h * h * std::min(h, wall); };
-  double cells = 0;
-  for (const Triangle& t : triangles) {
-    const Vec3 &a = points[t[0]], &b = points[t[1]], &c = points[t[2]];
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    const double own = std::max(1e-6, ((b - a).norm() + (c - b).norm() + (a - c).norm()) / 3.0);
-    double target = std::min({targets[t[0]], targets[t[1]], targets[t[2]], spec.mesh.max_edge_mm}) * scale;
-    if (spec.mesh.keep_surface) target = std::max(target, own);  // a kept surface is not split
-    const double h = std::max(1e-6, target), coarse = std::max(h, elsewhere);
-    const double fine_depth = coarse > h ? std::min(0.5 * wall, kFineLayers * h) : 0.5 * wall;
-    cells += area * (fine_depth / cell(h) + (0.5 * wall - fine_depth) / cell(coarse));
-    if (own < h) cells += 0.15 * area / (own * own);  // one layer of the kept surface's own finer size
-  }
-  FeSizeEstimate e;
-  e.tets = kTetsPerCell * cells * std::pow(8.0, spec.mesh.refine_levels);
-  e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
-  e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
-  e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;
-  // All ranks together: 3.2-3.3 GiB per M dofs measured on two ranks at 2.4 M and 5.7 M (2.6 on one rank at
-  // 1.7 M; validation/README.md).
-  e.iterative_peak_memory_gib = 0.5 + 3.2 * e.dofs / 1e6;
-  return e;
-}
-
-// The solver for the problem, or a refusal before meshing (with the estimate and the global mesh size that
-// would fit, the local sizes scaled alike) when the chosen one cannot hold it. The estimate is good to about
-// a factor of two either way (fem/analysis.hpp): auto takes the direct solver when its estimate fits the
-// limit; beyond twice the limit a solver is refused; between, the one asked for is tried (CHOLMOD still
-// reports a factor that does not fit).
-LinearSolverKind choose_solver(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                               const AnalysisSpec& spec, const std::vector<double>& targets,
-                               const FeSizeEstimate& e) {
-  const double limit_gib = spec.max_memory_gib > 0 ? spec.max_memory_gib : available_memory_gib();
-  const auto direct_fits = [&](const FeSizeEstimate& x, double margin) {
-    return (limit_gib <= 0 || x.peak_memory_gib <= margin * limit_gib) && x.factor_entries < margin * 2.1e9;
-  };
-  const auto iterative_fits = [&](const FeSizeEstimate& x) {
-    return limit_gib <= 0 || x.iterative_peak_memory_gib <= 2 * limit_gib;
-  };
-  LinearSolverKind kind = LinearSolverKind::direct;
-  if (spec.solver == SolverChoice::iterative ||
-      (spec.solver == SolverChoice::automatic && have_iterative_solver() && !direct_fits(e, 1) &&
-       iterative_fits(e)))
-    kind = LinearSolverKind::iterative;
-  const bool iterative = kind == LinearSolverKind::iterative;
-  const auto fits = [&](const FeSizeEstimate& x) { return iterative ? iterative_fits(x) : direct_fits(x, 2); };
-  if (fits(e)) return kind;
-  double scale = 1;
-  while (scale < 64 && !fits(estimate_scaled(points, triangles, spec, targets, scale))) scale *= 1.1;
-  std::ostringstream why;
-  why.precision(3);
-  why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about "
-      << (iterative ? e.iterative_peak_memory_gib : e.peak_memory_gib) << " GiB with the "
-      << (iterative ? "iterative" : "direct") << " solver";
-  if (!iterative && e.factor_entries >= 2 * 2.1e9)
-    why << ", beyond its 2^31-entry factor";
-  else
-    why << ", more than the " << limit_gib << " GiB available";
-  why << "; use mesh.max_edge_mm >= " << spec.mesh.max_edge_mm * scale << " (local sizes x" << scale << ")";
-  if (!iterative && have_iterative_solver() && iterative_fits(e))
-    why << ", or \"solver\": \"iterative\" (about " << e.iterative_peak_memory_gib << " GiB)";
-  why << ", or set mesh.max_memory_gib if more memory will be free";
-  throw ProblemTooLarge(why.str());
-}
-
-}  // namespace
-
-double available_memory_gib() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  double kib = 0;
-  std::string unit;
-  while (in >> key >> kib >> unit)
-    if (key == "MemAvailable:") return kib / (1024.0 * 1024.0);
-  return 0;
-}
-
-FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                const AnalysisSpec& spec) {
-  return estimate_scaled(points, triangles, spec, point_targets(points, triangles, spec), 1.0);
+  const std::vector<double> values = spec.safety_factor_basis == SafetyBasis::gauss_peak
+                                         ? s.von_mises_gauss
+                                         : averaged_von_mises(s, spec.stress_average_radius_mm);
+  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
+  for (std::size_t q = 0; q < values.size(); ++q)
+    if (!near[q] && where(s.gauss_points[q]) && values[q] > peak.mpa) peak = {values[q], s.gauss_points[q]};
+  return peak;
 }
 
 AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
@@ -573,235 +466,3 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
 
 }  // namespace orthocast::fem
 
-namespace orthocast::fem {
-
-BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
-  switch (basis) {
-    case SafetyBasis::nodal_peak:
-      return {r.max_von_mises_nodal_away_mpa, r.max_von_mises_nodal_away_at};
-    case SafetyBasis::gauss_peak:
-      return {r.max_von_mises_gauss_away_mpa, r.max_von_mises_gauss_away_at};
-    case SafetyBasis::ball_average:
-      return {r.max_von_mises_averaged_away_mpa, r.max_von_mises_averaged_away_at};
-  }
-  return {};
-}
-
-BasisPeak safety_basis_peak_with_band(const StressSummary& r, SafetyBasis basis) {
-  switch (basis) {
-    case SafetyBasis::nodal_peak:
-      return {r.max_von_mises_nodal_mpa, r.max_von_mises_nodal_at};
-    case SafetyBasis::gauss_peak:
-      return {r.max_von_mises_gauss_mpa, r.max_von_mises_gauss_at};
-    case SafetyBasis::ball_average:
-      return {r.max_von_mises_averaged_mpa, r.max_von_mises_averaged_at};
-  }
-  return {};
-}
-
-HotSpot find_hot_spot(const AnalysisResult& first, SafetyBasis basis, int case_index) {
-  const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
-  return hot_spot_at(first, case_index, safety_basis_peak(c, basis).at);
-}
-
-HotSpot hot_spot_at(const AnalysisResult& first, int case_index, const Vec3& at) {
-  const CaseResult& c = first.cases.at(static_cast<std::size_t>(case_index));
-  HotSpot h;
-  h.at = at;
-  // The element whose Gauss point is nearest the hot spot: its mean corner edge.
-  const ElasticSolution& s = c.solution;
-  std::size_t hot = 0;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t q = 0; q < s.gauss_points.size(); ++q) {
-    const double d = (s.gauss_points[q] - h.at).squaredNorm();
-    if (d < nearest) nearest = d, hot = q;
-  }
-  const int* e = first.mesh.element(hot / std::max(1, s.gauss_points_per_element));
-  static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
-  for (const auto& [a, b] : kEdges) h.edge_mm += (first.mesh.nodes[e[a]] - first.mesh.nodes[e[b]]).norm() / 6;
-  h.radius_mm = std::max(4.0 * h.edge_mm, 1.0);
-  return h;
-}
-
-namespace {
-
-Selector ball_selector(const HotSpot& h) {
-  Selector ball;
-  ball.kind = Selector::Kind::sphere;
-  ball.point = h.at;
-  ball.radius_mm = h.radius_mm;
-  ball.label = "hot spot";
-  return ball;
-}
-
-// A selector of the solid's surface as the part's triangles that lie in the triangles it selects there.
-class CarriedSelection {
- public:
-  CarriedSelection(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const Submodel& part)
-      : points_(points), triangles_(triangles), part_(part) {}
-  Selector operator()(const Selector& on_solid) const {
-    std::vector<char> picked(triangles_.size(), 0);
-    for (int t : select_triangles(points_, triangles_, on_solid)) picked[t] = 1;
-    Selector out;
-    out.kind = Selector::Kind::triangles;
-    out.label = on_solid.label;
-    for (std::size_t i = 0; i < part_.source.size(); ++i)
-      if (part_.source[i] >= 0 && picked[part_.source[i]]) out.triangles.push_back(static_cast<int>(i));
-    return out;
-  }
-
- private:
-  const std::vector<Vec3>& points_;
-  const std::vector<Triangle>& triangles_;
-  const Submodel& part_;
-};
-
-// The solid's load case on the part: each selector carried over (those that miss the part dropped), each
-// resultant's traction as the coarse analysis spread it over its whole faces (`coarse_load`: build_load_case
-// puts the resultants' tractions first, then the given fields').
-LoadCaseSpec carried_load_case(const LoadCaseSpec& on_solid, const LoadCase& coarse_load,
-                               const CarriedSelection& carried) {
-  auto reaches = [](const Selector& s) { return !s.triangles.empty(); };
-  LoadCaseSpec c;
-  c.name = on_solid.name;
-  c.kind = on_solid.kind;
-  for (const Selector& f : on_solid.fixed)
-    if (Selector s = carried(f); reaches(s)) c.fixed.push_back(std::move(s));
-  for (const Selector& f : on_solid.roller)
-    if (Selector s = carried(f); reaches(s)) c.roller.push_back(std::move(s));
-  for (const PrescribedDisplacement& p : on_solid.prescribed)
-    if (Selector s = carried(p.faces); reaches(s)) c.prescribed.push_back({std::move(s), p.displacement_mm});
-  for (const PressureLoad& p : on_solid.pressure)
-    if (Selector s = carried(p.faces); reaches(s)) c.pressure.push_back({p.mpa, std::move(s), p.rings});
-  for (std::size_t i = 0; i < on_solid.resultants.size() + on_solid.tractions.size(); ++i) {
-    const bool resultant = i < on_solid.resultants.size();
-    Selector s = carried(resultant ? on_solid.resultants[i].faces
-                                   : on_solid.tractions[i - on_solid.resultants.size()].faces);
-    if (!reaches(s)) continue;
-    const TractionLoad& spread = coarse_load.tractions.at(i);
-    c.tractions.push_back({std::move(s), spread.uniform_mpa, spread.gradient, spread.origin});
-  }
-  return c;
-}
-
-// The part's triangles on its box's cut (no source triangle): where the coarse field drives it.
-Selector submodel_cut(const Submodel& part) {
-  Selector cut;
-  cut.kind = Selector::Kind::triangles;
-  cut.label = "submodel cut";
-  for (std::size_t i = 0; i < part.source.size(); ++i)
-    if (part.source[i] < 0) cut.triangles.push_back(static_cast<int>(i));
-  if (cut.triangles.empty()) throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
-  return cut;
-}
-
-}  // namespace
-
-HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                        const Submodel& part, const AnalysisSpec& spec,
-                                        const AnalysisResult& first, int case_index, double cut_band_mm,
-                                        double refined_edge_mm, const HotSpot* given,
-                                        const std::vector<Eigen::AlignedBox3d>& covered) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const CaseResult& coarse = first.cases.at(static_cast<std::size_t>(case_index));
-  const LoadCaseSpec& on_solid = spec.cases.at(static_cast<std::size_t>(case_index));
-  if (part.source.size() != part.triangles.size())
-    throw std::invalid_argument("the submodel needs the source triangle of each of its triangles");
-  if (!(cut_band_mm >= 0)) throw std::invalid_argument("the submodel's cut band must be >= 0 mm");
-  if (!(refined_edge_mm >= 0)) throw std::invalid_argument("the submodel's refined edge must be >= 0 mm");
-  const HotSpot hot = given ? *given : find_hot_spot(first, spec.safety_factor_basis, case_index);
-  const Eigen::AlignedBox3d inner(part.box.min() + Vec3::Constant(cut_band_mm),
-                                  part.box.max() - Vec3::Constant(cut_band_mm));
-  if (inner.isEmpty() || !inner.contains(hot.at))
-    throw std::invalid_argument("the hot spot of case '" + coarse.name +
-                                "' is not inside the submodel's box less its cut band: cut a larger box");
-  const CarriedSelection carried(points, triangles, part);
-  auto reaches = [](const Selector& s) { return !s.triangles.empty(); };
-
-  AnalysisSpec sub = spec;
-  sub.cases.clear();
-  sub.local_size.clear();
-  sub.round_holes.clear();
-  sub.probes.clear();
-  for (const LocalSize& local : spec.local_size)
-    if (Selector s = carried(local.faces); reaches(s)) sub.local_size.push_back({std::move(s), local.max_edge_mm});
-  const double refined = refined_edge_mm > 0 ? refined_edge_mm : 0.5 * hot.edge_mm;
-  sub.local_size.push_back({ball_selector(hot), refined});
-  for (const RoundHole& hole : spec.round_holes) {
-    const std::vector<int> wall = select_triangles(points, triangles, hole.wall);
-    const bool whole = !wall.empty() && std::all_of(wall.begin(), wall.end(), [&](int t) {
-      return std::all_of(triangles[t].begin(), triangles[t].end(), [&](int v) { return inner.contains(points[v]); });
-    });
-    if (!whole) continue;
-    RoundHole moved = hole;
-    moved.wall = carried(hole.wall);
-    sub.round_holes.push_back(std::move(moved));
-  }
-  LoadCaseSpec& c = sub.cases.emplace_back(carried_load_case(on_solid, coarse.load, carried));
-  const Selector cut = submodel_cut(part);
-  Eigen::AlignedBox3d reach = part.box;
-  reach.extend(part.box.min() - Vec3::Constant(2 * hot.edge_mm)).extend(part.box.max() + Vec3::Constant(2 * hot.edge_mm));
-  const auto locator = std::make_shared<ElementLocator>(first.mesh, reach);
-  const Eigen::VectorXd& u = coarse.solution.displacement;
-  c.prescribed.push_back({cut, [locator, &u](const Vec3& x) { return locator->displacement_at(u, x); }});
-
-  const AnalysisResult second = analyze_surface(part.points, part.triangles, sub);
-  auto in_inner = [&](const Vec3& x) { return inner.contains(x); };
-  const std::vector<Vec3> band = band_sources(first.mesh, coarse.load);  // the solid's own, not the part's
-  const BasisPeak inside = basis_peak_where(sub, second.mesh, second.cases.front(), in_inner, &band);
-  const BasisPeak outside = basis_peak_where(
-      spec, first.mesh, coarse,
-      [&](const Vec3& x) {
-        return !inner.contains(x) && std::none_of(covered.begin(), covered.end(),
-                                                  [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
-      },
-      &band);
-  const BasisPeak& peak = inside.mpa >= outside.mpa ? inside : outside;
-
-  HotSpotCheck check;
-  check.at = hot.at;
-  check.edge_mm = hot.edge_mm;
-  check.refined_edge_mm = refined;
-  check.radius_mm = hot.radius_mm;
-  check.dofs = second.cases.front().solution.dofs;
-  check.basis_mpa = peak.mpa;
-  check.basis_at = peak.at;
-  check.min_safety_factor =
-      peak.mpa > 0 ? spec.material.allowable() / peak.mpa : std::numeric_limits<double>::infinity();
-  check.case_safety_factors = {check.min_safety_factor};
-  check.safety_factor_change = std::abs(check.min_safety_factor - coarse.min_safety_factor);
-  check.method = "on a submodel round the hot spot";
-  check.refined_region = inner;
-  check.refined = {{hot.at, hot.radius_mm, refined}};
-  check.inside = inside;
-  check.outside = outside;
-  check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  return check;
-}
-
-HotSpotCheck check_hot_spot(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                            const AnalysisSpec& spec, const AnalysisResult& first) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const HotSpot hot = find_hot_spot(first, spec.safety_factor_basis, first.governing_case);
-  HotSpotCheck check;
-  check.at = hot.at;
-  check.edge_mm = hot.edge_mm;
-  check.refined_edge_mm = 0.5 * hot.edge_mm;
-  check.radius_mm = hot.radius_mm;
-  check.refined = {{hot.at, hot.radius_mm, check.refined_edge_mm}};
-
-  AnalysisSpec finer = spec;
-  finer.local_size.push_back({ball_selector(hot), check.refined_edge_mm});
-  const AnalysisResult second = analyze_surface(points, triangles, finer);
-  check.dofs = second.solution().dofs;
-  check.min_safety_factor = second.min_safety_factor;
-  for (const CaseResult& c : second.cases) check.case_safety_factors.push_back(c.min_safety_factor);
-  const BasisPeak second_peak = safety_basis_peak(second, spec.safety_factor_basis);
-  check.basis_mpa = second_peak.mpa;
-  check.basis_at = second_peak.at;
-  check.safety_factor_change = std::abs(second.min_safety_factor - first.min_safety_factor);
-  check.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  return check;
-}
-
-}  // namespace orthocast::fem

@@ -12,6 +12,7 @@ add_library(orthocast_geometry
   polyline.cpp
   cut_feature.cpp
   solid.cpp
+  round_rims.cpp
   self_union.cpp
   mesh_checks.cpp
   level_set_cut.cpp

@@ -33,6 +33,7 @@ orthocast_test(geometry_tests
   geometry/print_pose_test.cpp
   geometry/box_cut_test.cpp
   geometry/cgal_types_test.cpp
+  geometry/round_rims_test.cpp
 )
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp

@@ -7,35 +7,13 @@
 #include <map>
 
 #include "geometry/solid.hpp"
+#include "geometry/pattern_fixtures.hpp"
 #include "test_meshes.hpp"
 
 namespace orthocast::geometry {
 namespace {
 
-constexpr double kR = 20, kL = 120;
-
-const SurfaceMesh& tube() {
-  static const SurfaceMesh t = test::open_cylinder(kR, kL, 126, 120, 1e-4);  // ~1 mm edges
-  return t;
-}
-
-Centerline axis() {
-  Centerline c;
-  for (int i = 0; i <= static_cast<int>(kL); ++i) {
-    c.points.emplace_back(0, 0, i);
-    c.radius_mm.push_back(kR);
-  }
-  c.length_mm = kL;
-  return c;
-}
-
-PatternParams params() {
-  PatternParams p;
-  p.marker = Vec3(kR, 0, 60);  // reference direction +x
-  return p;
-}
-
-const std::array<Plane, 2> kEnds{Plane{Vec3(0, 0, 0), Vec3::UnitZ()}, Plane{Vec3(0, 0, kL), -Vec3::UnitZ()}};
+using test::kR, test::kL, test::tube, test::axis, test::params, test::kEnds;
 
 double angle_deg(const Vec3& p) {
   double a = std::atan2(p.y(), p.x()) * 180 / M_PI;
