@@ -349,6 +349,17 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
 
 }  // namespace
 
+bool cuts(const PatternFeature& feature, PatternCut which) {
+  return feature.kind != PatternFeature::Kind::gap || which == PatternCut::holes_and_gap;
+}
+
+int pattern_genus(const SurfacePattern& pattern, PatternCut which) {
+  int genus = 1;  // the tube
+  for (const PatternFeature& f : pattern.features)
+    if (cuts(f, which)) genus += f.kind == PatternFeature::Kind::hole ? 1 : -1;
+  return genus;
+}
+
 std::vector<int> hole_of_loops(const std::vector<std::vector<Vec3>>& loops, const std::vector<Hole>& holes) {
   std::vector<int> hole_of(loops.size(), -1);
   for (std::size_t l = 0; l < loops.size(); ++l) {
@@ -392,6 +403,12 @@ SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline
   for (const auto& f : gap_feature) keep_clear_of.push_back(f.get());
   if (holes)
     place_holes(surface, ends, params.ventilation, params.rim_band_mm, keep_clear_of, pattern, hole_features);
+  for (auto& f : gap_feature)
+    pattern.features.push_back({PatternFeature::Kind::gap, static_cast<int>(pattern.features.size()), -1,
+                                std::shared_ptr<const CutFeature>(std::move(f))});
+  for (std::size_t h = 0; h < hole_features.size(); ++h)
+    pattern.features.push_back({PatternFeature::Kind::hole, static_cast<int>(pattern.features.size()),
+                                static_cast<int>(h), std::shared_ptr<const CutFeature>(std::move(hole_features[h]))});
   const double edge = mean_edge_length(surface);
   // The rims get the edges of the remesh after the cut (its target, when coarser than the surface's mean
   // edge): that is what decides whether a hole would be left a triangle or a square.
@@ -407,18 +424,15 @@ SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern
   const bool refined = !plan.hole_rims.levels.empty();
   const SurfaceMesh& cut_surface = refined ? plan.refined : surface;
   const double edge = mean_edge_length(surface);
-  CutFeatures features;
-  if (which == PatternCut::holes_and_gap && params.gap.enabled)
-    features.push_back(gap_tube(plan.gap, params.gap));
-  for (const Hole& h : plan.holes) features.push_back(std::make_unique<SphereHole>(h.centre, h.radius_mm));
-  std::vector<const CutFeature*> cuts;
-  for (const auto& f : features) cuts.push_back(f.get());
+  std::vector<const CutFeature*> removed;
+  for (const PatternFeature& f : plan.features)
+    if (cuts(f, which)) removed.push_back(f.shape.get());
   // No snapping beyond round-off: snapping a vertex onto a hole's edge can leave it between two removed
   // triangles (a pinched vertex) when holes are small against the edges; the remesh after the cut takes
   // care of the slivers the exact cut leaves.
   const double snap = 1e-9 * edge;
   const RemeshParams clean{params.remesh_edge_mm > 0 ? params.remesh_edge_mm : edge, 2};
-  const SurfaceMesh cut = cut_features(cut_surface, cuts, snap);
+  const SurfaceMesh cut = cut_features(cut_surface, removed, snap);
   SurfaceMesh out = refined ? remesh_isotropic(cut, clean, plan.hole_rims) : remesh_isotropic(cut, clean);
   put_rims_on_circles(out, plan.holes);
   return out;

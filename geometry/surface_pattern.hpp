@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "geometry/centerline.hpp"
@@ -95,9 +96,23 @@ struct Hole {
   double radius_mm = 0;  ///< its ball's radius (the sphere boolean's, Fig. 4): the hole's radius on the skin
 };
 
+class CutFeature;  // geometry/cut_feature.hpp
+
+/// One feature the pattern cuts, with the id the stages after the cut name it by (a loop, a ring, an output row).
+struct PatternFeature {
+  enum class Kind { gap, hole };
+  Kind kind = Kind::hole;
+  int id = 0;    ///< its index in SurfacePattern::features
+  int hole = -1;  ///< Kind::hole: its index in SurfacePattern::holes
+  std::shared_ptr<const CutFeature> shape;  ///< what it removes: a signed distance (cut_feature.hpp)
+};
+
 struct SurfacePattern {
   HoleLayout layout;
   GapPath gap;
+  /// Everything the pattern cuts, in one list (the gap first when there is one, then the holes in order): both
+  /// cuts take their features from here, and the topology follows from it (pattern_genus).
+  std::vector<PatternFeature> features;
   std::vector<Hole> holes;         ///< kept holes
   int holes_dropped = 0;           ///< too close to a rim, the gap or another hole (min_ligament_mm)
   SurfaceMesh with_holes;          ///< the surface with the holes cut (the FEA model, gap bonded)
@@ -122,6 +137,13 @@ std::vector<int> hole_of_boundary_loops(const SurfaceMesh& mesh, const std::vect
 
 /// Which of the pattern's two cut surfaces.
 enum class PatternCut { holes, holes_and_gap };
+
+/// Whether a feature is cut into `which` surface (the fea model's bonds the gap).
+bool cuts(const PatternFeature& feature, PatternCut which);
+
+/// The genus of a solid made from the tube with `which` of the pattern's cuts: the tube's own handle, one
+/// more a through-hole, one less where the gap opens it.
+int pattern_genus(const SurfacePattern& pattern, PatternCut which);
 
 /// The pattern without its cut surfaces: plans holes and gap, drops holes that violate the ligament, and
 /// refines the surface round the holes (see VentilationParams::min_rim_edges). with_holes and

@@ -202,7 +202,10 @@ void require_valid_solid(const DesignResult& r) {
     // one did not cut through. Either is a closed, valid-looking solid of the wrong shape.
     const std::size_t holes = r.pattern ? r.pattern->holes.size() : 0;
     const bool gap_cut = solid == &r.solid && r.pattern && !r.pattern->gap.path.empty();
-    const int expected_genus = static_cast<int>(holes) + (gap_cut ? 0 : 1);
+    const int expected_genus =
+        r.pattern ? geometry::pattern_genus(*r.pattern, solid == &r.solid ? geometry::PatternCut::holes_and_gap
+                                                                          : geometry::PatternCut::holes)
+                  : 1;
     if (s.components != 1)
       throw std::runtime_error(fmt::format(
           "the {} comes out in {} pieces; raise ventilation.min_ligament_mm or lower remesh.target_edge_mm",

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "geometry/cut_feature.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/pattern_fixtures.hpp"
 #include "test_meshes.hpp"
@@ -134,6 +135,26 @@ TEST(SurfacePattern, EachLoopIsTheRimOfTheHoleThatCutIt) {
   std::vector<Vec3> far = square;
   for (Vec3& x : far) x += 50.0 * h.normal;
   EXPECT_EQ(hole_of_loops({square, far, {}}, pattern.holes), (std::vector<int>{0, -1, -1}));
+}
+
+// One list of what the pattern cuts: the gap, then every kept hole, each with its id; the topology follows.
+TEST(SurfacePattern, ListsEveryFeatureItCutsWithItsId) {
+  const SurfacePattern pattern = make_surface_pattern(tube(), axis(), kEnds, params());
+  ASSERT_EQ(pattern.features.size(), pattern.holes.size() + 1);
+  EXPECT_EQ(pattern.features.front().kind, PatternFeature::Kind::gap);
+  for (std::size_t i = 0; i < pattern.features.size(); ++i) {
+    const PatternFeature& f = pattern.features[i];
+    EXPECT_EQ(f.id, static_cast<int>(i));
+    ASSERT_TRUE(f.shape);
+    if (f.kind != PatternFeature::Kind::hole) continue;
+    const Hole& h = pattern.holes.at(f.hole);
+    EXPECT_EQ(f.hole, static_cast<int>(i) - 1);
+    EXPECT_NEAR(f.shape->signed_distance(h.centre), -h.radius_mm, 1e-12);  // its ball
+  }
+  const int holes = static_cast<int>(pattern.holes.size());
+  EXPECT_EQ(pattern_genus(pattern, PatternCut::holes), 1 + holes);
+  EXPECT_EQ(pattern_genus(pattern, PatternCut::holes_and_gap), holes);
+  EXPECT_FALSE(cuts(pattern.features.front(), PatternCut::holes));  // the fea model bonds the gap
 }
 
 TEST(SurfacePattern, HolesTooCloseToTheGapAreDroppedAndCounted) {
