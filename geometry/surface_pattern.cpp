@@ -356,7 +356,7 @@ bool cuts(const PatternFeature& feature, PatternCut which) {
 int pattern_genus(const SurfacePattern& pattern, PatternCut which) {
   int genus = 1;  // the tube
   for (const PatternFeature& f : pattern.features)
-    if (cuts(f, which)) genus += f.kind == PatternFeature::Kind::hole ? 1 : -1;
+    if (cuts(f, which)) genus += f.kind == PatternFeature::Kind::gap ? -1 : 1;  // rim to rim, or an opening in the wall
   return genus;
 }
 

@@ -141,8 +141,8 @@ enum class PatternCut { holes, holes_and_gap };
 /// Whether a feature is cut into `which` surface (the fea model's bonds the gap).
 bool cuts(const PatternFeature& feature, PatternCut which);
 
-/// The genus of a solid made from the tube with `which` of the pattern's cuts: the tube's own handle, one
-/// more a through-hole, one less where the gap opens it.
+/// The genus of a solid made from the tube with `which` of the pattern's cuts: the tube's own handle, one more
+/// for each opening inside the wall (a hole), one less where the gap opens it from rim to rim.
 int pattern_genus(const SurfacePattern& pattern, PatternCut which);
 
 /// The pattern without its cut surfaces: plans holes and gap, drops holes that violate the ligament, and
