@@ -68,6 +68,9 @@ TEST_F(Design, ASolidOfTheWrongTopologyIsRefusedNamingWhatToChange) {
   r.pattern.emplace();
   r.pattern->holes.resize(3);
   r.pattern->gap.path = {geometry::Vec3(0, 0, 0), geometry::Vec3(0, 0, 10)};
+  using Kind = geometry::PatternFeature::Kind;
+  r.pattern->features = {{Kind::gap, 0, -1, nullptr}, {Kind::hole, 1, 0, nullptr}, {Kind::hole, 2, 1, nullptr},
+                         {Kind::hole, 3, 2, nullptr}};
   r.solid.report.genus = 3;      // three through-holes, the gap cuts the tube open
   r.fea_model.report.genus = 4;  // ... and the tube's own handle (gap bonded)
   EXPECT_NO_THROW(check());

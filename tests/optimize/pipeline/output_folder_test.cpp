@@ -6,8 +6,9 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "test_files.hpp"
 
 namespace orthocast::optimize {
 namespace {
@@ -16,23 +17,13 @@ namespace fs = std::filesystem;
 
 class OutputFolderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::path(::testing::TempDir()) /
-            (std::string("output_folder_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
+  void SetUp() override { root_ = test::own_test_folder("output_folder_"); }
   void TearDown() override { fs::remove_all(root_); }
   static void write(const fs::path& p, const std::string& text) {
     fs::create_directories(p.parent_path());
     std::ofstream(p) << text;
   }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string read(const fs::path& p) { return test::read_text_file(p); }
   // Folders beside `out` (the stagings a run leaves there while it runs).
   int siblings() const {
     int n = 0;

@@ -9,6 +9,7 @@
 
 #include "geometry/mesh_io.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
+#include "test_files.hpp"
 #include "test_meshes.hpp"
 
 namespace orthocast::optimize {
@@ -22,12 +23,8 @@ const char* kClampedBlock = R"({"mesh": {"max_edge_mm": 1.0, "element": "linear"
 
 class SolidAnalysisFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    // One folder a test: ctest runs this suite's tests at once, and one's TearDown must not empty another's.
-    dir_ = fs::path(::testing::TempDir()) /
-           (std::string("orthocast_solid_analysis_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
+  // One folder a test: ctest runs this suite's tests at once, and one's TearDown must not empty another's.
+  void SetUp() override { dir_ = test::own_test_folder("orthocast_solid_analysis_"); }
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };

@@ -4,20 +4,14 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <fstream>
-#include <sstream>
+#include "test_files.hpp"
 
 namespace orthocast::optimize {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return test::read_text_file(p); }
 
 fs::path temp_file(const std::string& name) {
   return fs::path(::testing::TempDir()) /

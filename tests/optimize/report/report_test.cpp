@@ -5,11 +5,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "geometry/mesh_io.hpp"
 #include "optimize/load_case/analysis_spec.hpp"
+#include "test_files.hpp"
 #include "test_meshes.hpp"
 
 namespace orthocast::optimize {
@@ -28,21 +26,13 @@ const char* kTwoCases = R"({"mesh": {"max_edge_mm": 1.5, "element": "linear"},
 class AnalysisReport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           (std::string("report_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::own_test_folder("report_");
     geometry::write_stl(dir_ / "block.stl", test::box(10, 4, 2));
     spec_ = parse_analysis_spec(kTwoCases);
     analysis_ = analyze_solid_file(dir_ / "block.stl", spec_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string markdown() const {
-    std::ifstream in(dir_ / "report.md");
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  std::string markdown() const { return test::read_text_file(dir_ / "report.md"); }
   // The report's row of the load-case table for `name` (its first cell starts with the name).
   static std::string case_row(const std::string& md, const std::string& name) {
     const std::size_t at = md.find("\n| " + name);
