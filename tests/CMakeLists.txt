@@ -87,6 +87,8 @@ add_executable(fem_tests
   fem/stress_measures_test.cpp
   fem/tetgen_mesher_test.cpp
   fem/analysis_test.cpp
+  fem/size_estimate_test.cpp
+  fem/hot_spot_test.cpp
   fem/round_holes_test.cpp
   fem/results_io_test.cpp
 )

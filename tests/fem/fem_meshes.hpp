@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fem/tet_mesh.hpp"
+#include "fem/tetgen_mesher.hpp"
 
 namespace orthocast::test {
 
@@ -21,6 +22,14 @@ struct GridMesh {
 };
 
 /// Nodes at map(i / nx, j / ny, k / nz) for 0 <= i <= nx, ...
+/// TetGen's settings with this edge, the surface kept or split.
+inline fem::TetgenParams tetgen_params(double max_edge_mm, bool keep_surface = true) {
+  fem::TetgenParams p;
+  p.max_edge_mm = max_edge_mm;
+  p.keep_surface = keep_surface;
+  return p;
+}
+
 inline GridMesh grid_mesh(int nx, int ny, int nz,
                           const std::function<fem::Vec3(double, double, double)>& map) {
   GridMesh g{{}, {}, nx, ny, nz};
