@@ -440,7 +440,7 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
   } catch (const SystemTooLarge&) {
     // The estimate is good to a factor of two: auto's direct choice can still meet a factor that does not
     // fit. The iterative solver holds what the mesh itself fits.
-    if (spec.solver != SolverChoice::automatic || !have_iterative_solver()) throw;
+    if (spec.solver || !linear_solver_available(LinearSolverKind::iterative)) throw;
     const std::unique_ptr<LinearSolver> solver = make_linear_solver(LinearSolverKind::iterative, spec.iterative);
     solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
   }

@@ -5,11 +5,13 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fem/elasticity.hpp"
+#include "fem/linear_solver.hpp"
 #include "fem/material.hpp"
 #include "fem/round_holes.hpp"
 #include "fem/selectors.hpp"
@@ -70,10 +72,6 @@ struct LocalSize {
   double max_edge_mm = 0.5;
 };
 
-/// Which linear solver an analysis uses: auto takes the direct solver while its predicted factor fits the
-/// memory (estimate_fe_size), the iterative one beyond.
-enum class SolverChoice { direct, iterative, automatic };
-
 struct AnalysisSpec {
   Material material;
   TetgenParams mesh;  ///< (point_edge_mm is filled from local_size)
@@ -102,7 +100,9 @@ struct AnalysisSpec {
   /// The analysis is refused before meshing when its estimated peak memory (estimate_fe_size) exceeds this
   /// (GiB); 0: the memory the machine has available (MemAvailable).
   double max_memory_gib = 0;
-  SolverChoice solver = SolverChoice::automatic;
+  /// The linear solver; none ("auto"): the direct one while its predicted cost fits the memory
+  /// (predicted_cost, estimate_fe_size), the iterative one beyond.
+  std::optional<LinearSolverKind> solver;
   IterativeParams iterative;
 };
 
@@ -151,11 +151,8 @@ struct ProblemTooLarge : std::invalid_argument {
 struct FeSizeEstimate {
   double tets = 0;
   double dofs = 0;
-  double peak_memory_gib = 0;  ///< the whole analysis (the Cholesky factor dominates)
-  double factor_entries = 0;   ///< CHOLMOD's int interface holds at most 2^31
-  /// The iterative solver's peak, all MPI ranks together (matrix, multigrid hierarchy, the assembled system
-  /// on rank 0: all grow linearly with the dofs).
-  double iterative_peak_memory_gib = 0;
+  double peak_memory_gib = 0;            ///< with the direct solver (predicted_cost)
+  double iterative_peak_memory_gib = 0;  ///< with the iterative one, all MPI ranks together
 };
 
 /// The mesh, every case's solution, and (the inherited summary) their envelope: the worst of each measure.

@@ -1,5 +1,6 @@
-// The safety factor's error bar: the hot spot, and the analysis again with the mesh halved there - on the whole
-// model (check_hot_spot) or on a submodel round it driven by the coarse displacement (check_hot_spot_on_submodel).
+// The safety factor's error bar: the hot spot, and the analysis again with the mesh halved there - on the
+// whole model (check_hot_spot) or on a submodel round it driven by the coarse displacement
+// (check_hot_spot_on_submodel).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -74,7 +75,8 @@ Selector ball_selector(const HotSpot& h) {
 // A selector of the solid's surface as the part's triangles that lie in the triangles it selects there.
 class CarriedSelection {
  public:
-  CarriedSelection(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, const Submodel& part)
+  CarriedSelection(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
+                   const Submodel& part)
       : points_(points), triangles_(triangles), part_(part) {}
   Selector operator()(const Selector& on_solid) const {
     std::vector<char> picked(triangles_.size(), 0);
@@ -128,16 +130,17 @@ Selector submodel_cut(const Submodel& part) {
   cut.label = "submodel cut";
   for (std::size_t i = 0; i < part.source.size(); ++i)
     if (part.source[i] < 0) cut.triangles.push_back(static_cast<int>(i));
-  if (cut.triangles.empty()) throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
+  if (cut.triangles.empty())
+    throw std::invalid_argument("the submodel has no cut: nothing carries the coarse field");
   return cut;
 }
 
 }  // namespace
 
-HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
-                                        const Submodel& part, const AnalysisSpec& spec,
-                                        const AnalysisResult& first, int case_index, double cut_band_mm,
-                                        double refined_edge_mm, const HotSpot* given,
+HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points,
+                                        const std::vector<Triangle>& triangles, const Submodel& part,
+                                        const AnalysisSpec& spec, const AnalysisResult& first, int case_index,
+                                        double cut_band_mm, double refined_edge_mm, const HotSpot* given,
                                         const std::vector<Eigen::AlignedBox3d>& covered) {
   const auto t_start = std::chrono::steady_clock::now();
   const CaseResult& coarse = first.cases.at(static_cast<std::size_t>(case_index));
@@ -161,13 +164,15 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   sub.round_holes.clear();
   sub.probes.clear();
   for (const LocalSize& local : spec.local_size)
-    if (Selector s = carried(local.faces); reaches(s)) sub.local_size.push_back({std::move(s), local.max_edge_mm});
+    if (Selector s = carried(local.faces); reaches(s))
+      sub.local_size.push_back({std::move(s), local.max_edge_mm});
   const double refined = refined_edge_mm > 0 ? refined_edge_mm : 0.5 * hot.edge_mm;
   sub.local_size.push_back({ball_selector(hot), refined});
   for (const RoundHole& hole : spec.round_holes) {
     const std::vector<int> wall = select_triangles(points, triangles, hole.wall);
     const bool whole = !wall.empty() && std::all_of(wall.begin(), wall.end(), [&](int t) {
-      return std::all_of(triangles[t].begin(), triangles[t].end(), [&](int v) { return inner.contains(points[v]); });
+      return std::all_of(triangles[t].begin(), triangles[t].end(),
+                         [&](int v) { return inner.contains(points[v]); });
     });
     if (!whole) continue;
     RoundHole moved = hole;
@@ -177,7 +182,8 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   LoadCaseSpec& c = sub.cases.emplace_back(carried_load_case(on_solid, coarse.load, carried));
   const Selector cut = submodel_cut(part);
   Eigen::AlignedBox3d reach = part.box;
-  reach.extend(part.box.min() - Vec3::Constant(2 * hot.edge_mm)).extend(part.box.max() + Vec3::Constant(2 * hot.edge_mm));
+  reach.extend(part.box.min() - Vec3::Constant(2 * hot.edge_mm))
+      .extend(part.box.max() + Vec3::Constant(2 * hot.edge_mm));
   const auto locator = std::make_shared<ElementLocator>(first.mesh, reach);
   const Eigen::VectorXd& u = coarse.solution.displacement;
   c.prescribed.push_back({cut, [locator, &u](const Vec3& x) { return locator->displacement_at(u, x); }});
@@ -189,8 +195,9 @@ HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points, const s
   const BasisPeak outside = basis_peak_where(
       spec, first.mesh, coarse,
       [&](const Vec3& x) {
-        return !inner.contains(x) && std::none_of(covered.begin(), covered.end(),
-                                                  [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
+        return !inner.contains(x) &&
+               std::none_of(covered.begin(), covered.end(),
+                            [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
       },
       &band);
   const BasisPeak& peak = inside.mpa >= outside.mpa ? inside : outside;

@@ -1,7 +1,10 @@
 #include "fem/linear_solver.hpp"
 
+#include "fem/parallel.hpp"
+
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace orthocast::fem {
@@ -52,6 +55,32 @@ std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind, const It
       return make_petsc_solver(iterative);
   }
   throw std::invalid_argument("unknown linear solver");
+}
+
+SolverCost predicted_cost(LinearSolverKind kind, double dofs) {
+  SolverCost cost;
+  switch (kind) {
+    case LinearSolverKind::direct:
+      // The factor dominates: 3.3 GiB at 0.78 M dofs (the bundled cast), growing as dofs^1.4 on thin walls;
+      // three quarters of it factor entries of 8 bytes.
+      cost.peak_memory_gib = 3.3 * std::pow(dofs / 0.78e6, 1.4);
+      cost.index_range_used = 0.75 * cost.peak_memory_gib * double(1ull << 30) / 8.0 / 2.1e9;
+      break;
+    case LinearSolverKind::iterative:
+      // Matrix, multigrid hierarchy and rank 0's assembled system all grow linearly: 3.2-3.3 GiB per M dofs
+      // on two ranks at 2.4 M and 5.7 M (2.6 on one rank at 1.7 M).
+      cost.peak_memory_gib = 0.5 + 3.2 * dofs / 1e6;
+      break;
+  }
+  return cost;
+}
+
+bool linear_solver_available(LinearSolverKind kind) {
+  return kind == LinearSolverKind::direct || have_iterative_solver();
+}
+
+const char* linear_solver_name(LinearSolverKind kind) {
+  return kind == LinearSolverKind::direct ? "direct" : "iterative";
 }
 
 }  // namespace orthocast::fem

@@ -114,7 +114,7 @@ enum class Preconditioner { two_level, gamg };
 struct IterativeParams {
   Preconditioner preconditioner = Preconditioner::two_level;
   /// Stop when the residual ||f - K u|| has fallen below this fraction of ||f||: 1e-10 keeps displacements
-  /// and stresses within 1e-7 of the direct solution on our meshes (tests/fem/iterative_solver_test.cpp;
+  /// and stresses within 1e-7 of the direct solution on our meshes (tests/fem/petsc_solver_test.cpp;
   /// 1e-12 on the bundled cast, validation/README.md).
   double relative_tolerance = 1e-10;
   int max_iterations = 3000;
@@ -122,6 +122,23 @@ struct IterativeParams {
 
 std::unique_ptr<LinearSolver> make_linear_solver(LinearSolverKind kind = LinearSolverKind::direct,
                                                  const IterativeParams& iterative = {});
+
+/// What a solver predicts a problem of `dofs` unknowns costs it, before any mesh exists: each solver's own model,
+/// fitted on this project's casts (validation/README.md, "The size estimate before meshing"); good to about a
+/// factor of two either way.
+struct SolverCost {
+  double peak_memory_gib = 0;  ///< the whole analysis with this solver, all MPI ranks together
+  /// The share of the solver's own index range it uses (CHOLMOD's int interface: 2^31 factor entries); 0 where
+  /// the solver has no such limit.
+  double index_range_used = 0;
+};
+SolverCost predicted_cost(LinearSolverKind kind, double dofs);
+
+/// Whether this build has the solver (the iterative one needs PETSc).
+bool linear_solver_available(LinearSolverKind kind);
+
+/// Its name in configs and messages: "direct", "iterative".
+const char* linear_solver_name(LinearSolverKind kind);
 
 /// The implementations (one file each; make_linear_solver picks one).
 std::unique_ptr<LinearSolver> make_cholmod_solver();

@@ -1,4 +1,5 @@
-// The FE problem's size before meshing (estimate_fe_size) and the solver it takes (choose_solver): fem/analysis.hpp.
+// The FE problem's size before meshing (estimate_fe_size) and the solver it takes (choose_solver):
+// fem/analysis.hpp.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -52,11 +53,8 @@ FeSizeEstimate estimate_scaled(const std::vector<Vec3>& points, const std::vecto
   FeSizeEstimate e;
   e.tets = kTetsPerCell * cells * std::pow(8.0, spec.mesh.refine_levels);
   e.dofs = 3.0 * e.tets * (spec.element_nodes == 10 ? 1.85 : 0.19);
-  e.peak_memory_gib = 3.3 * std::pow(e.dofs / 0.78e6, 1.4);
-  e.factor_entries = 0.75 * e.peak_memory_gib * double(1ull << 30) / 8.0;
-  // All ranks together: 3.2-3.3 GiB per M dofs measured on two ranks at 2.4 M and 5.7 M (2.6 on one rank at
-  // 1.7 M; validation/README.md).
-  e.iterative_peak_memory_gib = 0.5 + 3.2 * e.dofs / 1e6;
+  e.peak_memory_gib = predicted_cost(LinearSolverKind::direct, e.dofs).peak_memory_gib;
+  e.iterative_peak_memory_gib = predicted_cost(LinearSolverKind::iterative, e.dofs).peak_memory_gib;
   return e;
 }
 
@@ -69,19 +67,20 @@ LinearSolverKind choose_solver(const std::vector<Vec3>& points, const std::vecto
                                const AnalysisSpec& spec, const std::vector<double>& targets,
                                const FeSizeEstimate& e) {
   const double limit_gib = spec.max_memory_gib > 0 ? spec.max_memory_gib : available_memory_gib();
-  const auto direct_fits = [&](const FeSizeEstimate& x, double margin) {
-    return (limit_gib <= 0 || x.peak_memory_gib <= margin * limit_gib) && x.factor_entries < margin * 2.1e9;
+  // Whether a solver's own predicted cost fits the limit times `margin`.
+  const auto fits_with = [&](LinearSolverKind kind, const FeSizeEstimate& x, double margin) {
+    const SolverCost cost = predicted_cost(kind, x.dofs);
+    return (limit_gib <= 0 || cost.peak_memory_gib <= margin * limit_gib) && cost.index_range_used < margin;
   };
-  const auto iterative_fits = [&](const FeSizeEstimate& x) {
-    return limit_gib <= 0 || x.iterative_peak_memory_gib <= 2 * limit_gib;
-  };
-  LinearSolverKind kind = LinearSolverKind::direct;
-  if (spec.solver == SolverChoice::iterative ||
-      (spec.solver == SolverChoice::automatic && have_iterative_solver() && !direct_fits(e, 1) &&
-       iterative_fits(e)))
-    kind = LinearSolverKind::iterative;
-  const bool iterative = kind == LinearSolverKind::iterative;
-  const auto fits = [&](const FeSizeEstimate& x) { return iterative ? iterative_fits(x) : direct_fits(x, 2); };
+  const LinearSolverKind direct = LinearSolverKind::direct, iterative_kind = LinearSolverKind::iterative;
+  const bool iterative_there = linear_solver_available(iterative_kind);
+  LinearSolverKind kind = spec.solver.value_or(direct);
+  if (!spec.solver && iterative_there && !fits_with(direct, e, 1) && fits_with(iterative_kind, e, 2))
+    kind = iterative_kind;
+  const bool iterative = kind == iterative_kind;
+  // Beyond twice the limit a solver is refused; between, the one asked for is tried (CHOLMOD still reports a
+  // factor that does not fit).
+  const auto fits = [&](const FeSizeEstimate& x) { return fits_with(kind, x, 2); };
   if (fits(e)) return kind;
   double scale = 1;
   while (scale < 64 && !fits(estimate_scaled(points, triangles, spec, targets, scale))) scale *= 1.1;
@@ -90,12 +89,12 @@ LinearSolverKind choose_solver(const std::vector<Vec3>& points, const std::vecto
   why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about "
       << (iterative ? e.iterative_peak_memory_gib : e.peak_memory_gib) << " GiB with the "
       << (iterative ? "iterative" : "direct") << " solver";
-  if (!iterative && e.factor_entries >= 2 * 2.1e9)
+  if (!iterative && predicted_cost(direct, e.dofs).index_range_used >= 2)
     why << ", beyond its 2^31-entry factor";
   else
     why << ", more than the " << limit_gib << " GiB available";
   why << "; use mesh.max_edge_mm >= " << spec.mesh.max_edge_mm * scale << " (local sizes x" << scale << ")";
-  if (!iterative && have_iterative_solver() && iterative_fits(e))
+  if (!iterative && iterative_there && fits_with(iterative_kind, e, 2))
     why << ", or \"solver\": \"iterative\" (about " << e.iterative_peak_memory_gib << " GiB)";
   why << ", or set mesh.max_memory_gib if more memory will be free";
   throw ProblemTooLarge(why.str());

@@ -137,5 +137,4 @@ void split_hole_walls(CastSolid& solid, const RoundRims& rims, int inner_count) 
   replace_faces(solid, replaced, added);
 }
 
-
 }  // namespace orthocast::geometry

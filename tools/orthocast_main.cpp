@@ -184,7 +184,8 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
       throw std::invalid_argument(
           "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") the "
           "paper's case on the holes is empty; name cases on the rims in \"load_cases\" (" +
-          orthocast::optimize::load_case_kind_list(orthocast::optimize::LoadedPart::rims) + "; directions as [x, y, z]: the preset's named ones need a marker)");
+          orthocast::optimize::load_case_kind_list(orthocast::optimize::LoadedPart::rims) +
+          "; directions as [x, y, z]: the preset's named ones need a marker)");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }
@@ -273,8 +274,6 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
   return 0;
 }
 
-}  // namespace
-
 // The command's exit code; its error, if it throws, as one line with the exit code of its kind: 2 bad input
 // (std::invalid_argument), 3 the pipeline could not make it (std::runtime_error), 4 anything else.
 int exit_code_of(const std::function<int()>& command) {
@@ -291,6 +290,8 @@ int exit_code_of(const std::function<int()>& command) {
     return 4;
   }
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Under `mpirun -n N`, ranks 1..N-1 only serve the iterative solver's distributed solves (fem/parallel.hpp).

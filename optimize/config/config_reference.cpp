@@ -1,14 +1,14 @@
-// The config reference (README.md's table, `orthocast config --reference`): the keys and what they accept come
-// from the schema itself (config.cpp), the defaults from a default DesignConfig's echo, the meaning of each key
-// from the table below - so the table cannot list a key the parser does not take, a range it does not check or a
-// default it does not apply. A schema key without a meaning here (or a meaning without a key) is a logic error
-// that the tests catch.
+// The config reference (README.md's table, `orthocast config --reference`): the keys and what they accept
+// come from the schema itself (config.cpp), the defaults from a default DesignConfig's echo, the meaning of
+// each key from the table below - so the table cannot list a key the parser does not take, a range it does
+// not check or a default it does not apply. A schema key without a meaning here (or a meaning without a key)
+// is a logic error that the tests catch.
 #include <fmt/format.h>
 
 #include <iterator>
 #include <map>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 
 #include "optimize/config/config.hpp"
 #include "optimize/config/json_schema.hpp"
@@ -19,23 +19,30 @@ namespace {
 
 // Each key's meaning, by its dotted path.
 const std::pair<const char*, const char*> kMeanings[] = {
-    {"units", "unit of the scan file and the clip points: `mm`, `cm`, `m`, `in` (everything is converted to mm)"},
+    {"units",
+     "unit of the scan file and the clip points: `mm`, `cm`, `m`, `in` (everything is converted to mm)"},
     {"scan.max_hole_mm",
-     "holes in the region up to this size (diagonal of the hole rim's bounding box) are filled and faired (Liepa); a "
+     "holes in the region up to this size (diagonal of the hole rim's bounding box) are filled and faired "
+     "(Liepa); a "
      "larger opening inside the cast region is refused, naming its size and centre"},
     {"scan.island_area_fraction",
      "separate pieces smaller than this fraction of the largest are dropped (scanner noise)"},
-    {"scan.needle_ratio", "a triangle whose longest / shortest edge is above this is collapsed or flipped away"},
+    {"scan.needle_ratio",
+     "a triangle whose longest / shortest edge is above this is collapsed or flipped away"},
     {"scan.cap_angle_deg", "a triangle with an angle above this (degrees) is collapsed or flipped away"},
     {"scan.smoothing",
      "Taubin λ|μ smoothing steps (0 = off): removes noise and facet creases shorter than ~13 edges without "
      "shrinking the limb (design.json `input.smoothing`: steps applied, distance moved)"},
     {"scan.refine_edge_mm",
-     "a region coarser than this (a depth camera's 5-10 mm facets) is first remeshed to this edge, so that the "
+     "a region coarser than this (a depth camera's 5-10 mm facets) is first remeshed to this edge, so that "
+     "the "
      "smoother can round its facets, and gets (its edge / this)² times the steps (at most 10x)"},
     {"scan.region_margin_mm",
-     "the scan is kept, checked and repaired this far beyond the clip planes (mm); the rest is never looked at"},
-    {"clip", "required: two planes `{\"point\": [x,y,z], \"normal\": [x,y,z]}`, each normal pointing into the part to keep"},
+     "the scan is kept, checked and repaired this far beyond the clip planes (mm); the rest is never looked "
+     "at"},
+    {"clip",
+     "required: two planes `{\"point\": [x,y,z], \"normal\": [x,y,z]}`, each normal pointing into the part "
+     "to keep"},
     {"centerline.max_surface_points", "surface samples for the Voronoi diagram"},
     {"centerline.spacing_mm", "spacing of the resampled centerline (mm)"},
     {"centerline.smoothing_iterations", "Laplacian smoothing passes of the Voronoi path"},
@@ -61,12 +68,15 @@ const std::pair<const char*, const char*> kMeanings[] = {
      "a hole whose rim would span fewer surface edges gets a finer surface round it (`rim_segments` edges)"},
     {"ventilation.rim_segments", "edges round a refined hole's rim (see `min_rim_edges`)"},
     {"ventilation.cast_rim_segments",
-     "the printable cast's hole rims: each hole's wall split after the offset so that its rim has at least this "
-     "many corners, on its circle; the fea model keeps the surface's (the FE mesh rounds them: `fea.round_holes`)"},
+     "the printable cast's hole rims: each hole's wall split after the offset so that its rim has at least "
+     "this "
+     "many corners, on its circle; the fea model keeps the surface's (the FE mesh rounds them: "
+     "`fea.round_holes`)"},
     {"gap.enabled", "the opening gap"},
     {"gap.width_mm", "diameter of the swept tube that cuts the gap (mm; paper: about 2 mm)"},
     {"solid.thickness_mm", "wall thickness t, eq. (3) (mm)"},
-    {"solid.step_mm", "offset per step (mm): directions are recomputed on the shell every step (paper: 1 mm steps)"},
+    {"solid.step_mm",
+     "offset per step (mm): directions are recomputed on the shell every step (paper: 1 mm steps)"},
     {"solid.smoothing_iterations",
      "passes of neighbour averaging of each step's offset directions (before the local untangling)"},
     {"material.name", "the material's name in every output"},
@@ -75,34 +85,41 @@ const std::pair<const char*, const char*> kMeanings[] = {
     {"material.nu", "Poisson's ratio"},
     {"material.yield_mpa", "yield strength (MPa)"},
     {"material.allowable_mpa",
-     "the stress every safety factor divides (MPa; 0 = the yield): a design stress below yield for printed parts"},
+     "the stress every safety factor divides (MPa; 0 = the yield): a design stress below yield for printed "
+     "parts"},
     {"load.pressure_mpa", "the paper's load (MPa)"},
-    {"load.ring_mm", "width of the loaded ring around each hole's edge (mm; the paper leaves the loaded area open)"},
+    {"load.ring_mm",
+     "width of the loaded ring around each hole's edge (mm; the paper leaves the loaded area open)"},
     {"load.holes", "rings around all holes (\"all\") or the N holes nearest `load.center`"},
     {"load.center", "where `load.holes` counts from (default: the centerline's middle)"},
     {"load_cases",
      "named load cases, each `{\"name\", \"kind\", ...}` with its kind's keys; default: the paper's case "
      "from `load`; any case may give its own `max_displacement_mm` for `optimize`. Kinds:"},
     {"load_preset",
-     "\"clinical\": adds 400 N on the distal rim towards, away from and across the marker both ways and ±1 N·m "
+     "\"clinical\": adds 400 N on the distal rim towards, away from and across the marker both ways and ±1 "
+     "N·m "
      "about the axis to the cases"},
-    {"proximal_rim", "the rim the rim cases fix (the other is loaded): at the first clip plane or the second"},
+    {"proximal_rim",
+     "the rim the rim cases fix (the other is loaded): at the first clip plane or the second"},
     {"fea.max_edge_mm", "tet size written into loads.json (mm)"},
     {"fea.surface",
      "\"refine\": the fea model's triangles are split in their planes to reach `max_edge_mm` (and the holes "
      "rounded); \"keep\": they are the FE faces"},
-    {"fea.hole_edge_mm", "with \"refine\": target tet edge on and within ring + 1 mm of each loaded hole (mm; 0 = off)"},
+    {"fea.hole_edge_mm",
+     "with \"refine\": target tet edge on and within ring + 1 mm of each loaded hole (mm; 0 = off)"},
     {"fea.round_holes",
      "with \"refine\": every hole's wall is moved from its facets onto its cylinder as the surface is split "
      "(`mesh.round_holes` in loads.json)"},
     {"fea.safety_factor_basis",
-     "the stress the safety factor divides the allowable by: the nodal peak (converges), the Gauss-point peak "
+     "the stress the safety factor divides the allowable by: the nodal peak (converges), the Gauss-point "
+     "peak "
      "(the paper's) or the ball average"},
     {"fea.stress_average_radius_mm", "radius of the ball average (mm)"},
     {"fea.exclude_near_supports_mm",
      "band next to the fixed rims left out of the safety factor (singular clamp edges; mm): -1 = three wall "
      "thicknesses, 0 = none"},
-    {"print.overhang_deg", "a surface facing down more steeply than this from the vertical needs support (degrees)"},
+    {"print.overhang_deg",
+     "a surface facing down more steeply than this from the vertical needs support (degrees)"},
     {"print.rim", "the rim `cast_print.stl` stands on: the one that needs less support, or the one named"},
     {"optimize.variables",
      "search range `[min, max]` per design variable: `hole_diameter_mm`, `holes_per_row`, `thickness_mm`"},
@@ -116,10 +133,12 @@ const std::pair<const char*, const char*> kMeanings[] = {
     {"optimize.check_hole_edge_mm",
      "FE edge at the loaded holes of the whole-cast verification (mm; 0 = `fea.hole_edge_mm`)"},
     {"optimize.check_max_edge_mm",
-     "surface and FE edge of the whole-cast verification (mm): -1 = auto (the largest of the search's, 0.8 walls "
+     "surface and FE edge of the whole-cast verification (mm): -1 = auto (the largest of the search's, 0.8 "
+     "walls "
      "and the config's), 0 = the config's own"},
     {"optimize.search_model",
-     "\"auto\": the search patch and the shell model, calibrated on the whole cast; \"whole_cast\": every search "
+     "\"auto\": the search patch and the shell model, calibrated on the whole cast; \"whole_cast\": every "
+     "search "
      "evaluation analyses the whole cast"},
 };
 
@@ -130,21 +149,29 @@ const std::map<std::string, std::string>& meanings() {
 
 // `value` as the table shows it: numbers as JSON writes them, strings quoted, arrays inline.
 std::string shown(const nlohmann::json& value) {
-  std::string text = value.dump();
-  for (std::size_t at = text.find(','); at != std::string::npos; at = text.find(',', at + 2)) text.insert(at + 1, " ");
-  return "`" + text + "`";
+  std::string text = "`";
+  for (char c : value.dump()) {
+    text += c;
+    if (c == ',') text += ' ';
+  }
+  return text + "`";
 }
 
 // A table cell: a '|' in the text escaped (it would end the cell).
-std::string cell(std::string text) {
-  for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.insert(at, "\\");
-  return text;
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 }  // namespace
 
 std::string config_reference_markdown() {
-  const nlohmann::json defaults = design_config_to_json(DesignConfig{});
+  const DesignConfig default_config;
+  const nlohmann::json defaults = design_config_to_json(default_config);
   std::string md = "| key | default | accepts | meaning |\n|---|---|---|---|\n";
   std::size_t described = 0;
   for (const KeyReference& k : config_keys()) {
@@ -157,20 +184,19 @@ std::string config_reference_markdown() {
       for (const LoadCaseKind* kind : load_case_kinds()) {
         text += fmt::format(" `\"{}\"`", kind->name());
         const std::vector<std::string> keys = kind->keys();
-        for (std::size_t i = 0; i < keys.size(); ++i) text += fmt::format("{}`{}`", i == 0 ? " (" : ", ", keys[i]);
+        for (std::size_t i = 0; i < keys.size(); ++i)
+          text += fmt::format("{}`{}`", i == 0 ? " (" : ", ", keys[i]);
         text += keys.empty() ? ": " : "): ";
         text += kind->summary() + (kind == load_case_kinds().back() ? "." : ";");
       }
-    const nlohmann::json::json_pointer at("/" + [&] {
-      std::string path = k.key;
-      for (char& c : path) c = c == '.' ? '/' : c;
-      return path;
-    }());
-    const std::string value = k.key == "clip"            ? std::string("required")
-                              : defaults.contains(at)    ? shown(defaults.at(at))
-                                                         : std::string("none");
-    md += fmt::format("| `{}` | {} | {} | {} |\n", k.key, cell(value), cell(k.accepted.empty() ? "see meaning" : k.accepted),
-                      cell(text));
+    std::string pointer = "/";  // "flare.band_mm" -> "/flare/band_mm"
+    for (char c : k.key) pointer += c == '.' ? '/' : c;
+    const nlohmann::json::json_pointer at(pointer);
+    const std::string value = k.key == "clip"         ? std::string("required")
+                              : defaults.contains(at) ? shown(defaults.at(at))
+                                                      : std::string("none");
+    md += fmt::format("| `{}` | {} | {} | {} |\n", k.key, cell(value),
+                      cell(k.accepted.empty() ? "see meaning" : k.accepted), cell(text));
   }
   if (described != meanings().size())
     throw std::logic_error("config_reference.cpp describes a key the schema does not have");

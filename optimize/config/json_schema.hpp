@@ -171,8 +171,10 @@ Field<S> optional_point(const char* key, At at_) {
 template <class V>
 std::string choice_text(const std::vector<std::pair<std::string, V>>& names) {
   std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i].first + "\"");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text.append(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ");
+    text.append(1, '"').append(names[i].first).append(1, '"');
+  }
   return text;
 }
 

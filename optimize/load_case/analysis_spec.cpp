@@ -383,11 +383,11 @@ const Schema<Spec>& analysis_spec_schema() {
          cases_field(),
          list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
                          [](const fem::Vec3& p) { return to_json(p); }),
-         choice<Spec, fem::SolverChoice>(
+         choice<Spec, std::optional<fem::LinearSolverKind>>(
              "solver", &Spec::solver,
-             {{"auto", fem::SolverChoice::automatic},
-              {"direct", fem::SolverChoice::direct},
-              {"iterative", fem::SolverChoice::iterative}},
+             {{"auto", std::nullopt},
+              {"direct", fem::LinearSolverKind::direct},
+              {"iterative", fem::LinearSolverKind::iterative}},
              "\"auto\" (direct while its factor fits the memory, else iterative), \"direct\" (CHOLMOD) or "
              "\"iterative\" (PETSc CG + multigrid; `mpirun -n N orthocast analyze` spreads it over N processes)"),
          number<Spec>(

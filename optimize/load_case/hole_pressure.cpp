@@ -37,14 +37,17 @@ class HolePressure final : public LoadCaseKind {
   }
 
   std::string summary() const override {
-    return "the paper's case: `pressure_mpa` on the outer surface in rings `ring_mm` wide round the edges of the "
+    return "the paper's case: `pressure_mpa` on the outer surface in rings `ring_mm` wide round the edges of "
+           "the "
            "`holes` nearest `center`, both rims fixed; the keys default to the `load` section's";
   }
 
   std::string describe(const LoadCaseParams& c) const override {
     return fmt::format(
-        "{:.2f} MPa on the outer surface in rings {:.2f} mm wide around the edges of {} hole(s), the two end rims "
-        "fixed (the paper's Velcro-strapped opening edges; the paper: \"a 3 MPa pressure applied on areas near "
+        "{:.2f} MPa on the outer surface in rings {:.2f} mm wide around the edges of {} hole(s), the two end "
+        "rims "
+        "fixed (the paper's Velcro-strapped opening edges; the paper: \"a 3 MPa pressure applied on areas "
+        "near "
         "ventilated holes\", without the area)",
         c.pressure.pressure_mpa, c.pressure.ring_mm,
         c.pressure.holes < 0 ? std::string("all") : std::to_string(c.pressure.holes));
@@ -56,21 +59,19 @@ class HolePressure final : public LoadCaseKind {
 
   void build(const DesignLoadCase& c, const RimLoads&, fem::LoadCaseSpec& out) const override {
     out.fixed = {triangles(c.holes.fixed_triangles, "fixed rims")};
-    out.pressure = {{c.params.pressure.pressure_mpa, triangles(c.holes.pressure_triangles, "hole rings"),
-                     c.holes.rings}};
+    out.pressure = {
+        {c.params.pressure.pressure_mpa, triangles(c.holes.pressure_triangles, "hole rings"), c.holes.rings}};
   }
 
   nlohmann::json applied_json(const DesignLoadCase& c, const RimLoads&) const override {
-    return {{"pressure_mpa", c.params.pressure.pressure_mpa},
-            {"ring_mm", c.params.pressure.ring_mm},
-            {"holes_loaded", c.holes.loaded_holes.size()},
-            {"loaded_area_mm2", c.holes.loaded_area_mm2},
-            {"total_force_n", c.holes.total_force_n},
-            {"fixed", "both rims"}};
+    return {{"pressure_mpa", c.params.pressure.pressure_mpa}, {"ring_mm", c.params.pressure.ring_mm},
+            {"holes_loaded", c.holes.loaded_holes.size()},    {"loaded_area_mm2", c.holes.loaded_area_mm2},
+            {"total_force_n", c.holes.total_force_n},         {"fixed", "both rims"}};
   }
 
   std::string why_it_governs(double, double, const std::string& where) const override {
-    return "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge" + where;
+    return "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge" +
+           where;
   }
 };
 

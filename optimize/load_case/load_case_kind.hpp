@@ -6,7 +6,6 @@
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>
@@ -67,7 +66,8 @@ class LoadCaseKind {
   virtual nlohmann::json applied_json(const DesignLoadCase& c, const RimLoads& rims) const = 0;
   /// The report's clause on why this case's peak governs, given where it is (`where` says so in words):
   /// its distances from the fixed and the loaded rim, mm.
-  virtual std::string why_it_governs(double from_fixed_mm, double from_loaded_mm, const std::string& where) const = 0;
+  virtual std::string why_it_governs(double from_fixed_mm, double from_loaded_mm,
+                                     const std::string& where) const = 0;
 };
 
 /// Every kind, in registration order (the paper's first).

@@ -1,4 +1,5 @@
-// The one registration of the load-case kinds (load_case_kind.hpp): a new kind is its own file and a line here.
+// The one registration of the load-case kinds (load_case_kind.hpp): a new kind is its own file and a line
+// here.
 #include <algorithm>
 
 #include "optimize/config/config.hpp"
@@ -18,7 +19,8 @@ const std::vector<const LoadCaseKind*>& load_case_kinds() {
 
 const LoadCaseKind* find_load_case_kind(std::string_view name) {
   const auto& kinds = load_case_kinds();
-  const auto it = std::find_if(kinds.begin(), kinds.end(), [&](const LoadCaseKind* k) { return name == k->name(); });
+  const auto it =
+      std::find_if(kinds.begin(), kinds.end(), [&](const LoadCaseKind* k) { return name == k->name(); });
   return it == kinds.end() ? nullptr : *it;
 }
 
@@ -28,7 +30,10 @@ std::string load_case_kind_list(std::optional<LoadedPart> part) {
     if (!part || k->loads() == *part) kinds.push_back(k);
   std::string list;
   for (std::size_t i = 0; i < kinds.size(); ++i)
-    list += (i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + std::string("\"") + kinds[i]->name() + "\"";
+    list += (i == 0                  ? ""
+             : i + 1 == kinds.size() ? " or "
+                                     : ", ") +
+            std::string("\"") + kinds[i]->name() + "\"";
   return list;
 }
 

@@ -27,12 +27,14 @@ class RimForce final : public RimCaseKind {
 
   void read(const JsonReader& item, const LoadParams&, LoadCaseParams& c) const override {
     if (!item.has("force_n") || !item.has("direction"))
-      throw std::invalid_argument("'" + item.path() + "' (" + name() + ") needs \"force_n\" (N) and a \"direction\"");
+      throw std::invalid_argument("'" + item.path() + "' (" + name() +
+                                  ") needs \"force_n\" (N) and a \"direction\"");
     item.number("force_n", c.force_n, 0.0, 1e6, true);
     const nlohmann::json& d = item.at("direction");
     if (d.is_string()) {
       c.direction = d.get<std::string>();
-      if (std::find(named_directions().begin(), named_directions().end(), c.direction) == named_directions().end())
+      if (std::find(named_directions().begin(), named_directions().end(), c.direction) ==
+          named_directions().end())
         throw std::invalid_argument("'" + item.key_path("direction") + "' \"" + c.direction +
                                     "\" is not a direction: use [x, y, z] or \"toward_marker\", "
                                     "\"away_from_marker\", \"across_positive\", \"across_negative\"");
@@ -46,8 +48,8 @@ class RimForce final : public RimCaseKind {
     item["direction"] = c.direction.empty() ? to_json(c.direction_vector) : nlohmann::json(c.direction);
   }
 
-  // 400 N at the hand in flexion, extension, radial and ulnar deviation (Chen et al. 2020 and the lattice-cast
-  // studies after it), here on the distal rim.
+  // 400 N at the hand in flexion, extension, radial and ulnar deviation (Chen et al. 2020 and the
+  // lattice-cast studies after it), here on the distal rim.
   std::vector<LoadCaseParams> preset_cases(const std::string& preset) const override {
     std::vector<LoadCaseParams> cases;
     if (preset != "clinical") return cases;
@@ -99,14 +101,18 @@ class RimForce final : public RimCaseKind {
     return DistalLoad{c.force_n * direction.normalized(), 0.0};
   }
 
-  std::string why_it_governs(double from_fixed_mm, double from_loaded_mm, const std::string& where) const override {
+  std::string why_it_governs(double from_fixed_mm, double from_loaded_mm,
+                             const std::string& where) const override {
     if (from_loaded_mm < from_fixed_mm / 3)
       return "its peak is near the loaded rim" + where +
-             ", where the bending moment is small: the load enters the wall there (a traction on the rim's wall, "
-             "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how the "
+             ", where the bending moment is small: the load enters the wall there (a traction on the rim's "
+             "wall, "
+             "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how "
+             "the "
              "load is introduced rather than by the cast's bending - read it with that in mind";
     return "a force at the distal rim bends the cast as a cantilever from the fixed rim, the bending moment "
-           "growing toward it; its peak" + where;
+           "growing toward it; its peak" +
+           where;
   }
 
  protected:

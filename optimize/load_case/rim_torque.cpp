@@ -22,7 +22,9 @@ class RimTorque final : public RimCaseKind {
     item.number("torque_nmm", c.torque_nmm, -1e9, 1e9);
     if (c.torque_nmm == 0) throw std::invalid_argument("'" + item.key_path("torque_nmm") + "' must not be 0");
   }
-  void write(const LoadCaseParams& c, nlohmann::json& item) const override { item["torque_nmm"] = c.torque_nmm; }
+  void write(const LoadCaseParams& c, nlohmann::json& item) const override {
+    item["torque_nmm"] = c.torque_nmm;
+  }
 
   // ±1 N m of pronation and supination.
   std::vector<LoadCaseParams> preset_cases(const std::string& preset) const override {
@@ -39,11 +41,13 @@ class RimTorque final : public RimCaseKind {
   }
 
   std::string summary() const override {
-    return "`torque_nmm` N·mm about the cast's axis (right-handed) on the distal rim's wall, the proximal rim fixed";
+    return "`torque_nmm` N·mm about the cast's axis (right-handed) on the distal rim's wall, the proximal "
+           "rim fixed";
   }
 
   std::string describe(const LoadCaseParams& c) const override {
-    return fmt::format("{:.0f} N mm about the cast's axis on the distal rim, the proximal rim fixed", c.torque_nmm);
+    return fmt::format("{:.0f} N mm about the cast's axis on the distal rim, the proximal rim fixed",
+                       c.torque_nmm);
   }
 
   std::optional<DistalLoad> distal_load(const LoadCaseParams& c, const CastFrame&) const override {
@@ -51,7 +55,8 @@ class RimTorque final : public RimCaseKind {
   }
 
   std::string why_it_governs(double, double, const std::string& where) const override {
-    return "a twist about the axis shears the wall; the shear concentrates at the holes' edges; its peak" + where;
+    return "a twist about the axis shears the wall; the shear concentrates at the holes' edges; its peak" +
+           where;
   }
 
  protected:

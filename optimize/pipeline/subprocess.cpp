@@ -21,8 +21,8 @@ pid_t start_program(const std::vector<std::string>& args, const ProgramOutput& o
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, target(output.stdout_to), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, target(output.stdout_to),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (!output.stderr_to.empty() && output.stderr_to == output.stdout_to)
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   else

@@ -1,5 +1,5 @@
-// Running another program (PrusaSlicer, f3d, the CLI under test) without a shell: arguments are passed as they
-// are, so paths with spaces or quotes need no escaping, and nothing the user wrote reaches a shell.
+// Running another program (PrusaSlicer, f3d, the CLI under test) without a shell: arguments are passed as
+// they are, so paths with spaces or quotes need no escaping, and nothing the user wrote reaches a shell.
 #pragma once
 
 #include <sys/types.h>

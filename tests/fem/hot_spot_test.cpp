@@ -1,4 +1,5 @@
-// The safety factor's error bar on a submodel: a part cut round the hot spot, driven by the coarse displacement.
+// The safety factor's error bar on a submodel: a part cut round the hot spot, driven by the coarse
+// displacement.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -14,10 +15,12 @@ namespace {
 using test::box_surface;
 using test::tetgen_params;
 
-// Per triangle of `part`, the triangle of `solid` in whose plane and inside which its centroid lies (-1: none,
-// a cut face inside the solid).
-std::vector<int> sources_by_centroid(const std::vector<Vec3>& solid_pts, const std::vector<std::array<int, 3>>& solid,
-                                     const std::vector<Vec3>& part_pts, const std::vector<std::array<int, 3>>& part) {
+// Per triangle of `part`, the triangle of `solid` in whose plane and inside which its centroid lies (-1:
+// none, a cut face inside the solid).
+std::vector<int> sources_by_centroid(const std::vector<Vec3>& solid_pts,
+                                     const std::vector<std::array<int, 3>>& solid,
+                                     const std::vector<Vec3>& part_pts,
+                                     const std::vector<std::array<int, 3>>& part) {
   std::vector<int> source(part.size(), -1);
   for (std::size_t i = 0; i < part.size(); ++i) {
     const Vec3 c = (part_pts[part[i][0]] + part_pts[part[i][1]] + part_pts[part[i][2]]) / 3.0;
@@ -26,7 +29,8 @@ std::vector<int> sources_by_centroid(const std::vector<Vec3>& solid_pts, const s
       const Vec3 n = (b - a).cross(d - a);
       if (std::abs(n.normalized().dot(c - a)) > 1e-9) continue;
       const double area = n.norm();
-      const double l0 = (b - c).cross(d - c).dot(n) / (area * area), l1 = (d - c).cross(a - c).dot(n) / (area * area);
+      const double l0 = (b - c).cross(d - c).dot(n) / (area * area),
+                   l1 = (d - c).cross(a - c).dot(n) / (area * area);
       if (l0 >= -1e-9 && l1 >= -1e-9 && 1 - l0 - l1 >= -1e-9) source[i] = static_cast<int>(t);
     }
   }
@@ -49,7 +53,8 @@ Cantilever cantilever() {
   clamp.kind = tip.kind = Selector::Kind::plane;
   clamp.direction = tip.direction = Vec3::UnitX();
   tip.point = Vec3(40, 0, 0);
-  beam.spec.cases.push_back({"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
+  beam.spec.cases.push_back(
+      {"bent", "rim_force", {clamp}, {}, {}, {{tip, Vec3(0, 0, -20), 0, Vec3::UnitX()}}});
   return beam;
 }
 
@@ -89,7 +94,8 @@ TEST(Submodel, ACantileverCutAtItsMiddleGivesTheWholeBeamsHotSpotCheck) {
   ball.radius_mm = hot.radius_mm;
   finer.local_size = {{ball, 0.8 * hot.edge_mm}};
   const AnalysisResult whole = analyze_surface(pts, tris, finer);
-  const HotSpotCheck sub = check_hot_spot_on_submodel(pts, tris, part, spec, first, 0, 2.0, 0.8 * hot.edge_mm);
+  const HotSpotCheck sub =
+      check_hot_spot_on_submodel(pts, tris, part, spec, first, 0, 2.0, 0.8 * hot.edge_mm);
   EXPECT_EQ(sub.method, "on a submodel round the hot spot");
   EXPECT_NEAR(sub.refined_edge_mm, 0.8 * hot.edge_mm, 1e-12);
   EXPECT_LT(sub.dofs, whole.solution().dofs);
@@ -107,8 +113,8 @@ TEST(Submodel, ACantileverCutAtItsMiddleGivesTheWholeBeamsHotSpotCheck) {
   EXPECT_THROW(check_hot_spot_on_submodel(pts, tris, unsourced, spec, first, 0, 3.0), std::invalid_argument);
 }
 
-// A part cut off the clamped end holds no support triangles, yet its band must reach in from the solid's rims:
-// the beam's peak nearest the clamp is at the band's edge (x ~ 8), never inside the band of a clamp
+// A part cut off the clamped end holds no support triangles, yet its band must reach in from the solid's
+// rims: the beam's peak nearest the clamp is at the band's edge (x ~ 8), never inside the band of a clamp
 // that is not in the part.
 TEST(Submodel, KeepsTheSolidsSupportBandWhenItsRimIsOutsideThePart) {
   const Cantilever cantilevered = cantilever();

@@ -15,9 +15,9 @@ using test::box_surface;
 using test::tetgen_params;
 
 // The size estimate made before meshing: on a thin plate (a cast's wall, 24 x 24 x 2 mm) within a factor of
-// three of the mesh TetGen makes (it is fitted on casts: about 0.45x here), at tets coarser and finer than the
-// wall; and a problem beyond the memory limit is refused before any meshing, naming the estimate and the size
-// that would fit.
+// three of the mesh TetGen makes (it is fitted on casts: about 0.45x here), at tets coarser and finer than
+// the wall; and a problem beyond the memory limit is refused before any meshing, naming the estimate and the
+// size that would fit.
 TEST(Analysis, EstimatesItsSizeBeforeMeshingAndRefusesWhatCannotFit) {
   std::vector<Vec3> pts;
   std::vector<std::array<int, 3>> tris;
@@ -56,4 +56,3 @@ TEST(Analysis, EstimatesItsSizeBeforeMeshingAndRefusesWhatCannotFit) {
 
 }  // namespace
 }  // namespace orthocast::fem
-

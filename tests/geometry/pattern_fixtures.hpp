@@ -1,5 +1,5 @@
-// A straight tube (radius kR, length kL, ~1 mm edges) along +z with its axis as the centerline, a marker on +x
-// and the two end planes: the surface-pattern tests' cast.
+// A straight tube (radius kR, length kL, ~1 mm edges) along +z with its axis as the centerline, a marker on
+// +x and the two end planes: the surface-pattern tests' cast.
 #pragma once
 
 #include <array>
@@ -35,6 +35,7 @@ inline PatternParams params() {
   return p;
 }
 
-inline const std::array<geometry::Plane, 2> kEnds{Plane{Vec3(0, 0, 0), Vec3::UnitZ()}, Plane{Vec3(0, 0, kL), -Vec3::UnitZ()}};
+inline const std::array<geometry::Plane, 2> kEnds{Plane{Vec3(0, 0, 0), Vec3::UnitZ()},
+                                                  Plane{Vec3(0, 0, kL), -Vec3::UnitZ()}};
 
 }  // namespace orthocast::test

@@ -31,7 +31,8 @@ std::vector<std::set<int>> corners_on_circles(const CastSolid& solid, const Surf
     const Hole& h = pattern.holes[hole];
     for (int v : solid.mesh.triangles[f]) {
       const Vec3 d = solid.mesh.vertices[v] - h.centre;
-      if (std::abs((d - d.dot(h.normal) * h.normal).norm() - h.radius_mm) < 1e-9 && std::abs(d.dot(h.normal)) < 0.5)
+      if (std::abs((d - d.dot(h.normal) * h.normal).norm() - h.radius_mm) < 1e-9 &&
+          std::abs(d.dot(h.normal)) < 0.5)
         on_circle[hole].insert(v);
     }
   }
@@ -39,7 +40,8 @@ std::vector<std::set<int>> corners_on_circles(const CastSolid& solid, const Surf
 }
 
 TEST(RoundRims, EachListedHolesRimGetsItsCornersOnTheCircle) {
-  const SurfacePattern pattern = make_surface_pattern(test::tube(), test::axis(), test::kEnds, test::params());
+  const SurfacePattern pattern =
+      make_surface_pattern(test::tube(), test::axis(), test::kEnds, test::params());
   const SurfaceMesh& cut = pattern.with_holes_and_gap;
   const std::vector<Plane> ends(test::kEnds.begin(), test::kEnds.end());
   CastSolid solid = build_solid(cut, {2.0, 1.0, 3}, ends);
@@ -59,7 +61,8 @@ TEST(RoundRims, EachListedHolesRimGetsItsCornersOnTheCircle) {
 }
 
 TEST(RoundRims, RefusesRimsWithoutAnAxisARadiusOrTheLoopsHoles) {
-  const SurfacePattern pattern = make_surface_pattern(test::tube(), test::axis(), test::kEnds, test::params());
+  const SurfacePattern pattern =
+      make_surface_pattern(test::tube(), test::axis(), test::kEnds, test::params());
   const std::vector<Plane> ends(test::kEnds.begin(), test::kEnds.end());
   CastSolid solid = build_solid(pattern.with_holes_and_gap, {2.0, 1.0, 3}, ends);
   const int n = static_cast<int>(pattern.with_holes_and_gap.vertices.size());

@@ -1,5 +1,6 @@
-// The config reference (README's table, `orthocast config --reference`): made from the schema, so it lists every
-// key the parser takes with the range it checks and the default it applies; README's copy is the current one.
+// The config reference (README's table, `orthocast config --reference`): made from the schema, so it lists
+// every key the parser takes with the range it checks and the default it applies; README's copy is the
+// current one.
 #include <gtest/gtest.h>
 
 #include "expect_error.hpp"
@@ -44,7 +45,8 @@ TEST(ConfigReference, ListsEveryKeyWithTheRangeItChecksAndItsDefault) {
   EXPECT_NE(row("ventilation.holes_per_row").find("| `10` | whole number in [2, 200] |"), std::string::npos);
   EXPECT_NE(row("optimize.search_model").find("\"auto\" or \"whole_cast\""), std::string::npos);
   // The registered load-case kinds with their keys.
-  EXPECT_NE(row("load_cases").find("`\"rim_torque\"` (`torque_nmm`)"), std::string::npos) << row("load_cases");
+  EXPECT_NE(row("load_cases").find("`\"rim_torque\"` (`torque_nmm`)"), std::string::npos)
+      << row("load_cases");
 }
 
 }  // namespace

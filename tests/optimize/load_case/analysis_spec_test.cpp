@@ -52,13 +52,13 @@ TEST(AnalysisSpec, ReadsEverySection) {
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].outer_radius_mm, 2.0);
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].along_max_mm, 3.0);
   ASSERT_EQ(s.probes.size(), 1u);
-  EXPECT_EQ(s.solver, fem::SolverChoice::iterative);
+  EXPECT_EQ(s.solver, fem::LinearSolverKind::iterative);
   EXPECT_DOUBLE_EQ(s.iterative.relative_tolerance, 1e-9);
   EXPECT_EQ(s.iterative.max_iterations, 500);
   EXPECT_EQ(s.iterative.preconditioner, fem::Preconditioner::gamg);
-  EXPECT_EQ(parse_analysis_spec(R"({"fixed": [{"triangles": [0]}], "pressure": [{"mpa": 1, "faces": {"triangles": [0]}}]})")
-                .solver,
-            fem::SolverChoice::automatic);  // the default
+  EXPECT_FALSE(  // the default: auto
+      parse_analysis_spec(R"({"fixed": [{"triangles": [0]}], "pressure": [{"mpa": 1, "faces": {"triangles": [0]}}]})")
+          .solver);
 }
 
 const char* kCases = R"({

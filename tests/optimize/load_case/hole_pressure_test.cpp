@@ -1,4 +1,5 @@
-// The paper's kind: its keys default to the "load" section's; its FE case holds both rims and loads the rings.
+// The paper's kind: its keys default to the "load" section's; its FE case holds both rims and loads the
+// rings.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +32,9 @@ TEST(HolePressure, ItsKeysDefaultToTheLoadSection) {
   EXPECT_EQ(j["pressure_mpa"], 2.0);
   EXPECT_EQ(j["ring_mm"], 0.5);
   test::expect_invalid(
-      [&] { kind().read(JsonReader(nlohmann::json::parse(R"({"ring_mm": 0})"), "load_cases[0]"), defaults, c); },
+      [&] {
+        kind().read(JsonReader(nlohmann::json::parse(R"({"ring_mm": 0})"), "load_cases[0]"), defaults, c);
+      },
       "load_cases[0].ring_mm");
   EXPECT_FALSE(kind().distal_load(c, RimLoads{}));
 }

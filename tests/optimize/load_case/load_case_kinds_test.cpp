@@ -1,12 +1,11 @@
 // The load-case registry: every kind once, found by name, listed for messages, and the paper's case as the
 // default.
-#include "optimize/load_case/load_case_kind.hpp"
-
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "optimize/config/config.hpp"
+#include "optimize/load_case/load_case_kind.hpp"
 
 namespace orthocast::optimize {
 namespace {

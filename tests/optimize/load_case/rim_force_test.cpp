@@ -65,8 +65,9 @@ TEST(RimForce, RefusesAnAxialForceAndANamedDirectionWithoutAMarker) {
   test::expect_invalid([&] { kind().distal_load(read(R"({"force_n": 5, "direction": [0.2, 0, 1]})"), rims); },
                        "within 25 degrees of the cast's axis");
   rims.toward_marker.reset();
-  test::expect_invalid([&] { kind().distal_load(read(R"({"force_n": 5, "direction": "toward_marker"})"), rims); },
-                       "needs a \"marker\"");
+  test::expect_invalid(
+      [&] { kind().distal_load(read(R"({"force_n": 5, "direction": "toward_marker"})"), rims); },
+      "needs a \"marker\"");
 }
 
 TEST(RimForce, HoldsTheProximalRimAndLoadsTheDistalOne) {

@@ -1,6 +1,6 @@
-// Reading PrusaSlicer's figures: its G-code (a recorded sample: PrusaSlicer 2.5.0 slicing a 20 mm cube, 0.2 mm
-// layers, 100 % rectilinear, 0.9 g/cm3; header, statistics and a few settings lines kept), its time format,
-// and, where prusa-slicer is installed, a slice made now.
+// Reading PrusaSlicer's figures: its G-code (a recorded sample: PrusaSlicer 2.5.0 slicing a 20 mm cube, 0.2
+// mm layers, 100 % rectilinear, 0.9 g/cm3; header, statistics and a few settings lines kept), its time
+// format, and, where prusa-slicer is installed, a slice made now.
 #include "optimize/pipeline/slicer.hpp"
 
 #include <gtest/gtest.h>
@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kSample = fs::path(ORTHOCAST_SOURCE_DIR) / "tests/optimize/pipeline/data/cube_prusaslicer_2.5.0.gcode";
+const fs::path kSample =
+    fs::path(ORTHOCAST_SOURCE_DIR) / "tests/optimize/pipeline/data/cube_prusaslicer_2.5.0.gcode";
 
 TEST(Slicer, ReadsTheFiguresOfARecordedPrusaSlicerGcode) {
   std::ifstream in(kSample);

@@ -15,7 +15,8 @@ std::string read(const fs::path& p) { return test::read_text_file(p); }
 
 fs::path temp_file(const std::string& name) {
   return fs::path(::testing::TempDir()) /
-         (std::string("subprocess_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + name);
+         (std::string("subprocess_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+          name);
 }
 
 TEST(Subprocess, PassesArgumentsAsTheyAreAndReturnsTheExitStatus) {

@@ -50,12 +50,14 @@ TEST_F(AnalysisReport, TablesCarryTheAnalysisFiguresWithUnits) {
   EXPECT_TRUE(fs::exists(dir_ / "report.html"));
   EXPECT_NE(md.find("All lengths mm, stresses MPa, forces N, masses g."), std::string::npos);
   const fem::AnalysisResult& r = analysis_.fea;
-  EXPECT_NE(md.find(fmt::format("| max displacement (mm) | {:.3f} at", r.max_displacement_mm)), std::string::npos);
+  EXPECT_NE(md.find(fmt::format("| max displacement (mm) | {:.3f} at", r.max_displacement_mm)),
+            std::string::npos);
   EXPECT_NE(md.find(fmt::format(") | {:.2f}", r.min_safety_factor)), std::string::npos) << md;
   // 80 mm3 of PP at its density.
   EXPECT_NE(md.find(fmt::format("| mass (g) | {:.1f}", 80.0 * spec_.material.density_g_cm3 / 1000)),
             std::string::npos);
-  for (const char* column : {"loaded area (mm2)", "applied force (N)", "max displacement (mm)", "safety factor"})
+  for (const char* column :
+       {"loaded area (mm2)", "applied force (N)", "max displacement (mm)", "safety factor"})
     EXPECT_NE(md.find(column), std::string::npos) << column;
 }
 
@@ -90,7 +92,8 @@ TEST_F(AnalysisReport, SaysHowTheCastPrintsWhenSliced) {
   write_analysis_report(dir_, dir_ / "block.stl", spec_, analysis_, slice);
   const std::string md = markdown();
   EXPECT_NE(md.find("## Printing (PrusaSlicer 2.5.0"), std::string::npos);
-  EXPECT_NE(md.find("0.20 mm layers, 100 % rectilinear infill: 57.3 g of filament (63620 mm³)"), std::string::npos)
+  EXPECT_NE(md.find("0.20 mm layers, 100 % rectilinear infill: 57.3 g of filament (63620 mm³)"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("7h 26m 0s"), std::string::npos);
 }
