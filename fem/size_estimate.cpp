@@ -88,7 +88,7 @@ LinearSolverKind choose_solver(const std::vector<Vec3>& points, const std::vecto
   why.precision(3);
   why << "the FE mesh would have about " << e.dofs / 1e6 << " M dofs and need about "
       << (iterative ? e.iterative_peak_memory_gib : e.peak_memory_gib) << " GiB with the "
-      << (iterative ? "iterative" : "direct") << " solver";
+      << linear_solver_name(kind) << " solver";
   if (!iterative && predicted_cost(direct, e.dofs).index_range_used >= 2)
     why << ", beyond its 2^31-entry factor";
   else

@@ -321,7 +321,12 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
     return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
   };
   const std::vector<std::vector<int>> loops = boundary_loops(mesh);
-  const std::vector<int> hole_of = hole_of_boundary_loops(mesh, holes);
+  std::vector<std::vector<Vec3>> loop_points;
+  for (const std::vector<int>& loop : loops) {
+    std::vector<Vec3>& p = loop_points.emplace_back();
+    for (int v : loop) p.push_back(mesh.vertices[v]);
+  }
+  const std::vector<int> hole_of = hole_of_loops(loop_points, holes);
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::vector<int>& loop = loops[l];
     if (hole_of[l] < 0) continue;  // an end rim (or the gap)
@@ -424,6 +429,8 @@ SurfaceMesh cut_surface_pattern(const SurfaceMesh& surface, const SurfacePattern
   const bool refined = !plan.hole_rims.levels.empty();
   const SurfaceMesh& cut_surface = refined ? plan.refined : surface;
   const double edge = mean_edge_length(surface);
+  if (plan.features.size() < plan.holes.size())
+    throw std::logic_error("cut_surface_pattern needs the plan's features (plan_surface_pattern makes them)");
   std::vector<const CutFeature*> removed;
   for (const PatternFeature& f : plan.features)
     if (cuts(f, which)) removed.push_back(f.shape.get());

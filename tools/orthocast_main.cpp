@@ -367,6 +367,7 @@ int main(int argc, char** argv) {
                                 design_slice, design_time_limit);
     if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
+    if (!*reference) return 1;
     std::cout << orthocast::optimize::config_reference_markdown();
     return 0;
   });

@@ -36,6 +36,8 @@ struct LoadParams {
 };
 
 class LoadCaseKind;  // optimize/load_case/load_case_kind.hpp
+/// The paper's kind (the first registered): a case nobody set the kind of.
+const LoadCaseKind& default_load_case_kind();
 class JsonReader;    // optimize/config/json_schema.hpp
 
 /// The "load" section's keys (pressure_mpa, ring_mm, holes, center) read from `section` over `defaults`
@@ -47,7 +49,7 @@ nlohmann::json load_params_json(const LoadParams& load);
 /// and which of these parameters it reads and writes) and the kinds' parameters.
 struct LoadCaseParams {
   std::string name;
-  const LoadCaseKind* kind = nullptr;  ///< one of load_case_kinds(); set by whoever makes the case
+  const LoadCaseKind* kind = &default_load_case_kind();  ///< one of load_case_kinds(), never null
   LoadParams pressure;                 ///< a case on the holes: pressure_mpa, ring_mm, holes, center
   double force_n = 0;                  ///< a rim force's magnitude, N
   /// A rim force's direction named in the cast's frame at the distal rim ("toward_marker", "away_from_marker",

@@ -69,9 +69,9 @@ class HolePressure final : public LoadCaseKind {
             {"total_force_n", c.holes.total_force_n},         {"fixed", "both rims"}};
   }
 
-  std::string why_it_governs(double, double, const std::string& where) const override {
-    return "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge" +
-           where;
+  std::string why_it_governs(const PeakPlace& peak) const override {
+    return "the pressure round the loaded holes bends the wall locally; the peak is at a loaded hole's edge (at " +
+           peak.at + ")";
   }
 };
 

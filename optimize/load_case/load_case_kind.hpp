@@ -2,7 +2,8 @@
 // whatever comes next - as one struct: its config keys (read, checked, written), its preset cases, its FE
 // case on a design's fea model, and how the outputs describe it. Each kind lives in its own file and is
 // registered once (load_case_kinds.cpp); the config, the design, the search models, the outputs, the report
-// and the CLI ask the registry, so adding a kind is one file and one line there.
+// and the CLI ask the registry, so adding a kind is its file, a line there and, for parameters no kind has, their
+// fields in LoadCaseParams.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
@@ -37,6 +38,13 @@ struct DistalLoad {
   double torque_nmm = 0;  ///< about the cast's axis (right-handed)
 };
 
+/// Where a case's governing peak is, for the report: the point in words and its distances from the two rims.
+struct PeakPlace {
+  std::string at;                ///< "(x, y, z)"
+  double from_proximal_mm = 0;  ///< the rim the rim cases fix
+  double from_distal_mm = 0;    ///< the rim the rim cases load
+};
+
 class LoadCaseKind {
  public:
   virtual ~LoadCaseKind() = default;
@@ -64,10 +72,8 @@ class LoadCaseKind {
   virtual void build(const DesignLoadCase& c, const RimLoads& rims, fem::LoadCaseSpec& out) const = 0;
   /// design.json's entry beyond name and kind: what it applies on this design and what it holds.
   virtual nlohmann::json applied_json(const DesignLoadCase& c, const RimLoads& rims) const = 0;
-  /// The report's clause on why this case's peak governs, given where it is (`where` says so in words):
-  /// its distances from the fixed and the loaded rim, mm.
-  virtual std::string why_it_governs(double from_fixed_mm, double from_loaded_mm,
-                                     const std::string& where) const = 0;
+  /// The report's clause on why this case's peak governs, given where the peak is.
+  virtual std::string why_it_governs(const PeakPlace& peak) const = 0;
 };
 
 /// Every kind, in registration order (the paper's first).

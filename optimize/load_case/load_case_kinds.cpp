@@ -37,6 +37,8 @@ std::string load_case_kind_list(std::optional<LoadedPart> part) {
   return list;
 }
 
+const LoadCaseKind& default_load_case_kind() { return *load_case_kinds().front(); }
+
 std::vector<LoadCaseParams> LoadCaseKind::preset_cases(const std::string&) const { return {}; }
 
 bool LoadCaseParams::loads_hole_rings() const { return kind->loads() == LoadedPart::hole_rings; }

@@ -3,8 +3,8 @@
 #include "optimize/load_case/load_case_kind.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 namespace orthocast::optimize {
 

@@ -1,10 +1,17 @@
 #include "optimize/load_case/rim_case_kind.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "optimize/load_case/paper_load_case.hpp"
 
 namespace orthocast::optimize {
+
+std::string rim_place(const PeakPlace& peak) {
+  return fmt::format(" (at {}, {:.1f} mm from the fixed rim and {:.1f} mm from the loaded one)", peak.at,
+                     peak.from_proximal_mm, peak.from_distal_mm);
+}
 
 void RimCaseKind::build(const DesignLoadCase& c, const RimLoads& rims, fem::LoadCaseSpec& out) const {
   if (rims.proximal_triangles.empty() || rims.distal_triangles.empty())

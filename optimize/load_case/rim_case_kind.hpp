@@ -8,6 +8,9 @@
 
 namespace orthocast::optimize {
 
+/// " (at X, a mm from the fixed rim and b mm from the loaded one)": where a rim case's peak is.
+std::string rim_place(const PeakPlace& peak);
+
 class RimCaseKind : public LoadCaseKind {
  public:
   LoadedPart loads() const override { return LoadedPart::rims; }

@@ -101,18 +101,15 @@ class RimForce final : public RimCaseKind {
     return DistalLoad{c.force_n * direction.normalized(), 0.0};
   }
 
-  std::string why_it_governs(double from_fixed_mm, double from_loaded_mm,
-                             const std::string& where) const override {
-    if (from_loaded_mm < from_fixed_mm / 3)
-      return "its peak is near the loaded rim" + where +
-             ", where the bending moment is small: the load enters the wall there (a traction on the rim's "
-             "wall, "
-             "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how "
-             "the "
+  std::string why_it_governs(const PeakPlace& peak) const override {
+    if (peak.from_distal_mm < peak.from_proximal_mm / 3)
+      return "its peak is near the loaded rim" + rim_place(peak) +
+             ", where the bending moment is small: the load enters the wall there (a traction on the rim's wall, "
+             "the band of fea.exclude_near_supports_mm round it left out), so the figure is decided by how the "
              "load is introduced rather than by the cast's bending - read it with that in mind";
     return "a force at the distal rim bends the cast as a cantilever from the fixed rim, the bending moment "
            "growing toward it; its peak" +
-           where;
+           rim_place(peak);
   }
 
  protected:

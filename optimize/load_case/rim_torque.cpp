@@ -54,9 +54,9 @@ class RimTorque final : public RimCaseKind {
     return DistalLoad{geometry::Vec3::Zero(), c.torque_nmm};
   }
 
-  std::string why_it_governs(double, double, const std::string& where) const override {
+  std::string why_it_governs(const PeakPlace& peak) const override {
     return "a twist about the axis shears the wall; the shear concentrates at the holes' edges; its peak" +
-           where;
+           rim_place(peak);
   }
 
  protected:

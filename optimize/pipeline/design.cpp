@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <stdexcept>
@@ -201,11 +202,13 @@ void require_valid_solid(const DesignResult& r) {
     // unless the opening gap cuts it open. More handles: something bridges the gap; fewer: holes merged or
     // one did not cut through. Either is a closed, valid-looking solid of the wrong shape.
     const std::size_t holes = r.pattern ? r.pattern->holes.size() : 0;
-    const bool gap_cut = solid == &r.solid && r.pattern && !r.pattern->gap.path.empty();
-    const int expected_genus =
-        r.pattern ? geometry::pattern_genus(*r.pattern, solid == &r.solid ? geometry::PatternCut::holes_and_gap
-                                                                          : geometry::PatternCut::holes)
-                  : 1;
+    const geometry::PatternCut cut = solid == &r.solid ? geometry::PatternCut::holes_and_gap : geometry::PatternCut::holes;
+    const bool gap_cut = r.pattern && std::any_of(r.pattern->features.begin(), r.pattern->features.end(),
+                                                  [&](const geometry::PatternFeature& f) {
+                                                    return f.kind == geometry::PatternFeature::Kind::gap &&
+                                                           geometry::cuts(f, cut);
+                                                  });
+    const int expected_genus = r.pattern ? geometry::pattern_genus(*r.pattern, cut) : 1;
     if (s.components != 1)
       throw std::runtime_error(fmt::format(
           "the {} comes out in {} pieces; raise ventilation.min_ligament_mm or lower remesh.target_edge_mm",

@@ -62,11 +62,12 @@ struct DesignResult {
 DesignResult run_design(const std::filesystem::path& scan, const DesignConfig& config,
                         const DesignObserver& observer = {});
 
+/// The config values prepare_design reads, as one string: two configs with the same key prepare the same
+/// design from the same scan (the key of a cache of prepared designs).
+std::string prepared_stage_key(const DesignConfig& config);
+
 /// The stages that do not depend on the surface pattern, thickness or load (raw clip ... remesh): what an
 /// optimizer computes once. complete_design adds the pattern, the solids and the load case.
-/// prepared_stage_key: the config values these stages read, as one string - two configs with the same key
-/// prepare the same design from the same scan (the key of a cache of prepared designs).
-std::string prepared_stage_key(const DesignConfig& config);
 DesignResult prepare_design(const geometry::ImportedScan& scan, const DesignConfig& config,
                             const DesignObserver& observer = {});
 DesignResult complete_design(DesignResult prepared, const DesignConfig& config,

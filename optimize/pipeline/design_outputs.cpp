@@ -100,7 +100,7 @@ json solid_json(const DesignConfig& config, const DesignResult& r) {
 }
 
 // The holes against their nominal size: removed volume vs the holes' πd²/4 x t. "diameter_mm" is the holes'
-// diameter, or the list of their diameters where they differ.
+// diameter (the largest where they differ, none without holes); "diameters_mm" lists them where they differ.
 json holes_json(const DesignConfig& config, const DesignResult& r) {
   const geometry::SurfacePattern& p = *r.pattern;
   std::map<double, int> holes_of_diameter;
@@ -115,10 +115,10 @@ json holes_json(const DesignConfig& config, const DesignResult& r) {
     hole_area += static_cast<double>(count) * M_PI * d * d / 4.0;
     diameters.push_back(d);
   }
-  return {{"count", p.holes.size()},
+  json holes = {{"count", p.holes.size()},
           {"dropped", p.holes_dropped},
           {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
-          {"diameter_mm", diameters.size() == 1 ? diameters.front() : diameters},
+          {"diameter_mm", diameters.empty() ? json(nullptr) : diameters.back()},
           {"rows", p.layout.rows.size()},
           {"holes_per_row", config.ventilation.holes_per_row},
           {"beta_deg", p.layout.beta_deg},
@@ -127,6 +127,8 @@ json holes_json(const DesignConfig& config, const DesignResult& r) {
           {"removed_volume_mm3", r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3},
           {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
           {"centers", centres}};
+  if (diameters.size() > 1) holes["diameters_mm"] = diameters;
+  return holes;
 }
 
 // The load cases on the fea model: the first case on the holes' figures at the top (the paper's), then

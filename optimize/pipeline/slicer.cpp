@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -89,6 +90,11 @@ SliceReport slice_with_prusa_slicer(const fs::path& slicer, const fs::path& stl,
   const char* made = mkdtemp(pattern);
   if (!made) throw std::runtime_error("cannot create a temporary folder for the slicer");
   const fs::path dir(made), gcode = dir / "cast.gcode", log = dir / "slicer.log";
+  // The folder goes on every path out, a throw included.
+  const std::unique_ptr<const fs::path, void (*)(const fs::path*)> remove_dir(&dir, [](const fs::path* d) {
+    std::error_code ec;
+    fs::remove_all(*d, ec);
+  });
   const std::vector<std::string> args = {slicer.string(),      "--export-gcode",
                                          "--layer-height",     fmt::format("{}", s.layer_height_mm),
                                          "--fill-density",     fmt::format("{}%", s.infill_percent),
@@ -105,8 +111,6 @@ SliceReport slice_with_prusa_slicer(const fs::path& slicer, const fs::path& stl,
       unread = e.what();
     }
   const std::string log_text = read_text(log);
-  std::error_code ec;
-  fs::remove_all(dir, ec);
   if (!report && unread.empty())
     throw std::runtime_error(fmt::format("PrusaSlicer could not slice '{}': {}", stl.string(),
                                          status < 0 ? "it did not run" : last_error_line(log_text)));

@@ -197,10 +197,9 @@ struct OptimizeReport {
       const geometry::Vec3 peak = r.best_hot_spot ? r.best_hot_spot->basis_at : g->hot_spot;
       const double from_fixed = std::abs(r.best_design.rims.proximal.signed_distance(peak));
       const double from_loaded = std::abs(r.best_design.rims.distal.signed_distance(peak));
-      const std::string where = " (at " + at(peak) + ", " + f(from_fixed, 1) + " mm from the fixed rim and " +
-                                f(from_loaded, 1) + " mm from the loaded one)";
+      const PeakPlace place{at(peak), from_fixed, from_loaded};
       const LoadCaseKind* kind = find_load_case_kind(g->kind);
-      md += kind ? kind->why_it_governs(from_fixed, from_loaded, where) : "its peak" + where;
+      md += kind ? kind->why_it_governs(place) : "its peak (at " + place.at + ")";
       md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
             "refinement's change (none where a case had no check of its own).\n\n";
     }

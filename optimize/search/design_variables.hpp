@@ -3,7 +3,7 @@
 // config may ask for and its default range, and how it sets a config. Encoding, the evaluation cache,
 // history.csv, optimum.json, the report and the config's range checks all read this table; the
 // response-surface strategy asks for its shape (two pattern variables, a count among them, then the wall:
-// response_surface.hpp), which a fourth row does not have yet.
+// response_surface.hpp), which a fourth row does not have.
 #pragma once
 
 #include <array>

@@ -142,8 +142,8 @@ class DesignEvaluator {
   CaseEvaluation case_evaluation(const std::string& name, const std::string& kind, const std::string& model,
                                  double min_safety_factor, double max_displacement_mm,
                                  const geometry::Vec3& hot_spot) const;
-  // The stages before the pattern for the config, made once per prepared_stage_key (the remesh size, and any
-  // value of those stages a variable sets).
+  // The stages before the pattern for the config, made once per prepared_stage_key (every value those
+  // stages read).
   const DesignResult& prepared(const DesignConfig& config);
   // Safety factor, displacement and the constraint value from an analysis.
   void set_constraints(DesignEvaluation& e, const fem::AnalysisResult& fea) const;

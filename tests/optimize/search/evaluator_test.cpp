@@ -46,7 +46,7 @@ TEST(Evaluator, ReusesThePreparedStagesOnlyWhereTheirSettingsAgree) {
   DesignEvaluator evaluator(scan, config);
   const DesignResult plain = evaluator.design_at(config);
   const DesignResult padded = evaluator.design_at(clearance);
-  // 1 mm of clearance moves the skin out: the cast's volume inside grows.
+  // 1 mm of clearance moves the skin out: the inner surface's mean radius grows by it.
   double plain_radius = 0, padded_radius = 0;
   for (const geometry::Vec3& v : plain.remeshed.vertices) plain_radius += std::hypot(v.x(), v.y());
   for (const geometry::Vec3& v : padded.remeshed.vertices) padded_radius += std::hypot(v.x(), v.y());
