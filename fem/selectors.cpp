@@ -36,6 +36,14 @@ bool picks(const Selector& s, const Vec3& a, const Vec3& b, const Vec3& c) {
 
 }  // namespace
 
+Selector triangle_selector(std::vector<int> triangles, std::string label) {
+  Selector s;
+  s.kind = Selector::Kind::triangles;
+  s.triangles = std::move(triangles);
+  s.label = std::move(label);
+  return s;
+}
+
 std::vector<int> select_triangles(const std::vector<Vec3>& points,
                                   const std::vector<std::array<int, 3>>& triangles, const Selector& s) {
   std::vector<int> out;

@@ -25,6 +25,9 @@ struct Selector {
   std::string label;           ///< how the config names it, for error messages
 };
 
+/// The selector of these triangles, by index, named `label` in messages.
+Selector triangle_selector(std::vector<int> triangles, std::string label);
+
 /// Indices of the triangles a selector picks (sorted, unique).
 /// @throws std::invalid_argument for an explicit index out of range.
 std::vector<int> select_triangles(const std::vector<Vec3>& points,

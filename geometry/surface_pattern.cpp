@@ -307,6 +307,16 @@ LocalEdgeLength round_hole_refinement(const std::vector<Hole>& holes, const Vent
   return rims;
 }
 
+// Each loop's vertices as points.
+std::vector<std::vector<Vec3>> points_of(const SurfaceMesh& mesh, const std::vector<std::vector<int>>& loops) {
+  std::vector<std::vector<Vec3>> points;
+  for (const std::vector<int>& loop : loops) {
+    std::vector<Vec3>& p = points.emplace_back();
+    for (int v : loop) p.push_back(mesh.vertices[v]);
+  }
+  return points;
+}
+
 // The cut places a rim corner on the ball's sphere, off the circle about the hole's axis where the skin
 // curves, and the remesh after it collapses short rim edges onto chords: corners end up as far as a third of
 // the radius inside the circle (the hole smaller and lopsided). Each hole's rim corner goes back onto the circle
@@ -321,12 +331,7 @@ void put_rims_on_circles(SurfaceMesh& mesh, const std::vector<Hole>& holes) {
     return Vec3((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
   };
   const std::vector<std::vector<int>> loops = boundary_loops(mesh);
-  std::vector<std::vector<Vec3>> loop_points;
-  for (const std::vector<int>& loop : loops) {
-    std::vector<Vec3>& p = loop_points.emplace_back();
-    for (int v : loop) p.push_back(mesh.vertices[v]);
-  }
-  const std::vector<int> hole_of = hole_of_loops(loop_points, holes);
+  const std::vector<int> hole_of = hole_of_loops(points_of(mesh, loops), holes);
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::vector<int>& loop = loops[l];
     if (hole_of[l] < 0) continue;  // an end rim (or the gap)
@@ -381,12 +386,7 @@ std::vector<int> hole_of_loops(const std::vector<std::vector<Vec3>>& loops, cons
 }
 
 std::vector<int> hole_of_boundary_loops(const SurfaceMesh& mesh, const std::vector<Hole>& holes) {
-  std::vector<std::vector<Vec3>> points;
-  for (const std::vector<int>& loop : boundary_loops(mesh)) {
-    std::vector<Vec3>& p = points.emplace_back();
-    for (int v : loop) p.push_back(mesh.vertices[v]);
-  }
-  return hole_of_loops(points, holes);
+  return hole_of_loops(points_of(mesh, boundary_loops(mesh)), holes);
 }
 
 SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline& centerline,

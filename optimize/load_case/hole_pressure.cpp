@@ -12,14 +12,6 @@
 namespace orthocast::optimize {
 namespace {
 
-fem::Selector triangles(std::vector<int> list, const char* label) {
-  fem::Selector s;
-  s.kind = fem::Selector::Kind::triangles;
-  s.triangles = std::move(list);
-  s.label = label;
-  return s;
-}
-
 class HolePressure final : public LoadCaseKind {
  public:
   const char* name() const override { return "hole_pressure"; }
@@ -58,9 +50,9 @@ class HolePressure final : public LoadCaseKind {
   }
 
   void build(const DesignLoadCase& c, const RimLoads&, fem::LoadCaseSpec& out) const override {
-    out.fixed = {triangles(c.holes.fixed_triangles, "fixed rims")};
+    out.fixed = {fem::triangle_selector(c.holes.fixed_triangles, "fixed rims")};
     out.pressure = {
-        {c.params.pressure.pressure_mpa, triangles(c.holes.pressure_triangles, "hole rings"), c.holes.rings}};
+        {c.params.pressure.pressure_mpa, fem::triangle_selector(c.holes.pressure_triangles, "hole rings"), c.holes.rings}};
   }
 
   nlohmann::json applied_json(const DesignLoadCase& c, const RimLoads&) const override {

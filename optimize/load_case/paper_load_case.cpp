@@ -105,6 +105,13 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
   return lc;
 }
 
+void require_rim_walls(const RimLoads& rims, const std::string& case_name) {
+  if (rims.proximal_triangles.empty() || rims.distal_triangles.empty())
+    throw std::invalid_argument("load case '" + case_name + "': the fea model has no " +
+                                (rims.proximal_triangles.empty() ? "proximal" : "distal") +
+                                " rim wall to load; check the clip planes");
+}
+
 CastFrame cast_frame(const geometry::Centerline& cl, const geometry::EndPlanes& ends, const DesignConfig& config) {
   CastFrame frame;
   // The end plane at the proximal clip plane (the fine clip orders its ends by the centerline's direction,
@@ -189,17 +196,11 @@ fem::AnalysisSpec paper_analysis_spec(const DesignConfig& config, const PaperLoa
   spec.safety_factor_basis = config.fea.safety_factor_basis;
   spec.stress_average_radius_mm = config.fea.stress_average_radius_mm;
   spec.exclude_near_supports_mm = config.fea.support_band_mm(config.solid.thickness_mm);
-  fem::Selector fixed;
-  fixed.kind = fem::Selector::Kind::triangles;
-  fixed.triangles = load.fixed_triangles;
-  fixed.label = "fixed rims";
-  fem::Selector loaded;
-  loaded.kind = fem::Selector::Kind::triangles;
-  loaded.triangles = load.pressure_triangles;
-  loaded.label = "hole rings";
+  const fem::Selector fixed = fem::triangle_selector(load.fixed_triangles, "fixed rims");
+  const fem::Selector loaded = fem::triangle_selector(load.pressure_triangles, "hole rings");
   fem::LoadCaseSpec& paper = spec.cases.emplace_back();
   paper.name = "paper";
-  paper.kind = paper_case_params(config.load).kind_name();
+  paper.kind = default_load_case_kind().name();
   paper.fixed = {fixed};
   paper.pressure = {{config.load.pressure_mpa, loaded, load.rings}};
   if (config.fea.hole_edge_mm > 0) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "fem/analysis.hpp"
@@ -60,6 +61,9 @@ CastFrame cast_frame(const geometry::Centerline& centerline, const geometry::End
 struct RimLoads : CastFrame {
   std::vector<int> proximal_triangles, distal_triangles;
 };
+/// @throws std::invalid_argument naming `case_name` when the fea model has no proximal or no distal rim wall.
+void require_rim_walls(const RimLoads& rims, const std::string& case_name);
+
 RimLoads rim_loads(const geometry::CastSolid& fea_model, const geometry::Centerline& centerline,
                    const geometry::EndPlanes& ends, const DesignConfig& config);
 

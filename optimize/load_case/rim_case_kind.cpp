@@ -14,21 +14,11 @@ std::string rim_place(const PeakPlace& peak) {
 }
 
 void RimCaseKind::build(const DesignLoadCase& c, const RimLoads& rims, fem::LoadCaseSpec& out) const {
-  if (rims.proximal_triangles.empty() || rims.distal_triangles.empty())
-    throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
-                                (rims.proximal_triangles.empty() ? "proximal" : "distal") +
-                                " rim wall to load; check the clip planes");
-  auto triangles = [](const std::vector<int>& list, const char* label) {
-    fem::Selector s;
-    s.kind = fem::Selector::Kind::triangles;
-    s.triangles = list;
-    s.label = label;
-    return s;
-  };
-  out.fixed = {triangles(rims.proximal_triangles, "proximal rim")};
+  require_rim_walls(rims, c.params.name);
+  out.fixed = {fem::triangle_selector(rims.proximal_triangles, "proximal rim")};
   const DistalLoad applied = distal_load(c.params, rims).value();
   fem::ResultantLoad load;
-  load.faces = triangles(rims.distal_triangles, "distal rim");
+  load.faces = fem::triangle_selector(rims.distal_triangles, "distal rim");
   load.axis = rims.axis;
   load.force_n = applied.force_n;
   load.torque_nmm = applied.torque_nmm;

@@ -127,10 +127,7 @@ void set_load_cases(const DesignConfig& config, const std::vector<geometry::Hole
   // A bad direction or a missing rim is bad input: refused here, before any output is written.
   for (const DesignLoadCase& c : r.cases) {
     if (c.params.loads_hole_rings()) continue;
-    if (r.rims.proximal_triangles.empty() || r.rims.distal_triangles.empty())
-      throw std::invalid_argument("load case '" + c.params.name + "': the fea model has no " +
-                                  (r.rims.proximal_triangles.empty() ? "proximal" : "distal") +
-                                  " rim wall to load; check the clip planes");
+    require_rim_walls(r.rims, c.params.name);
     c.params.kind->distal_load(c.params, r.rims);
   }
 }
