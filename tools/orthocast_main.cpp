@@ -262,7 +262,7 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
                  "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, "
                  "history.csv, best/\n",
                  result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest",
-                 orthocast::optimize::describe(o.variables).c_str(), o.mass_g, o.min_safety_factor,
+                 orthocast::optimize::DesignSpace(config.optimize).describe(o.variables).c_str(), o.mass_g, o.min_safety_factor,
                  o.max_displacement_mm, result.start_full.mass_g, result.start_full.min_safety_factor,
                  result.evaluations, result.stop_reason.c_str(), result.wall_s, outdir.c_str());
   }

@@ -71,8 +71,9 @@ int main(int argc, char** argv) {
   }
   try {
     const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
+    const optimize::DesignSpace space(config.optimize);
     const geometry::ImportedScan scan = geometry::import_scan(argv[1], optimize::scan_import_params(config));
-    const optimize::DesignPoint start = optimize::design_point_of(config);
+    const optimize::DesignPoint start = space.point_of(config);
 
     optimize::DesignEvaluator evaluator(scan, config);
     const auto t0 = std::chrono::steady_clock::now();
@@ -83,17 +84,17 @@ int main(int argc, char** argv) {
     for (int k = 0; k < evaluations; ++k) {
       optimize::DesignPoint p = start;
       p[0] += 0.05 * (k + 1) * (k % 2 ? -1 : 1);  // distinct designs: hole diameter +-0.05 mm steps
-      runs.push_back(evaluator.evaluate(optimize::rounded(p), false));
+      runs.push_back(evaluator.evaluate(space.rounded(p), false));
     }
     std::map<std::string, std::vector<double>> stage;
     std::vector<std::string> order;
     std::vector<double> totals;
     for (const auto& e : runs) {
       if (!e.valid_geometry)
-        fmt::print("{}: invalid: {}\n", optimize::describe(e.variables), e.invalid_reason);
+        fmt::print("{}: invalid: {}\n", space.describe(e.variables), e.invalid_reason);
       else
         fmt::print("{}: {:.2f} g, SF {:.3f}, Gauss peak {:.2f} MPa, u {:.4f} mm, {} dofs, {:.1f} s\n",
-                   optimize::describe(e.variables), e.mass_g, e.min_safety_factor, e.max_von_mises_mpa,
+                   space.describe(e.variables), e.mass_g, e.min_safety_factor, e.max_von_mises_mpa,
                    e.max_displacement_mm, e.dofs, e.seconds);
       for (const auto& [name, s] : e.stage_seconds) {
         if (!stage.count(name)) order.push_back(name);
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
       const optimize::DesignConfig base = evaluator.config_for(start, false);
       const optimize::DesignResult prepared = optimize::prepare_design(scan, base);
       for (const auto& e : runs) {
-        const optimize::DesignConfig c = optimize::with_design_point(base, e.variables);
+        const optimize::DesignConfig c = space.with_point(base, e.variables);
         const geometry::SurfacePattern pattern = optimize::design_pattern(prepared, c);
         try {
           const optimize::SearchPatch patch =
@@ -137,11 +138,11 @@ int main(int argc, char** argv) {
           fmt::print(
               "{}: radius {:.2f} mm round {} loaded hole(s), {} triangles, genus {}, cut wall "
               "{} triangles, loaded area {:.3f} mm2 -> {}\n",
-              optimize::describe(e.variables), patch.radius_mm, patch.centres.size(),
+              space.describe(e.variables), patch.radius_mm, patch.centres.size(),
               patch.solid.mesh.triangles.size(), patch.solid.report.genus, patch.cut_wall_triangles,
               patch.load.loaded_area_mm2, name);
         } catch (const std::exception& ex) {
-          fmt::print("{}: no patch: {}\n", optimize::describe(e.variables), ex.what());
+          fmt::print("{}: no patch: {}\n", space.describe(e.variables), ex.what());
         }
       }
     }
@@ -162,21 +163,21 @@ int main(int argc, char** argv) {
         std::vector<optimize::DesignEvaluation> rows;
         std::vector<std::string> names;
         for (std::size_t k = 0; k < radii.size(); ++k) {
-          rows.push_back(by_radius[k]->evaluate(optimize::rounded(p), false));
+          rows.push_back(by_radius[k]->evaluate(space.rounded(p), false));
           names.push_back(radii[k] > 0 ? fmt::format("patch {:g} mm", radii[k]) : "whole cast, search mesh");
         }
         if (check) {
-          rows.push_back(by_radius[0]->evaluate(optimize::rounded(p), true));
+          rows.push_back(by_radius[0]->evaluate(space.rounded(p), true));
           names.push_back("whole cast, check mesh");
         }
         for (std::size_t k = 0; k < rows.size(); ++k) {
           const optimize::DesignEvaluation& e = rows[k];
           if (!e.valid_geometry) {
-            fmt::print("| {} | {} | invalid: {} |\n", optimize::describe(p), names[k], e.invalid_reason);
+            fmt::print("| {} | {} | invalid: {} |\n", space.describe(p), names[k], e.invalid_reason);
             continue;
           }
           fmt::print("| {} | {} | {} | {:.4f} | {:.3f} | {:.4f} | {:.2f} | {:.1f} | {} |\n",
-                     optimize::describe(p), names[k], e.dofs, e.min_safety_factor, e.max_von_mises_mpa,
+                     space.describe(p), names[k], e.dofs, e.min_safety_factor, e.max_von_mises_mpa,
                      e.max_displacement_mm, e.mass_g, e.seconds,
                      check && rows.back().valid_geometry
                          ? fmt::format("{:.3f}", rows.back().min_safety_factor / e.min_safety_factor)

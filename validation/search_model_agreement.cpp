@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   }
   try {
     const optimize::DesignConfig config = optimize::load_design_config(argv[2]);
+    const optimize::DesignSpace space(config.optimize);
     optimize::DesignConfig whole_config = config;
     whole_config.optimize.search_models = false;
     const geometry::ImportedScan scan = geometry::import_scan(argv[1], optimize::scan_import_params(config));
@@ -64,18 +65,18 @@ int main(int argc, char** argv) {
         "| search / whole hot spot from the fixed rim (mm) |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const optimize::DesignPoint& p : points) {
-      const optimize::DesignEvaluation s = search.evaluate(optimize::rounded(p), false);
+      const optimize::DesignEvaluation s = search.evaluate(space.rounded(p), false);
       if (none) {
         for (const optimize::CaseEvaluation& c : s.cases)
-          fmt::print("| {} | {} | {} | {:.3f} | - | - | {:.3f} | - | - | - | {:.1f} / - |\n", optimize::describe(p),
+          fmt::print("| {} | {} | {} | {:.3f} | - | - | {:.3f} | - | - | - | {:.1f} / - |\n", space.describe(p),
                      c.name, c.model, c.min_safety_factor, c.max_displacement_mm,
                      std::abs(proximal.signed_distance(c.hot_spot)));
         search_s.push_back(s.seconds);
         continue;
       }
-      const optimize::DesignEvaluation w = whole.evaluate(optimize::rounded(p), check);
+      const optimize::DesignEvaluation w = whole.evaluate(space.rounded(p), check);
       if (!s.valid_geometry || !w.valid_geometry) {
-        fmt::print("| {} | invalid: {} |\n", optimize::describe(p),
+        fmt::print("| {} | invalid: {} |\n", space.describe(p),
                    s.valid_geometry ? w.invalid_reason : s.invalid_reason);
         continue;
       }
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
         by_case[c.name].sf.push_back(sf);
         by_case[c.name].u.push_back(u);
         fmt::print("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.1f} | {:.1f} / {:.1f} |\n",
-                   optimize::describe(p), c.name, c.model, c.min_safety_factor, r->min_safety_factor, sf,
+                   space.describe(p), c.name, c.model, c.min_safety_factor, r->min_safety_factor, sf,
                    c.max_displacement_mm, r->max_displacement_mm, u, (c.hot_spot - r->hot_spot).norm(),
                    std::abs(proximal.signed_distance(c.hot_spot)), std::abs(proximal.signed_distance(r->hot_spot)));
       }

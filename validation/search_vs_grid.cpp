@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
       scan = geometry::import_scan(argv[1], optimize::scan_import_params(config));
     }
     const optimize::OptimizeSettings& o = config.optimize;
+    const optimize::DesignSpace space(o);
     if (!points.empty()) {
       optimize::DesignEvaluator evaluator(scan, config);
       std::size_t at = 0;
@@ -61,9 +62,9 @@ int main(int argc, char** argv) {
           p.push_back(std::stod(points.substr(q, comma - q)));
           q = comma + 1;
         }
-        const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
+        const optimize::DesignEvaluation e = evaluator.evaluate(space.rounded(p), false);
         fmt::print("{}: {:.3f} g, SF {:.4f} (patch, uncorrected), u {:.4f} mm{}\n",
-                   optimize::describe(e.variables), e.mass_g, e.min_safety_factor, e.max_displacement_mm,
+                   space.describe(e.variables), e.mass_g, e.min_safety_factor, e.max_displacement_mm,
                    e.valid_geometry ? "" : " INVALID");
         at = end + 1;
       }
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
     if (search_only) return 0;
     const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
     fmt::print("search: {} evaluations, {}; verified optimum {} -> {:.2f} g, SF {:.3f} (whole cast){}\n",
-               r.evaluations, r.stop_reason, optimize::describe(r.optimum_full.variables),
+               r.evaluations, r.stop_reason, space.describe(r.optimum_full.variables),
                r.optimum_full.mass_g, r.optimum_full.min_safety_factor,
                r.found_feasible ? "" : " (NOT feasible)");
 
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
       optimize::DesignPoint best;
       auto feasible = [&](const optimize::DesignPoint& p, double* mass) {
         const std::size_t hits = evaluator.cache_hits();
-        const optimize::DesignEvaluation e = evaluator.evaluate(optimize::rounded(p), false);
+        const optimize::DesignEvaluation e = evaluator.evaluate(space.rounded(p), false);
         evaluations += evaluator.cache_hits() == hits ? 1 : 0;
         *mass = e.mass_g;
         return e.valid_geometry && k * e.min_safety_factor >= target;
@@ -133,8 +134,8 @@ int main(int argc, char** argv) {
           "{} calibration x {:.4f} (SF >= {:.3f}, d step {:g} mm): grid {} -> {:.2f} g after {} evaluations "
           "so far; "
           "search {} -> {:.2f} g; search / grid {:.4f}\n",
-          which, k, target, d_step, optimize::describe(best), best_mass, evaluations,
-          search_at.empty() ? std::string("none") : optimize::describe(search_at), search_mass,
+          which, k, target, d_step, space.describe(best), best_mass, evaluations,
+          search_at.empty() ? std::string("none") : space.describe(search_at), search_mass,
           search_mass / best_mass);
     };
     // Each verification's calibration: whole cast / the patch's own answer there (the search's answer divided

@@ -186,7 +186,8 @@ Schema<FeaMeshSettings> fea_schema() {
           }};
 }
 
-// optimize.variables: a [min, max] range per row of design_variables(), within the row's limits.
+// optimize.variables: a [min, max] range per variable to search, within its row's limits: the rows searched by
+// default keep their default ranges unless given, and any other row given joins the search.
 void read_variable_ranges(const JsonReader& r, OptimizeSettings& o) {
   if (!r.has("variables")) return;
   const JsonReader v = r.child("variables");
@@ -213,7 +214,9 @@ void read_variable_ranges(const JsonReader& r, OptimizeSettings& o) {
 json write_variable_ranges(const OptimizeSettings& o) {
   json j = json::object();
   for (const DesignVariable& var : design_variables()) {
-    const auto& range = o.ranges.at(var.name);
+    const auto it = o.ranges.find(var.name);
+    if (it == o.ranges.end()) continue;
+    const auto& range = it->second;
     j[var.name] = var.integer ? json::array({static_cast<int>(range[0]), static_cast<int>(range[1])})
                               : json::array({range[0], range[1]});
   }

@@ -68,7 +68,8 @@ struct LoadCaseParams {
 
 /// `orthocast optimize`: minimum cast mass subject to the safety factor and displacement limits.
 struct OptimizeSettings {
-  /// Search range of each design variable, by its name in design_variables() (optimize.variables).
+  /// The variables the search varies and their ranges, by name in design_variables() (optimize.variables): the
+  /// rows searched by default unless the config gives others too (DesignSpace).
   std::map<std::string, std::array<double, 2>> ranges = default_variable_ranges();
   double min_safety_factor = 3.0;    ///< yield / max von Mises (Gauss points) at least this
   double max_displacement_mm = 4.9;  ///< the paper's allowable deformation

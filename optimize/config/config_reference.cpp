@@ -122,7 +122,9 @@ const std::pair<const char*, const char*> kMeanings[] = {
      "a surface facing down more steeply than this from the vertical needs support (degrees)"},
     {"print.rim", "the rim `cast_print.stl` stands on: the one that needs less support, or the one named"},
     {"optimize.variables",
-     "search range `[min, max]` per design variable: `hole_diameter_mm`, `holes_per_row`, `thickness_mm`"},
+     "search range `[min, max]` per design variable: `hole_diameter_mm`, `holes_per_row`, `thickness_mm` are "
+     "searched by default; `clearance_mm` joins the search when given a range (it re-runs the stages before the "
+     "pattern)"},
     {"optimize.min_safety_factor", "the least safety factor a design must keep"},
     {"optimize.max_displacement_mm", "the largest displacement a design may have (mm; the paper's 4.9 mm)"},
     {"optimize.max_evaluations", "search evaluations (the whole-cast verifications come on top)"},

@@ -9,10 +9,10 @@
 namespace orthocast::optimize {
 namespace {
 
-nlohmann::json variables_json(const DesignPoint& p) {
+nlohmann::json variables_json(const DesignSpace& space, const DesignPoint& p) {
   nlohmann::json j;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const DesignVariable& v = design_variables()[i];
+    const DesignVariable& v = space[i];
     j[v.name] = v.integer ? nlohmann::json(std::lround(p[i])) : nlohmann::json(p[i]);
   }
   return j;
@@ -52,8 +52,9 @@ nlohmann::json evaluation_json(const DesignEvaluation& e) {
 }  // namespace
 
 std::string optimum_json(const DesignConfig& config, const OptimizationResult& r) {
-  auto design = [](const DesignEvaluation& coarse, const DesignEvaluation& full) {
-    return nlohmann::json{{"variables", variables_json(full.variables)},
+  const DesignSpace space(config.optimize);
+  auto design = [&](const DesignEvaluation& coarse, const DesignEvaluation& full) {
+    return nlohmann::json{{"variables", variables_json(space, full.variables)},
                           {"coarse", evaluation_json(coarse)},
                           {"full", evaluation_json(full)}};
   };
@@ -107,7 +108,7 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
   // Each whole-cast analysis beside the search models' answer there: how far the calibrated search was off.
   nlohmann::json verifications = nlohmann::json::array();
   for (const Verification& v : r.verifications)
-    verifications.push_back({{"variables", variables_json(v.whole_cast.variables)},
+    verifications.push_back({{"variables", variables_json(space, v.whole_cast.variables)},
                              {"mass_g", v.whole_cast.mass_g},
                              {"search_model", v.search.model},
                              {"search_min_safety_factor", v.search.min_safety_factor},
@@ -125,10 +126,11 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
   return j.dump(2);
 }
 
-std::string history_csv(const OptimizationResult& r) {
+std::string history_csv(const DesignConfig& config, const OptimizationResult& r) {
+  const DesignSpace space(config.optimize);
   std::ostringstream s;
   s << "evaluation";
-  for (const DesignVariable& v : design_variables()) s << ',' << v.name;
+  for (std::size_t i = 0; i < space.size(); ++i) s << ',' << space[i].name;
   s << ",mass_g,min_safety_factor,max_displacement_mm,max_von_mises_mpa,max_von_mises_averaged_mpa,feasible,"
        "valid_geometry,seconds\n";
   s.precision(8);

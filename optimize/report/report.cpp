@@ -104,8 +104,9 @@ struct OptimizeReport {
     auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
       md += "| " + name + " | " + a + " | " + b + " |\n";
     };
-    for (std::size_t i = 0; i < design_variables().size(); ++i) {
-      const DesignVariable& v = design_variables()[i];
+    const DesignSpace space(config.optimize);
+    for (std::size_t i = 0; i < space.size(); ++i) {
+      const DesignVariable& v = space[i];
       auto value = [&](const DesignEvaluation& e) {
         return v.integer ? std::to_string(std::lround(e.variables[i])) : f(e.variables[i]);
       };
@@ -162,7 +163,7 @@ struct OptimizeReport {
       const double ratio = v.search.min_safety_factor > 0
                                ? v.whole_cast.min_safety_factor / v.search.min_safety_factor
                                : std::numeric_limits<double>::quiet_NaN();
-      md += "| " + std::to_string(i + 1) + " | " + describe(v.whole_cast.variables) + " | " +
+      md += "| " + std::to_string(i + 1) + " | " + DesignSpace(config.optimize).describe(v.whole_cast.variables) + " | " +
             f(v.whole_cast.mass_g, 1) + " | " + f(v.search.min_safety_factor) + " (" + v.search.model + ") | " +
             f(v.whole_cast.min_safety_factor) + " | " + f(ratio, 3) + " | " + (v.whole_cast.feasible ? "yes" : "no") +
             " |\n";
@@ -288,8 +289,10 @@ struct OptimizeReport {
 
   std::string search() const {
     std::string ranges;
-    for (const DesignVariable& v : design_variables()) {
-      const auto& [lo, hi] = config.optimize.ranges.at(v.name);
+    const DesignSpace space(config.optimize);
+    for (std::size_t i = 0; i < space.size(); ++i) {
+      const DesignVariable& v = space[i];
+      const auto& [lo, hi] = space.range(i);
       ranges += std::string(ranges.empty() ? "" : ", ") + v.label + " " +
                 (v.integer ? fmt::format("[{}, {}] (rounded)", std::lround(lo), std::lround(hi))
                            : "[" + f(lo) + ", " + f(hi) + "]");
@@ -357,8 +360,8 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   const DesignConfig best_config = evaluation_config(config, r.optimum_full.variables, true);
   const bool have_design = r.optimum_full.valid_geometry;
   if (have_design)
-    write_best_design(best, scan, with_design_point(config, r.optimum_full.variables), best_config, r);
-  const std::string opt = optimum_json(config, r), csv = history_csv(r),
+    write_best_design(best, scan, DesignSpace(config.optimize).with_point(config, r.optimum_full.variables), best_config, r);
+  const std::string opt = optimum_json(config, r), csv = history_csv(config, r),
                     svg = history_svg(r, config.optimize.min_safety_factor);
   geometry::write_file_atomic(outdir / "optimum.json", [&](std::ostream& o) { o << opt << '\n'; });
   geometry::write_file_atomic(outdir / "history.csv", [&](std::ostream& o) { o << csv; });

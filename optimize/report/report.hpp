@@ -15,8 +15,8 @@ namespace orthocast::optimize {
 
 /// optimum.json's content.
 std::string optimum_json(const DesignConfig& config, const OptimizationResult& result);
-/// history.csv's content: one row per coarse evaluation, a column per design variable.
-std::string history_csv(const OptimizationResult& result);
+/// history.csv's content: one row per coarse evaluation, a column per variable of the config's DesignSpace.
+std::string history_csv(const DesignConfig& config, const OptimizationResult& result);
 /// An SVG plot of mass and safety factor over the evaluations.
 std::string history_svg(const OptimizationResult& result, double min_safety_factor);
 

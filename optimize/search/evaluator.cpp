@@ -54,7 +54,7 @@ DesignEvaluator::DesignEvaluator(const geometry::ImportedScan& scan, const Desig
     : scan_(scan), base_(config) {}
 
 DesignConfig evaluation_config(const DesignConfig& base, const DesignPoint& point, bool check) {
-  DesignConfig c = with_design_point(base, point);
+  DesignConfig c = DesignSpace(base.optimize).with_point(base, point);
   if (!check) {
     c.remesh.target_edge_mm = base.optimize.coarse_max_edge_mm;
     c.fea.max_edge_mm = base.optimize.coarse_max_edge_mm;

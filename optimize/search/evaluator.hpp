@@ -39,7 +39,7 @@ struct CaseEvaluation {
 
 /// What one analysis of a design says (a row of history.csv, a block of optimum.json).
 struct DesignEvaluation {
-  DesignPoint variables;        ///< one value per row of design_variables()
+  DesignPoint variables;        ///< one value per variable of the search's DesignSpace
   bool valid_geometry = false;  ///< the design pipeline produced valid solids with the ligaments kept
   std::string invalid_reason;   ///< why not, one line
   double mass_g = 0;

@@ -41,6 +41,7 @@ class Search {
          const std::function<void(const std::string&)>& progress, const std::atomic<bool>* interrupt)
       : config_(config),
         o_(config.optimize),
+        space_(o_),
         evaluator_(scan, config),
         progress_(progress),
         interrupt_(interrupt),
@@ -52,7 +53,7 @@ class Search {
 
   OptimizationResult run() {
     const DesignPoint start =
-        decode(encode(design_point_of(config_), o_), o_);  // clamped and rounded as every evaluation
+        space_.decode(space_.encode(space_.point_of(config_)));  // clamped and rounded as every evaluation
     result_.start_coarse = evaluate_search(start);
     if (!result_.start_coarse.valid_geometry)
       throw std::invalid_argument("the start design is not valid: " + result_.start_coarse.invalid_reason);
@@ -75,7 +76,7 @@ class Search {
       }
       ++verification;
       const DesignEvaluation coarse = *candidate;
-      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast", describe(coarse.variables),
+      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast", space_.describe(coarse.variables),
                       coarse.mass_g, coarse.min_safety_factor));
       DesignEvaluation full;
       verify(coarse.variables, coarse, full);
@@ -159,7 +160,7 @@ class Search {
   // cut stiffens a thin wall more), by up to ~30 % across the ranges (validation/README.md); each verified design
   // corrects the search near itself and leaves the rest of the space to the others. None before any calibration.
   std::optional<Ratio> ratio_at(const DesignPoint& p, const std::string& name) const {
-    const std::vector<double> x = encode(p, o_);
+    const std::vector<double> x = space_.encode(p);
     double weights = 0, log_sf = 0, log_u = 0;
     for (const Calibration& cal : calibrations_) {
       const auto it = cal.cases.find(name);
@@ -180,7 +181,7 @@ class Search {
   // ratios are the whole cast's figure over its search model's there.
   void calibrate(const DesignEvaluation& search, const DesignEvaluation& whole) {
     if (search.model == "whole cast" || !search.valid_geometry || !whole.valid_geometry) return;
-    Calibration cal{encode(search.variables, o_), {}};
+    Calibration cal{space_.encode(search.variables), {}};
     std::string line;
     auto finite_positive = [](double v) { return std::isfinite(v) && v > 0; };
     for (const CaseEvaluation& s : search.cases) {
@@ -197,7 +198,7 @@ class Search {
                           r.safety_factor, r.displacement);
     }
     calibrations_.push_back(std::move(cal));
-    say(fmt::format("search models calibrated at {} (whole cast / search model): {}", describe(search.variables),
+    say(fmt::format("search models calibrated at {} (whole cast / search model): {}", space_.describe(search.variables),
                     line));
     best_mass_ = std::numeric_limits<double>::infinity();  // the search's best, in the recalibrated model
     for (DesignEvaluation& e : result_.history) {
@@ -220,7 +221,7 @@ class Search {
     ++n_;
     search_s_ += e.seconds;
     if (e.feasible) best_mass_ = std::min(best_mass_, e.mass_g);
-    std::string line = fmt::format("evaluation {}/{}: {} -> ", n_, o_.max_evaluations, describe(e.variables));
+    std::string line = fmt::format("evaluation {}/{}: {} -> ", n_, o_.max_evaluations, space_.describe(e.variables));
     if (!e.valid_geometry)
       line += "invalid (" + e.invalid_reason.substr(0, 80) + ")";
     else
@@ -323,7 +324,7 @@ class Search {
         checks[governing == full.cases.end() ? 0 : static_cast<std::size_t>(governing - full.cases.begin())];
     if (full.min_safety_factor > 0) full.max_von_mises_mpa = before_mpa * before / full.min_safety_factor;
     say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at each case's hot spot ({}; {:.0f} s)",
-                    describe(p), before, full.min_safety_factor,
+                    space_.describe(p), before, full.min_safety_factor,
                     h.method.empty() ? "whole cast" : h.method, seconds));
     hot_spots_.push_back({p, h, checks.size() > 1 ? checks : std::vector<fem::HotSpotCheck>{}});
   }
@@ -356,7 +357,7 @@ class Search {
   void build_printed_design() {
     if (!result_.optimum_full.valid_geometry) return;
     const DesignPoint& p = result_.optimum_full.variables;
-    const DesignConfig printed = with_design_point(config_, p), checked = evaluator_.config_for(p, true);
+    const DesignConfig printed = space_.with_point(config_, p), checked = evaluator_.config_for(p, true);
     if (printed.remesh.target_edge_mm == checked.remesh.target_edge_mm) return;
     say(fmt::format("building the chosen design at the config's remesh ({:g} mm; checked at {:g} mm)",
                     printed.remesh.target_edge_mm, checked.remesh.target_edge_mm));
@@ -420,6 +421,7 @@ class Search {
 
   const DesignConfig& config_;
   const OptimizeSettings& o_;
+  const DesignSpace space_;
   DesignEvaluator evaluator_;
   const std::function<void(const std::string&)>& progress_;
   const std::atomic<bool>* interrupt_;

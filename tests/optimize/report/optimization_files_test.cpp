@@ -16,7 +16,7 @@ TEST(OptimizationFiles, HistoryHasAColumnPerDesignVariable) {
   e.valid_geometry = e.feasible = true;
   e.mass_g = 111.8;
   r.history = {e, e};
-  const std::string csv = history_csv(r);
+  const std::string csv = history_csv(test::tiny_config(3.0), r);
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "evaluation,hole_diameter_mm,holes_per_row,thickness_mm,mass_g,min_safety_factor,max_displacement_mm,"

@@ -56,6 +56,30 @@ TEST(Evaluator, ReusesThePreparedStagesOnlyWhereTheirSettingsAgree) {
   EXPECT_GT(padded.solid.report.volume_mm3, 0);
 }
 
+// A searched variable of the stages before the pattern (clearance_mm): each value is evaluated on its own
+// prepared design - the second clearance's evaluation after the first equals a fresh evaluator's.
+TEST(Evaluator, APrePatternVariableIsNeverServedAnotherValuesDesign) {
+  const geometry::ImportedScan scan = test::cylinder_scan();
+  DesignConfig config = test::tiny_config(1.0);
+  config.optimize.ranges["clearance_mm"] = {0.0, 2.0};
+  const DesignSpace space(config.optimize);
+  ASSERT_EQ(space.size(), 4u);
+  ASSERT_STREQ(space[0].name, "clearance_mm");
+  DesignEvaluator evaluator(scan, config);
+  const DesignEvaluation tight = evaluator.evaluate({0.0, 4.0, 6, 2.0}, false);
+  const DesignEvaluation padded = evaluator.evaluate({1.5, 4.0, 6, 2.0}, false);
+  ASSERT_TRUE(tight.valid_geometry) << tight.invalid_reason;
+  ASSERT_TRUE(padded.valid_geometry) << padded.invalid_reason;
+  EXPECT_EQ(evaluator.cache_hits(), 0u);
+  // 1.5 mm more clearance on the cylinder's ~20 mm radius: about 7 % more wall, so more mass.
+  EXPECT_GT(padded.mass_g, 1.03 * tight.mass_g);
+  DesignEvaluator fresh(scan, config);
+  const DesignEvaluation alone = fresh.evaluate({1.5, 4.0, 6, 2.0}, false);
+  EXPECT_DOUBLE_EQ(alone.mass_g, padded.mass_g);
+  EXPECT_NEAR(alone.min_safety_factor, padded.min_safety_factor, 1e-9 * padded.min_safety_factor);  // (solver roundoff)
+  EXPECT_DOUBLE_EQ(evaluator.config_for({1.5, 4.0, 6, 2.0}, false).clearance_mm, 1.5);
+}
+
 TEST(Evaluator, InvalidGeometryIsInfeasibleWithAReasonNeverACrash) {
   const geometry::ImportedScan scan = test::cylinder_scan();
   DesignEvaluator evaluator(scan, test::tiny_config(1.0));
@@ -86,8 +110,8 @@ TEST(Evaluator, SearchAndCheckConfigsDifferOnlyInTheirMeshes) {
   config.optimize.check_max_edge_mm = 0;
   const DesignPoint p = {3.5, 6, 2.25};
   const DesignConfig search = evaluation_config(config, p, false), check = evaluation_config(config, p, true);
-  EXPECT_EQ(design_point_of(search), p);
-  EXPECT_EQ(design_point_of(check), p);
+  EXPECT_EQ(DesignSpace(search.optimize).point_of(search), p);
+  EXPECT_EQ(DesignSpace(check.optimize).point_of(check), p);
   EXPECT_EQ(search.remesh.target_edge_mm, 3.0);
   EXPECT_EQ(search.fea.hole_edge_mm, 0.4);
   EXPECT_EQ(check.remesh.target_edge_mm, 2.0);

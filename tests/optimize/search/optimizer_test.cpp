@@ -35,7 +35,7 @@ TEST(Optimizer, HonoursTheConstraintsAndIsNoHeavierThanTheStart) {
     EXPECT_LE(e.variables[1], 8);
   }
   // history.csv agrees with the run: a header and one row per evaluation.
-  const std::string csv = history_csv(r);
+  const std::string csv = history_csv(config, r);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), r.evaluations + 1);
   const std::string json = optimum_json(config, r);
   EXPECT_NE(json.find("\"evaluations\": " + std::to_string(r.evaluations)), std::string::npos);
@@ -97,7 +97,7 @@ TEST(Optimizer, CalibratesThePatchAtEveryDesignItVerifies) {
     });
     ASSERT_NE(at, r.history.end());
     EXPECT_NEAR(at->min_safety_factor, v.whole_cast.min_safety_factor, 1e-9 * v.whole_cast.min_safety_factor)
-        << describe(v.whole_cast.variables);
+        << DesignSpace(config.optimize).describe(v.whole_cast.variables);
   }
   const std::string json = optimum_json(config, r);
   EXPECT_NE(json.find("\"verifications\""), std::string::npos);

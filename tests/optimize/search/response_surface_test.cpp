@@ -55,7 +55,7 @@ double grid_optimum(const StandIn& model, const OptimizeSettings& o, DesignPoint
   for (int i = 0; i <= 60; ++i)
     for (int m = 6; m <= 16; ++m)
       for (int k = 0; k <= 90; ++k) {
-        const DesignPoint p = rounded({2 + 0.05 * i, double(m), 1.5 + 0.05 * k});
+        const DesignPoint p = DesignSpace(o).rounded({2 + 0.05 * i, double(m), 1.5 + 0.05 * k});
         if (model.safety_factor(p) < o.min_safety_factor) continue;
         if (model.mass_g(p) < best) best = model.mass_g(p), *at = p;
         break;  // the thinnest feasible wall of this (d, m)
@@ -83,9 +83,9 @@ TEST(ResponseSurfaceSearch, FindsTheGridsLightestFeasibleDesignOnASmoothModel) {
   int used = 0;
   const double found = search_optimum(problem, 40, &used);
   EXPECT_LE(used, 40);
-  EXPECT_LT(found, 1.01 * grid) << "grid optimum " << describe(grid_at) << " " << grid << " g";
+  EXPECT_LT(found, 1.01 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid << " g";
   std::printf("smooth: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
-              describe(grid_at).c_str(), found, used);
+              DesignSpace(problem.o).describe(grid_at).c_str(), found, used);
 }
 
 TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
@@ -97,9 +97,9 @@ TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
   const double found = search_optimum(problem, 40, &used);
   // The grid picks the luckiest of ~670 ripples; 40 evaluations cannot, and the answer's safety factor is
   // real.
-  EXPECT_LT(found, 1.04 * grid) << "grid optimum " << describe(grid_at) << " " << grid << " g";
+  EXPECT_LT(found, 1.04 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid << " g";
   std::printf("scatter: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
-              describe(grid_at).c_str(), found, used);
+              DesignSpace(problem.o).describe(grid_at).c_str(), found, used);
 }
 
 TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
@@ -139,6 +139,61 @@ TEST(ResponseSurfaceSearch, StopsWhenItConvergesAndExploresWhenCalledAgain) {
   search.run({3, 10, 2}, more);
   EXPECT_GT(problem.seen.size(), at_convergence);  // it explored
   EXPECT_LE(search.best()->mass_g, converged_mass);
+}
+
+// The strategy on any space: a third pattern variable (the clearance, before the pattern) whose optimum is
+// inside its range - it stiffens the cast up to 1 mm (a larger radius) and costs mass all the way.
+struct WithClearance {
+  double safety_factor(const DesignPoint& p) const {
+    const double c = p[0], d = p[1], m = p[2], t = p[3];
+    return 2.2 * std::pow(t, 1.4) * (1 - d * m / 130) * (1 + 0.5 * c - 0.25 * c * c);
+  }
+  double mass_g(const DesignPoint& p) const { return p[3] * (60 + 6 * p[0] - 0.08 * p[2] * p[1] * p[1]); }
+};
+
+TEST(ResponseSurfaceSearch, SearchesAPrePatternVariableBesideThePatternAndTheWall) {
+  OptimizeSettings o = settings();
+  o.ranges["clearance_mm"] = {0, 2};
+  const DesignSpace space(o);
+  ASSERT_EQ(space.size(), 4u);
+  const WithClearance model;
+  double grid = INFINITY;
+  DesignPoint grid_at;
+  for (int c = 0; c <= 40; ++c)
+    for (int i = 0; i <= 60; ++i)
+      for (int m = 6; m <= 16; ++m)
+        for (int k = 0; k <= 90; ++k) {
+          const DesignPoint p = space.rounded({0.05 * c, 2 + 0.05 * i, double(m), 1.5 + 0.05 * k});
+          if (model.safety_factor(p) < o.min_safety_factor) continue;
+          if (model.mass_g(p) < grid) grid = model.mass_g(p), grid_at = p;
+          break;
+        }
+  ASSERT_GT(grid_at[0], 0.1);  // the grid's optimum is inside the clearance's range
+  ASSERT_LT(grid_at[0], 1.9);
+  std::map<DesignPoint, DesignEvaluation> seen;
+  auto evaluate = [&](const DesignPoint& p) {
+    if (auto it = seen.find(p); it != seen.end()) return it->second;
+    DesignEvaluation e;
+    e.variables = p;
+    e.valid_geometry = true;
+    e.mass_g = model.mass_g(p);
+    e.min_safety_factor = model.safety_factor(p);
+    e.max_displacement_mm = 1.0 / std::pow(p[3], 3);
+    apply_limits(e, o);
+    return seen[p] = e;
+  };
+  ResponseSurfaceSearch search(o, {o.min_safety_factor, o.max_displacement_mm}, evaluate);
+  const auto more = [&] { return seen.size() < 60; };
+  while (search.run({0.0, 3, 10, 2}, more) == ResponseSurfaceSearch::Stop::converged) {
+  }
+  ASSERT_TRUE(search.best());
+  const double found = search.best()->mass_g;
+  EXPECT_LT(found, 1.02 * grid) << "grid optimum " << space.describe(grid_at) << " " << grid << " g, search "
+                                << space.describe(search.best()->variables);
+  EXPECT_GT(search.best()->variables[0], 0.0);  // it moved the clearance off the start
+  std::printf("with clearance: grid %.3f g at %s, search %.3f g at %s after %zu evaluations\n", grid,
+              space.describe(grid_at).c_str(), found, space.describe(search.best()->variables).c_str(),
+              seen.size());
 }
 
 }  // namespace
