@@ -6,10 +6,10 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 option(ORTHOCAST_PETSC "build the iterative solver on PETSc (libpetsc-real3.18-dev)" ON)
 if(ORTHOCAST_PETSC)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+  pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET GLOBAL PETSc)
   set(MPI_CXX_SKIP_MPICXX ON)  # the C API only (PETSc's)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  set(ORTHOCAST_ITERATIVE_SOLVER petsc_solver.cpp)
+  find_package(MPI REQUIRED COMPONENTS CXX GLOBAL)
+  set(ORTHOCAST_ITERATIVE_SOLVER petsc_solver.cpp petsc_rows.cpp petsc_session.cpp)
 else()
   set(ORTHOCAST_ITERATIVE_SOLVER petsc_absent.cpp)
 endif()
@@ -22,6 +22,9 @@ add_library(orthocast_fem
   cholmod_solver.cpp
   ${ORTHOCAST_ITERATIVE_SOLVER}
   elasticity.cpp
+  boundary_loads.cpp
+  unknown_geometry.cpp
+  support_groups.cpp
   shell.cpp
   selectors.cpp
   stress_measures.cpp

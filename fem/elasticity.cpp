@@ -6,22 +6,21 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fem/elasticity_internal.hpp"
 #include "fem/tet_element.hpp"
 
 namespace orthocast::fem {
+using detail::DofMap;
+using detail::group_by_supports;
+using detail::number_for_group;
+using detail::SupportGroup;
+using detail::unknown_geometry;
+
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-// Which dofs the supports constrain and how the free ones are numbered in the reduced system.
-struct DofMap {
-  std::vector<char> constrained;  // per dof (3 per node)
-  std::vector<int> free_index;    // per dof: its row in the reduced system, -1 if constrained
-  int free_count = 0;
-  std::vector<RollerNode> penalty_rollers;  // rollers with oblique normals (a penalty spring each)
-};
 
 // Rejects a load case whose constraints leave a rigid-body mode: the six modes u = t + ω × x, restricted to
 // the constrained directions d (rows [d, x × d]), must have full rank.
@@ -353,155 +352,6 @@ void compute_reactions(const TetMesh& mesh, const LoadCase& load, const std::vec
 
 }  // namespace
 
-namespace {
-
-// Calls visit(barycentric (l0, l1, l2), weight) at the centroids of the n x n sub-triangles of a triangle;
-// the weights (each sub-triangle's share of the area) sum to 1.
-template <class Visit>
-void for_each_subtriangle_centroid(int n, const Visit& visit) {
-  const double w = 1.0 / (n * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; i + j < n; ++j) {
-      // upward sub-triangle (i, j), (i+1, j), (i, j+1) and, inside, the downward one
-      visit((i + 1.0 / 3) / n, (j + 1.0 / 3) / n, w);
-      if (i + j + 1 < n) visit((i + 2.0 / 3) / n, (j + 2.0 / 3) / n, w);
-    }
-}
-
-// The rings that can hold a point of triangle (a, b, c): its bounding sphere about the centroid meets the
-// ring's solid (a cylindrical shell cut to [along_min, along_max]). Candidate faces are tested against a
-// load's every ring (all holes of the paper's case), so the quadrature below runs on these few only.
-std::vector<const PressureRing*> rings_reaching(const Vec3& a, const Vec3& b, const Vec3& c,
-                                                const std::vector<PressureRing>& rings) {
-  const Vec3 centroid = (a + b + c) / 3.0;
-  const double size = std::max({(a - centroid).norm(), (b - centroid).norm(), (c - centroid).norm()});
-  std::vector<const PressureRing*> near;
-  for (const PressureRing& r : rings) {
-    const Vec3 d = centroid - r.centre;
-    const double along = d.dot(r.axis);
-    if (along < r.along_min_mm - size || along > r.along_max_mm + size) continue;
-    const double across = (d - along * r.axis).norm();
-    if (across > r.outer_radius_mm + size || across < r.inner_radius_mm - size) continue;
-    near.push_back(&r);
-  }
-  return near;
-}
-
-bool inside_any(const std::vector<const PressureRing*>& rings, const Vec3& x) {
-  for (const PressureRing* r : rings)
-    if (r->contains(x)) return true;
-  return false;
-}
-
-}  // namespace
-
-double area_inside_rings(const Vec3& a, const Vec3& b, const Vec3& c,
-                         const std::vector<PressureRing>& rings) {
-  const std::vector<const PressureRing*> near = rings_reaching(a, b, c, rings);
-  if (near.empty()) return 0;
-  const double area = 0.5 * (b - a).cross(c - a).norm();
-  double inside = 0;
-  for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
-    if (inside_any(near, a + l1 * (b - a) + l2 * (c - a))) inside += w;
-  });
-  return inside * area;
-}
-
-double pressure_face_forces(const TetMesh& mesh, const LoadCase& load, const PressureFace& pf,
-                            const std::function<void(int node, const Vec3& force)>& add) {
-  const auto& v = pf.face.nodes;
-  const Vec3 &x0 = mesh.nodes[v[0]], &x1 = mesh.nodes[v[1]], &x2 = mesh.nodes[v[2]];
-  const Vec3 area_normal = 0.5 * (x1 - x0).cross(x2 - x0);  // |.| = area, direction outward
-  const Vec3 force = -pf.pressure_mpa * area_normal;        // total force on the whole face, N
-  const bool quadratic = mesh.nodes_per_element == 10;
-  if (pf.region < 0) {
-    // On a flat 6-node triangle ∫ N_corner dA = 0 and ∫ N_mid dA = A/3: the load goes to the mid-sides.
-    const int first = quadratic ? 3 : 0;
-    for (int k = first; k < first + 3; ++k) add(v[k], force / 3.0);
-    return area_normal.norm();
-  }
-  // Part of the face: ∫ N_a χ dA by the midpoint rule on sub-triangles (χ = 1 inside a ring). Face nodes
-  // are corners 0-2 and mid-sides 3 (0-1), 4 (1-2), 5 (2-0), as BoundaryFace orders them.
-  const std::vector<const PressureRing*> rings =
-      rings_reaching(x0, x1, x2, load.pressure_regions.at(pf.region));
-  if (rings.empty()) return 0;
-  double share[6] = {0, 0, 0, 0, 0, 0}, inside = 0;
-  for_each_subtriangle_centroid(kPressureRingSubdivision, [&](double l1, double l2, double w) {
-    if (!inside_any(rings, x0 + l1 * (x1 - x0) + l2 * (x2 - x0))) return;
-    const double l0 = 1 - l1 - l2;
-    inside += w;
-    if (quadratic) {
-      share[0] += w * l0 * (2 * l0 - 1), share[1] += w * l1 * (2 * l1 - 1), share[2] += w * l2 * (2 * l2 - 1);
-      share[3] += w * 4 * l0 * l1, share[4] += w * 4 * l1 * l2, share[5] += w * 4 * l2 * l0;
-    } else {
-      share[0] += w * l0, share[1] += w * l1, share[2] += w * l2;
-    }
-  });
-  if (inside == 0) return 0;
-  for (int k = 0; k < (quadratic ? 6 : 3); ++k) add(v[k], share[k] * force);
-  return inside * area_normal.norm();
-}
-
-double traction_face_forces(const TetMesh& mesh, const TractionLoad& t, const BoundaryFace& face,
-                            const std::function<void(int node, const Vec3& force)>& add) {
-  const auto& v = face.nodes;
-  const Vec3 &x0 = mesh.nodes[v[0]], &x1 = mesh.nodes[v[1]], &x2 = mesh.nodes[v[2]];
-  const double area = 0.5 * (x1 - x0).cross(x2 - x0).norm();
-  // t is affine, so t(x) = Σ_i l_i t(x_i) on the flat face, and f_a = A Σ_i t(x_i) ∫ N_a l_i dA / A with
-  // ∫ l_a^p l_b^q l_c^r dA = 2A p! q! r! / (p + q + r + 2)!.
-  const Vec3 tc[3] = {t.uniform_mpa + t.gradient * (x0 - t.origin),
-                      t.uniform_mpa + t.gradient * (x1 - t.origin),
-                      t.uniform_mpa + t.gradient * (x2 - t.origin)};
-  const Vec3 sum = tc[0] + tc[1] + tc[2];
-  if (mesh.nodes_per_element == 10) {
-    // corner a: ∫ l_a (2 l_a - 1) l_i = A/30 (i = a), -A/60 (i ≠ a); mid-side ab: ∫ 4 l_a l_b l_i = 2A/15
-    // (i = a, b), A/15 (i = c).
-    for (int a = 0; a < 3; ++a) add(v[a], area * (tc[a] / 30.0 - (sum - tc[a]) / 60.0));
-    for (int m = 0; m < 3; ++m) {
-      const int a = m, b = (m + 1) % 3;  // mid-side nodes 3 (0-1), 4 (1-2), 5 (2-0)
-      add(v[3 + m], area * (2.0 * (tc[a] + tc[b]) / 15.0 + (sum - tc[a] - tc[b]) / 15.0));
-    }
-  } else {
-    // ∫ l_a l_i = A/6 (i = a), A/12 (i ≠ a)
-    for (int a = 0; a < 3; ++a) add(v[a], area * (tc[a] / 6.0 + (sum - tc[a]) / 12.0));
-  }
-  return area;
-}
-
-TractionLoad resultant_traction(const TetMesh& mesh, std::vector<BoundaryFace> faces, const Vec3& force_n,
-                                const Vec3& axis, double torque_nmm) {
-  if (faces.empty()) throw std::invalid_argument("a force or torque needs faces to act on");
-  double area = 0;
-  Vec3 moment = Vec3::Zero();
-  for (const BoundaryFace& f : faces) {
-    const Vec3 &a = mesh.nodes[f.nodes[0]], &b = mesh.nodes[f.nodes[1]], &c = mesh.nodes[f.nodes[2]];
-    const double A = triangle_area(a, b, c);
-    area += A;
-    moment += A * (a + b + c) / 3.0;
-  }
-  if (!(area > 0)) throw std::invalid_argument("the faces a force or torque acts on have no area");
-  TractionLoad t;
-  t.origin = moment / area;
-  t.uniform_mpa = force_n / area;
-  if (torque_nmm != 0) {
-    const Vec3 n = axis.normalized();
-    const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
-    double polar = 0;  // ∫ |y|² dA with y = P (x - c) linear: (A / 12) (Σ |y_i|² + |Σ y_i|²)
-    for (const BoundaryFace& f : faces) {
-      const Vec3 &a = mesh.nodes[f.nodes[0]], &b = mesh.nodes[f.nodes[1]], &c = mesh.nodes[f.nodes[2]];
-      const Vec3 ya = across * (a - t.origin), yb = across * (b - t.origin), yc = across * (c - t.origin);
-      polar += triangle_area(a, b, c) / 12.0 *
-               (ya.squaredNorm() + yb.squaredNorm() + yc.squaredNorm() + (ya + yb + yc).squaredNorm());
-    }
-    if (!(polar > 0)) throw std::invalid_argument("a torque needs faces away from its axis");
-    Eigen::Matrix3d cross;  // cross * v = n × v
-    cross << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
-    t.gradient = torque_nmm / polar * cross;
-  }
-  t.faces = std::move(faces);
-  return t;
-}
-
 ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, const LoadCase& load,
                                  LinearSolver* solver) {
   return std::move(solve_elasticity_cases(mesh, material, {load}, {}, solver).front());
@@ -509,143 +359,31 @@ ElasticSolution solve_elasticity(const TetMesh& mesh, const Material& material, 
 
 namespace {
 
-// The rigid-body motions u = t + ω × (x - centroid) on the reduced unknowns, orthonormalized (modified
-// Gram-Schmidt: the multigrid's aggregates are built from these columns, best conditioned when orthogonal),
-// and whether the unknowns come in whole nodes.
-UnknownGeometry unknown_geometry(const TetMesh& mesh, const DofMap& map) {
-  std::vector<int> dof_of(map.free_count, -1);
-  for (std::size_t i = 0; i < map.free_index.size(); ++i)
-    if (map.free_index[i] >= 0) dof_of[map.free_index[i]] = static_cast<int>(i);
-  Vec3 centre = Vec3::Zero();
-  for (const Vec3& p : mesh.nodes) centre += p;
-  centre /= static_cast<double>(std::max<std::size_t>(1, mesh.nodes.size()));
-  UnknownGeometry g;
-  g.rigid_body_modes.resize(map.free_count, 6);
-  for (int j = 0; j < map.free_count; ++j) {
-    const int node = dof_of[j] / 3, k = dof_of[j] % 3;
-    const Vec3 x = mesh.nodes[node] - centre;
-    for (int t = 0; t < 3; ++t) g.rigid_body_modes(j, t) = t == k ? 1.0 : 0.0;
-    const Vec3 e = Vec3::Unit(k);  // the k component of ω × x for ω = e_x, e_y, e_z: (e_axis × x)_k
-    for (int axis = 0; axis < 3; ++axis) g.rigid_body_modes(j, 3 + axis) = Vec3::Unit(axis).cross(x).dot(e);
-  }
-  orthonormalize_columns(g.rigid_body_modes);
-  bool whole_nodes = map.free_count % 3 == 0;
-  for (int j = 0; whole_nodes && j < map.free_count; j += 3)
-    whole_nodes = dof_of[j] % 3 == 0 && dof_of[j + 1] == dof_of[j] + 1 && dof_of[j + 2] == dof_of[j] + 2;
-  g.block_size = whole_nodes ? 3 : 1;
-  if (mesh.nodes_per_element == 10) {
-    // The linear elements' unknowns: every free dof of a vertex node, in dof order.
-    std::vector<char> vertex(mesh.nodes.size(), 0);
-    std::vector<std::array<int, 2>> edge_of(mesh.nodes.size(), {-1, -1});
-    static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};  // C3D10's order
-    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-      const int* t = &mesh.connectivity[10 * e];
-      for (int k = 0; k < 4; ++k) vertex[t[k]] = 1;
-      for (int k = 0; k < 6; ++k) edge_of[t[4 + k]] = {t[kEdges[k][0]], t[kEdges[k][1]]};
-    }
-    std::vector<int> coarse(map.free_index.size(), -1);
-    int coarse_count = 0;
-    for (std::size_t i = 0; i < map.free_index.size(); ++i)
-      if (map.free_index[i] >= 0 && vertex[i / 3]) coarse[i] = coarse_count++;
-    std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(static_cast<std::size_t>(map.free_count) * 2);
-    for (int j = 0; j < map.free_count; ++j) {
-      const int node = dof_of[j] / 3, k = dof_of[j] % 3;
-      if (vertex[node]) {
-        entries.emplace_back(j, coarse[dof_of[j]], 1.0);
-        continue;
-      }
-      for (int end : edge_of[node])
-        if (end >= 0 && coarse[3 * end + k] >= 0) entries.emplace_back(j, coarse[3 * end + k], 0.5);
-    }
-    g.coarse_prolongation.resize(map.free_count, coarse_count);
-    g.coarse_prolongation.setFromTriplets(entries.begin(), entries.end());
-    bool whole = coarse_count % 3 == 0;
-    for (std::size_t i = 0; whole && i < coarse.size(); i += 3)
-      whole = (coarse[i] < 0) == (coarse[i + 1] < 0) && (coarse[i] < 0) == (coarse[i + 2] < 0);
-    g.coarse_block_size = whole ? 3 : 1;
-  }
-  return g;
-}
-
-// Cases that can share one factorization: the same rollers, fixed node sets ordered by inclusion.
-struct SupportGroup {
-  std::vector<int> cases;                     // indices, fewest fixed nodes first
-  std::vector<std::vector<int>> fixed_nodes;  // each case's, sorted
+// A support group's stiffness, assembled and factorized with its `held` trailing unknowns held at zero; K is
+// kept for the residuals unless the solver keeps its own copy (the iterative one: K is its then, freed once
+// its distributed copy is made unless a held level needs it, and the residuals come from that copy).
+struct GroupSystem {
+  SymmetricSparseMatrix K;
+  double assemble_s = 0, factorize_s = 0;
 };
-
-bool same_rollers(const LoadCase& a, const LoadCase& b) {
-  if (a.roller_nodes.size() != b.roller_nodes.size()) return false;
-  for (std::size_t i = 0; i < a.roller_nodes.size(); ++i)
-    if (a.roller_nodes[i].node != b.roller_nodes[i].node ||
-        a.roller_nodes[i].normal != b.roller_nodes[i].normal)
-      return false;
-  return true;
-}
-
-bool nested(const std::vector<int>& a, const std::vector<int>& b) {
-  return std::includes(a.begin(), a.end(), b.begin(), b.end()) ||
-         std::includes(b.begin(), b.end(), a.begin(), a.end());
-}
-
-std::vector<SupportGroup> group_by_supports(const std::vector<LoadCase>& cases, std::size_t nodes) {
-  std::vector<SupportGroup> groups;
-  for (int c = 0; c < static_cast<int>(cases.size()); ++c) {
-    std::vector<int> fixed = cases[c].fixed_nodes;
-    for (int v : fixed)
-      if (v < 0 || static_cast<std::size_t>(v) >= nodes)
-        throw std::invalid_argument("fixed node index out of range");
-    std::sort(fixed.begin(), fixed.end());
-    fixed.erase(std::unique(fixed.begin(), fixed.end()), fixed.end());
-    SupportGroup* home = nullptr;
-    const auto prescribes = [&](int k) { return !cases[k].prescribed_nodes.empty(); };
-    for (SupportGroup& g : groups)
-      if (!prescribes(c) && !prescribes(g.cases.front()) && same_rollers(cases[g.cases.front()], cases[c]) &&
-          std::all_of(g.fixed_nodes.begin(), g.fixed_nodes.end(),
-                      [&](const auto& f) { return nested(f, fixed); })) {
-        home = &g;
-        break;
-      }
-    if (!home) home = &groups.emplace_back();
-    home->cases.push_back(c);
-    home->fixed_nodes.push_back(std::move(fixed));
+GroupSystem factorize_group(const TetMesh& mesh, const Material& material, const DofMap& map, int held,
+                            LinearSolver& solver) {
+  GroupSystem system;
+  auto t0 = std::chrono::steady_clock::now();
+  system.K = make_sparsity_pattern(mesh, map);
+  assemble_stiffness(mesh, material, map, system.K);
+  apply_penalty_rollers(map, system.K);
+  system.assemble_s = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  if (solver.needs_unknown_geometry()) solver.set_unknown_geometry(unknown_geometry(mesh, map));
+  if (solver.keeps_its_own_matrix()) {
+    solver.factorize_owning(std::move(system.K), held);
+    system.K = SymmetricSparseMatrix{};
+  } else {
+    solver.factorize(system.K, held);
   }
-  for (SupportGroup& g : groups) {  // fewest fixed nodes first (nested sets: by size is by inclusion)
-    std::vector<int> order(g.cases.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return g.fixed_nodes[a].size() < g.fixed_nodes[b].size(); });
-    SupportGroup sorted;
-    for (int i : order) sorted.cases.push_back(g.cases[i]), sorted.fixed_nodes.push_back(g.fixed_nodes[i]);
-    g = std::move(sorted);
-  }
-  return groups;
-}
-
-// The group's numbering: the base case's free dofs, those that more-constrained cases fix numbered last -
-// the dofs the first extra set fixes at the very end, so that every case's extra dofs are a tail of the
-// numbering. Returns per case how many trailing unknowns it holds at zero.
-std::vector<int> number_for_group(const SupportGroup& g, DofMap& map) {
-  const std::size_t dofs = map.constrained.size();
-  const int levels = static_cast<int>(g.cases.size());
-  std::vector<int> key(dofs, 0);  // 0: free in every case; else the level (later = higher key) it is fixed at
-  for (int level = levels - 1; level >= 1; --level)
-    for (int v : g.fixed_nodes[level])
-      for (int k = 0; k < 3; ++k)
-        if (!map.constrained[3 * v + k]) key[3 * v + k] = levels - level;
-  // key levels - level for the dofs first fixed at `level` (the loop's last write wins: the lowest level)
-  std::vector<std::size_t> free;
-  for (std::size_t i = 0; i < dofs; ++i)
-    if (!map.constrained[i]) free.push_back(i);
-  std::stable_sort(free.begin(), free.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  for (std::size_t r = 0; r < free.size(); ++r) map.free_index[free[r]] = static_cast<int>(r);
-  std::vector<int> held(levels, 0);
-  for (int level = 1; level < levels; ++level) {
-    int count = 0;
-    for (std::size_t i = 0; i < dofs; ++i) count += key[i] >= levels - level;
-    held[level] = count;
-  }
-  return held;
+  system.factorize_s = seconds_since(t0);
+  return system;
 }
 
 }  // namespace
@@ -681,26 +419,15 @@ std::vector<ElasticSolution> solve_elasticity_cases(const TetMesh& mesh, const M
     }
     const std::vector<int> held = number_for_group(g, map);
 
-    auto t0 = std::chrono::steady_clock::now();
-    SymmetricSparseMatrix K = make_sparsity_pattern(mesh, map);
-    assemble_stiffness(mesh, material, map, K);
-    apply_penalty_rollers(map, K);
-    const double assemble_s = seconds_since(t0);
-    t0 = std::chrono::steady_clock::now();
-    if (solver->needs_unknown_geometry()) solver->set_unknown_geometry(unknown_geometry(mesh, map));
+    GroupSystem system;
     try {
-      if (solver->keeps_its_own_matrix()) {
-        // The iterative solver: K is its now (freed once its distributed copy is made unless a held level
-        // needs it), and the residuals come from that copy.
-        solver->factorize_owning(std::move(K), held.back());
-        K = SymmetricSparseMatrix{};
-      } else {
-        solver->factorize(K, held.back());
-      }
+      system = factorize_group(mesh, material, map, held.back(), *solver);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(named(base, e));
     }
-    const double factorize_s = seconds_since(t0);
+    const SymmetricSparseMatrix& K = system.K;
+    const double assemble_s = system.assemble_s, factorize_s = system.factorize_s;
+    auto t0 = std::chrono::steady_clock::now();
 
     for (std::size_t level = 0; level < g.cases.size(); ++level) {
       const int c = g.cases[level];

@@ -26,6 +26,9 @@ struct PressureRing {
   Vec3 axis = Vec3::UnitZ();  ///< unit
   double inner_radius_mm = 0, outer_radius_mm = 0;
   double along_min_mm = -1e9, along_max_mm = 1e9;
+  /// What the ring stands for, for the caller's outputs (loads.json's "label"; orthocast: "hole feature N", the
+  /// pattern feature it is round); the solver does not read it.
+  std::string label;
   bool contains(const Vec3& x) const {
     const Vec3 d = x - centre;
     const double along = d.dot(axis);

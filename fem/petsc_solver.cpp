@@ -3,296 +3,27 @@
 // rigid-body near-null space, the matrix distributed by rows over the MPI ranks. Rank 0 holds the assembled
 // system and inserts its own rows into PETSc straight from it; at each factorize() it sends every other rank
 // its block of rows and the rigid-body modes on them, and at each solve() the right-hand side
-// (fem/parallel.hpp: ranks > 0 serve these requests). The only file that includes PETSc or MPI.
+// (fem/parallel.hpp: ranks > 0 serve these requests). The rows' distribution is petsc_rows.cpp, the
+// processes' start and end petsc_session.cpp; these three are the only files that include PETSc or MPI
+// (petsc_internal.hpp).
 #include <petscksp.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "fem/linear_solver.hpp"
-#include "fem/parallel.hpp"
+#include "fem/petsc_internal.hpp"
 
 namespace orthocast::fem {
-
+namespace petsc {
 namespace {
-
-void check(PetscErrorCode code, const char* what) {
-  if (code != 0)
-    throw std::runtime_error(std::string("the iterative solver failed in ") + what + " (PETSc error " +
-                             std::to_string(static_cast<int>(code)) + ")");
-}
-
-void finalize_petsc() {
-  PetscBool initialized = PETSC_FALSE, finalized = PETSC_FALSE;
-  PetscInitialized(&initialized);
-  PetscFinalized(&finalized);
-  if (initialized && !finalized) PetscFinalize();
-}
-
-int world_rank() {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  return rank;
-}
-
-int world_size() {
-  int size = 1;
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
-  return size;
-}
-
-void initialize_petsc() {
-  PetscBool initialized = PETSC_FALSE;
-  check(PetscInitialized(&initialized), "PetscInitialized");
-  if (initialized) return;
-  // Options come from the PETSC_OPTIONS environment variable only (the command line is CLI11's).
-  check(PetscInitializeNoArguments(), "PetscInitialize");
-  // Errors come back as codes and are reported as one-line exceptions, not as PETSc's traceback.
-  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-  // The two-level preconditioner's Galerkin product P^T K P on several ranks: the default ("scalable")
-  // algorithm keeps K P for a later numeric reuse that never comes (every system is set up once); the
-  // "allatonce" one forms P^T K P without it: 9 % less peak memory at 0.77 M dofs on two ranks, same
-  // time (validation/README.md). The sequential product has no such variant; PETSC_OPTIONS still wins.
-  PetscBool chosen = PETSC_FALSE;
-  check(PetscOptionsHasName(nullptr, nullptr, "-matptap_via", &chosen), "PetscOptionsHasName");
-  if (!chosen && world_size() > 1)
-    check(PetscOptionsSetValue(nullptr, "-matptap_via", "allatonce"), "PetscOptionsSetValue");
-  // MUMPS factors the coarse system in a workspace sized from its analysis plus ICNTL(14) percent (20 by
-  // default); the symmetric-indefinite pivoting PETSc asks for can outgrow that (INFOG(1) = -9, "coarse
-  // solve FACTOR_OUTMEMORY" at 2.97 M dofs on the bundled cast). Twice the estimate costs little resident
-  // memory (the unused part of the workspace is never touched); PETSC_OPTIONS still wins.
-  check(PetscOptionsHasName(nullptr, nullptr, "-mg_coarse_mat_mumps_icntl_14", &chosen), "PetscOptionsHasName");
-  if (!chosen) check(PetscOptionsSetValue(nullptr, "-mg_coarse_mat_mumps_icntl_14", "100"), "PetscOptionsSetValue");
-  std::atexit(finalize_petsc);
-}
-
-// What rank 0 broadcasts to the serving ranks.
-enum Op : long long { kSetup = 1, kSolve = 2, kRelease = 3, kQuit = 4 };
-struct Command {
-  long long op = 0, held = 0;
-  long long max_iterations = 0, two_level = 0;
-  double relative_tolerance = 0;
-};
-
-void broadcast(Command& c) {
-  MPI_Bcast(&c, static_cast<int>(sizeof(Command)), MPI_BYTE, 0, PETSC_COMM_WORLD);
-}
-
-using Prolongation = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
-
-// One rank's rows [first, first + rows) of the full symmetric matrix (both triangles, columns sorted; rank 0
-// inserts its rows from the lower triangle it holds and leaves these empty), of the rigid-body modes and of
-// the coarse prolongation.
-struct LocalRows {
-  long long global_size = 0, block_size = 1, first = 0, rows = 0;
-  std::vector<PetscInt> row_start, column;
-  std::vector<PetscScalar> value;
-  std::vector<double> modes;  // rows x 6, row-major
-  // The rows of the coarse prolongation (global coarse columns) and this rank's share of its columns.
-  long long coarse_global_size = 0, coarse_block_size = 1, coarse_local_size = 0;
-  std::vector<PetscInt> p_row_start, p_column;
-  std::vector<PetscScalar> p_value;
-};
-
-// Everything of rows [first, last) but the matrix's entries.
-LocalRows local_rows(const UnknownGeometry& geometry, int size, int first, int last) {
-  LocalRows L;
-  L.global_size = size;
-  L.block_size = geometry.block_size;
-  L.first = first;
-  L.rows = last - first;
-  L.modes.resize(static_cast<std::size_t>(L.rows) * 6);
-  for (int i = 0; i < L.rows; ++i)
-    for (int j = 0; j < 6; ++j) L.modes[6 * i + j] = geometry.rigid_body_modes(first + i, j);
-  const auto& P = geometry.coarse_prolongation;
-  L.coarse_global_size = P.cols();
-  L.coarse_block_size = geometry.coarse_block_size;
-  L.p_row_start.push_back(0);
-  for (int i = first; i < last && P.cols() > 0; ++i) {
-    for (Prolongation::InnerIterator it(P, i); it; ++it)
-      L.p_column.push_back(it.col()), L.p_value.push_back(it.value());
-    L.p_row_start.push_back(static_cast<PetscInt>(L.p_column.size()));
-  }
-  return L;
-}
-
-// PETSc's indices (PetscInt, 32 bits in Debian's build) address one rank's nonzeros.
-void check_share_fits(long long nonzeros) {
-  if (nonzeros > static_cast<long long>(PETSC_MAX_INT))
-    throw SystemTooLarge("one MPI rank's share of the stiffness matrix (" + std::to_string(nonzeros) +
-                         " nonzeros) is beyond PETSc's 32-bit indices; run on more ranks (mpirun -n N)");
-}
-
-// The leading size x size block of K - the system with K's last unknowns held at zero - read in place: K is
-// stored as its lower triangle in compressed columns (column c holds row c's entries right of the diagonal;
-// the left ones are row r's entries in the columns before r), rows sorted, so the block is each of the first
-// `size` columns cut at row `size`.
-struct LeadingBlock {
-  const SymmetricSparseMatrix& lower;
-  int size;
-  int begin(int c) const { return lower.column_start[c]; }
-  int end(int c) const {
-    const int b = lower.column_start[c], e = lower.column_start[c + 1];
-    if (e == b || lower.row_index[e - 1] < size) return e;
-    return static_cast<int>(std::lower_bound(lower.row_index.begin() + b, lower.row_index.begin() + e, size) -
-                            lower.row_index.begin());
-  }
-  // f(row, column, value) for every stored entry (row >= column), column by column.
-  template <class F>
-  void for_each_entry(const F& f) const {
-    for (int c = 0; c < size; ++c)
-      for (int k = begin(c), e = end(c); k < e; ++k) f(lower.row_index[k], c, lower.value[k]);
-  }
-};
-
-// Each local row's nonzeros in the columns of the rank's own rows (PETSc's diagonal block) and outside.
-struct RowCounts {
-  std::vector<PetscInt> inside, outside;
-  explicit RowCounts(long long rows) : inside(rows, 0), outside(rows, 0) {}
-  long long total() const {
-    return std::accumulate(inside.begin(), inside.end(), 0LL) +
-           std::accumulate(outside.begin(), outside.end(), 0LL);
-  }
-  void add(long long local_row, long long column, long long first, long long last) {
-    ++(column >= first && column < last ? inside : outside)[local_row];
-  }
-};
-
-RowCounts row_counts(const LocalRows& L) {
-  RowCounts n(L.rows);
-  for (long long i = 0; i < L.rows; ++i)
-    for (PetscInt k = L.row_start[i]; k < L.row_start[i + 1]; ++k)
-      n.add(i, L.column[k], L.first, L.first + L.rows);
-  return n;
-}
-
-RowCounts row_counts(const LeadingBlock& K, long long first, long long last) {
-  RowCounts n(last - first);
-  K.for_each_entry([&](int r, int c, double) {
-    if (r >= first && r < last) n.add(r - first, c, first, last);
-    if (r != c && c >= first && c < last) n.add(c - first, r, first, last);
-  });
-  return n;
-}
-
-// Rows [L.first, L.first + L.rows) of the block, for sending to the rank that owns them.
-void add_matrix_rows(LocalRows& L, const LeadingBlock& K) {
-  const long long first = L.first, last = L.first + L.rows;
-  const RowCounts n = row_counts(K, first, last);
-  check_share_fits(n.total());
-  L.row_start.assign(L.rows + 1, 0);
-  for (long long i = 0; i < L.rows; ++i) L.row_start[i + 1] = L.row_start[i] + n.inside[i] + n.outside[i];
-  L.column.resize(L.row_start[L.rows]);
-  L.value.resize(L.row_start[L.rows]);
-  std::vector<PetscInt> next(L.row_start.begin(), L.row_start.end() - 1);
-  // Columns ascend in each row: row r gets (r, c < r) in column order, then its diagonal and the
-  // entries right of it from column r, in row order.
-  K.for_each_entry([&](int r, int c, double v) {
-    if (r >= first && r < last) L.column[next[r - first]] = c, L.value[next[r - first]++] = v;
-    if (r != c && c >= first && c < last) L.column[next[c - first]] = r, L.value[next[c - first]++] = v;
-  });
-}
-
-void send(const LocalRows& L, int to) {
-  long long header[9] = {L.global_size,
-                         L.block_size,
-                         L.rows,
-                         static_cast<long long>(L.column.size()),
-                         L.coarse_global_size,
-                         L.coarse_block_size,
-                         L.coarse_local_size,
-                         static_cast<long long>(L.p_column.size()),
-                         L.first};
-  MPI_Send(header, 9, MPI_LONG_LONG, to, 0, PETSC_COMM_WORLD);
-  MPI_Send(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, to, 1, PETSC_COMM_WORLD);
-  MPI_Send(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, to, 2, PETSC_COMM_WORLD);
-  MPI_Send(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, to, 3, PETSC_COMM_WORLD);
-  MPI_Send(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, to, 4, PETSC_COMM_WORLD);
-  MPI_Send(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, to, 5, PETSC_COMM_WORLD);
-  MPI_Send(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, to, 6, PETSC_COMM_WORLD);
-  MPI_Send(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, to, 7, PETSC_COMM_WORLD);
-}
-
-LocalRows receive() {
-  LocalRows L;
-  long long header[9];
-  MPI_Recv(header, 9, MPI_LONG_LONG, 0, 0, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
-  L.global_size = header[0], L.block_size = header[1], L.rows = header[2], L.first = header[8];
-  L.coarse_global_size = header[4], L.coarse_block_size = header[5], L.coarse_local_size = header[6];
-  L.p_row_start.resize(header[4] > 0 ? header[2] + 1 : 1);
-  L.p_column.resize(header[7]);
-  L.p_value.resize(header[7]);
-  L.row_start.resize(header[2] + 1);
-  L.column.resize(header[3]);
-  L.value.resize(header[3]);
-  L.modes.resize(header[2] * 6);
-  MPI_Recv(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, 0, 1, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, 0, 2, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, 0, 3, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, 0, 4, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, 0, 5, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, 0, 6, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, 0, 7, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  return L;
-}
-
-// Rank r's rows [first, last) of `size`: whole blocks, as evenly as they go.
-std::pair<int, int> row_range(long long size, long long block_size, int rank, int ranks) {
-  const long long blocks = size / block_size;
-  const auto first_of = [&](int r) {
-    return r == ranks ? static_cast<int>(size) : static_cast<int>(blocks * r / ranks * block_size);
-  };
-  return {first_of(rank), first_of(rank + 1)};
-}
-
-// Rows [first, last) of the block into A: row c's entries at and right of the diagonal are column c, the ones
-// left of it come from the columns before, so every row fills in ascending column order (PETSc's fast path,
-// no copy of K).
-void insert_rows(Mat A, const LeadingBlock& K, int first, int last) {
-  const std::vector<int>& row_index = K.lower.row_index;
-  std::vector<PetscInt> index;
-  const PetscInt* rows = nullptr;
-  if constexpr (std::is_same_v<PetscInt, int>) {
-    rows = row_index.data();
-  } else {
-    index.assign(row_index.begin(), row_index.end());
-    rows = index.data();
-  }
-  const double* values = K.lower.value.data();
-  for (int c = 0; c < K.size; ++c) {
-    const int begin = K.begin(c), end = K.end(c);
-    const PetscInt column = c;
-    if (c >= first && c < last)
-      check(MatSetValues(A, 1, &column, end - begin, rows + begin, values + begin, INSERT_VALUES),
-            "MatSetValues");
-    // Row r's entry in column c for the owned rows below the diagonal (a contiguous run: rows are sorted).
-    const int lo = static_cast<int>(
-        std::lower_bound(row_index.begin() + begin, row_index.begin() + end, std::max(first, c + 1)) -
-        row_index.begin());
-    const int hi = static_cast<int>(std::lower_bound(row_index.begin() + lo, row_index.begin() + end, last) -
-                                    row_index.begin());
-    if (hi > lo)
-      check(MatSetValues(A, hi - lo, rows + lo, 1, &column, values + lo, INSERT_VALUES), "MatSetValues");
-  }
-}
 
 // One distributed system and its preconditioned Krylov solver, the same on every rank.
 class System {
@@ -706,52 +437,24 @@ class PetscSolver final : public LinearSolver {
   mutable SolveStats last_;
 };
 
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 }  // namespace
 
+void serve_until_quit() {
+  std::map<long long, std::unique_ptr<System>> systems;
+  for (;;) {
+    Command c;
+    broadcast(c);
+    if (c.op == kQuit) return;
+    serve(c, systems);
+  }
+}
+
+}  // namespace petsc
+
 std::unique_ptr<LinearSolver> make_petsc_solver(const IterativeParams& params) {
-  return std::make_unique<PetscSolver>(params);
+  return std::make_unique<petsc::PetscSolver>(params);
 }
 
 bool have_iterative_solver() { return true; }
-
-ParallelSession::ParallelSession(bool always) {
-  if (!always && !launched_by_mpi()) return;
-  initialize_petsc();
-  rank_ = world_rank();
-  ranks_ = world_size();
-}
-
-ParallelSession::~ParallelSession() {
-  PetscBool initialized = PETSC_FALSE;
-  PetscInitialized(&initialized);
-  if (initialized && rank_ == 0 && world_size() > 1) {
-    Command c;
-    c.op = kQuit;
-    broadcast(c);
-  }
-  finalize_petsc();
-}
-
-int ParallelSession::serve_solves() const {
-  std::map<long long, std::unique_ptr<System>> systems;
-  try {
-    for (;;) {
-      Command c;
-      broadcast(c);
-      if (c.op == kQuit) return 0;
-      serve(c, systems);
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "orthocast: rank %d: %s\n", rank_, e.what());
-    MPI_Abort(PETSC_COMM_WORLD, 4);
-    return 4;
-  }
-}
 
 }  // namespace orthocast::fem

@@ -411,9 +411,11 @@ SurfacePattern plan_surface_pattern(const SurfaceMesh& surface, const Centerline
   for (auto& f : gap_feature)
     pattern.features.push_back({PatternFeature::Kind::gap, static_cast<int>(pattern.features.size()), -1,
                                 std::shared_ptr<const CutFeature>(std::move(f))});
-  for (std::size_t h = 0; h < hole_features.size(); ++h)
-    pattern.features.push_back({PatternFeature::Kind::hole, static_cast<int>(pattern.features.size()),
-                                static_cast<int>(h), std::shared_ptr<const CutFeature>(std::move(hole_features[h]))});
+  for (std::size_t h = 0; h < hole_features.size(); ++h) {
+    pattern.holes[h].feature = static_cast<int>(pattern.features.size());
+    pattern.features.push_back({PatternFeature::Kind::hole, pattern.holes[h].feature, static_cast<int>(h),
+                                std::shared_ptr<const CutFeature>(std::move(hole_features[h]))});
+  }
   const double edge = mean_edge_length(surface);
   // The rims get the edges of the remesh after the cut (its target, when coarser than the surface's mean
   // edge): that is what decides whether a hole would be left a triangle or a square.

@@ -94,6 +94,7 @@ struct Hole {
   Vec3 normal = Vec3::UnitZ();  ///< outward surface normal at the centre: the hole's axis
   int row = 0;
   double radius_mm = 0;  ///< its ball's radius (the sphere boolean's, Fig. 4): the hole's radius on the skin
+  int feature = -1;      ///< its PatternFeature's id (SurfacePattern::features): what its rings and rows carry
 };
 
 class CutFeature;  // geometry/cut_feature.hpp

@@ -82,6 +82,9 @@ add_executable(fem_tests
   fem/linear_solver_test.cpp
   fem/petsc_solver_test.cpp
   fem/elasticity_test.cpp
+  fem/boundary_loads_test.cpp
+  fem/unknown_geometry_test.cpp
+  fem/support_groups_test.cpp
   fem/shell_test.cpp
   fem/selectors_test.cpp
   fem/stress_measures_test.cpp
@@ -94,6 +97,10 @@ add_executable(fem_tests
 )
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
+if(ORTHOCAST_PETSC)  # the row distribution's own test includes PETSc's headers
+  target_sources(fem_tests PRIVATE fem/petsc_rows_test.cpp)
+  target_link_libraries(fem_tests PRIVATE PkgConfig::PETSC MPI::MPI_CXX)
+endif()
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)
 
 # The iterative solver on two MPI ranks (root may run them only with OpenMPI's two consent variables).

@@ -166,7 +166,8 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     } else if (!result.cases.empty()) {
       std::string cases;
       for (const auto& c : result.cases) cases += (cases.empty() ? "" : ", ") + c.params.name;
-      std::fprintf(stderr, "no holes or gap; load cases: %s -> %s/loads.json\n", cases.c_str(), outdir.c_str());
+      std::fprintf(stderr, "no holes or gap; load cases: %s -> %s/loads.json\n", cases.c_str(),
+                   outdir.c_str());
     }
     const auto& p = result.print;
     std::fprintf(
@@ -182,7 +183,8 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
   if (analyze) {
     if (result.cases.empty())
       throw std::invalid_argument(
-          "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") the "
+          "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") "
+          "the "
           "paper's case on the holes is empty; name cases on the rims in \"load_cases\" (" +
           orthocast::optimize::load_case_kind_list(orthocast::optimize::LoadedPart::rims) +
           "; directions as [x, y, z]: the preset's named ones need a marker)");
@@ -262,9 +264,10 @@ int run_optimize_command(const std::string& scan, const std::string& config_path
                  "start %.1f g, SF %.2f; %d evaluations, %s, %.0f s\nwrote %s/report.html, optimum.json, "
                  "history.csv, best/\n",
                  result.found_feasible ? "optimum" : "NO FEASIBLE DESIGN; closest",
-                 orthocast::optimize::DesignSpace(config.optimize).describe(o.variables).c_str(), o.mass_g, o.min_safety_factor,
-                 o.max_displacement_mm, result.start_full.mass_g, result.start_full.min_safety_factor,
-                 result.evaluations, result.stop_reason.c_str(), result.wall_s, outdir.c_str());
+                 orthocast::optimize::DesignSpace(config.optimize).describe(o.variables).c_str(), o.mass_g,
+                 o.min_safety_factor, o.max_displacement_mm, result.start_full.mass_g,
+                 result.start_full.min_safety_factor, result.evaluations, result.stop_reason.c_str(),
+                 result.wall_s, outdir.c_str());
   }
   if (!result.found_feasible) {
     std::fprintf(stderr, "orthocast: no design in the ranges is feasible (binding: %s); see %s/report.md\n",
@@ -294,7 +297,8 @@ int exit_code_of(const std::function<int()>& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Under `mpirun -n N`, ranks 1..N-1 only serve the iterative solver's distributed solves (fem/parallel.hpp).
+  // Under `mpirun -n N`, ranks 1..N-1 only serve the iterative solver's distributed solves
+  // (fem/parallel.hpp).
   const orthocast::fem::ParallelSession session;
   if (session.rank() > 0) return session.serve_solves();
   CLI::App app{
@@ -365,7 +369,8 @@ int main(int argc, char** argv) {
     if (*design)
       return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
                                 design_slice, design_time_limit);
-    if (*analyze) return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
+    if (*analyze)
+      return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
     if (!*reference) return 1;
     std::cout << orthocast::optimize::config_reference_markdown();

@@ -4,10 +4,11 @@
 // --verbose prints the search's progress lines; --search-only stops after the search; --points "d,m,t;..."
 // prints the search model's answers at those points instead.
 // Runs `optimize_design`, then, with the search model scaled by the whole-cast / patch safety-factor ratio
-// measured at each design the optimizer verified (the start first; the optimizer itself blends them), sweeps every
-// hole diameter (step --d-step, default 0.25 mm) and every holes-per-row count, bisecting the thickness (at
-// the search's 0.05 mm resolution) for the thinnest wall that meets the search's limit: the grid's lightest
-// design. Prints, per calibration, the grid's and the search's lightest feasible design on that model.
+// measured at each design the optimizer verified (the start first; the optimizer itself blends them), sweeps
+// every hole diameter (step --d-step, default 0.25 mm) and every holes-per-row count, bisecting the thickness
+// (at the search's 0.05 mm resolution) for the thinnest wall that meets the search's limit: the grid's
+// lightest design. Prints, per calibration, the grid's and the search's lightest feasible design on that
+// model.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -83,9 +84,8 @@ int main(int argc, char** argv) {
     if (search_only) return 0;
     const double target = o.min_safety_factor * (1 + optimize::kSearchSafetyMargin);
     fmt::print("search: {} evaluations, {}; verified optimum {} -> {:.2f} g, SF {:.3f} (whole cast){}\n",
-               r.evaluations, r.stop_reason, space.describe(r.optimum_full.variables),
-               r.optimum_full.mass_g, r.optimum_full.min_safety_factor,
-               r.found_feasible ? "" : " (NOT feasible)");
+               r.evaluations, r.stop_reason, space.describe(r.optimum_full.variables), r.optimum_full.mass_g,
+               r.optimum_full.min_safety_factor, r.found_feasible ? "" : " (NOT feasible)");
 
     optimize::DesignEvaluator evaluator(scan, config);
     const auto& [d_lo, d_hi] = o.ranges.at("hole_diameter_mm");
@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < r.verifications.size(); ++i) {
       const optimize::Verification& v = r.verifications[i];
       if (!(v.search.min_safety_factor > 0) || !(v.search.model_correction > 0)) continue;
-      const double k = v.whole_cast.min_safety_factor * v.search.model_correction / v.search.min_safety_factor;
+      const double k =
+          v.whole_cast.min_safety_factor * v.search.model_correction / v.search.min_safety_factor;
       compare(k, fmt::format("verification {}'s", i + 1).c_str());
     }
   } catch (const std::exception& ex) {

@@ -140,7 +140,8 @@ LoadCaseParams read_load_case(const json& j, const std::string& path, const Load
   const JsonReader r(j, path);
   LoadCaseParams c;
   if (!r.has("name") || !r.has("kind"))
-    throw std::invalid_argument("'" + path + "' needs a \"name\" and a \"kind\" (" + load_case_kind_list() + ")");
+    throw std::invalid_argument("'" + path + "' needs a \"name\" and a \"kind\" (" + load_case_kind_list() +
+                                ")");
   r.string("name", c.name);
   check_case_name(c.name, path + ".name");
   std::string kind;
@@ -186,8 +187,8 @@ Schema<FeaMeshSettings> fea_schema() {
           }};
 }
 
-// optimize.variables: a [min, max] range per variable to search, within its row's limits: the rows searched by
-// default keep their default ranges unless given, and any other row given joins the search.
+// optimize.variables: a [min, max] range per variable to search, within its row's limits: the rows searched
+// by default keep their default ranges unless given, and any other row given joins the search.
 void read_variable_ranges(const JsonReader& r, OptimizeSettings& o) {
   if (!r.has("variables")) return;
   const JsonReader v = r.child("variables");

@@ -145,7 +145,7 @@ fem::RoundHole parse_round_hole(const json& j, const std::string& path) {
 
 fem::PressureRing parse_pressure_ring(const json& j, const std::string& path) {
   const JsonReader r(j, path);
-  r.allow_only({"center", "axis", "inner_radius_mm", "outer_radius_mm", "along_mm"});
+  r.allow_only({"center", "axis", "inner_radius_mm", "outer_radius_mm", "along_mm", "label"});
   if (!r.has("center") || !r.has("axis") || !r.has("outer_radius_mm"))
     throw std::invalid_argument("'" + path + "' needs \"center\", \"axis\" and \"outer_radius_mm\"");
   fem::PressureRing ring;
@@ -164,15 +164,18 @@ fem::PressureRing parse_pressure_ring(const json& j, const std::string& path) {
                                   ".along_mm' must be [min, max] with min < max (mm along the axis)");
     ring.along_min_mm = a[0].get<double>(), ring.along_max_mm = a[1].get<double>();
   }
+  r.string("label", ring.label);
   return ring;
 }
 
 json pressure_ring_json(const fem::PressureRing& ring) {
-  return json{{"center", to_json(ring.centre)},
-              {"axis", to_json(ring.axis)},
-              {"inner_radius_mm", ring.inner_radius_mm},
-              {"outer_radius_mm", ring.outer_radius_mm},
-              {"along_mm", json::array({ring.along_min_mm, ring.along_max_mm})}};
+  json j{{"center", to_json(ring.centre)},
+         {"axis", to_json(ring.axis)},
+         {"inner_radius_mm", ring.inner_radius_mm},
+         {"outer_radius_mm", ring.outer_radius_mm},
+         {"along_mm", json::array({ring.along_min_mm, ring.along_max_mm})}};
+  if (!ring.label.empty()) j["label"] = ring.label;
+  return j;
 }
 
 fem::PressureLoad parse_pressure(const json& j, const std::string& path) {

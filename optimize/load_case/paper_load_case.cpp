@@ -80,6 +80,7 @@ PaperLoadCase paper_load_case(const geometry::CastSolid& fea, const std::vector<
     ring.inner_radius_mm = holes[h].radius_mm;  // from the designed edge, where the fea model's facets fall short of it
     ring.outer_radius_mm = holes[h].radius_mm + load.ring_mm;
     ring.along_min_mm = -0.5, ring.along_max_mm = depth;
+    if (holes[h].feature >= 0) ring.label = "hole feature " + std::to_string(holes[h].feature);
     lc.rings.push_back(ring);
   }
   for (std::size_t f = 0; f < fea.mesh.triangles.size(); ++f) {

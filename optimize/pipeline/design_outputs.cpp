@@ -104,9 +104,10 @@ json solid_json(const DesignConfig& config, const DesignResult& r) {
 json holes_json(const DesignConfig& config, const DesignResult& r) {
   const geometry::SurfacePattern& p = *r.pattern;
   std::map<double, int> holes_of_diameter;
-  json centres = json::array();
+  json centres = json::array(), features = json::array();
   for (const auto& h : p.holes) {
     centres.push_back(to_json(h.centre));
+    features.push_back(h.feature);
     ++holes_of_diameter[2 * h.radius_mm];
   }
   double hole_area = 0;
@@ -126,7 +127,8 @@ json holes_json(const DesignConfig& config, const DesignResult& r) {
           {"open_area_fraction", hole_area / geometry::surface_area(r.remeshed)},
           {"removed_volume_mm3", r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3},
           {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
-          {"centers", centres}};
+          {"centers", centres},
+          {"feature_ids", features}};
   if (diameters.size() > 1) holes["diameters_mm"] = diameters;
   return holes;
 }

@@ -101,8 +101,9 @@ std::string optimum_json(const DesignConfig& config, const OptimizationResult& r
   if (r.printed_design)
     j["optimum"]["printed"] = {{"remesh_edge_mm", config.remesh.target_edge_mm},
                                {"mass_g", r.printed_design->mass_g},
-                               {"note", "best/cast.stl at the config's remesh; the safety factors are the check's "
-                                        "model's (best/fea_model.stl, checked_at_edge_mm)"}};
+                               {"note",
+                                "best/cast.stl at the config's remesh; the safety factors are the check's "
+                                "model's (best/fea_model.stl, checked_at_edge_mm)"}};
   else if (!r.printed_design_error.empty())
     j["optimum"]["printed"] = {{"error", r.printed_design_error}};
   // Each whole-cast analysis beside the search models' answer there: how far the calibrated search was off.

@@ -53,16 +53,21 @@ std::string load_case_table(fem::SafetyBasis basis, const fem::AnalysisResult& r
           sci(std::max(s.equilibrium_error, s.moment_equilibrium_error)) + " | " +
           f(c.max_displacement_mm, 3) + " | " + f(peak) + " | " + f(c.min_safety_factor) + " | " +
           (with_band > 0 ? f(c.min_safety_factor * peak / with_band) : std::string("-")) + " |" +
-          (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |" : "") +
+          (checked ? " " + f(checks[k].min_safety_factor) + " ± " + f(checks[k].safety_factor_change) + " |"
+                   : "") +
           "\n";
   }
-  md += "\n- with the band counted: the same safety factor over the whole solid, the band round the supports and "
-        "the loaded rims (fea.exclude_near_supports_mm) included - where a clamp or a rim's traction meets the "
-        "wall, which the models of support and load make stiffer or sharper than a patient's arm does; the gap "
-        "between the two columns is how much the band decides\n";
+  md +=
+      "\n- with the band counted: the same safety factor over the whole solid, the band round the supports "
+      "and "
+      "the loaded rims (fea.exclude_near_supports_mm) included - where a clamp or a rim's traction meets the "
+      "wall, which the models of support and load make stiffer or sharper than a patient's arm does; the gap "
+      "between the two columns is how much the band decides\n";
   if (checked)
-    md += "- each case's safety factor again with the mesh halved round its own peak, on a submodel cut from the "
-          "solid there and driven by this analysis's displacement at its cut; ± the change (the error bar)\n";
+    md +=
+        "- each case's safety factor again with the mesh halved round its own peak, on a submodel cut from "
+        "the "
+        "solid there and driven by this analysis's displacement at its cut; ± the change (the error bar)\n";
   if (r.cases.size() > 1)
     md += "- " + std::to_string(r.cases.size()) + " cases on one mesh, " + std::to_string(r.factorizations) +
           " factorization(s) of the stiffness (cases whose supports nest share one)\n";
@@ -131,7 +136,8 @@ struct OptimizeReport {
                        f(r.best_hot_spot->refined_edge_mm) + " mm at its hot spot" +
                        (r.best_hot_spot->method.empty() ? ""
                         : r.best_hot_spot->method.rfind("on a submodel", 0) == 0
-                            ? ", measured on a submodel round each case's hot spot driven by the check mesh's "
+                            ? ", measured on a submodel round each case's hot spot driven by the check "
+                              "mesh's "
                               "displacement at its cut"
                             : ", measured on a patch round the loaded holes") +
                        "; " + f(r.best_fea.min_safety_factor) + " at the check mesh)"));
@@ -149,24 +155,29 @@ struct OptimizeReport {
   }
 
   // The designs analysed on the whole cast in the search's order, each beside the search models' answer there
-  // as the search saw it when it chose the design (the start's uncalibrated); the ratios are measured at each.
+  // as the search saw it when it chose the design (the start's uncalibrated); the ratios are measured at
+  // each.
   std::string verification_table() const {
     if (r.verifications.empty()) return "";
     std::string md =
-        "\n### Designs verified on the whole cast\n\nThe start, then each design the search converges on (or the "
-        "lightest it calls safe when its budget runs out), beside the search models' answer there as the search "
+        "\n### Designs verified on the whole cast\n\nThe start, then each design the search converges on (or "
+        "the "
+        "lightest it calls safe when its budget runs out), beside the search models' answer there as the "
+        "search "
         "saw it (the start's before any calibration); the models are calibrated at each, and the search goes "
-        "on from it with the budget left.\n\n| # | design | mass (g) | search model's safety factor | whole cast's | ratio | "
+        "on from it with the budget left.\n\n| # | design | mass (g) | search model's safety factor | whole "
+        "cast's | ratio | "
         "passed |\n|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < r.verifications.size(); ++i) {
       const Verification& v = r.verifications[i];
       const double ratio = v.search.min_safety_factor > 0
                                ? v.whole_cast.min_safety_factor / v.search.min_safety_factor
                                : std::numeric_limits<double>::quiet_NaN();
-      md += "| " + std::to_string(i + 1) + " | " + DesignSpace(config.optimize).describe(v.whole_cast.variables) + " | " +
-            f(v.whole_cast.mass_g, 1) + " | " + f(v.search.min_safety_factor) + " (" + v.search.model + ") | " +
-            f(v.whole_cast.min_safety_factor) + " | " + f(ratio, 3) + " | " + (v.whole_cast.feasible ? "yes" : "no") +
-            " |\n";
+      md += "| " + std::to_string(i + 1) + " | " +
+            DesignSpace(config.optimize).describe(v.whole_cast.variables) + " | " +
+            f(v.whole_cast.mass_g, 1) + " | " + f(v.search.min_safety_factor) + " (" + v.search.model +
+            ") | " + f(v.whole_cast.min_safety_factor) + " | " + f(ratio, 3) + " | " +
+            (v.whole_cast.feasible ? "yes" : "no") + " |\n";
     }
     return md;
   }
@@ -184,25 +195,28 @@ struct OptimizeReport {
                                   [&](const CaseEvaluation& x) { return x.name == c.name; });
       const bool governing = c.name == full.governing_case;
       md += "| " + c.name + (governing ? " (governing)" : "") + " | " + c.kind + " | " +
-            (s == search.cases.end() ? std::string("-") : s->model + " (x " + f(s->correction, 3) + ")") + " | " +
-            (s == search.cases.end() ? std::string("-") : f(s->min_safety_factor)) + " | " +
-            f(c.min_safety_factor) + (c.error ? " ± " + f(*c.error) : std::string()) +
-            " | " + f(c.max_displacement_mm, 3) + " | " + f(c.displacement_limit_mm, 2) + " |\n";
+            (s == search.cases.end() ? std::string("-") : s->model + " (x " + f(s->correction, 3) + ")") +
+            " | " + (s == search.cases.end() ? std::string("-") : f(s->min_safety_factor)) + " | " +
+            f(c.min_safety_factor) + (c.error ? " ± " + f(*c.error) : std::string()) + " | " +
+            f(c.max_displacement_mm, 3) + " | " + f(c.displacement_limit_mm, 2) + " |\n";
     }
     const auto g = std::find_if(full.cases.begin(), full.cases.end(),
                                 [&](const CaseEvaluation& c) { return c.name == full.governing_case; });
     if (g != full.cases.end()) {
       md += "\n**" + g->name + " governs**: ";
       // Where the verified peak is along the cast decides why: a rim force's bending moment grows from the
-      // loaded (distal) rim to the fixed one, so a peak near the loaded rim is where the load enters the wall.
+      // loaded (distal) rim to the fixed one, so a peak near the loaded rim is where the load enters the
+      // wall.
       const geometry::Vec3 peak = r.best_hot_spot ? r.best_hot_spot->basis_at : g->hot_spot;
       const double from_fixed = std::abs(r.best_design.rims.proximal.signed_distance(peak));
       const double from_loaded = std::abs(r.best_design.rims.distal.signed_distance(peak));
       const PeakPlace place{at(peak), from_fixed, from_loaded};
       const LoadCaseKind* kind = find_load_case_kind(g->kind);
       md += kind ? kind->why_it_governs(place) : "its peak (at " + place.at + ")";
-      md += ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is that "
-            "refinement's change (none where a case had no check of its own).\n\n";
+      md +=
+          ". Whole-cast figures with the check mesh halved at each case's own hot spot; the error bar is "
+          "that "
+          "refinement's change (none where a case had no check of its own).\n\n";
     }
     return md;
   }
@@ -256,16 +270,20 @@ struct OptimizeReport {
           "`; equilibrium error " + sci(fea.solution().equilibrium_error) + "\n";
     const OptimizeSettings& o = config.optimize;
     const DesignConfig checked = evaluation_config(config, r.optimum_full.variables, true);
-    md += "- search model: " + search_model_text(r.optimum_coarse) + ", surface edge " + f(o.coarse_max_edge_mm) +
-          " mm; check: the whole cast, surface and FE edge " + f(checked.remesh.target_edge_mm) + " mm" +
-          (o.check_max_edge_mm < 0 ? " (optimize.check_max_edge_mm auto: the search's, 0.8 walls or the config's, the largest)" : "") +
-          (r.printed_design ? "; best/cast.stl is built at the config's remesh, " + f(config.remesh.target_edge_mm) +
-                                  " mm (" + f(r.printed_design->mass_g, 1) + " g)"
-                            : std::string()) +
-          ". Search vs check at the optimum: safety factor " +
-          f(r.optimum_coarse.min_safety_factor) + " vs " + f(r.optimum_full.min_safety_factor) +
-          ", displacement " + f(r.optimum_coarse.max_displacement_mm, 3) + " vs " +
-          f(r.optimum_full.max_displacement_mm, 3) + " mm\n\n";
+    md += "- search model: " + search_model_text(r.optimum_coarse) + ", surface edge " +
+          f(o.coarse_max_edge_mm) + " mm; check: the whole cast, surface and FE edge " +
+          f(checked.remesh.target_edge_mm) + " mm" +
+          (o.check_max_edge_mm < 0
+               ? " (optimize.check_max_edge_mm auto: the search's, 0.8 walls or the config's, the largest)"
+               : "") +
+          (r.printed_design
+               ? "; best/cast.stl is built at the config's remesh, " + f(config.remesh.target_edge_mm) +
+                     " mm (" + f(r.printed_design->mass_g, 1) + " g)"
+               : std::string()) +
+          ". Search vs check at the optimum: safety factor " + f(r.optimum_coarse.min_safety_factor) +
+          " vs " + f(r.optimum_full.min_safety_factor) + ", displacement " +
+          f(r.optimum_coarse.max_displacement_mm, 3) + " vs " + f(r.optimum_full.max_displacement_mm, 3) +
+          " mm\n\n";
     return md;
   }
 
@@ -280,8 +298,8 @@ struct OptimizeReport {
       text += " " + c.name + " on the " +
               (c.model == "patch" ? "fea model within " + f(config.optimize.search_patch_radius_mm, 0) +
                                         " mm of the loaded holes, the cut clamped"
-                                  : c.model == "shell" ? std::string("thin-shell mid-surface model")
-                                                       : c.model) +
+               : c.model == "shell" ? std::string("thin-shell mid-surface model")
+                                    : c.model) +
               " (x " + f(c.correction, 3) + ");";
     text.pop_back();
     return text;
@@ -325,12 +343,13 @@ struct OptimizeReport {
   }
 };
 
-// best/: the chosen design's files, as `orthocast design` and `orthocast analyze` write them: the cast for the
-// printer at the config's own remesh (printed_design, when the check's size differed), the analysed model
+// best/: the chosen design's files, as `orthocast design` and `orthocast analyze` write them: the cast for
+// the printer at the config's own remesh (printed_design, when the check's size differed), the analysed model
 // and its load case - every hot-spot check's refined balls in its mesh.local, so that a re-analysis of
 // fea_model.stl meshes finer where the checks did - as checked.
 void write_best_design(const std::filesystem::path& best, const std::filesystem::path& scan,
-                       const DesignConfig& printed_config, const DesignConfig& config, const OptimizationResult& r) {
+                       const DesignConfig& printed_config, const DesignConfig& config,
+                       const OptimizationResult& r) {
   std::vector<fem::HotSpotCheck> checks = r.best_case_hot_spots;
   if (checks.empty() && r.best_hot_spot) checks = {*r.best_hot_spot};
   const AnalysedModel checked{
@@ -360,7 +379,8 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   const DesignConfig best_config = evaluation_config(config, r.optimum_full.variables, true);
   const bool have_design = r.optimum_full.valid_geometry;
   if (have_design)
-    write_best_design(best, scan, DesignSpace(config.optimize).with_point(config, r.optimum_full.variables), best_config, r);
+    write_best_design(best, scan, DesignSpace(config.optimize).with_point(config, r.optimum_full.variables),
+                      best_config, r);
   const std::string opt = optimum_json(config, r), csv = history_csv(config, r),
                     svg = history_svg(r, config.optimize.min_safety_factor);
   geometry::write_file_atomic(outdir / "optimum.json", [&](std::ostream& o) { o << opt << '\n'; });

@@ -98,8 +98,9 @@ DesignSpace::DesignSpace(const OptimizeSettings& settings) {
     ranges_.push_back(it->second);
   }
   if (walls != 1)
-    throw std::invalid_argument("'optimize.variables' must search the wall ('thickness_mm'): the search's models "
-                                "are power laws in it");
+    throw std::invalid_argument(
+        "'optimize.variables' must search the wall ('thickness_mm'): the search's models "
+        "are power laws in it");
 }
 
 DesignPoint DesignSpace::point_of(const DesignConfig& config) const {

@@ -1,10 +1,10 @@
 // The variables `orthocast optimize` can tune, as one table: what each is called (the config key, in
 // `optimize.variables` and in its stage's section), its resolution, the stage it changes, the widest range a
 // config may ask for and its default range, what it does to the cast's mass and ligaments (the search model's
-// terms), and how it sets a config. A search varies a DesignSpace: the rows searched by default (hole diameter,
-// holes per row, wall thickness) and any other row `optimize.variables` gives a range. Encoding, the
-// evaluation cache, history.csv, optimum.json, the report and the config's range checks all read the space; a
-// new variable is one more row.
+// terms), and how it sets a config. A search varies a DesignSpace: the rows searched by default (hole
+// diameter, holes per row, wall thickness) and any other row `optimize.variables` gives a range. Encoding,
+// the evaluation cache, history.csv, optimum.json, the report and the config's range checks all read the
+// space; a new variable is one more row.
 #pragma once
 
 #include <array>

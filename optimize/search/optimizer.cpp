@@ -32,9 +32,9 @@ double now_s() {
 // clamped cut is a little stiffer than the cast it stands for, the shell's facets cut the holes' rims as
 // polygons, and both by amounts that move with the design; ratio_at blends them). The start is analysed on
 // the whole cast first. Each design the search converges on is verified on the whole cast at the check mesh;
-// the ratios are measured there too and, with budget left, the search goes on (lighter if it passed with room,
-// thicker if it failed), until the budget is spent or max_verifications() designs past the start are verified.
-// The answer is the lightest design that passed its verification (the start included).
+// the ratios are measured there too and, with budget left, the search goes on (lighter if it passed with
+// room, thicker if it failed), until the budget is spent or max_verifications() designs past the start are
+// verified. The answer is the lightest design that passed its verification (the start included).
 class Search {
  public:
   Search(const geometry::ImportedScan& scan, const DesignConfig& config,
@@ -76,25 +76,27 @@ class Search {
       }
       ++verification;
       const DesignEvaluation coarse = *candidate;
-      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast", space_.describe(coarse.variables),
-                      coarse.mass_g, coarse.min_safety_factor));
+      say(fmt::format("verifying {} ({:.4g} g, search SF {:.3g}) on the whole cast",
+                      space_.describe(coarse.variables), coarse.mass_g, coarse.min_safety_factor));
       DesignEvaluation full;
       verify(coarse.variables, coarse, full);
       if (!full.feasible) rejected.push_back(coarse.variables);
       if (full.valid_geometry) calibrate(evaluator_.cached_raw(coarse.variables), full);
-      // Budget spent: a failed candidate gives way to the next lightest in the recalibrated model; a passed one
-      // is the answer.
+      // Budget spent: a failed candidate gives way to the next lightest in the recalibrated model; a passed
+      // one is the answer.
       if ((stop != Stop::converged && full.feasible) || verification == max_verifications()) break;
       strategy_.reopen();
       say(fmt::format("{} (SF {:.3g}); the search goes on with the model recalibrated there",
                       full.feasible ? "verified" : "not verified", full.min_safety_factor));
     }
     result_.evaluations = n_;
-    result_.stop_reason = stop == Stop::budget      ? "max_evaluations reached"
-                          : stop == Stop::exhausted ? "converged, nothing left to explore"
-                                                    : fmt::format("converged; {} designs verified, the most it verifies",
-                                                                  max_verifications());
-    if (stop == Stop::budget && now_s() - t_start_ > o_.time_limit_s) result_.stop_reason = "time_limit_s reached";
+    result_.stop_reason =
+        stop == Stop::budget ? "max_evaluations reached"
+        : stop == Stop::exhausted
+            ? "converged, nothing left to explore"
+            : fmt::format("converged; {} designs verified, the most it verifies", max_verifications());
+    if (stop == Stop::budget && now_s() - t_start_ > o_.time_limit_s)
+      result_.stop_reason = "time_limit_s reached";
     if (strategy_.converged_after() > 0 && stop == Stop::budget)
       result_.stop_reason += fmt::format(" (first converged after {} designs)", strategy_.converged_after());
     if (interrupted()) result_.stop_reason = "interrupted (SIGINT): the best verified design so far";
@@ -154,11 +156,12 @@ class Search {
     std::map<std::string, Ratio> cases;
   };
 
-  // A case's ratios at design p: the measured ones at a verified design, elsewhere their inverse-square-distance
-  // blend in log space (Shepard's interpolation over the designs in [0, 1]^n). Why a blend and not the latest:
-  // the ratio moves with the design (the shell under-resolves big holes near the loaded rim, the patch's clamped
-  // cut stiffens a thin wall more), by up to ~30 % across the ranges (validation/README.md); each verified design
-  // corrects the search near itself and leaves the rest of the space to the others. None before any calibration.
+  // A case's ratios at design p: the measured ones at a verified design, elsewhere their
+  // inverse-square-distance blend in log space (Shepard's interpolation over the designs in [0, 1]^n). Why a
+  // blend and not the latest: the ratio moves with the design (the shell under-resolves big holes near the
+  // loaded rim, the patch's clamped cut stiffens a thin wall more), by up to ~30 % across the ranges
+  // (validation/README.md); each verified design corrects the search near itself and leaves the rest of the
+  // space to the others. None before any calibration.
   std::optional<Ratio> ratio_at(const DesignPoint& p, const std::string& name) const {
     const std::vector<double> x = space_.encode(p);
     double weights = 0, log_sf = 0, log_u = 0;
@@ -198,8 +201,8 @@ class Search {
                           r.safety_factor, r.displacement);
     }
     calibrations_.push_back(std::move(cal));
-    say(fmt::format("search models calibrated at {} (whole cast / search model): {}", space_.describe(search.variables),
-                    line));
+    say(fmt::format("search models calibrated at {} (whole cast / search model): {}",
+                    space_.describe(search.variables), line));
     best_mass_ = std::numeric_limits<double>::infinity();  // the search's best, in the recalibrated model
     for (DesignEvaluation& e : result_.history) {
       if (e.model == "whole cast") continue;
@@ -221,7 +224,8 @@ class Search {
     ++n_;
     search_s_ += e.seconds;
     if (e.feasible) best_mass_ = std::min(best_mass_, e.mass_g);
-    std::string line = fmt::format("evaluation {}/{}: {} -> ", n_, o_.max_evaluations, space_.describe(e.variables));
+    std::string line =
+        fmt::format("evaluation {}/{}: {} -> ", n_, o_.max_evaluations, space_.describe(e.variables));
     if (!e.valid_geometry)
       line += "invalid (" + e.invalid_reason.substr(0, 80) + ")";
     else
@@ -234,8 +238,8 @@ class Search {
   }
 
   // The remaining search evaluations at their mean cost and one verification (the last whole-cast analysis
-  // with its hot-spot check, a little longer for the lighter design's finer holes) - before the first, fifteen
-  // search evaluations each for the start's and the answer's.
+  // with its hot-spot check, a little longer for the lighter design's finer holes) - before the first,
+  // fifteen search evaluations each for the start's and the answer's.
   double eta_s() const {
     const double per = n_ ? search_s_ / n_ : 0;
     const double whole = whole_s_ > 0 ? 1.3 * whole_s_ : 15 * per;
@@ -298,7 +302,8 @@ class Search {
         checks = {*h};
       } else {
         const geometry::SurfaceMesh& solid = design.fea_model.mesh;
-        checks = check_cases_on_submodels(solid, design_analysis_spec(config, design), fea, submodel_reach(solid));
+        checks =
+            check_cases_on_submodels(solid, design_analysis_spec(config, design), fea, submodel_reach(solid));
       }
     } catch (const std::exception& ex) {  // the check mesh's answer stands, without an error bar
       say(std::string("the hot-spot check failed: ") + ex.what());
@@ -318,14 +323,16 @@ class Search {
     const double before_mpa = full.max_von_mises_mpa;
     full.seconds += seconds;
     summarize_cases(full, o_);
-    const auto governing = std::find_if(full.cases.begin(), full.cases.end(),
-                                        [&](const CaseEvaluation& c) { return c.name == full.governing_case; });
+    const auto governing = std::find_if(full.cases.begin(), full.cases.end(), [&](const CaseEvaluation& c) {
+      return c.name == full.governing_case;
+    });
     const fem::HotSpotCheck& h =
         checks[governing == full.cases.end() ? 0 : static_cast<std::size_t>(governing - full.cases.begin())];
     if (full.min_safety_factor > 0) full.max_von_mises_mpa = before_mpa * before / full.min_safety_factor;
-    say(fmt::format("{}: SF {:.3g} at the check mesh, {:.3g} with it halved at each case's hot spot ({}; {:.0f} s)",
-                    space_.describe(p), before, full.min_safety_factor,
-                    h.method.empty() ? "whole cast" : h.method, seconds));
+    say(fmt::format(
+        "{}: SF {:.3g} at the check mesh, {:.3g} with it halved at each case's hot spot ({}; {:.0f} s)",
+        space_.describe(p), before, full.min_safety_factor, h.method.empty() ? "whole cast" : h.method,
+        seconds));
     hot_spots_.push_back({p, h, checks.size() > 1 ? checks : std::vector<fem::HotSpotCheck>{}});
   }
 
@@ -353,7 +360,8 @@ class Search {
       }
   }
 
-  // The chosen design at the config's own surface size, for the printer, when the check analysed it at another.
+  // The chosen design at the config's own surface size, for the printer, when the check analysed it at
+  // another.
   void build_printed_design() {
     if (!result_.optimum_full.valid_geometry) return;
     const DesignPoint& p = result_.optimum_full.variables;
@@ -368,7 +376,8 @@ class Search {
     } catch (const std::exception& e) {
       result_.printed_design_error = e.what();
       say(std::string("the chosen design is not a valid cast at the config's remesh (best/ holds the checked "
-                      "one): ") + e.what());
+                      "one): ") +
+          e.what());
     }
   }
 
@@ -377,7 +386,8 @@ class Search {
   // safety factor by the relative amount it changes the cast's (the change is local to the hot spot, and
   // the patch's own bias, its calibration ratio, cancels in the ratio). None when the hot spot is elsewhere
   // or the patch cannot be made: the whole cast is checked then.
-  std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& case_config, const DesignResult& design,
+  std::optional<fem::HotSpotCheck> hot_spot_on_patch(const DesignConfig& case_config,
+                                                     const DesignResult& design,
                                                      const fem::AnalysisResult& whole) const {
     const double radius = case_config.optimize.search_patch_radius_mm;
     // The patch holds the one case on the holes; with other cases the whole cast is checked.
@@ -400,7 +410,8 @@ class Search {
       const fem::AnalysisResult first = fem::analyze_surface(patch.solid.mesh.vertices, triangles, spec);
       // The same hot spot: on the same hole's edge (the peak node can move round the edge between meshes).
       double widest_hole_mm = 0;
-      for (const geometry::Hole& h : design.pattern->holes) widest_hole_mm = std::max(widest_hole_mm, 2 * h.radius_mm);
+      for (const geometry::Hole& h : design.pattern->holes)
+        widest_hole_mm = std::max(widest_hole_mm, 2 * h.radius_mm);
       if ((hot_spot(first) - hot_spot(whole)).norm() > widest_hole_mm + 1.0) return std::nullopt;
       fem::HotSpotCheck check = fem::check_hot_spot(patch.solid.mesh.vertices, triangles, spec, first);
       const double ratio = check.min_safety_factor / first.min_safety_factor;

@@ -156,7 +156,8 @@ double ResponseSurfaceSearch::smallest_radius() const {
   for (const std::size_t k : continuous_)
     radius = std::max(radius, 2.0 / space_[k].per_unit / (space_.range(k)[1] - space_.range(k)[0]));
   if (radius == 0)  // counts alone: their neighbours are always in the region
-    for (const std::size_t k : counts_) radius = std::max(radius, 1.0 / (space_.range(k)[1] - space_.range(k)[0]));
+    for (const std::size_t k : counts_)
+      radius = std::max(radius, 1.0 / (space_.range(k)[1] - space_.range(k)[0]));
   return radius > 0 ? radius : 1.0;
 }
 
@@ -282,9 +283,11 @@ std::optional<DesignPoint> ResponseSurfaceSearch::explore(
     if (space_[k].integer) {
       const long l = std::lround(lo), h = std::lround(hi), n = std::min<long>(h - l + 1, kCountLevels);
       for (long i = 0; i < n; ++i)
-        values.push_back(static_cast<double>(n == h - l + 1 ? l + i : std::lround(l + i * double(h - l) / (n - 1))));
+        values.push_back(
+            static_cast<double>(n == h - l + 1 ? l + i : std::lround(l + i * double(h - l) / (n - 1))));
     } else {
-      for (int i = 0; i < continuous_levels; ++i) values.push_back(lo + i * (hi - lo) / (continuous_levels - 1));
+      for (int i = 0; i < continuous_levels; ++i)
+        values.push_back(lo + i * (hi - lo) / (continuous_levels - 1));
     }
     levels.push_back(std::move(values));
   }
@@ -455,12 +458,13 @@ std::optional<DesignPoint> ResponseSurfaceSearch::thinner(
   return std::nullopt;
 }
 
-bool ResponseSurfaceSearch::evaluate_initial_design(const DesignPoint& start, const std::function<bool()>& more) {
+bool ResponseSurfaceSearch::evaluate_initial_design(const DesignPoint& start,
+                                                    const std::function<bool()>& more) {
   const DesignEvaluation first = evaluate(start);
   // The start's pattern at the wall where its safety factor would meet the limit if it scaled as t^2 (at
-  // least 10 % off the start's, so that the pair measures the exponent), then the corners of the box a quarter
-  // in from the ranges at that wall: the lowest, the highest, then the mixed ones (for more than three
-  // pattern variables, each alone high instead of every mix).
+  // least 10 % off the start's, so that the pair measures the exponent), then the corners of the box a
+  // quarter in from the ranges at that wall: the lowest, the highest, then the mixed ones (for more than
+  // three pattern variables, each alone high instead of every mix).
   double t = start[wall_];
   if (first.valid_geometry && first.min_safety_factor > 0)
     t *= std::sqrt(limits_.min_safety_factor / first.min_safety_factor);
@@ -486,7 +490,8 @@ bool ResponseSurfaceSearch::evaluate_initial_design(const DesignPoint& start, co
   return true;
 }
 
-ResponseSurfaceSearch::Stop ResponseSurfaceSearch::run(const DesignPoint& start, const std::function<bool()>& more) {
+ResponseSurfaceSearch::Stop ResponseSurfaceSearch::run(const DesignPoint& start,
+                                                       const std::function<bool()>& more) {
   if (!started_) {
     started_ = true;
     if (!evaluate_initial_design(start, more)) return Stop::budget;

@@ -10,9 +10,9 @@
 //   allow), mass / t = a0 + a1 A + a2 t + a3 P + sum_k b_k x_k   (A the removed area, P its perimeter),
 // weighted towards the trust region's centre (the lightest feasible design so far), and solves the cheap
 // problem "least predicted mass with the predicted limits met" inside the trust region - for each combination
-// of the counts there, NLopt's COBYLA over the continuous variables and t. Its answer is evaluated on the real
-// model; the region grows after a lighter feasible design and shrinks otherwise. The thickness comes out of
-// the fitted power law, so after the first few evaluations every design sits near the limit, where the
+// of the counts there, NLopt's COBYLA over the continuous variables and t. Its answer is evaluated on the
+// real model; the region grows after a lighter feasible design and shrinks otherwise. The thickness comes out
+// of the fitted power law, so after the first few evaluations every design sits near the limit, where the
 // optimum is.
 #pragma once
 
@@ -34,7 +34,8 @@ struct SearchLimits {
   double max_displacement_mm = 4.9;
 };
 
-/// The fitted models at one setting of the pattern variables: ln SF = sf_at + sf_slope ln t, ln u = u_at + u_slope ln t, and the mass.
+/// The fitted models at one setting of the pattern variables: ln SF = sf_at + sf_slope ln t, ln u = u_at +
+/// u_slope ln t, and the mass.
 struct SurfacePrediction {
   double sf_at = 0, sf_slope = 0, u_at = 0, u_slope = 0;
   double mass_per_mm = 0, mass_per_mm2 = 0;  ///< mass = t (mass_per_mm + mass_per_mm2 t), g
@@ -59,11 +60,12 @@ class ResponseSurfaceSearch {
     exhausted,  ///< converged before, and no design left to explore (or nothing valid to model)
   };
   /// Evaluates `start` and the initial design (the start's pattern variables and, at the thickness the
-  /// start's safety factor asks for, the corners of the box a quarter in from the ranges: four for d and m), then one proposal after another while `more()` is true, until it
-  /// converges. Called again, it goes on from its state: after reopen() (the caller's model recalibrated) it
-  /// searches afresh round the lightest feasible design; else a converged search spends the budget on the
-  /// pattern variables farthest from every design evaluated, and stops as converged again once one of them is lighter
-  /// and the search round it converges.
+  /// start's safety factor asks for, the corners of the box a quarter in from the ranges: four for d and m),
+  /// then one proposal after another while `more()` is true, until it converges. Called again, it goes on
+  /// from its state: after reopen() (the caller's model recalibrated) it searches afresh round the lightest
+  /// feasible design; else a converged search spends the budget on the pattern variables farthest from every
+  /// design evaluated, and stops as converged again once one of them is lighter and the search round it
+  /// converges.
   Stop run(const DesignPoint& start, const std::function<bool()>& more);
   /// After the caller's model changed (a recalibration): the search goes on although it had converged.
   void reopen() {
@@ -97,9 +99,11 @@ class ResponseSurfaceSearch {
   // not within the range, or an unphysical fit).
   std::optional<double> thinnest_wall(const SurfacePrediction& p) const;
   bool dominated_by_invalid(const DesignPoint& p, const std::vector<DesignEvaluation>& answers) const;
-  // The pattern variables farthest from every evaluated design, at the model's wall (none: nothing left to explore).
+  // The pattern variables farthest from every evaluated design, at the model's wall (none: nothing left to
+  // explore).
   std::optional<DesignPoint> explore(const std::vector<DesignEvaluation>& answers) const;
-  // One step thinner wall for the lightest feasible designs of distinct pattern variables, if not evaluated yet.
+  // One step thinner wall for the lightest feasible designs of distinct pattern variables, if not evaluated
+  // yet.
   std::optional<DesignPoint> thinner(const std::vector<DesignEvaluation>& answers) const;
   // The trust region round `centre`: each continuous variable's [lo, hi] (by index in the space) within
   // radius x its range, each count's values within radius x its range (at least its neighbours).
@@ -115,8 +119,8 @@ class ResponseSurfaceSearch {
   DesignEvaluation evaluate(const DesignPoint& p);
 
   DesignSpace space_;
-  std::size_t wall_;                 // space_.wall()
-  std::vector<std::size_t> pattern_;  // every other variable, in the space's order
+  std::size_t wall_;                              // space_.wall()
+  std::vector<std::size_t> pattern_;              // every other variable, in the space's order
   std::vector<std::size_t> continuous_, counts_;  // pattern_'s continuous variables and its counts
   SearchLimits limits_;
   Evaluate evaluate_;

@@ -149,6 +149,7 @@ TEST(SurfacePattern, ListsEveryFeatureItCutsWithItsId) {
     if (f.kind != PatternFeature::Kind::hole) continue;
     const Hole& h = pattern.holes.at(f.hole);
     EXPECT_EQ(f.hole, static_cast<int>(i) - 1);
+    EXPECT_EQ(h.feature, f.id);  // the hole knows the feature that made it
     EXPECT_NEAR(f.shape->signed_distance(h.centre), -h.radius_mm, 1e-12);  // its ball
   }
   const int holes = static_cast<int>(pattern.holes.size());

@@ -18,7 +18,7 @@ const char* kBlock = R"({
   "roller": [{"cylinder": {"point": [0, 0, 0], "axis": [0, 0, 1], "radius_mm": 5}}],
   "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]},
                 "rings": [{"center": [1, 2, 3], "axis": [0, 0, 2], "inner_radius_mm": 1.5, "outer_radius_mm": 2,
-                           "along_mm": [-0.5, 3]}]}],
+                           "along_mm": [-0.5, 3], "label": "hole feature 4"}]}],
   "probes": [[1, 1, 1]],
   "solver": "iterative", "solver_relative_tolerance": 1e-9, "solver_max_iterations": 500,
   "solver_preconditioner": "gamg"
@@ -51,6 +51,7 @@ TEST(AnalysisSpec, ReadsEverySection) {
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].axis, fem::Vec3(0, 0, 1));
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].outer_radius_mm, 2.0);
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].along_max_mm, 3.0);
+  EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].label, "hole feature 4");
   ASSERT_EQ(s.probes.size(), 1u);
   EXPECT_EQ(s.solver, fem::LinearSolverKind::iterative);
   EXPECT_DOUBLE_EQ(s.iterative.relative_tolerance, 1e-9);

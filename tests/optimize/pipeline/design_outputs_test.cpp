@@ -47,6 +47,9 @@ TEST_F(DesignOutputs, WritesEveryFileAndDesignJsonAgreesWithTheResult) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["holes"]["count"], design_->pattern->holes.size());
   EXPECT_EQ(j["holes"]["centers"].size(), design_->pattern->holes.size());
+  ASSERT_EQ(j["holes"]["feature_ids"].size(), design_->pattern->holes.size());
+  for (std::size_t h = 0; h < design_->pattern->holes.size(); ++h)
+    EXPECT_EQ(j["holes"]["feature_ids"][h], design_->pattern->holes[h].feature);
   EXPECT_DOUBLE_EQ(j["solid"]["volume_mm3"].get<double>(), design_->solid.report.volume_mm3);
   EXPECT_DOUBLE_EQ(j["solid"]["mass_g"].get<double>(), design_->mass_g);
   EXPECT_EQ(j["fea_model"]["genus"], design_->fea_model.report.genus);
@@ -58,6 +61,12 @@ TEST_F(DesignOutputs, WritesEveryFileAndDesignJsonAgreesWithTheResult) {
   const fem::AnalysisSpec spec = load_analysis_spec(out_ / "loads.json");
   EXPECT_EQ(spec.cases.at(0).fixed.at(0).triangles, design_->load.fixed_triangles);
   EXPECT_EQ(spec.cases.at(0).pressure.at(0).faces.triangles, design_->load.pressure_triangles);
+  // Each pressure ring names the hole feature it is round.
+  const auto& rings = spec.cases.at(0).pressure.at(0).rings;
+  ASSERT_EQ(rings.size(), design_->load.loaded_holes.size());
+  for (std::size_t k = 0; k < rings.size(); ++k)
+    EXPECT_EQ(rings[k].label,
+              "hole feature " + std::to_string(design_->pattern->holes[design_->load.loaded_holes[k]].feature));
 }
 
 TEST_F(DesignOutputs, AnInvalidSolidWritesNothing) {

@@ -46,5 +46,26 @@ TEST(OptimizationFiles, OptimumJsonKeepsItsShape) {
   EXPECT_EQ(j["orthocast"]["output"], "optimize");
 }
 
+// A config that searches the clearance too: every output carries its column, in the space's order.
+TEST(OptimizationFiles, ASearchedClearanceIsInEveryOutput) {
+  DesignConfig config = test::tiny_config(3.0);
+  config.optimize.ranges["clearance_mm"] = {0, 2};
+  OptimizationResult r;
+  DesignEvaluation e;
+  e.variables = {0.75, 3.1, 15, 3.75};
+  e.valid_geometry = e.feasible = true;
+  r.history = {e};
+  r.start_coarse = r.start_full = r.optimum_coarse = r.optimum_full = e;
+  r.found_feasible = true;
+  const std::string csv = history_csv(config, r);
+  EXPECT_EQ(csv.substr(0, csv.find(",mass_g")),
+            "evaluation,clearance_mm,hole_diameter_mm,holes_per_row,thickness_mm");
+  EXPECT_NE(csv.find("\n1,0.75,3.1,15,3.75,"), std::string::npos) << csv;
+  const nlohmann::json j = nlohmann::json::parse(optimum_json(config, r));
+  EXPECT_DOUBLE_EQ(j["optimum"]["variables"]["clearance_mm"].get<double>(), 0.75);
+  EXPECT_EQ(j["optimum"]["variables"]["holes_per_row"], 15);
+  EXPECT_EQ(j["config"]["optimize"]["variables"]["clearance_mm"], nlohmann::json::array({0.0, 2.0}));
+}
+
 }  // namespace
 }  // namespace orthocast::optimize

@@ -22,14 +22,16 @@ TEST(DesignVariables, EachRowSetsAndReadsItsConfigField) {
   const DesignSpace space(every_row_searched());
   ASSERT_EQ(space.size(), design_variables().size());
   DesignPoint p;
-  for (std::size_t i = 0; i < space.size(); ++i) p.push_back(0.5 * (space[i].defaults[0] + space[i].defaults[1]));
+  for (std::size_t i = 0; i < space.size(); ++i)
+    p.push_back(0.5 * (space[i].defaults[0] + space[i].defaults[1]));
   const DesignConfig c = space.with_point(base, space.rounded(p));
   EXPECT_EQ(space.point_of(c), space.rounded(p));
   EXPECT_DOUBLE_EQ(c.clearance_mm, 1.0);
   EXPECT_DOUBLE_EQ(c.ventilation.hole_diameter_mm, 3.75);
   EXPECT_EQ(c.ventilation.holes_per_row, 12);
   EXPECT_DOUBLE_EQ(c.solid.thickness_mm, 2.75);
-  EXPECT_EQ(space.with_point(base, space.point_of(base)).ventilation.holes_per_row, base.ventilation.holes_per_row);
+  EXPECT_EQ(space.with_point(base, space.point_of(base)).ventilation.holes_per_row,
+            base.ventilation.holes_per_row);
 }
 
 TEST(DesignVariables, RoundToTheirResolutionAndDescribeThemselves) {

@@ -76,7 +76,8 @@ TEST(Evaluator, APrePatternVariableIsNeverServedAnotherValuesDesign) {
   DesignEvaluator fresh(scan, config);
   const DesignEvaluation alone = fresh.evaluate({1.5, 4.0, 6, 2.0}, false);
   EXPECT_DOUBLE_EQ(alone.mass_g, padded.mass_g);
-  EXPECT_NEAR(alone.min_safety_factor, padded.min_safety_factor, 1e-9 * padded.min_safety_factor);  // (solver roundoff)
+  EXPECT_NEAR(alone.min_safety_factor, padded.min_safety_factor,
+              1e-9 * padded.min_safety_factor);  // (solver roundoff)
   EXPECT_DOUBLE_EQ(evaluator.config_for({1.5, 4.0, 6, 2.0}, false).clearance_mm, 1.5);
 }
 

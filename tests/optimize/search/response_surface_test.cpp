@@ -83,7 +83,8 @@ TEST(ResponseSurfaceSearch, FindsTheGridsLightestFeasibleDesignOnASmoothModel) {
   int used = 0;
   const double found = search_optimum(problem, 40, &used);
   EXPECT_LE(used, 40);
-  EXPECT_LT(found, 1.01 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid << " g";
+  EXPECT_LT(found, 1.01 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid
+                                << " g";
   std::printf("smooth: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
               DesignSpace(problem.o).describe(grid_at).c_str(), found, used);
 }
@@ -97,7 +98,8 @@ TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
   const double found = search_optimum(problem, 40, &used);
   // The grid picks the luckiest of ~670 ripples; 40 evaluations cannot, and the answer's safety factor is
   // real.
-  EXPECT_LT(found, 1.04 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid << " g";
+  EXPECT_LT(found, 1.04 * grid) << "grid optimum " << DesignSpace(problem.o).describe(grid_at) << " " << grid
+                                << " g";
   std::printf("scatter: grid %.3f g at %s, search %.3f g after %d evaluations\n", grid,
               DesignSpace(problem.o).describe(grid_at).c_str(), found, used);
 }
