@@ -98,7 +98,7 @@ add_executable(fem_tests
 target_include_directories(fem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fem_tests PRIVATE orthocast_fem GTest::gtest_main)
 if(ORTHOCAST_PETSC)  # the row distribution's own test includes PETSc's headers
-  target_sources(fem_tests PRIVATE fem/petsc_rows_test.cpp)
+  target_sources(fem_tests PRIVATE fem/petsc_rows_test.cpp fem/petsc_session_test.cpp)
   target_link_libraries(fem_tests PRIVATE PkgConfig::PETSC MPI::MPI_CXX)
 endif()
 gtest_discover_tests(fem_tests DISCOVERY_TIMEOUT 60)

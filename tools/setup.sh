@@ -42,11 +42,11 @@ case "$mode" in
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
     cmake --build build-asan -j"$jobs" --target fem_tests
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 build-asan/tests/fem_tests \
-      --gtest_brief=1 --gtest_filter=-IterativeSolver.*
-    # The iterative solver's tests without the leak check: OpenMPI keeps allocations from its initialization
+      --gtest_brief=1 --gtest_filter=-IterativeSolver.*:PetscSession.*
+    # The tests that start PETSc without the leak check: OpenMPI keeps allocations from its initialization
     # (in plugins it has unloaded by exit), which LeakSanitizer reports; every other check stays on.
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 build-asan/tests/fem_tests \
-      --gtest_brief=1 --gtest_filter=IterativeSolver.*
+      --gtest_brief=1 --gtest_filter=IterativeSolver.*:PetscSession.*
     ;;
   sanitize)
     cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DORTHOCAST_SANITIZE=ON >/dev/null
