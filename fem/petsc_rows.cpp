@@ -85,13 +85,16 @@ void send(const LocalRows& L, int to) {
                          static_cast<long long>(L.p_column.size()),
                          L.first};
   MPI_Send(header, 9, MPI_LONG_LONG, to, 0, PETSC_COMM_WORLD);
-  MPI_Send(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, to, 1, PETSC_COMM_WORLD);
-  MPI_Send(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, to, 2, PETSC_COMM_WORLD);
-  MPI_Send(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, to, 3, PETSC_COMM_WORLD);
-  MPI_Send(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, to, 4, PETSC_COMM_WORLD);
-  MPI_Send(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, to, 5, PETSC_COMM_WORLD);
-  MPI_Send(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, to, 6, PETSC_COMM_WORLD);
-  MPI_Send(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, to, 7, PETSC_COMM_WORLD);
+  const auto send_from = [to](const auto& v, MPI_Datatype type, int tag) {
+    MPI_Send(v.data(), static_cast<int>(v.size()), type, to, tag, PETSC_COMM_WORLD);
+  };
+  send_from(L.row_start, MPIU_INT, 1);
+  send_from(L.column, MPIU_INT, 2);
+  send_from(L.value, MPIU_SCALAR, 3);
+  send_from(L.modes, MPI_DOUBLE, 4);
+  send_from(L.p_row_start, MPIU_INT, 5);
+  send_from(L.p_column, MPIU_INT, 6);
+  send_from(L.p_value, MPIU_SCALAR, 7);
 }
 
 LocalRows receive() {
@@ -107,20 +110,16 @@ LocalRows receive() {
   L.column.resize(header[3]);
   L.value.resize(header[3]);
   L.modes.resize(header[2] * 6);
-  MPI_Recv(L.row_start.data(), static_cast<int>(L.row_start.size()), MPIU_INT, 0, 1, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.column.data(), static_cast<int>(L.column.size()), MPIU_INT, 0, 2, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.value.data(), static_cast<int>(L.value.size()), MPIU_SCALAR, 0, 3, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.modes.data(), static_cast<int>(L.modes.size()), MPI_DOUBLE, 0, 4, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_row_start.data(), static_cast<int>(L.p_row_start.size()), MPIU_INT, 0, 5, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_column.data(), static_cast<int>(L.p_column.size()), MPIU_INT, 0, 6, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  MPI_Recv(L.p_value.data(), static_cast<int>(L.p_value.size()), MPIU_SCALAR, 0, 7, PETSC_COMM_WORLD,
-           MPI_STATUS_IGNORE);
+  const auto receive_into = [](auto& v, MPI_Datatype type, int tag) {
+    MPI_Recv(v.data(), static_cast<int>(v.size()), type, 0, tag, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  };
+  receive_into(L.row_start, MPIU_INT, 1);
+  receive_into(L.column, MPIU_INT, 2);
+  receive_into(L.value, MPIU_SCALAR, 3);
+  receive_into(L.modes, MPI_DOUBLE, 4);
+  receive_into(L.p_row_start, MPIU_INT, 5);
+  receive_into(L.p_column, MPIU_INT, 6);
+  receive_into(L.p_value, MPIU_SCALAR, 7);
   return L;
 }
 

@@ -33,8 +33,11 @@ OptimizeSettings settings() {
   return o;
 }
 
+// A stand-in's answers, cached by point as the optimizer's evaluator caches them (the wall is the point's
+// last value).
+template <class Model = StandIn>
 struct Counted {
-  StandIn model;
+  Model model;
   OptimizeSettings o = settings();
   std::map<DesignPoint, DesignEvaluation> seen;
   DesignEvaluation operator()(const DesignPoint& p) {
@@ -44,7 +47,7 @@ struct Counted {
     e.valid_geometry = true;
     e.mass_g = model.mass_g(p);
     e.min_safety_factor = model.safety_factor(p);
-    e.max_displacement_mm = 1.0 / std::pow(p[2], 3);
+    e.max_displacement_mm = 1.0 / std::pow(p.back(), 3);
     apply_limits(e, o);
     return seen[p] = e;
   }
@@ -63,7 +66,7 @@ double grid_optimum(const StandIn& model, const OptimizeSettings& o, DesignPoint
   return best;
 }
 
-double search_optimum(Counted& problem, int budget, int* used) {
+double search_optimum(Counted<>& problem, int budget, int* used) {
   ResponseSurfaceSearch search(problem.o, {problem.o.min_safety_factor, problem.o.max_displacement_mm},
                                std::ref(problem));
   // Converged, it is called again, as the optimizer does, to spend the budget left exploring.
@@ -77,7 +80,7 @@ double search_optimum(Counted& problem, int budget, int* used) {
 }
 
 TEST(ResponseSurfaceSearch, FindsTheGridsLightestFeasibleDesignOnASmoothModel) {
-  Counted problem;
+  Counted<> problem;
   DesignPoint grid_at;
   const double grid = grid_optimum(problem.model, problem.o, &grid_at);
   int used = 0;
@@ -90,7 +93,7 @@ TEST(ResponseSurfaceSearch, FindsTheGridsLightestFeasibleDesignOnASmoothModel) {
 }
 
 TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
-  Counted problem;
+  Counted<> problem;
   problem.model.scatter = 0.02;
   DesignPoint grid_at;
   const double grid = grid_optimum(problem.model, problem.o, &grid_at);
@@ -105,7 +108,7 @@ TEST(ResponseSurfaceSearch, StaysCloseToTheGridWhenTheModelScatters) {
 }
 
 TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
-  Counted problem;
+  Counted<> problem;
   // Designs with d >= 4 and m >= 12 have no room for their ligaments.
   auto invalid = [](const DesignPoint& p) { return p[0] >= 4 && p[1] >= 12; };
   auto evaluate = [&](const DesignPoint& p) {
@@ -129,7 +132,7 @@ TEST(ResponseSurfaceSearch, NeverProposesMoreOfAnInvalidDesign) {
 
 // The search stops when it converges (the caller verifies there); called again it explores the budget left.
 TEST(ResponseSurfaceSearch, StopsWhenItConvergesAndExploresWhenCalledAgain) {
-  Counted problem;
+  Counted<> problem;
   ResponseSurfaceSearch search(problem.o, {problem.o.min_safety_factor, problem.o.max_displacement_mm},
                                std::ref(problem));
   const auto more = [&] { return problem.seen.size() < 80; };
@@ -172,19 +175,10 @@ TEST(ResponseSurfaceSearch, SearchesAPrePatternVariableBesideThePatternAndTheWal
         }
   ASSERT_GT(grid_at[0], 0.1);  // the grid's optimum is inside the clearance's range
   ASSERT_LT(grid_at[0], 1.9);
-  std::map<DesignPoint, DesignEvaluation> seen;
-  auto evaluate = [&](const DesignPoint& p) {
-    if (auto it = seen.find(p); it != seen.end()) return it->second;
-    DesignEvaluation e;
-    e.variables = p;
-    e.valid_geometry = true;
-    e.mass_g = model.mass_g(p);
-    e.min_safety_factor = model.safety_factor(p);
-    e.max_displacement_mm = 1.0 / std::pow(p[3], 3);
-    apply_limits(e, o);
-    return seen[p] = e;
-  };
-  ResponseSurfaceSearch search(o, {o.min_safety_factor, o.max_displacement_mm}, evaluate);
+  Counted<WithClearance> problem;
+  problem.o = o;
+  const std::map<DesignPoint, DesignEvaluation>& seen = problem.seen;
+  ResponseSurfaceSearch search(o, {o.min_safety_factor, o.max_displacement_mm}, std::ref(problem));
   const auto more = [&] { return seen.size() < 60; };
   while (search.run({0.0, 3, 10, 2}, more) == ResponseSurfaceSearch::Stop::converged) {
   }
