@@ -31,6 +31,7 @@ add_library(orthocast_fem
   tetgen_mesher.cpp
   round_holes.cpp
   analysis.cpp
+  layer_strength.cpp
   size_estimate.cpp
   hot_spot.cpp
   results_io.cpp

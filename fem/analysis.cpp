@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fem/analysis_internal.hpp"
+#include "fem/layer_strength.hpp"
 #include "fem/parallel.hpp"
 
 namespace orthocast::fem {
@@ -285,6 +286,34 @@ LoadCase build_load_case(const std::vector<Vec3>& points, const std::vector<Tria
   return lc;
 }
 
+// The largest of a field on the spec's basis - `nodal` per node, `gauss` per Gauss point (ball-averaged on
+// that basis) - beyond the band round `supports`, over the points `where` accepts.
+BasisPeak field_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const ElasticSolution& s,
+                           const std::vector<double>& nodal, const std::vector<double>& gauss,
+                           const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>& supports) {
+  BasisPeak peak;
+  if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
+    const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
+    for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
+      if (!near[v] && where(mesh.nodes[v]) && nodal[v] > peak.mpa) peak = {nodal[v], mesh.nodes[v]};
+    return peak;
+  }
+  const std::vector<double> values = spec.safety_factor_basis == SafetyBasis::gauss_peak
+                                         ? gauss
+                                         : ball_averaged(s, gauss, spec.stress_average_radius_mm);
+  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
+  for (std::size_t q = 0; q < values.size(); ++q)
+    if (!near[q] && where(s.gauss_points[q]) && values[q] > peak.mpa) peak = {values[q], s.gauss_points[q]};
+  return peak;
+}
+
+// The layer criterion's equivalent stress on the basis beyond the band (none without one).
+BasisPeak layer_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const ElasticSolution& s,
+                           const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>& supports) {
+  if (s.layer_stress_nodal.empty()) return {};
+  return field_peak_where(spec, mesh, s, s.layer_stress_nodal, s.layer_stress_gauss, where, supports);
+}
+
 // One case's maxima of displacement and von Mises stress (Gauss points, nodes, ball average), the safety
 // factor on the spec's basis, and the probes.
 void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<double>& averaged,
@@ -318,9 +347,16 @@ void summarize(const AnalysisSpec& spec, const TetMesh& mesh, const std::vector<
     if (ball > r.max_von_mises_averaged_away_mpa)
       r.max_von_mises_averaged_away_mpa = ball, r.max_von_mises_averaged_away_at = at;
   }
-  const double basis_mpa = safety_basis_peak(r, spec.safety_factor_basis).mpa;
-  r.min_safety_factor =
-      basis_mpa > 0 ? spec.material.allowable() / basis_mpa : std::numeric_limits<double>::infinity();
+  const BasisPeak layers = layer_peak_where(
+      spec, mesh, s, [](const Vec3&) { return true; }, supports);
+  r.max_layer_stress_away_mpa = layers.mpa, r.max_layer_stress_away_at = layers.at;
+  const auto safety_factor = [&](double mpa) {
+    return mpa > 0 ? spec.material.allowable() / mpa : std::numeric_limits<double>::infinity();
+  };
+  const double von_mises_mpa = von_mises_basis_peak(r, spec.safety_factor_basis).mpa;
+  r.min_safety_factor_von_mises = safety_factor(von_mises_mpa);
+  r.min_safety_factor = safety_factor(safety_basis_peak(r, spec.safety_factor_basis).mpa);
+  r.safety_factor_criterion = layers.mpa > von_mises_mpa ? "layers" : "von_mises";
   for (const Vec3& p : spec.probes) r.probes.push_back(probe(mesh, spec.material, s, p));
 }
 
@@ -344,6 +380,8 @@ void take_worst(const StressSummary& c, StressSummary& e) {
         e.max_von_mises_nodal_away_at);
   worse(c.max_von_mises_near_supports_mpa, c.max_von_mises_near_supports_at,
         e.max_von_mises_near_supports_mpa, e.max_von_mises_near_supports_at);
+  worse(c.max_layer_stress_away_mpa, c.max_layer_stress_away_at, e.max_layer_stress_away_mpa,
+        e.max_layer_stress_away_at);
 }
 
 }  // namespace
@@ -376,27 +414,17 @@ std::vector<Vec3> band_sources(const TetMesh& mesh, const LoadCase& load) {
 
 // The stress the safety factor divides (spec's basis, beyond its band round the supports), over the nodes or
 // Gauss points `where` accepts: summarize's rule on a region.
-// `band`: the points the band is measured from, when not the case's own supports (a submodel's supports are only
-// the part of the solid's inside its box: the band must reach in from the solid's whole rims).
+// `band`: the points the band is measured from, when not the case's own supports (a submodel's supports are
+// only the part of the solid's inside its box: the band must reach in from the solid's whole rims).
+
 BasisPeak basis_peak_where(const AnalysisSpec& spec, const TetMesh& mesh, const CaseResult& r,
                            const std::function<bool(const Vec3&)>& where, const std::vector<Vec3>* band) {
   const ElasticSolution& s = r.solution;
   const std::vector<Vec3> supports = band ? *band : band_sources(mesh, r.load);
-  BasisPeak peak;
-  if (spec.safety_factor_basis == SafetyBasis::nodal_peak) {
-    const std::vector<char> near = within_distance(mesh.nodes, supports, spec.exclude_near_supports_mm);
-    for (std::size_t v = 0; v < mesh.nodes.size(); ++v)
-      if (!near[v] && where(mesh.nodes[v]) && s.von_mises_nodal[v] > peak.mpa)
-        peak = {s.von_mises_nodal[v], mesh.nodes[v]};
-    return peak;
-  }
-  const std::vector<double> values = spec.safety_factor_basis == SafetyBasis::gauss_peak
-                                         ? s.von_mises_gauss
-                                         : averaged_von_mises(s, spec.stress_average_radius_mm);
-  const std::vector<char> near = within_distance(s.gauss_points, supports, spec.exclude_near_supports_mm);
-  for (std::size_t q = 0; q < values.size(); ++q)
-    if (!near[q] && where(s.gauss_points[q]) && values[q] > peak.mpa) peak = {values[q], s.gauss_points[q]};
-  return peak;
+  const BasisPeak von_mises =
+      field_peak_where(spec, mesh, s, s.von_mises_nodal, s.von_mises_gauss, where, supports);
+  const BasisPeak layers = layer_peak_where(spec, mesh, s, where, supports);
+  return layers.mpa > von_mises.mpa ? layers : von_mises;
 }
 
 AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vector<Triangle>& triangles,
@@ -441,13 +469,16 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     // The estimate is good to a factor of two: auto's direct choice can still meet a factor that does not
     // fit. The iterative solver holds what the mesh itself fits.
     if (spec.solver || !linear_solver_available(LinearSolverKind::iterative)) throw;
-    const std::unique_ptr<LinearSolver> solver = make_linear_solver(LinearSolverKind::iterative, spec.iterative);
+    const std::unique_ptr<LinearSolver> solver =
+        make_linear_solver(LinearSolverKind::iterative, spec.iterative);
     solutions = solve_elasticity_cases(r.mesh, spec.material, loads, names, solver.get());
   }
+  if (spec.build_direction && spec.material.has_layer_strength())
+    for (ElasticSolution& s : solutions) add_layer_stress(r.mesh, spec.material, *spec.build_direction, s);
   std::vector<const ElasticSolution*> all;
   for (const ElasticSolution& s : solutions) all.push_back(&s);
   const std::vector<std::vector<double>> averaged = averaged_von_mises(all, spec.stress_average_radius_mm);
-  r.min_safety_factor = std::numeric_limits<double>::infinity();
+  r.min_safety_factor = r.min_safety_factor_von_mises = std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < spec.cases.size(); ++c) {
     CaseResult& cr = r.cases[c];
     cr.load = std::move(loads[c]);
@@ -455,8 +486,10 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
     r.factorizations = std::max(r.factorizations, cr.solution.factorization + 1);
     summarize(spec, r.mesh, averaged[c], cr);
     take_worst(cr, r);
+    r.min_safety_factor_von_mises = std::min(r.min_safety_factor_von_mises, cr.min_safety_factor_von_mises);
     if (cr.min_safety_factor < r.min_safety_factor) {
       r.min_safety_factor = cr.min_safety_factor;
+      r.safety_factor_criterion = cr.safety_factor_criterion;
       r.governing_case = static_cast<int>(c);
     }
   }
@@ -465,4 +498,3 @@ AnalysisResult analyze_surface(const std::vector<Vec3>& points, const std::vecto
 }
 
 }  // namespace orthocast::fem
-

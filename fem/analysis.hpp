@@ -84,6 +84,10 @@ struct AnalysisSpec {
   /// pointwise peak at a sharp corner grows without bound under refinement, the average converges.
   double stress_average_radius_mm = 0.5;
   SafetyBasis safety_factor_basis = SafetyBasis::nodal_peak;
+  /// The printer's z axis in the part's frame (loads.json "stress.build_direction"): with a material that has
+  /// a cross-layer strength, the safety factor is the smaller of von Mises against the in-layer strength and
+  /// the layer criterion (fem/layer_strength.hpp); none: von Mises alone.
+  std::optional<Vec3> build_direction;
   /// Gauss points and nodes within this distance of a fixed or roller node, or of a face a resultant loads,
   /// are left out of the safety factor's basis: where a constrained face meets a free one the elastic stress
   /// is singular, an artefact of the idealised support (and an evenly spread traction is an idealised load);
@@ -128,6 +132,14 @@ struct StressSummary {
        max_von_mises_nodal_away_at = Vec3::Zero();
   double max_von_mises_near_supports_mpa = 0;
   Vec3 max_von_mises_near_supports_at = Vec3::Zero();
+  /// The layer criterion's equivalent stress (fem/layer_strength.hpp) on the safety factor's basis beyond the
+  /// support band, and where it is; 0 without a layer criterion.
+  double max_layer_stress_away_mpa = 0;
+  Vec3 max_layer_stress_away_at = Vec3::Zero();
+  /// The allowable over the von Mises stress on the basis alone; min_safety_factor is the smaller of it and
+  /// the layer criterion's, and safety_factor_criterion says which: "von_mises" or "layers".
+  double min_safety_factor_von_mises = 0;
+  std::string safety_factor_criterion = "von_mises";
 };
 
 /// One load case's solution on the analysis's mesh.
@@ -178,8 +190,11 @@ struct BasisPeak {
   double mpa = 0;
   Vec3 at = Vec3::Zero();
 };
+/// With a layer criterion, the larger of the von Mises peak and the layer criterion's equivalent stress.
 BasisPeak safety_basis_peak(const StressSummary& result, SafetyBasis basis);
-/// The same peak over the whole solid, the band round the supports included (how much the band decides).
+/// The von Mises stress on the basis alone.
+BasisPeak von_mises_basis_peak(const StressSummary& result, SafetyBasis basis);
+/// The von Mises peak over the whole solid, the band round the supports included (how much the band decides).
 BasisPeak safety_basis_peak_with_band(const StressSummary& result, SafetyBasis basis);
 
 /// A ball a hot-spot check meshed finer: its centre, radius and the target edge inside it.
@@ -200,7 +215,7 @@ struct HotSpotCheck {
   /// Each case's safety factor on the second mesh, in the spec's order (its mesh is finer at the hot spot
   /// and the same elsewhere, so it is every case's better answer).
   std::vector<double> case_safety_factors;
-  double basis_mpa = 0;          ///< the stress it divides
+  double basis_mpa = 0;  ///< the stress it divides
   Vec3 basis_at = Vec3::Zero();
   /// |second - first safety factor|: the error bar. For a converging measure the finer result is the
   /// better one and its own error is about this change divided by (2^p - 1), p the observed order (>= 1:
@@ -220,15 +235,16 @@ struct HotSpotCheck {
   std::vector<RefinedBall> refined;
 };
 
-/// tets ~ 16.5 x sum over the surface triangles of [a d / c(h) + a (t/2 - d) / c(H) + 0.15 a / e²]: t = 2 V / A
-/// the mean wall, each triangle standing for the half wall behind it; h its target edge (mesh.local, else
-/// mesh.max_edge_mm), H = mesh.max_edge_mm the size elsewhere, c(s) = s² min(s, t) the cell of size s (one flat
-/// layer where the wall is thinner than s), d = t/2 when h = H and 1.3 h where a local size is finer (TetGen's
-/// quality bound grows the tets back to H within a few layers); e the triangle's own edge where that is finer
-/// than h (one layer of its size). Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8 per refine
-/// level, 3 dofs per node; peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled cast's analyses,
-/// 0.5-2.2 M dofs). Measured against TetGen's meshes: 0.86-2.18x on the bundled cast's fea models (surface
-/// remesh 1.0-2.5 mm, 1.0-2.0 mm elements, local sizes 0.075-0.6 mm; validation/README.md "size estimate").
+/// tets ~ 16.5 x sum over the surface triangles of [a d / c(h) + a (t/2 - d) / c(H) + 0.15 a / e²]: t = 2 V /
+/// A the mean wall, each triangle standing for the half wall behind it; h its target edge (mesh.local, else
+/// mesh.max_edge_mm), H = mesh.max_edge_mm the size elsewhere, c(s) = s² min(s, t) the cell of size s (one
+/// flat layer where the wall is thinner than s), d = t/2 when h = H and 1.3 h where a local size is finer
+/// (TetGen's quality bound grows the tets back to H within a few layers); e the triangle's own edge where
+/// that is finer than h (one layer of its size). Then 1.85 nodes per quadratic tet (0.19 per linear one), x 8
+/// per refine level, 3 dofs per node; peak memory 3.3 GiB x (dofs / 0.78 M)^1.4 (measured on the bundled
+/// cast's analyses, 0.5-2.2 M dofs). Measured against TetGen's meshes: 0.86-2.18x on the bundled cast's fea
+/// models (surface remesh 1.0-2.5 mm, 1.0-2.0 mm elements, local sizes 0.075-0.6 mm; validation/README.md
+/// "size estimate").
 FeSizeEstimate estimate_fe_size(const std::vector<Vec3>& points,
                                 const std::vector<std::array<int, 3>>& triangles, const AnalysisSpec& spec);
 
@@ -279,10 +295,10 @@ struct Submodel {
 /// round; `covered`, regions other submodels of this case refined, are left out of the outside peak.
 /// @throws std::invalid_argument when the hot spot is not in the inner box, or as analyze_surface.
 HotSpotCheck check_hot_spot_on_submodel(const std::vector<Vec3>& points,
-                                        const std::vector<std::array<int, 3>>& triangles, const Submodel& part,
-                                        const AnalysisSpec& spec, const AnalysisResult& first, int case_index,
-                                        double cut_band_mm, double refined_edge_mm = 0,
-                                        const HotSpot* hot = nullptr,
+                                        const std::vector<std::array<int, 3>>& triangles,
+                                        const Submodel& part, const AnalysisSpec& spec,
+                                        const AnalysisResult& first, int case_index, double cut_band_mm,
+                                        double refined_edge_mm = 0, const HotSpot* hot = nullptr,
                                         const std::vector<Eigen::AlignedBox3d>& covered = {});
 
 /// Re-analyzes with the mesh halved at `first`'s hot spot (the surface split there, kept elsewhere when the

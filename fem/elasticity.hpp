@@ -26,8 +26,8 @@ struct PressureRing {
   Vec3 axis = Vec3::UnitZ();  ///< unit
   double inner_radius_mm = 0, outer_radius_mm = 0;
   double along_min_mm = -1e9, along_max_mm = 1e9;
-  /// What the ring stands for, for the caller's outputs (loads.json's "label"; orthocast: "hole feature N", the
-  /// pattern feature it is round); the solver does not read it.
+  /// What the ring stands for, for the caller's outputs (loads.json's "label"; orthocast: "hole feature N",
+  /// the pattern feature it is round); the solver does not read it.
   std::string label;
   bool contains(const Vec3& x) const {
     const Vec3 d = x - centre;
@@ -91,8 +91,8 @@ constexpr int kPressureRingSubdivision = 16;
 double pressure_face_forces(const TetMesh& mesh, const LoadCase& load, const PressureFace& face,
                             const std::function<void(int node, const Vec3& force)>& add);
 
-/// The traction on `faces` (flat) whose resultant is `force_n` and whose moment about `axis` (unit) through the
-/// faces' centroid c is `torque_nmm`: uniform F / A plus (T / J) axis × (x - c), J = ∫ |r⊥|² dA. Why this
+/// The traction on `faces` (flat) whose resultant is `force_n` and whose moment about `axis` (unit) through
+/// the faces' centroid c is `torque_nmm`: uniform F / A plus (T / J) axis × (x - c), J = ∫ |r⊥|² dA. Why this
 /// distribution: it is the exact shear of a tube's end under torsion and the mean of any bending stress
 /// distribution, and by Saint-Venant's principle how the resultant is spread matters only near the faces.
 /// @throws std::invalid_argument for no faces (or zero area / polar moment with a non-zero load).
@@ -113,6 +113,9 @@ struct ElasticSolution {
   std::vector<Vec3> gauss_points;       ///< positions of those Gauss points, mm
   std::vector<double> gauss_volumes;    ///< volume each Gauss point stands for (|det J| x weight), mm³
   std::vector<double> von_mises_nodal;  ///< #N, element-averaged nodal values, MPa
+  /// The layer criterion's equivalent stress (fem/layer_strength.hpp), per Gauss point and node as the von
+  /// Mises ones; empty without a layer criterion.
+  std::vector<double> layer_stress_gauss, layer_stress_nodal;
   Eigen::VectorXd reaction;             ///< 3 x #N, N (non-zero at constrained nodes only)
   Vec3 applied_force = Vec3::Zero();    ///< sum of the consistent pressure and traction loads, N
   Vec3 reaction_force = Vec3::Zero();   ///< sum of the support reactions, N
@@ -121,13 +124,13 @@ struct ElasticSolution {
   /// |applied + reaction force| / Σ |f_a| (the nodal loads' magnitudes: a torque has no net force), and
   /// |applied + reaction moment| / (Σ |f_a| x the mesh's size): 0 when balanced.
   double equilibrium_error = 0, moment_equilibrium_error = 0;
-  double relative_residual = 0;         ///< ||K u - f|| / ||f|| of the solved system
+  double relative_residual = 0;  ///< ||K u - f|| / ||f|| of the solved system
   /// The loads' work f·u, N·mm: 2 x the strain energy without prescribed displacements (converges under
   /// refinement)
   double compliance_nmm = 0;
   std::size_t dofs = 0, free_dofs = 0;
   int gauss_points_per_element = 0;
-  std::string solver;  ///< e.g. "CHOLMOD supernodal LLT"
+  std::string solver;         ///< e.g. "CHOLMOD supernodal LLT"
   int solver_iterations = 0;  ///< Krylov iterations of this case's solve (0: direct)
   int solver_ranks = 1;       ///< MPI processes that shared it
   /// Which factorization of the call solved this case (cases share one when their supports allow) and its

@@ -14,6 +14,13 @@
 namespace orthocast::fem {
 
 BasisPeak safety_basis_peak(const StressSummary& r, SafetyBasis basis) {
+  const BasisPeak von_mises = von_mises_basis_peak(r, basis);
+  if (r.max_layer_stress_away_mpa > von_mises.mpa)
+    return {r.max_layer_stress_away_mpa, r.max_layer_stress_away_at};
+  return von_mises;
+}
+
+BasisPeak von_mises_basis_peak(const StressSummary& r, SafetyBasis basis) {
   switch (basis) {
     case SafetyBasis::nodal_peak:
       return {r.max_von_mises_nodal_away_mpa, r.max_von_mises_nodal_away_at};

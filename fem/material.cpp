@@ -16,6 +16,13 @@ void validate(const Material& m) {
     throw std::invalid_argument(
         "material.allowable_mpa must be between 0 (= the yield) and material.yield_mpa (a design stress "
         "below yield, e.g. yield x 0.64 for an aged print)");
+  if (!(m.cross_layer_strength_mpa >= 0 && m.cross_layer_strength_mpa <= m.yield_mpa))
+    throw std::invalid_argument(
+        "material.cross_layer_strength_mpa must be between 0 (as strong across the layers as along them) and "
+        "material.yield_mpa (the in-layer strength; PLA-FDM: about 0.35 of it)");
+  if (!(m.interlayer_shear_strength_mpa >= 0))
+    throw std::invalid_argument(
+        "material.interlayer_shear_strength_mpa must be >= 0 (0: the cross-layer strength)");
   if (!positive(m.density_g_cm3))
     throw std::invalid_argument("material.density_g_cm3 must be > 0 (PP: 0.90 g/cm3)");
 }

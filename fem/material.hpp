@@ -1,4 +1,5 @@
-// Isotropic linear-elastic material of the cast (paper, "Engineering analysis": PP/HDPE).
+// Isotropic linear-elastic material of the cast (paper, "Engineering analysis": PP/HDPE), with the strength a
+// printed part has across its layers where that is lower than along them.
 #pragma once
 
 #include <string>
@@ -14,8 +15,23 @@ struct Material {
   /// The design stress every safety factor divides, MPa; 0: the yield. Printed parts are weaker than the
   /// resin's datasheet (layer adhesion, infill, ageing), so a design can ask for less than yield.
   double allowable_mpa = 0;
+  /// The tensile strength across the printed layers (normal to them), MPa; 0: as strong across the layers as
+  /// along them (no layer criterion). yield_mpa is then the in-layer strength.
+  double cross_layer_strength_mpa = 0;
+  /// The shear strength of the layers' interfaces, MPa; 0: the cross-layer strength.
+  double interlayer_shear_strength_mpa = 0;
+  std::string source;  ///< where the figures come from (a datasheet, a paper), for the outputs
 
   double allowable() const { return allowable_mpa > 0 ? allowable_mpa : yield_mpa; }
+  /// Whether the layer criterion applies (a cross-layer strength is given).
+  bool has_layer_strength() const { return cross_layer_strength_mpa > 0; }
+  /// The cross-layer and interlayer-shear strengths derated as the allowable derates the yield (an aged or
+  /// weaker print is weaker across its layers by as much), MPa.
+  double cross_layer_allowable() const { return cross_layer_strength_mpa * allowable() / yield_mpa; }
+  double interlayer_shear_allowable() const {
+    return (interlayer_shear_strength_mpa > 0 ? interlayer_shear_strength_mpa : cross_layer_strength_mpa) *
+           allowable() / yield_mpa;
+  }
 
   /// Lamé parameters, MPa.
   double lambda_mpa() const { return E_mpa * nu / ((1 + nu) * (1 - 2 * nu)); }

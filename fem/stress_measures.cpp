@@ -12,9 +12,12 @@ namespace orthocast::fem {
 
 const char* safety_basis_name(SafetyBasis basis) {
   switch (basis) {
-    case SafetyBasis::nodal_peak: return "nodal_peak";
-    case SafetyBasis::gauss_peak: return "gauss_peak";
-    case SafetyBasis::ball_average: return "ball_average";
+    case SafetyBasis::nodal_peak:
+      return "nodal_peak";
+    case SafetyBasis::gauss_peak:
+      return "gauss_peak";
+    case SafetyBasis::ball_average:
+      return "ball_average";
   }
   return "?";
 }
@@ -86,30 +89,49 @@ class PointGrid {
 
 }  // namespace
 
-std::vector<std::vector<double>> averaged_von_mises(const std::vector<const ElasticSolution*>& cases,
-                                                    double radius) {
-  std::vector<std::vector<double>> averaged(cases.size());
-  if (cases.empty()) return averaged;
-  const ElasticSolution& first = *cases.front();  // every case has the same Gauss points and volumes
-  const std::size_t n = first.gauss_points.size();
+namespace {
+
+// Per Gauss point, each field's volume-weighted mean over the Gauss points within `radius` (one grid, one
+// walk over the neighbours for every field).
+std::vector<std::vector<double>> ball_averaged_fields(const ElasticSolution& geometry,
+                                                      const std::vector<const std::vector<double>*>& fields,
+                                                      double radius) {
+  std::vector<std::vector<double>> averaged(fields.size());
+  const std::size_t n = geometry.gauss_points.size();
   for (auto& a : averaged) a.resize(n);
-  const PointGrid grid(first.gauss_points, radius);
+  if (fields.empty()) return averaged;
+  const PointGrid grid(geometry.gauss_points, radius);
 #pragma omp parallel
   {
-    std::vector<double> sum(cases.size());
+    std::vector<double> sum(fields.size());
 #pragma omp for schedule(dynamic, 4096)
     for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(n); ++q) {
       std::fill(sum.begin(), sum.end(), 0.0);
       double volume = 0;
-      grid.for_each_within(first.gauss_points[q], radius, [&](int p) {
-        for (std::size_t c = 0; c < cases.size(); ++c) sum[c] += cases[c]->von_mises_gauss[p] * first.gauss_volumes[p];
-        volume += first.gauss_volumes[p];
+      grid.for_each_within(geometry.gauss_points[q], radius, [&](int p) {
+        for (std::size_t c = 0; c < fields.size(); ++c) sum[c] += (*fields[c])[p] * geometry.gauss_volumes[p];
+        volume += geometry.gauss_volumes[p];
       });
-      for (std::size_t c = 0; c < cases.size(); ++c)
-        averaged[c][q] = volume > 0 ? sum[c] / volume : cases[c]->von_mises_gauss[q];
+      for (std::size_t c = 0; c < fields.size(); ++c)
+        averaged[c][q] = volume > 0 ? sum[c] / volume : (*fields[c])[q];
     }
   }
   return averaged;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> averaged_von_mises(const std::vector<const ElasticSolution*>& cases,
+                                                    double radius) {
+  if (cases.empty()) return {};
+  std::vector<const std::vector<double>*> fields;
+  for (const ElasticSolution* c : cases) fields.push_back(&c->von_mises_gauss);
+  return ball_averaged_fields(*cases.front(), fields, radius);  // every case has the same Gauss points
+}
+
+std::vector<double> ball_averaged(const ElasticSolution& solution, const std::vector<double>& values,
+                                  double radius) {
+  return std::move(ball_averaged_fields(solution, {&values}, radius).front());
 }
 
 std::vector<double> averaged_von_mises(const ElasticSolution& s, double radius) {

@@ -32,6 +32,9 @@ std::vector<double> averaged_von_mises(const ElasticSolution& solution, double r
 /// The same for several solutions on one mesh (one grid, one walk over the neighbours).
 std::vector<std::vector<double>> averaged_von_mises(const std::vector<const ElasticSolution*>& solutions,
                                                     double radius_mm);
+/// The same for any field given per Gauss point of `solution` (the layer criterion's equivalent stress).
+std::vector<double> ball_averaged(const ElasticSolution& solution, const std::vector<double>& values,
+                                  double radius_mm);
 
 /// The largest of those means; returns the index of the Gauss point where it is (the first, on ties).
 std::size_t max_averaged_von_mises(const ElasticSolution& solution, double radius_mm, double* value_mpa);

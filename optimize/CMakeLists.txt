@@ -10,6 +10,7 @@ pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
 
 add_library(orthocast_optimize
   config/json_schema.cpp
+  config/materials.cpp
   config/config.cpp
   config/config_reference.cpp
   pipeline/design.cpp

@@ -38,6 +38,7 @@ orthocast_test(geometry_tests
 orthocast_test(optimize_tests
   optimize/config/json_schema_test.cpp
   optimize/config/config_test.cpp
+  optimize/config/materials_test.cpp
   optimize/config/config_reference_test.cpp
   optimize/pipeline/design_test.cpp
   optimize/pipeline/design_outputs_test.cpp
@@ -85,6 +86,7 @@ add_executable(fem_tests
   fem/boundary_loads_test.cpp
   fem/unknown_geometry_test.cpp
   fem/support_groups_test.cpp
+  fem/layer_strength_test.cpp
   fem/shell_test.cpp
   fem/selectors_test.cpp
   fem/stress_measures_test.cpp

@@ -296,7 +296,7 @@ const Schema<C>& design_config_schema() {
        section<C>("ventilation", &C::ventilation, ventilation_schema()),
        section<C>("gap", &C::gap, gap_schema()),
        section<C>("solid", &C::solid, solid_schema()),
-       section<C>("material", &C::material, material_schema()),
+       material_section<C>("material", &C::material),
        section<C>("load", &C::load, load_schema()),
        custom<C>(
            "load_cases",

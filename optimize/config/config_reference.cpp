@@ -79,14 +79,24 @@ const std::pair<const char*, const char*> kMeanings[] = {
      "offset per step (mm): directions are recomputed on the shell every step (paper: 1 mm steps)"},
     {"solid.smoothing_iterations",
      "passes of neighbour averaging of each step's offset directions (before the local untangling)"},
+    {"material.base",
+     "a library material the other keys change: `PP` (the paper's), `PLA-FDM`, `PETG-FDM`, `PA12-MJF`, each "
+     "with its source; `\"material\": \"PLA-FDM\"` alone takes it whole"},
     {"material.name", "the material's name in every output"},
     {"material.density_g_cm3", "density (g/cm³): the mass"},
     {"material.E_mpa", "Young's modulus (MPa)"},
     {"material.nu", "Poisson's ratio"},
-    {"material.yield_mpa", "yield strength (MPa)"},
+    {"material.yield_mpa", "yield strength (MPa); for a printed material the strength along its layers"},
     {"material.allowable_mpa",
      "the stress every safety factor divides (MPa; 0 = the yield): a design stress below yield for printed "
      "parts"},
+    {"material.cross_layer_strength_mpa",
+     "tensile strength across the printed layers (MPa; 0 = as strong as along them): with it the safety "
+     "factor "
+     "is the smaller of von Mises and the layer criterion on the print pose's layers"},
+    {"material.interlayer_shear_strength_mpa",
+     "shear strength of the layers' interfaces (MPa; 0 = the cross-layer strength)"},
+    {"material.source", "where the material's figures come from, in every output"},
     {"load.pressure_mpa", "the paper's load (MPa)"},
     {"load.ring_mm",
      "width of the loaded ring around each hole's edge (mm; the paper leaves the loaded area open)"},
@@ -123,7 +133,8 @@ const std::pair<const char*, const char*> kMeanings[] = {
     {"print.rim", "the rim `cast_print.stl` stands on: the one that needs less support, or the one named"},
     {"optimize.variables",
      "search range `[min, max]` per design variable: `hole_diameter_mm`, `holes_per_row`, `thickness_mm` are "
-     "searched by default; `clearance_mm` joins the search when given a range (it re-runs the stages before the "
+     "searched by default; `clearance_mm` joins the search when given a range (it re-runs the stages before "
+     "the "
      "pattern)"},
     {"optimize.min_safety_factor", "the least safety factor a design must keep"},
     {"optimize.max_displacement_mm", "the largest displacement a design may have (mm; the paper's 4.9 mm)"},

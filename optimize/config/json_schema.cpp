@@ -80,7 +80,8 @@ void JsonReader::vec3(const char* key, geometry::Vec3& value, bool nonzero) cons
 
 std::string range_text(double lo, double hi, bool open_lo) {
   const auto bound = [](double v) {  // whole bounds in full (2000000, not 2e+06)
-    return std::abs(v) < 1e15 && v == std::round(v) ? fmt::format("{}", static_cast<long long>(v)) : fmt::format("{:g}", v);
+    return std::abs(v) < 1e15 && v == std::round(v) ? fmt::format("{}", static_cast<long long>(v))
+                                                    : fmt::format("{:g}", v);
   };
   return fmt::format("{}{}, {}]", open_lo ? "(" : "[", bound(lo), bound(hi));
 }
@@ -110,10 +111,21 @@ void check_case_name(const std::string& name, const std::string& path) {
 
 Schema<fem::Material> material_schema() {
   using M = fem::Material;
-  return {{text<M>("name", &M::name), number<M>("density_g_cm3", &M::density_g_cm3, 0.0, 30.0, true),
+  return {{custom<M>(
+               "base",  // first: a library material the other keys then change
+               [](const JsonReader& r, M& m) {
+                 std::string base;
+                 r.string("base", base);
+                 if (!base.empty()) m = library_material(base);
+               },
+               [](const M&, nlohmann::json&) {}),
+           text<M>("name", &M::name), number<M>("density_g_cm3", &M::density_g_cm3, 0.0, 30.0, true),
            number<M>("E_mpa", &M::E_mpa, 0.0, 1e6, true), number<M>("nu", &M::nu, -0.999, 0.499),
            number<M>("yield_mpa", &M::yield_mpa, 0.0, 1e5, true),
-           number<M>("allowable_mpa", &M::allowable_mpa, 0.0, 1e5)},
+           number<M>("allowable_mpa", &M::allowable_mpa, 0.0, 1e5),
+           number<M>("cross_layer_strength_mpa", &M::cross_layer_strength_mpa, 0.0, 1e5),
+           number<M>("interlayer_shear_strength_mpa", &M::interlayer_shear_strength_mpa, 0.0, 1e5),
+           text<M>("source", &M::source)},
           [](const M& m, const JsonReader&) { fem::validate(m); }};
 }
 

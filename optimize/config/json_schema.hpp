@@ -14,6 +14,7 @@
 #include "fem/material.hpp"
 #include "fem/stress_measures.hpp"
 #include "geometry/mesh.hpp"
+#include "optimize/config/materials.hpp"
 
 namespace orthocast::optimize {
 
@@ -53,8 +54,9 @@ nlohmann::json to_json(const geometry::Plane& p);
 
 /// A key as the config reference lists it: its dotted path and the values it accepts.
 struct KeyReference {
-  std::string key;       ///< e.g. "flare.band_mm"
-  std::string accepted;  ///< e.g. "(0, 100]", "true or false", "\"auto\" or \"whole_cast\""; empty: see its meaning
+  std::string key;  ///< e.g. "flare.band_mm"
+  std::string
+      accepted;  ///< e.g. "(0, 100]", "true or false", "\"auto\" or \"whole_cast\""; empty: see its meaning
 };
 
 /// One key of a config section of type S: how it is read into S and written back from it, and what it accepts
@@ -133,7 +135,8 @@ template <class S, class At>
 Field<S> integer(const char* key, At at_, int lo, int hi) {
   auto at = accessor<S>(at_);
   return {key, [=](const JsonReader& r, S& s) { r.integer(key, at(s), lo, hi); },
-          [=](const S& s, nlohmann::json& j) { j[key] = at(s); }, "whole number in " + range_text(lo, hi, false)};
+          [=](const S& s, nlohmann::json& j) { j[key] = at(s); },
+          "whole number in " + range_text(lo, hi, false)};
 }
 
 template <class S, class At>
@@ -210,8 +213,7 @@ Field<S> section(const char* key, At at_, Schema<T> schema) {
           [=](const JsonReader& r, S& s) {
             if (r.has(key)) read_section(r.child(key), schema, at(s));
           },
-          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, at(s)); },
-          "",
+          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, at(s)); }, "",
           [schema] { return schema_keys(schema); }};
 }
 
@@ -228,6 +230,24 @@ void check_case_name(const std::string& name, const std::string& path);
 
 /// The material section, shared by the design config and load-case files.
 Schema<fem::Material> material_schema();
+
+/// The material: a library name (optimize/config/materials.hpp) or an object with material_schema's keys
+/// (over the paper's PP); written back as the object.
+template <class S>
+Field<S> material_section(const char* key, fem::Material S::*at) {
+  const Schema<fem::Material> schema = material_schema();
+  return {key,
+          [=](const JsonReader& r, S& s) {
+            if (!r.has(key)) return;
+            if (r.at(key).is_string()) {
+              s.*at = library_material(r.at(key).get<std::string>());
+              return;
+            }
+            read_section(r.child(key), schema, s.*at);
+          },
+          [=](const S& s, nlohmann::json& j) { j[key] = write_section(schema, s.*at); }, "",
+          [schema] { return schema_keys(schema); }};
+}
 
 /// Shared by the config's "fea" and the load case's "mesh"/"stress" sections: the names of the surface
 /// modes and safety-factor bases, and what the error says they mean.

@@ -366,7 +366,18 @@ Schema<Spec> stress_schema() {
            number<Spec>("exclude_near_supports_mm", &Spec::exclude_near_supports_mm, 0.0, 1000.0),
            boolean<Spec>("hot_spot_check", &Spec::hot_spot_check),
            choice<Spec, fem::SafetyBasis>("safety_factor_basis", &Spec::safety_factor_basis,
-                                          safety_basis_names(), safety_basis_explanation())}};
+                                          safety_basis_names(), safety_basis_explanation()),
+           custom<Spec>(
+               "build_direction",
+               [](const JsonReader& r, Spec& s) {
+                 if (!r.has("build_direction")) return;
+                 geometry::Vec3 n = geometry::Vec3::Zero();
+                 r.vec3("build_direction", n, true);
+                 s.build_direction = n.normalized();
+               },
+               [](const Spec& s, json& j) {
+                 if (s.build_direction) j["build_direction"] = to_json(*s.build_direction);
+               })}};
 }
 
 const Schema<Spec>& analysis_spec_schema() {
@@ -381,9 +392,8 @@ const Schema<Spec>& analysis_spec_schema() {
                  throw std::invalid_argument("load-case 'units' must be \"mm\" (lengths mm, pressures MPa)");
              },
              [](const Spec&, json& j) { j["units"] = "mm"; }),
-         section<Spec>("material", &Spec::material, material_schema()),
-         section<Spec>("mesh", itself, mesh_schema()), section<Spec>("stress", itself, stress_schema()),
-         cases_field(),
+         material_section<Spec>("material", &Spec::material), section<Spec>("mesh", itself, mesh_schema()),
+         section<Spec>("stress", itself, stress_schema()), cases_field(),
          list<fem::Vec3>("probes", &Spec::probes, "points [x, y, z]", parse_point,
                          [](const fem::Vec3& p) { return to_json(p); }),
          choice<Spec, std::optional<fem::LinearSolverKind>>(
@@ -392,7 +402,8 @@ const Schema<Spec>& analysis_spec_schema() {
               {"direct", fem::LinearSolverKind::direct},
               {"iterative", fem::LinearSolverKind::iterative}},
              "\"auto\" (direct while its factor fits the memory, else iterative), \"direct\" (CHOLMOD) or "
-             "\"iterative\" (PETSc CG + multigrid; `mpirun -n N orthocast analyze` spreads it over N processes)"),
+             "\"iterative\" (PETSc CG + multigrid; `mpirun -n N orthocast analyze` spreads it over N "
+             "processes)"),
          number<Spec>(
              "solver_relative_tolerance", [](auto& s) -> auto& { return s.iterative.relative_tolerance; },
              1e-14, 1e-3),

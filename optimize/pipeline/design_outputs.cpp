@@ -117,18 +117,18 @@ json holes_json(const DesignConfig& config, const DesignResult& r) {
     diameters.push_back(d);
   }
   json holes = {{"count", p.holes.size()},
-          {"dropped", p.holes_dropped},
-          {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
-          {"diameter_mm", diameters.empty() ? json(nullptr) : diameters.back()},
-          {"rows", p.layout.rows.size()},
-          {"holes_per_row", config.ventilation.holes_per_row},
-          {"beta_deg", p.layout.beta_deg},
-          {"effective_length_mm", p.layout.effective_length_mm},
-          {"open_area_fraction", hole_area / geometry::surface_area(r.remeshed)},
-          {"removed_volume_mm3", r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3},
-          {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
-          {"centers", centres},
-          {"feature_ids", features}};
+                {"dropped", p.holes_dropped},
+                {"dropped_reason", "closer than min_ligament_mm to an end rim, the gap or another hole"},
+                {"diameter_mm", diameters.empty() ? json(nullptr) : diameters.back()},
+                {"rows", p.layout.rows.size()},
+                {"holes_per_row", config.ventilation.holes_per_row},
+                {"beta_deg", p.layout.beta_deg},
+                {"effective_length_mm", p.layout.effective_length_mm},
+                {"open_area_fraction", hole_area / geometry::surface_area(r.remeshed)},
+                {"removed_volume_mm3", r.unpatterned_volume_mm3 - r.fea_model.report.volume_mm3},
+                {"nominal_removed_volume_mm3", hole_area * config.solid.thickness_mm},
+                {"centers", centres},
+                {"feature_ids", features}};
   if (diameters.size() > 1) holes["diameters_mm"] = diameters;
   return holes;
 }
@@ -151,8 +151,8 @@ json load_json(const DesignConfig& config, const DesignResult& r) {
     frame["toward_marker"] = to_json(*r.rims.toward_marker);
     frame["across_positive"] = to_json(r.rims.axis.cross(*r.rims.toward_marker));
   }
-  const auto first_hole_case = std::find_if(r.cases.begin(), r.cases.end(),
-                                            [](const DesignLoadCase& c) { return c.params.loads_hole_rings(); });
+  const auto first_hole_case = std::find_if(
+      r.cases.begin(), r.cases.end(), [](const DesignLoadCase& c) { return c.params.loads_hole_rings(); });
   const LoadParams& pressure =
       first_hole_case != r.cases.end() ? first_hole_case->params.pressure : config.load;
   return {{"file", "loads.json"},
@@ -262,7 +262,14 @@ std::string design_report_json(const std::filesystem::path& scan, const DesignCo
 
 fem::AnalysisSpec design_analysis_spec(const DesignConfig& config, const DesignResult& r) {
   static const std::vector<geometry::Hole> none;
-  return design_cases_spec(config, r.cases, r.rims, r.load, r.pattern ? r.pattern->holes : none);
+  fem::AnalysisSpec spec =
+      design_cases_spec(config, r.cases, r.rims, r.load, r.pattern ? r.pattern->holes : none);
+  // The layers are normal to the printer's z axis: the print pose's third row (x_print = R x + t) in the
+  // scan's frame. The layer criterion reads it when the material has a cross-layer strength.
+  const auto& m = r.print.transform;
+  const fem::Vec3 build_direction(m[8], m[9], m[10]);
+  if (build_direction.norm() > 0.5) spec.build_direction = build_direction.normalized();
+  return spec;
 }
 
 std::string paper_loads_json(const DesignConfig& config, const DesignResult& r) {

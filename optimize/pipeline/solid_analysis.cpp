@@ -29,6 +29,20 @@ double peak_memory_mb() {
   return std::max(ru.ru_maxrss, children.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
+// What the safety factor's criterion is, in a sentence for fea.json.
+std::string criterion_description(const fem::AnalysisSpec& spec) {
+  if (!spec.build_direction || !spec.material.has_layer_strength())
+    return "von Mises against the allowable (an isotropic strength)";
+  const fem::Vec3& n = *spec.build_direction;
+  return fmt::format(
+      "the smaller of von Mises against the in-layer allowable ({:.4g} MPa) and the layer criterion "
+      "sqrt((max(sigma_n, 0) / {:.4g} MPa)^2 + (tau / {:.4g} MPa)^2) across the layers normal to the build "
+      "direction [{:.4g}, {:.4g}, {:.4g}] (sigma_n the stress across them, tau the shear along them); "
+      "max_layer_stress is that criterion's equivalent stress (allowable x its index)",
+      spec.material.allowable(), spec.material.cross_layer_allowable(),
+      spec.material.interlayer_shear_allowable(), n.x(), n.y(), n.z());
+}
+
 // fea.json's "results" block: the maxima and where they are, the safety factor and its basis (from
 // `summary`: one case's, or the envelope's), and the loads and their equilibrium (from `forces`' case).
 nlohmann::json results_json(const fem::AnalysisSpec& spec, const fem::StressSummary& r,
@@ -53,6 +67,11 @@ nlohmann::json results_json(const fem::AnalysisSpec& spec, const fem::StressSumm
           {"max_von_mises_near_supports_at", to_json(r.max_von_mises_near_supports_at)},
           {"excluded_near_supports_mm", spec.exclude_near_supports_mm},
           {"min_safety_factor", r.min_safety_factor},
+          {"min_safety_factor_von_mises", r.min_safety_factor_von_mises},
+          {"safety_factor_criterion", r.safety_factor_criterion},
+          {"safety_factor_criterion_description", criterion_description(spec)},
+          {"max_layer_stress_away_from_supports_mpa", r.max_layer_stress_away_mpa},
+          {"max_layer_stress_away_from_supports_at", to_json(r.max_layer_stress_away_at)},
           {"safety_factor_basis",
            fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm,
                                          spec.exclude_near_supports_mm)},
@@ -143,8 +162,9 @@ namespace {
 
 // One submodel round `hot` (re-cut 1.25 and 1.5 times as far when TetGen cannot mesh the part); none when
 // every cut fails (`why` says why).
-std::optional<fem::HotSpotCheck> submodel_check(const geometry::SurfaceMesh& solid, const fem::AnalysisSpec& spec,
-                                                const fem::AnalysisResult& fea, int c, const fem::HotSpot& hot,
+std::optional<fem::HotSpotCheck> submodel_check(const geometry::SurfaceMesh& solid,
+                                                const fem::AnalysisSpec& spec, const fem::AnalysisResult& fea,
+                                                int c, const fem::HotSpot& hot,
                                                 const std::vector<Eigen::AlignedBox3d>& covered,
                                                 const SubmodelReach& reach, double refined_edge_mm,
                                                 std::string& why) {
@@ -157,8 +177,8 @@ std::optional<fem::HotSpotCheck> submodel_check(const geometry::SurfaceMesh& sol
       part.triangles = cut.mesh.triangles;  // geometry::Triangle is fem's std::array<int, 3>
       part.source = cut.source;
       part.box = Eigen::AlignedBox3d(cut.box_min, cut.box_max);
-      fem::HotSpotCheck check = fem::check_hot_spot_on_submodel(solid.vertices, solid.triangles, part, spec, fea, c,
-                                                                reach.band_mm, refined_edge_mm, &hot, covered);
+      fem::HotSpotCheck check = fem::check_hot_spot_on_submodel(
+          solid.vertices, solid.triangles, part, spec, fea, c, reach.band_mm, refined_edge_mm, &hot, covered);
       if (scale > 1) check.method += fmt::format(" (cut {:g} x as far: a nearer cut failed: {})", scale, why);
       return check;
     } catch (const std::exception& e) {
@@ -184,11 +204,12 @@ bool same_selectors(const std::vector<fem::Selector>& a, const std::vector<fem::
 
 bool same_rings(const std::vector<fem::PressureRing>& a, const std::vector<fem::PressureRing>& b) {
   return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](const fem::PressureRing& p, const fem::PressureRing& q) {
-           return p.centre == q.centre && p.axis == q.axis && p.inner_radius_mm == q.inner_radius_mm &&
-                  p.outer_radius_mm == q.outer_radius_mm && p.along_min_mm == q.along_min_mm &&
-                  p.along_max_mm == q.along_max_mm;
-         });
+         std::equal(
+             a.begin(), a.end(), b.begin(), [](const fem::PressureRing& p, const fem::PressureRing& q) {
+               return p.centre == q.centre && p.axis == q.axis && p.inner_radius_mm == q.inner_radius_mm &&
+                      p.outer_radius_mm == q.outer_radius_mm && p.along_min_mm == q.along_min_mm &&
+                      p.along_max_mm == q.along_max_mm;
+             });
 }
 
 // Whether case b is case a with every load negated and the same supports: its stress is a's negated, so its
@@ -214,16 +235,17 @@ bool negated_case(const fem::LoadCaseSpec& a, const fem::LoadCaseSpec& b) {
 }  // namespace
 
 std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceMesh& solid,
-                                                       const fem::AnalysisSpec& spec,
-                                                       const fem::AnalysisResult& fea, const SubmodelReach& reach,
-                                                       double refined_edge_mm) {
+                                                        const fem::AnalysisSpec& spec,
+                                                        const fem::AnalysisResult& fea,
+                                                        const SubmodelReach& reach, double refined_edge_mm) {
   constexpr int kMaxSpots = 3;
   std::vector<fem::HotSpotCheck> checks(fea.cases.size());
   std::optional<fem::HotSpotCheck> whole;  // the fallback, made once
   for (std::size_t c = 0; c < fea.cases.size(); ++c) {
     const int k = static_cast<int>(c);
-    const auto mirror = std::find_if(spec.cases.begin(), spec.cases.begin() + k,
-                                     [&](const fem::LoadCaseSpec& a) { return negated_case(a, spec.cases[c]); });
+    const auto mirror =
+        std::find_if(spec.cases.begin(), spec.cases.begin() + k,
+                     [&](const fem::LoadCaseSpec& a) { return negated_case(a, spec.cases[c]); });
     if (mirror != spec.cases.begin() + k) {
       fem::HotSpotCheck& out = checks[c] = checks[static_cast<std::size_t>(mirror - spec.cases.begin())];
       out.safety_factor_change = std::abs(out.min_safety_factor - fea.cases[c].min_safety_factor);
@@ -269,7 +291,8 @@ std::vector<fem::HotSpotCheck> check_cases_on_submodels(const geometry::SurfaceM
       out.dofs = dofs;
       out.seconds = seconds;
       out.refined = refined;
-      if (spot > 0) out.method += fmt::format("; {} hot spots refined (the peak moved when refined)", spot + 1);
+      if (spot > 0)
+        out.method += fmt::format("; {} hot spots refined (the peak moved when refined)", spot + 1);
       if (!elsewhere) break;
       if (spot + 1 == kMaxSpots)
         out.method += "; the unrefined peak outside them decides";
@@ -321,16 +344,11 @@ nlohmann::json refined_json(const std::vector<fem::RefinedBall>& balls) {
 
 // fea.json's block of one hot-spot check.
 nlohmann::json hot_spot_json(const fem::HotSpotCheck& h, const std::string& method) {
-  return {{"method", method},
-          {"at", to_json(h.at)},
-          {"edge_mm", h.edge_mm},
-          {"refined_edge_mm", h.refined_edge_mm},
-          {"radius_mm", h.radius_mm},
-          {"refined", refined_json(h.refined)},
-          {"dofs", h.dofs},
-          {"min_safety_factor", h.min_safety_factor},
-          {"basis_mpa", h.basis_mpa},
-          {"basis_at", to_json(h.basis_at)},
+  return {{"method", method},         {"at", to_json(h.at)},
+          {"edge_mm", h.edge_mm},     {"refined_edge_mm", h.refined_edge_mm},
+          {"radius_mm", h.radius_mm}, {"refined", refined_json(h.refined)},
+          {"dofs", h.dofs},           {"min_safety_factor", h.min_safety_factor},
+          {"basis_mpa", h.basis_mpa}, {"basis_at", to_json(h.basis_at)},
           {"seconds", h.seconds}};
 }
 

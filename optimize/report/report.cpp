@@ -21,6 +21,19 @@ std::string f(double v, int digits = 2) { return fmt::format("{:.{}f}", v, digit
 std::string at(const fem::Vec3& x) {
   return "(" + f(x.x(), 1) + ", " + f(x.y(), 1) + ", " + f(x.z(), 1) + ")";
 }
+
+// The material's line under a result table: its figures, what the safety factors divide and its source.
+std::string material_line(const fem::Material& m) {
+  std::string line = "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", " +
+                     (m.has_layer_strength() ? "strength " + f(m.yield_mpa, 1) + " MPa along the layers and " +
+                                                   f(m.cross_layer_strength_mpa, 1) + " MPa across them"
+                                             : "yield " + f(m.yield_mpa, 1) + " MPa") +
+                     ", density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
+                     (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa (the strengths derated alike)"
+                                          : std::string("the yield (no material.allowable_mpa)"));
+  if (!m.source.empty()) line += "; source: " + m.source;
+  return line + "\n";
+}
 std::string sci(double v) { return fmt::format("{:.1e}", v); }
 
 void write_report(const std::filesystem::path& outdir, const std::string& markdown) {
@@ -235,12 +248,7 @@ struct OptimizeReport {
     if (have_design && r.best_fea.cases.size() > 1)
       md += "\nThe chosen design's load cases (the safety factor is the lowest over them):\n\n" +
             load_case_table(config.fea.safety_factor_basis, r.best_fea);
-    const fem::Material& m = config.material;
-    md +=
-        "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", yield " +
-        f(m.yield_mpa, 1) + " MPa, density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
-        (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa" : std::string("the yield")) +
-        "\n\n";
+    md += material_line(config.material) + "\n";
     return md;
   }
 
@@ -414,7 +422,16 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
         " (mesh-independent; the pointwise peak grows as the mesh is refined at a sharp edge) |\n";
   md += "| max displacement (mm) | " + f(r.max_displacement_mm, 3) + " at " + at(r.max_displacement_at) +
         " |\n";
-  md += "| min safety factor (" +
+  if (spec.build_direction && spec.material.has_layer_strength()) {
+    const fem::Vec3& n = *spec.build_direction;
+    md += "| layer criterion: equivalent stress across the layers (MPa) | " + f(r.max_layer_stress_away_mpa) +
+          " at " + at(r.max_layer_stress_away_at) + " (allowable x sqrt((max(σ_n, 0) / " +
+          f(spec.material.cross_layer_allowable(), 1) + ")² + (τ / " + f(spec.material.interlayer_shear_allowable(), 1) +
+          ")²) on the layers normal to the build direction (" + f(n.x(), 3) + ", " + f(n.y(), 3) + ", " +
+          f(n.z(), 3) + ")) |\n";
+    md += "| min safety factor, von Mises alone | " + f(r.min_safety_factor_von_mises) + " |\n";
+  }
+  md += "| min safety factor (" + std::string(r.safety_factor_criterion == "layers" ? "the layer criterion governs; " : "") +
         fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm,
                                       spec.exclude_near_supports_mm) +
         ") | " + f(r.min_safety_factor) +
@@ -438,12 +455,7 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   md += "| mass (g) | " + f(a.solid_volume_mm3 * spec.material.density_g_cm3 / 1000.0, 1) +
         " (about 1000 g for a plaster cast) |\n\n";
   md += load_case_table(spec.safety_factor_basis, r, a.case_hot_spots);
-  md += "- material " + spec.material.name + ": E " + f(spec.material.E_mpa, 0) + " MPa, nu " +
-        f(spec.material.nu) + ", yield " + f(spec.material.yield_mpa, 1) +
-        " MPa; the safety factors divide " +
-        (spec.material.allowable_mpa > 0 ? "the allowable " + f(spec.material.allowable_mpa, 1) + " MPa"
-                                         : std::string("the yield (no material.allowable_mpa)")) +
-        "\n\n";
+  md += material_line(spec.material) + "\n";
   if (!pictures.empty() && r.cases.size() > 1)
     md += "Von Mises stress (MPa) of the governing case, " + r.governing().name + ":\n\n";
   for (const std::string& p : pictures) md += "![von Mises stress](" + p + ")\n\n";

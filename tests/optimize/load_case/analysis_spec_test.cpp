@@ -13,7 +13,7 @@ const char* kBlock = R"({
   "material": {"E_mpa": 2000, "yield_mpa": 40},
   "mesh": {"max_edge_mm": 0.8, "surface": "refine", "element": "linear", "refine": 1,
            "local": [{"faces": {"sphere": {"center": [1, 2, 3], "radius_mm": 2}}, "max_edge_mm": 0.2}]},
-  "stress": {"average_radius_mm": 0.3, "safety_factor_basis": "ball_average"},
+  "stress": {"average_radius_mm": 0.3, "safety_factor_basis": "ball_average", "build_direction": [0, 0, 2]},
   "fixed": [{"plane": {"point": [0, 0, 0], "normal": [1, 0, 0]}, "tolerance_mm": 0.05}],
   "roller": [{"cylinder": {"point": [0, 0, 0], "axis": [0, 0, 1], "radius_mm": 5}}],
   "pressure": [{"mpa": 2.5, "faces": {"any": [{"box": {"min": [0, 0, 0], "max": [1, 1, 1]}}, {"triangles": [3, 4]}]},
@@ -52,13 +52,16 @@ TEST(AnalysisSpec, ReadsEverySection) {
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].outer_radius_mm, 2.0);
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].along_max_mm, 3.0);
   EXPECT_EQ(s.cases.at(0).pressure[0].rings[0].label, "hole feature 4");
+  ASSERT_TRUE(s.build_direction);
+  EXPECT_EQ(*s.build_direction, fem::Vec3(0, 0, 1));  // unit
   ASSERT_EQ(s.probes.size(), 1u);
   EXPECT_EQ(s.solver, fem::LinearSolverKind::iterative);
   EXPECT_DOUBLE_EQ(s.iterative.relative_tolerance, 1e-9);
   EXPECT_EQ(s.iterative.max_iterations, 500);
   EXPECT_EQ(s.iterative.preconditioner, fem::Preconditioner::gamg);
   EXPECT_FALSE(  // the default: auto
-      parse_analysis_spec(R"({"fixed": [{"triangles": [0]}], "pressure": [{"mpa": 1, "faces": {"triangles": [0]}}]})")
+      parse_analysis_spec(
+          R"({"fixed": [{"triangles": [0]}], "pressure": [{"mpa": 1, "faces": {"triangles": [0]}}]})")
           .solver);
 }
 
@@ -88,14 +91,18 @@ TEST(AnalysisSpec, ReadsNamedLoadCases) {
 
   const std::string base = R"("fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 1]}}])";
   expect_error(R"({"cases": []})", "'cases' must be a non-empty array");
-  expect_error(R"({"cases": [{"name": "a\"b", )" + base + R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]}]})",
+  expect_error(R"({"cases": [{"name": "a\"b", )" + base +
+                   R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]}]})",
                "is not a load case name");
-  expect_error(R"({"cases": [{"name": "a", )" + base + R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]},
-               {"name": "a", )" + base + R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]}]})",
+  expect_error(R"({"cases": [{"name": "a", )" + base +
+                   R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]},
+               {"name": "a", )" +
+                   base + R"(, "pressure": [{"mpa": 1, "faces": {"triangles": [1]}}]}]})",
                "'cases[1].name' \"a\" is taken");
   expect_error(R"({"cases": [{)" + base + "}]}", "'cases[0]' has no load");
   expect_error(R"({"pressure": [], "cases": [{)" + base + "}]}", "'pressure' and 'cases' are both given");
-  expect_error(R"({)" + base + R"(, "resultants": [{"faces": {"triangles": [1]}}]})", "needs \"faces\" and a");
+  expect_error(R"({)" + base + R"(, "resultants": [{"faces": {"triangles": [1]}}]})",
+               "needs \"faces\" and a");
   expect_error(R"({)" + base + R"(, "resultants": [{"faces": {"triangles": [1]}, "torque_nmm": 5}]})",
                "give its \"axis\"");
   expect_error(R"({)" + base + R"(, "resultants": [{"faces": {"triangles": [1]}, "force_n": [0, 0, 0]}]})",
@@ -132,7 +139,8 @@ TEST(AnalysisSpec, BadInputIsNamed) {
   expect_error(R"({"fixed": [{"triangles": [4294967297]}]})", "must hold triangle indices");
   expect_error("{" + fixed + R"(, "material": {"nu": 0.6}})", "'material.nu' = 0.6 is out of range");
   expect_error("{" + fixed + R"(, "solver": "cg"})", "'solver' must be \"auto\"");
-  expect_error("{" + fixed + R"(, "solver_relative_tolerance": 0})", "'solver_relative_tolerance' = 0 is out of range");
+  expect_error("{" + fixed + R"(, "solver_relative_tolerance": 0})",
+               "'solver_relative_tolerance' = 0 is out of range");
   expect_error("{" + fixed + R"(, "solver_preconditioner": "ilu"})", "'solver_preconditioner' must be");
   expect_error(R"({"fixed": [{"plane": {"point": [0, 0, 0], "normal": [0, 0, 0]}}]})",
                "'fixed[0].plane.normal' must not be the zero vector");
