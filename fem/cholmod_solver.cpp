@@ -7,6 +7,7 @@
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "fem/linear_solver.hpp"
 
@@ -89,18 +90,19 @@ std::vector<int> node_graph_order(const SymmetricSparseMatrix& K, int n1, cholmo
   std::vector<int> order;
   order.reserve(static_cast<std::size_t>(K.size));
   for (const int g : node_order)
-    for (int c = first_column[static_cast<std::size_t>(g)]; c < first_column[static_cast<std::size_t>(g) + 1]; ++c)
+    for (int c = first_column[static_cast<std::size_t>(g)]; c < first_column[static_cast<std::size_t>(g) + 1];
+         ++c)
       order.push_back(c);
   return order;
 }
 
-// CHOLMOD's supernodal factorization opens an OpenMP region per supernode for its scatter and copy loops, with
-// num_threads fixed at build time (CHOLMOD_OMP_NUM_THREADS, 4 by cholmod_core.h), so on a small machine each of
-// thousands of tiny regions wakes and parks an oversubscribed team: ~0.5 M futex calls for an 80 k-unknown
-// patch, 10-30 % of the factorization's wall time. Its dense work is the BLAS's, which has its own threads; so
-// while a factorization runs, OpenMP regions run inactive (max-active-levels 0: one thread, no team). The level
-// is a process-wide setting, hence the count of factorizations in flight: the first in sets it, the last out
-// restores it.
+// CHOLMOD's supernodal factorization opens an OpenMP region per supernode for its scatter and copy loops,
+// with num_threads fixed at build time (CHOLMOD_OMP_NUM_THREADS, 4 by cholmod_core.h), so on a small machine
+// each of thousands of tiny regions wakes and parks an oversubscribed team: ~0.5 M futex calls for an 80
+// k-unknown patch, 10-30 % of the factorization's wall time. Its dense work is the BLAS's, which has its own
+// threads; so while a factorization runs, OpenMP regions run inactive (max-active-levels 0: one thread, no
+// team). The level is a process-wide setting, hence the count of factorizations in flight: the first in sets
+// it, the last out restores it.
 class SerialOpenMp {
  public:
   SerialOpenMp() {
@@ -156,7 +158,8 @@ class CholmodSolver final : public LinearSolver {
     // A fill-reducing order of the leading block, the trailing unknowns after it as given; no postorder then,
     // which could move a trailing unknown before a leading one.
     const int n1 = K.size - trailing;
-    std::vector<int> order = n1 >= kNodeGraphOrderFrom ? node_graph_order(K, n1, common_) : std::vector<int>{};
+    std::vector<int> order =
+        n1 >= kNodeGraphOrderFrom ? node_graph_order(K, n1, common_) : std::vector<int>{};
     if (order.empty() && trailing == 0) {
       factor_ = cholmod_analyze(&A, &common_);  // CHOLMOD's own choice (AMD, else METIS on the unknowns)
     } else {
@@ -250,8 +253,9 @@ class CholmodSolver final : public LinearSolver {
         "; use a larger mesh.max_edge_mm or coarser mesh.local sizes");
   }
 
-  // Below this many unknowns CHOLMOD's own analysis (AMD, then METIS on the unknowns) takes under a second and
-  // its order has a few per cent less fill than the node graph's (the search patch's 84 k, the shell's 0.1 M).
+  // Below this many unknowns CHOLMOD's own analysis (AMD, then METIS on the unknowns) takes under a second
+  // and its order has a few per cent less fill than the node graph's (the search patch's 84 k, the shell's
+  // 0.1 M).
   static constexpr int kNodeGraphOrderFrom = 200000;
 
   mutable cholmod_common common_{};  // CHOLMOD's workspace and statistics (solves write to it)
@@ -262,5 +266,10 @@ class CholmodSolver final : public LinearSolver {
 }  // namespace
 
 std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+
+std::string direct_solver_version() {
+  return "CHOLMOD " + std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) + "." +
+         std::to_string(CHOLMOD_SUBSUB_VERSION);
+}
 
 }  // namespace orthocast::fem

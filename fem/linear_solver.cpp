@@ -1,11 +1,11 @@
 #include "fem/linear_solver.hpp"
 
-#include "fem/parallel.hpp"
-
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "fem/parallel.hpp"
 
 namespace orthocast::fem {
 
@@ -81,6 +81,14 @@ bool linear_solver_available(LinearSolverKind kind) {
 
 const char* linear_solver_name(LinearSolverKind kind) {
   return kind == LinearSolverKind::direct ? "direct" : "iterative";
+}
+
+std::vector<std::pair<std::string, std::string>> library_versions() {
+  return {{"Eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                        std::to_string(EIGEN_MINOR_VERSION)},
+          {"TetGen", "1.5 (Debian libtet1.5)"},
+          {"direct solver", direct_solver_version()},
+          {"iterative solver", iterative_solver_version()}};
 }
 
 }  // namespace orthocast::fem

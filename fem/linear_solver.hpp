@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace orthocast::fem {
@@ -144,5 +145,11 @@ const char* linear_solver_name(LinearSolverKind kind);
 std::unique_ptr<LinearSolver> make_cholmod_solver();
 /// @throws std::runtime_error when this build has no PETSc (naming the fix).
 std::unique_ptr<LinearSolver> make_petsc_solver(const IterativeParams& params);
+/// The versions of the direct solver's and the iterative solver's libraries ("none" without PETSc), e.g.
+/// "CHOLMOD 3.0.14", "PETSc 3.18.4".
+std::string direct_solver_version();
+std::string iterative_solver_version();
+/// (library, version) of every library fem/ computes with: Eigen, TetGen, the solvers'.
+std::vector<std::pair<std::string, std::string>> library_versions();
 
 }  // namespace orthocast::fem

@@ -14,6 +14,8 @@ std::unique_ptr<LinearSolver> make_petsc_solver(const IterativeParams&) {
 
 bool have_iterative_solver() { return false; }
 
+std::string iterative_solver_version() { return "none (built without PETSc)"; }
+
 ParallelSession::ParallelSession(bool) {}
 ParallelSession::~ParallelSession() = default;
 int ParallelSession::serve_solves() const { return 0; }

@@ -115,4 +115,9 @@ int ParallelSession::serve_solves() const {
   }
 }
 
+std::string iterative_solver_version() {
+  return "PETSc " + std::to_string(PETSC_VERSION_MAJOR) + "." + std::to_string(PETSC_VERSION_MINOR) + "." +
+         std::to_string(PETSC_VERSION_SUBMINOR);
+}
+
 }  // namespace orthocast::fem

@@ -2,6 +2,7 @@
 add_library(orthocast_geometry
   mesh.cpp
   mesh_io.cpp
+  versions.cpp
   cgal_types.cpp
   scan_import.cpp
   clip.cpp

@@ -7,6 +7,15 @@
 #   report/     optimum.json, history, the Markdown/HTML report and its stress pictures
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MD4C_HTML REQUIRED IMPORTED_TARGET md4c-html)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the design record's inputs
+
+# The commit this build is made from (the design record's software.commit), written at every build.
+set(ORTHOCAST_BUILD_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp)
+add_custom_target(orthocast_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${ORTHOCAST_BUILD_COMMIT_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/config/build_commit.cmake
+  BYPRODUCTS ${ORTHOCAST_BUILD_COMMIT_CPP}
+  COMMENT "" VERBATIM)
 
 add_library(orthocast_optimize
   config/json_schema.cpp
@@ -36,8 +45,12 @@ add_library(orthocast_optimize
   report/markdown_html.cpp
   report/stress_pictures.cpp
   report/report.cpp
+  report/design_record.cpp
+  ${ORTHOCAST_BUILD_COMMIT_CPP}
 )
+add_dependencies(orthocast_optimize orthocast_build_commit)
 target_include_directories(orthocast_optimize PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(orthocast_optimize PRIVATE ORTHOCAST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(orthocast_optimize PUBLIC orthocast_geometry orthocast_fem
-                      PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt fmt::fmt PkgConfig::MD4C_HTML OpenMP::OpenMP_CXX)
+                      PRIVATE nlohmann_json::nlohmann_json NLopt::nlopt fmt::fmt PkgConfig::MD4C_HTML OpenMP::OpenMP_CXX
+                      OpenSSL::Crypto)

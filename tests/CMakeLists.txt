@@ -64,6 +64,7 @@ orthocast_test(optimize_tests
   optimize/search/response_surface_test.cpp
   optimize/report/optimization_files_test.cpp
   optimize/report/report_test.cpp
+  optimize/report/design_record_test.cpp
   optimize/report/markdown_html_test.cpp
   optimize/report/stress_pictures_test.cpp
   fuzz/corpus_replay_test.cpp

@@ -29,6 +29,7 @@
 #include "optimize/pipeline/design_outputs.hpp"
 #include "optimize/pipeline/output_folder.hpp"
 #include "optimize/pipeline/solid_analysis.hpp"
+#include "optimize/report/design_record.hpp"
 #include "optimize/report/report.hpp"
 #include "optimize/search/optimizer.hpp"
 #include "optimize/version.hpp"
@@ -191,6 +192,9 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }
+  orthocast::optimize::write_design_record(out.staging(), scan);
+  if (!quiet)
+    std::fprintf(stderr, "design record: %s/design_record.html, design_record.json\n", outdir.c_str());
   out.commit();
   return 0;
 }

@@ -13,7 +13,7 @@ mode="${1:-test}"
 packages=(build-essential cmake ccache pkg-config
           libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libtet1.5-dev libnlopt-cxx-dev
           libgtest-dev nlohmann-json3-dev libcli11-dev libsuitesparse-dev libopenblas-dev
-          libfmt-dev libmd4c-dev libmd4c-html0-dev libpetsc-real3.18-dev)
+          libfmt-dev libmd4c-dev libmd4c-html0-dev libpetsc-real3.18-dev libssl-dev)
 [ "$mode" = demo ] && packages+=(f3d xvfb xauth)  # the report's stress pictures
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

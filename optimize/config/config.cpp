@@ -38,6 +38,12 @@ namespace {
 using nlohmann::json;
 using C = DesignConfig;
 
+Schema<RecordSettings> record_schema() {
+  using R = RecordSettings;
+  return {{text<R>("patient_code", &R::patient_code), text<R>("prescriber", &R::prescriber),
+           text<R>("device", &R::device), text<R>("intended_use", &R::intended_use)}};
+}
+
 Schema<geometry::PrintPoseParams> print_schema() {
   using S = geometry::PrintPoseParams;
   return {{number<S>("overhang_deg", &S::overhang_deg, 0.0, 89.0, true),
@@ -328,6 +334,7 @@ const Schema<C>& design_config_schema() {
                       "\"first\" (the rim at the first clip plane) or \"second\": the rim the rim cases fix"),
        section<C>("fea", &C::fea, fea_schema()),
        section<C>("print", &C::print, print_schema()),
+       section<C>("record", &C::record, record_schema()),
        section<C>("optimize", &C::optimize, optimize_schema())},
       [](const C& c, const JsonReader&) {
         c.unit_scale_to_mm();  // validates the unit name

@@ -2,11 +2,10 @@
 // checks, and written back (defaults filled in) into every output so each result can be reproduced.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <array>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,23 +37,23 @@ struct LoadParams {
 class LoadCaseKind;  // optimize/load_case/load_case_kind.hpp
 /// The paper's kind (the first registered): a case nobody set the kind of.
 const LoadCaseKind& default_load_case_kind();
-class JsonReader;    // optimize/config/json_schema.hpp
+class JsonReader;  // optimize/config/json_schema.hpp
 
 /// The "load" section's keys (pressure_mpa, ring_mm, holes, center) read from `section` over `defaults`
 /// (range-checked, named by their key path), and written back: a case on the holes takes them in its item.
 LoadParams read_load_params(const JsonReader& section, LoadParams defaults);
 nlohmann::json load_params_json(const LoadParams& load);
 
-/// One named load case of a design (config "load_cases"): its kind (load_case_kind.hpp: what each kind applies
-/// and which of these parameters it reads and writes) and the kinds' parameters.
+/// One named load case of a design (config "load_cases"): its kind (load_case_kind.hpp: what each kind
+/// applies and which of these parameters it reads and writes) and the kinds' parameters.
 struct LoadCaseParams {
   std::string name;
   const LoadCaseKind* kind = &default_load_case_kind();  ///< one of load_case_kinds(), never null
-  LoadParams pressure;                 ///< a case on the holes: pressure_mpa, ring_mm, holes, center
-  double force_n = 0;                  ///< a rim force's magnitude, N
-  /// A rim force's direction named in the cast's frame at the distal rim ("toward_marker", "away_from_marker",
-  /// "across_positive" = axis x toward_marker, "across_negative"; axis from the proximal to the distal end), or,
-  /// when empty, `direction_vector` in scan coordinates.
+  LoadParams pressure;  ///< a case on the holes: pressure_mpa, ring_mm, holes, center
+  double force_n = 0;   ///< a rim force's magnitude, N
+  /// A rim force's direction named in the cast's frame at the distal rim ("toward_marker",
+  /// "away_from_marker", "across_positive" = axis x toward_marker, "across_negative"; axis from the proximal
+  /// to the distal end), or, when empty, `direction_vector` in scan coordinates.
   std::string direction;
   geometry::Vec3 direction_vector = geometry::Vec3::Zero();
   double torque_nmm = 0;                      ///< a rim torque about the axis (right-handed), N mm
@@ -68,8 +67,8 @@ struct LoadCaseParams {
 
 /// `orthocast optimize`: minimum cast mass subject to the safety factor and displacement limits.
 struct OptimizeSettings {
-  /// The variables the search varies and their ranges, by name in design_variables() (optimize.variables): the
-  /// rows searched by default unless the config gives others too (DesignSpace).
+  /// The variables the search varies and their ranges, by name in design_variables() (optimize.variables):
+  /// the rows searched by default unless the config gives others too (DesignSpace).
   std::map<std::string, std::array<double, 2>> ranges = default_variable_ranges();
   double min_safety_factor = 3.0;    ///< yield / max von Mises (Gauss points) at least this
   double max_displacement_mm = 4.9;  ///< the paper's allowable deformation
@@ -83,12 +82,12 @@ struct OptimizeSettings {
   /// > 0: the FE edge at the loaded holes of the whole-cast check (finer than the search's
   /// fea.hole_edge_mm, so that the verified safety factor is the converged one); 0: fea.hole_edge_mm.
   double check_hole_edge_mm = 0.0;
-  /// The check's whole-cast model: its surface remesh and FE edge. Negative (the default, "auto"): the largest
-  /// of coarse_max_edge_mm, 0.8 x the design's wall and the config's own sizes (remesh.target_edge_mm,
-  /// fea.max_edge_mm) - the whole cast places each case's hot spot and drives that case's submodel, where the
-  /// mesh is halved (the verified figure and its error bar), so the check's cost does not grow with a fine
-  /// remesh or a thick wall; 0: the config's own sizes; > 0: this edge. best/cast.stl is always built at the
-  /// config's own remesh.
+  /// The check's whole-cast model: its surface remesh and FE edge. Negative (the default, "auto"): the
+  /// largest of coarse_max_edge_mm, 0.8 x the design's wall and the config's own sizes
+  /// (remesh.target_edge_mm, fea.max_edge_mm) - the whole cast places each case's hot spot and drives that
+  /// case's submodel, where the mesh is halved (the verified figure and its error bar), so the check's cost
+  /// does not grow with a fine remesh or a thick wall; 0: the config's own sizes; > 0: this edge.
+  /// best/cast.stl is always built at the config's own remesh.
   double check_max_edge_mm = -1;
   /// The check's edge for a design of wall `thickness_mm` whose config asks `remesh_mm` and `fea_mm`; 0 when
   /// the config's own sizes apply (check_max_edge_mm = 0).
@@ -130,6 +129,14 @@ struct ScanSettings {
   double region_margin_mm = 10.0;  ///< the scan is kept this far beyond the clip planes (repair support)
 };
 
+/// "record": who and what the design record is for (design_record.json; free text, never required).
+struct RecordSettings {
+  std::string patient_code;  ///< the patient's code or acronym (never a name the record need not hold)
+  std::string prescriber;    ///< the prescribing clinician
+  std::string device = "patient-specific ventilated cast (orthosis), printed from a 3D scan of the limb";
+  std::string intended_use;  ///< e.g. "immobilisation of a distal radius fracture, 6 weeks"
+};
+
 struct DesignConfig {
   std::string units = "mm";  ///< unit of the scan file and of the clip points: mm, cm, m or in
   ScanSettings scan;
@@ -159,6 +166,7 @@ struct DesignConfig {
   int proximal_rim = 0;
   FeaMeshSettings fea;              ///< "fea": the FE mesh written into loads.json
   geometry::PrintPoseParams print;  ///< "print": how cast_print.stl stands on the bed
+  RecordSettings record;            ///< "record": the design record's patient, prescriber and device
   OptimizeSettings optimize;
 
   /// Factor from `units` to mm.
@@ -175,8 +183,9 @@ std::vector<LoadCaseParams> design_load_cases(const DesignConfig& config);
 struct KeyReference;  // optimize/config/json_schema.hpp
 /// Every config key (nested ones by their dotted path) with what it accepts, in the schema's order.
 std::vector<KeyReference> config_keys();
-/// The config reference as a Markdown table - key, default, accepted values, meaning - README.md's table, made
-/// from the schema (config_reference.cpp). @throws std::logic_error if a key has no meaning written for it.
+/// The config reference as a Markdown table - key, default, accepted values, meaning - README.md's table,
+/// made from the schema (config_reference.cpp). @throws std::logic_error if a key has no meaning written for
+/// it.
 std::string config_reference_markdown();
 
 /// Parses a JSON config. Every key except "clip" is optional; unknown keys are rejected by name.

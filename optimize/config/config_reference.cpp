@@ -131,6 +131,10 @@ const std::pair<const char*, const char*> kMeanings[] = {
     {"print.overhang_deg",
      "a surface facing down more steeply than this from the vertical needs support (degrees)"},
     {"print.rim", "the rim `cast_print.stl` stands on: the one that needs less support, or the one named"},
+    {"record.patient_code", "the patient's code or acronym in design_record.json (free text; optional)"},
+    {"record.prescriber", "the prescribing clinician in design_record.json (optional)"},
+    {"record.device", "the device's description in design_record.json"},
+    {"record.intended_use", "the intended use in design_record.json (optional)"},
     {"optimize.variables",
      "search range `[min, max]` per design variable: `hole_diameter_mm`, `holes_per_row`, `thickness_mm` are "
      "searched by default; `clearance_mm` joins the search when given a range (it re-runs the stages before "

@@ -9,6 +9,7 @@
 #include "optimize/load_case/analysis_spec.hpp"
 #include "optimize/load_case/load_case_kind.hpp"
 #include "optimize/pipeline/design_outputs.hpp"
+#include "optimize/report/design_record.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/report/stress_pictures.hpp"
 #include "optimize/search/evaluator.hpp"
@@ -24,13 +25,14 @@ std::string at(const fem::Vec3& x) {
 
 // The material's line under a result table: its figures, what the safety factors divide and its source.
 std::string material_line(const fem::Material& m) {
-  std::string line = "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", " +
-                     (m.has_layer_strength() ? "strength " + f(m.yield_mpa, 1) + " MPa along the layers and " +
-                                                   f(m.cross_layer_strength_mpa, 1) + " MPa across them"
-                                             : "yield " + f(m.yield_mpa, 1) + " MPa") +
-                     ", density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
-                     (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa (the strengths derated alike)"
-                                          : std::string("the yield (no material.allowable_mpa)"));
+  std::string line =
+      "- material " + m.name + ": E " + f(m.E_mpa, 0) + " MPa, nu " + f(m.nu) + ", " +
+      (m.has_layer_strength() ? "strength " + f(m.yield_mpa, 1) + " MPa along the layers and " +
+                                    f(m.cross_layer_strength_mpa, 1) + " MPa across them"
+                              : "yield " + f(m.yield_mpa, 1) + " MPa") +
+      ", density " + f(m.density_g_cm3) + " g/cm3; the safety factors divide " +
+      (m.allowable_mpa > 0 ? "the allowable " + f(m.allowable_mpa, 1) + " MPa (the strengths derated alike)"
+                           : std::string("the yield (no material.allowable_mpa)"));
   if (!m.source.empty()) line += "; source: " + m.source;
   return line + "\n";
 }
@@ -374,6 +376,7 @@ void write_best_design(const std::filesystem::path& best, const std::filesystem:
   a.surface_triangles = r.best_design.fea_model.mesh.triangles.size();
   a.solid_volume_mm3 = r.best_design.fea_model.report.volume_mm3;
   write_analysis_outputs(best, best / "fea_model.stl", design_analysis_spec(config, r.best_design), a, false);
+  write_design_record(best, scan);  // the chosen design's record, from the outputs just written
 }
 
 }  // namespace
@@ -426,12 +429,14 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
     const fem::Vec3& n = *spec.build_direction;
     md += "| layer criterion: equivalent stress across the layers (MPa) | " + f(r.max_layer_stress_away_mpa) +
           " at " + at(r.max_layer_stress_away_at) + " (allowable x sqrt((max(σ_n, 0) / " +
-          f(spec.material.cross_layer_allowable(), 1) + ")² + (τ / " + f(spec.material.interlayer_shear_allowable(), 1) +
+          f(spec.material.cross_layer_allowable(), 1) + ")² + (τ / " +
+          f(spec.material.interlayer_shear_allowable(), 1) +
           ")²) on the layers normal to the build direction (" + f(n.x(), 3) + ", " + f(n.y(), 3) + ", " +
           f(n.z(), 3) + ")) |\n";
     md += "| min safety factor, von Mises alone | " + f(r.min_safety_factor_von_mises) + " |\n";
   }
-  md += "| min safety factor (" + std::string(r.safety_factor_criterion == "layers" ? "the layer criterion governs; " : "") +
+  md += "| min safety factor (" +
+        std::string(r.safety_factor_criterion == "layers" ? "the layer criterion governs; " : "") +
         fem::safety_basis_description(spec.safety_factor_basis, spec.stress_average_radius_mm,
                                       spec.exclude_near_supports_mm) +
         ") | " + f(r.min_safety_factor) +
