@@ -93,7 +93,9 @@ json verification(const json& fea) {
         {"safety_factor_criterion", r.value("safety_factor_criterion", "von_mises")},
         {"max_displacement_mm", r["max_displacement_mm"]},
         {"equilibrium_error", r["equilibrium_error"]}};
-    row["error"] = r.contains("min_safety_factor_error") ? r["min_safety_factor_error"] : json();
+    // One case: its error bar is the analysis's (fea.json keeps it in "results").
+    const json& checked = r.contains("min_safety_factor_error") || cases.size() > 1 ? r : fea["results"];
+    row["error"] = checked.contains("min_safety_factor_error") ? checked["min_safety_factor_error"] : json();
     v["cases"].push_back(row);
   }
   return v;
@@ -218,7 +220,7 @@ std::string design_record_markdown(const json& r) {
       cell(r["software"]["version"]) + " (commit " + cell(r["software"]["commit"]) +
       ") from the design's own outputs (design.json, loads.json, fea.json).\n\n";
   const json& record = r["record"];
-  md += "## Device\n\n| | |\n|---|---|\n";
+  md += "## Device\n\n| item | as prescribed and made |\n|---|---|\n";
   md += "| patient code | " + cell(record.value("patient_code", "")) + " |\n";
   md += "| prescriber | " + cell(record.value("prescriber", "")) + " |\n";
   md += "| device | " + cell(record.value("device", "")) + " |\n";

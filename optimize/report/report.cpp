@@ -23,6 +23,19 @@ std::string at(const fem::Vec3& x) {
   return "(" + f(x.x(), 1) + ", " + f(x.y(), 1) + ", " + f(x.z(), 1) + ")";
 }
 
+// The pictures of an analysis: the governing case's von Mises field (fea.vtu has every case's), the close-up
+// at the stress its safety factor divides, the scale's top at the smaller of that case's nodal peak and the
+// allowable.
+StressView governing_view(const fem::Material& material, const fem::AnalysisResult& r,
+                          fem::SafetyBasis basis) {
+  StressView view;
+  if (r.cases.empty()) return view;
+  view.field = r.cases.size() > 1 ? r.governing().name + ".von_mises_mpa" : "von_mises_mpa";
+  view.hot_spot = fem::safety_basis_peak(r.governing(), basis).at;
+  view.scale_top_mpa = std::min(r.governing().max_von_mises_nodal_mpa, material.allowable());
+  return view;
+}
+
 // The material's line under a result table: its figures, what the safety factors divide and its source.
 std::string material_line(const fem::Material& m) {
   std::string line =
@@ -94,7 +107,7 @@ struct OptimizeReport {
   const DesignConfig& best_config;
   const OptimizationResult& r;
   bool have_design;
-  std::vector<std::string> pictures;
+  std::vector<StressPicture> pictures;
 
   std::string result() const {
     const DesignEvaluation &s0 = r.start_full, &s1 = r.optimum_full;
@@ -270,7 +283,7 @@ struct OptimizeReport {
           " (converges under mesh refinement, the pointwise peak does not: validation/README.md)\n";
     md += "- max displacement " + f(fea.max_displacement_mm, 3) + " mm at " + at(fea.max_displacement_at) +
           "\n\n";
-    for (const std::string& p : pictures) md += "![von Mises stress](best/" + p + ")\n\n";
+    for (const StressPicture& p : pictures) md += "![" + p.alt + "](best/" + p.file + ")\n\n";
     if (pictures.empty())
       md += "(No stress pictures: f3d and xvfb-run are not installed; best/fea.vtu opens in ParaView.)\n\n";
     md += "## Mesh and convergence\n\n";
@@ -399,7 +412,10 @@ void write_optimization_outputs(const std::filesystem::path& outdir, const std::
   geometry::write_file_atomic(outdir / "history.svg", [&](std::ostream& o) { o << svg; });
   const OptimizeReport report{
       config, best_config, r, have_design,
-      have_design ? render_design_stress(best, r.best_design) : std::vector<std::string>{}};
+      have_design ? render_design_stress(
+                        best, r.best_design,
+                        governing_view(best_config.material, r.best_fea, best_config.fea.safety_factor_basis))
+                  : std::vector<StressPicture>{}};
   write_report(outdir, report.markdown(scan));
 }
 
@@ -408,10 +424,8 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
                            const std::optional<SliceReport>& print) {
   const fem::AnalysisResult& r = a.fea;
   const fem::ElasticSolution& sol = r.solution();
-  // With several cases the pictures show the governing one's field (fea.vtu has every case's).
-  const std::string field = r.cases.size() > 1 ? r.governing().name + ".von_mises_mpa" : "von_mises_mpa";
-  const std::vector<std::string> pictures =
-      render_solid_stress(outdir, r.mesh, fem::safety_basis_peak(r, spec.safety_factor_basis).at, field);
+  const std::vector<StressPicture> pictures =
+      render_solid_stress(outdir, r.mesh, governing_view(spec.material, r, spec.safety_factor_basis));
   std::string md = "# orthocast stress and safety report\n\n";
   md += "All lengths mm, stresses MPa, forces N, masses g. Analysis of `" + solid.filename().string() +
         "` by orthocast " + orthocast_version() + ".\n\n";
@@ -463,7 +477,7 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
   md += material_line(spec.material) + "\n";
   if (!pictures.empty() && r.cases.size() > 1)
     md += "Von Mises stress (MPa) of the governing case, " + r.governing().name + ":\n\n";
-  for (const std::string& p : pictures) md += "![von Mises stress](" + p + ")\n\n";
+  for (const StressPicture& p : pictures) md += "![" + p.alt + "](" + p.file + ")\n\n";
   if (pictures.empty())
     md += "(No stress pictures: f3d and xvfb-run are not installed; fea.vtu opens in ParaView.)\n\n";
   md += "## Mesh\n\n";

@@ -18,7 +18,10 @@ TEST(StressPictures, WithoutTheRendererThereAreNoneAndNoError) {
   setenv("PATH", empty.c_str(), 1);
   fem::TetMesh mesh;
   mesh.nodes = {fem::Vec3(0, 0, 0), fem::Vec3(1, 0, 0), fem::Vec3(0, 1, 0), fem::Vec3(0, 0, 1)};
-  const std::vector<std::string> made = render_solid_stress(empty, mesh, fem::Vec3(1, 0, 0));
+  StressView view;
+  view.hot_spot = fem::Vec3(1, 0, 0);
+  view.scale_top_mpa = 35;
+  const std::vector<StressPicture> made = render_solid_stress(empty, mesh, view);
   setenv("PATH", saved.c_str(), 1);
   EXPECT_TRUE(made.empty());
   EXPECT_FALSE(std::filesystem::exists(empty / "stress_side_a.png"));
