@@ -157,7 +157,9 @@ std::string sha256_of_text(const std::string& text) {
 
 json design_record_json(const std::filesystem::path& folder, const std::filesystem::path& scan) {
   const json design = read_json(folder / "design.json", "design.json");
-  const json loads = read_json(folder / "loads.json", "loads.json");
+  // A cast without load cases (no holes, no rim cases) has no loads.json: no build direction then.
+  const json loads =
+      std::filesystem::exists(folder / "loads.json") ? read_json(folder / "loads.json", "loads.json") : json::object();
   const bool analysed = std::filesystem::exists(folder / "fea.json");
   const json& config = design["config"];
   json r;

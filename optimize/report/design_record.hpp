@@ -18,11 +18,12 @@ namespace orthocast::optimize {
 std::string sha256_of_file(const std::filesystem::path& path);
 std::string sha256_of_text(const std::string& text);
 
-/// The record of the design in `folder` (design.json and loads.json there; fea.json when analysed) made from
+/// The record of the design in `folder` (design.json there; loads.json when it has load cases, fea.json when
+/// analysed) made from
 /// the scan file at `scan`. design_record.json's keys include inputs.scan.sha256, inputs.config.sha256 (of
 /// the config as applied: design.json's "config"), software.version and .commit, material.source and
 /// verification.cases[{name, min_safety_factor, ...}] (fea.json's; empty with "analysed": false without it).
-/// @throws std::invalid_argument when design.json or loads.json is missing or unreadable.
+/// @throws std::invalid_argument when design.json is missing or unreadable.
 nlohmann::json design_record_json(const std::filesystem::path& folder, const std::filesystem::path& scan);
 
 /// The record as a page to print and sign (Markdown; design_record.html is it rendered).

@@ -104,6 +104,9 @@ TEST(DesignRecord, ADesignNotAnalysedSaysSoAndAMissingOutputIsNamed) {
   const json r = design_record_json(dir, dir / "scan.stl");
   EXPECT_FALSE(r["verification"]["analysed"].get<bool>());
   EXPECT_NE(design_record_markdown(r).find("Not analysed"), std::string::npos);
+  // A cast without load cases has no loads.json: its record has no build direction.
+  std::filesystem::remove(dir / "loads.json");
+  EXPECT_FALSE(design_record_json(dir, dir / "scan.stl")["print"].contains("build_direction"));
   std::filesystem::remove(dir / "design.json");
   test::expect_invalid([&] { design_record_json(dir, dir / "scan.stl"); }, "design.json");
 }
