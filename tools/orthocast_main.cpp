@@ -117,7 +117,7 @@ void analyze_into(const std::string& solid, const std::string& loads, const std:
 
 int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
                        bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice,
-                       double time_limit_s) {
+                       bool record_pdf, double time_limit_s) {
   OutputFolder out(outdir);
   const TimeLimit limit(time_limit_s, out);
   const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
@@ -125,6 +125,12 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
   if (slice && !slicer)
     throw std::invalid_argument(
         "--slice needs PrusaSlicer: install it (apt-get install prusa-slicer) or drop --slice");
+  const auto record_printer = orthocast::optimize::find_record_printer();
+  if (record_pdf && !record_printer)
+    throw std::invalid_argument(
+        "--record-pdf needs Chromium to print the design record: install it (apt-get install chromium) or "
+        "drop "
+        "--record-pdf (design_record.html prints from any browser)");
   ProgressPrinter printer(quiet);
   auto result = orthocast::optimize::run_design(scan, config, printer.observer());
   printer.finish_line();
@@ -193,8 +199,10 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
                  out.staging(), outdir, export_ccx, quiet, result.slice);
   }
   orthocast::optimize::write_design_record(out.staging(), scan);
+  if (record_pdf) orthocast::optimize::write_design_record_pdf(out.staging(), *record_printer);
   if (!quiet)
-    std::fprintf(stderr, "design record: %s/design_record.html, design_record.json\n", outdir.c_str());
+    std::fprintf(stderr, "design record: %s/design_record.html, design_record.json%s\n", outdir.c_str(),
+                 record_pdf ? ", design_record.pdf" : "");
   out.commit();
   return 0;
 }
@@ -329,6 +337,10 @@ int main(int argc, char** argv) {
       ->add_option("--time-limit", design_time_limit,
                    "stop with exit code 6 after this many seconds (wall clock), writing nothing")
       ->check(CLI::NonNegativeNumber);
+  bool design_record_pdf = false;
+  design->add_flag(
+      "--record-pdf", design_record_pdf,
+      "also print the design record to design_record.pdf (needs Chromium: apt-get install chromium)");
   bool design_slice = false;
   design->add_flag("--slice", design_slice,
                    "slice cast_print.stl with PrusaSlicer (if installed): filament mass and print time into "
@@ -372,7 +384,7 @@ int main(int argc, char** argv) {
   return exit_code_of([&] {
     if (*design)
       return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
-                                design_slice, design_time_limit);
+                                design_slice, design_record_pdf, design_time_limit);
     if (*analyze)
       return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);

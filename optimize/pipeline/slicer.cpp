@@ -73,17 +73,7 @@ double parse_print_time(const std::string& text) {
   return any ? seconds : -1;
 }
 
-std::optional<fs::path> find_prusa_slicer() {
-  const char* path = std::getenv("PATH");
-  if (!path) return std::nullopt;
-  std::istringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / "prusa-slicer";
-    if (access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
+std::optional<fs::path> find_prusa_slicer() { return find_program("prusa-slicer"); }
 
 SliceReport slice_with_prusa_slicer(const fs::path& slicer, const fs::path& stl, const SliceSettings& s) {
   char pattern[] = "/tmp/orthocast-slice-XXXXXX";

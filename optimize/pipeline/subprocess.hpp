@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ pid_t start_program(const std::vector<std::string>& args, const ProgramOutput& o
 /// Waits for a started program (retrying on EINTR): its exit status, or -1 when it was killed by a signal or
 /// the wait failed.
 int wait_for_program(pid_t pid);
+
+/// The first executable `name` in a directory of PATH, or none.
+std::optional<std::filesystem::path> find_program(const std::string& name);
 
 /// start_program then wait_for_program: the exit status, or -1 when the program did not run to its end.
 int run_program(const std::vector<std::string>& args, const ProgramOutput& output = {});

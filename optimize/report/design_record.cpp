@@ -13,6 +13,7 @@
 #include "geometry/mesh_io.hpp"
 #include "geometry/versions.hpp"
 #include "optimize/config/json_schema.hpp"
+#include "optimize/pipeline/subprocess.hpp"
 #include "optimize/report/markdown_html.hpp"
 #include "optimize/version.hpp"
 
@@ -158,8 +159,9 @@ std::string sha256_of_text(const std::string& text) {
 json design_record_json(const std::filesystem::path& folder, const std::filesystem::path& scan) {
   const json design = read_json(folder / "design.json", "design.json");
   // A cast without load cases (no holes, no rim cases) has no loads.json: no build direction then.
-  const json loads =
-      std::filesystem::exists(folder / "loads.json") ? read_json(folder / "loads.json", "loads.json") : json::object();
+  const json loads = std::filesystem::exists(folder / "loads.json")
+                         ? read_json(folder / "loads.json", "loads.json")
+                         : json::object();
   const bool analysed = std::filesystem::exists(folder / "fea.json");
   const json& config = design["config"];
   json r;
@@ -293,6 +295,31 @@ void write_design_record(const std::filesystem::path& folder, const std::filesys
                                                                    "orthocast design record");
   geometry::write_file_atomic(folder / "design_record.json", [&](std::ostream& o) { o << text << '\n'; });
   geometry::write_file_atomic(folder / "design_record.html", [&](std::ostream& o) { o << html; });
+}
+
+std::optional<std::filesystem::path> find_record_printer() {
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome"})
+    if (auto found = find_program(name)) return found;
+  return std::nullopt;
+}
+
+void write_design_record_pdf(const std::filesystem::path& folder, const std::filesystem::path& printer) {
+  const std::filesystem::path html = std::filesystem::absolute(folder / "design_record.html");
+  const std::filesystem::path pdf = folder / "design_record.pdf",
+                              partial = folder / "design_record.pdf.partial";
+  std::filesystem::remove(partial);
+  // Headless, no sandbox (it may run as root in a container) and no GPU: the page is the record's own HTML,
+  // which holds no script (markdown_to_html renders no raw HTML).
+  const int status =
+      run_program({printer.string(), "--headless", "--no-sandbox", "--disable-gpu", "--no-pdf-header-footer",
+                   "--print-to-pdf=" + partial.string(), "file://" + html.string()});
+  if (status != 0 || !std::filesystem::exists(partial) || std::filesystem::file_size(partial) == 0) {
+    std::filesystem::remove(partial);
+    throw std::runtime_error("printing design_record.html to PDF with " + printer.string() +
+                             " failed (exit status " + std::to_string(status) +
+                             "); the HTML record is written");
+  }
+  std::filesystem::rename(partial, pdf);
 }
 
 }  // namespace orthocast::optimize

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 namespace orthocast::optimize {
@@ -31,5 +32,12 @@ std::string design_record_markdown(const nlohmann::json& record);
 
 /// Writes design_record.json and design_record.html into `folder` (each atomically).
 void write_design_record(const std::filesystem::path& folder, const std::filesystem::path& scan);
+
+/// The browser that prints the record to PDF (Chromium, headless), or none.
+std::optional<std::filesystem::path> find_record_printer();
+/// Prints folder/design_record.html to folder/design_record.pdf with `printer` (Chromium's --print-to-pdf;
+/// written beside it, then renamed).
+/// @throws std::runtime_error when the browser fails or writes no PDF.
+void write_design_record_pdf(const std::filesystem::path& folder, const std::filesystem::path& printer);
 
 }  // namespace orthocast::optimize

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "expect_error.hpp"
@@ -109,6 +110,26 @@ TEST(DesignRecord, ADesignNotAnalysedSaysSoAndAMissingOutputIsNamed) {
   EXPECT_FALSE(design_record_json(dir, dir / "scan.stl")["print"].contains("build_direction"));
   std::filesystem::remove(dir / "design.json");
   test::expect_invalid([&] { design_record_json(dir, dir / "scan.stl"); }, "design.json");
+}
+
+// With Chromium installed the record prints to a PDF; without it there is no printer to find (the CLI then
+// refuses --record-pdf before it designs anything).
+TEST(DesignRecord, PrintsToPdfWithChromiumAndFindsNoPrinterWithoutIt) {
+  const auto dir = test::own_test_folder("record_");
+  write_outputs(dir, true);
+  std::ofstream(dir / "scan.stl") << "solid s\nendsolid s\n";
+  write_design_record(dir, dir / "scan.stl");
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  setenv("PATH", dir.c_str(), 1);
+  const bool none_without = !find_record_printer();
+  setenv("PATH", saved.c_str(), 1);
+  EXPECT_TRUE(none_without);
+  const auto printer = find_record_printer();
+  if (!printer) GTEST_SKIP() << "Chromium is not installed";
+  write_design_record_pdf(dir, *printer);
+  EXPECT_EQ(test::read_text_file(dir / "design_record.pdf").substr(0, 5), "%PDF-");
+  EXPECT_FALSE(std::filesystem::exists(dir / "design_record.pdf.partial"));
 }
 
 }  // namespace
