@@ -115,79 +115,109 @@ void analyze_into(const std::string& solid, const std::string& loads, const std:
                   const std::string& outdir, bool export_ccx, bool quiet,
                   const std::optional<orthocast::optimize::SliceReport>& print = std::nullopt);
 
-int run_design_command(const std::string& scan, const std::string& config_path, const std::string& outdir,
-                       bool keep_stages, bool quiet, bool analyze, bool export_ccx, bool slice,
-                       bool record_pdf, double time_limit_s) {
-  OutputFolder out(outdir);
-  const TimeLimit limit(time_limit_s, out);
-  const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(config_path);
+// `orthocast design`'s arguments.
+struct DesignCommand {
+  std::string scan, config, outdir;
+  bool keep_stages = false, quiet = false, analyze = false, export_ccx = false, slice = false,
+       record_pdf = false;
+  double time_limit_s = 0;
+};
+
+CLI::App* add_design_command(CLI::App& app, DesignCommand& d) {
+  CLI::App* design =
+      app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
+  design->add_option("scan", d.scan, "limb scan: STL (binary/ASCII), OBJ or PLY")->required();
+  design->add_option("--config,-c", d.config, "JSON config (see tools/examples/forearm.json)")->required();
+  design->add_option("-o,--output", d.outdir, "output folder (created if missing)")->required();
+  design->add_flag("--keep-stages", d.keep_stages, "also write every stage's mesh and the centerline (.vtk)");
+  design->add_flag("--quiet,-q", d.quiet, "no progress on stderr");
+  design->add_flag("--analyze", d.analyze, "then run `orthocast analyze` on fea_model.stl with loads.json");
+  design->add_flag("--export-ccx", d.export_ccx, "with --analyze: also write the CalculiX deck model.inp");
+  design
+      ->add_option("--time-limit", d.time_limit_s,
+                   "stop with exit code 6 after this many seconds (wall clock), writing nothing")
+      ->check(CLI::NonNegativeNumber);
+  design->add_flag(
+      "--record-pdf", d.record_pdf,
+      "also print the design record to design_record.pdf (needs Chromium: apt-get install chromium)");
+  design->add_flag("--slice", d.slice,
+                   "slice cast_print.stl with PrusaSlicer (if installed): filament mass and print time into "
+                   "design.json");
+  return design;
+}
+
+// The design's one-paragraph summary on stderr: the cast's checks, the holes and load cases, the print pose.
+void print_design_summary(const orthocast::optimize::DesignResult& result,
+                          const orthocast::optimize::DesignConfig& config, const std::string& outdir) {
+  const auto& s = result.solid.report;
+  std::fprintf(stderr,
+               "cast: %zu triangles, closed %s, self-intersections %zu, volume %.0f mm3, mass %.1f g (%s), "
+               "thickness %.2f mm (measured %.2f-%.2f mm), centerline %.1f mm; %.2f s\nwrote %s/cast.stl, "
+               "%s/design.json\n",
+               s.triangles, s.closed ? "yes" : "no", s.self_intersections, s.volume_mm3, result.mass_g,
+               config.material.name.c_str(), config.solid.thickness_mm, result.solid.thickness_min_mm,
+               result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds,
+               outdir.c_str(), outdir.c_str());
+  if (result.solid.overlapping_pairs_resolved > 0)
+    std::fprintf(stderr,
+                 "note: the outer shell met itself at %zu triangle pairs (a crease sharper than the wall is "
+                 "thick); the cast is the union of the overlapping wall\n",
+                 result.solid.overlapping_pairs_resolved);
+  if (result.pattern) {
+    std::string cases;
+    for (const auto& c : result.cases) {
+      cases += (cases.empty() ? "" : ", ") + c.params.name;
+      if (c.params.loads_hole_rings()) {
+        char loaded[80];
+        std::snprintf(loaded, sizeof loaded, " (%.1f mm2 loaded, %.0f N)", c.holes.loaded_area_mm2,
+                      c.holes.total_force_n);
+        cases += loaded;
+      }
+    }
+    std::fprintf(stderr, "holes: %zu (%d dropped), gap %.1f mm; load cases: %s -> %s/loads.json\n",
+                 result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
+                 cases.c_str(), outdir.c_str());
+  } else if (!result.cases.empty()) {
+    std::string cases;
+    for (const auto& c : result.cases) cases += (cases.empty() ? "" : ", ") + c.params.name;
+    std::fprintf(stderr, "no holes or gap; load cases: %s -> %s/loads.json\n", cases.c_str(), outdir.c_str());
+  }
+  const auto& p = result.print;
+  std::fprintf(
+      stderr,
+      "print pose: standing on the %s rim, %.0f mm tall, %.0f mm2 needs support -> %s/cast_print.stl\n",
+      p.rim == 0 ? "first" : "second", p.height_mm, p.support_area_mm2[p.rim], outdir.c_str());
+  if (result.slice)
+    std::fprintf(stderr, "PrusaSlicer: %.1f g of filament (%.0f mm3, %.3f x the cast), print time %s\n",
+                 result.slice->filament_mass_g, result.slice->filament_volume_mm3,
+                 result.slice->filament_volume_mm3 / result.solid.report.volume_mm3,
+                 result.slice->print_time_text.c_str());
+}
+
+int run_design_command(const DesignCommand& d) {
+  OutputFolder out(d.outdir);
+  const TimeLimit limit(d.time_limit_s, out);
+  const orthocast::optimize::DesignConfig config = orthocast::optimize::load_design_config(d.config);
   const auto slicer = orthocast::optimize::find_prusa_slicer();
-  if (slice && !slicer)
+  if (d.slice && !slicer)
     throw std::invalid_argument(
         "--slice needs PrusaSlicer: install it (apt-get install prusa-slicer) or drop --slice");
   const auto record_printer = orthocast::optimize::find_record_printer();
-  if (record_pdf && !record_printer)
+  if (d.record_pdf && !record_printer)
     throw std::invalid_argument(
-        "--record-pdf needs Chromium to print the design record: install it (apt-get install chromium) or "
-        "drop "
-        "--record-pdf (design_record.html prints from any browser)");
-  ProgressPrinter printer(quiet);
-  auto result = orthocast::optimize::run_design(scan, config, printer.observer());
+        "--record-pdf needs Chromium to print the design record: install it (apt-get install chromium) "
+        "or drop --record-pdf (design_record.html prints from any browser)");
+  ProgressPrinter printer(d.quiet);
+  auto result = orthocast::optimize::run_design(d.scan, config, printer.observer());
   printer.finish_line();
-  if (slice) {
-    if (!quiet)
+  if (d.slice) {
+    if (!d.quiet)
       std::fprintf(stderr, "slicing cast_print.stl with PrusaSlicer (0.2 mm layers, 100 %% infill) ...\n");
     orthocast::optimize::slice_design(result, config, *slicer);
   }
-  orthocast::optimize::write_design_outputs(out.staging(), scan, config, result, keep_stages);
-  if (!quiet) {
-    const auto& s = result.solid.report;
-    std::fprintf(stderr,
-                 "cast: %zu triangles, closed %s, self-intersections %zu, volume %.0f mm3, mass %.1f g (%s), "
-                 "thickness %.2f mm (measured %.2f-%.2f mm), centerline %.1f mm; %.2f s\nwrote %s/cast.stl, "
-                 "%s/design.json\n",
-                 s.triangles, s.closed ? "yes" : "no", s.self_intersections, s.volume_mm3, result.mass_g,
-                 config.material.name.c_str(), config.solid.thickness_mm, result.solid.thickness_min_mm,
-                 result.solid.thickness_max_mm, result.fine_clip.centerline.length_mm, result.total_seconds,
-                 outdir.c_str(), outdir.c_str());
-    if (result.solid.overlapping_pairs_resolved > 0)
-      std::fprintf(
-          stderr,
-          "note: the outer shell met itself at %zu triangle pairs (a crease sharper than the wall is "
-          "thick); the cast is the union of the overlapping wall\n",
-          result.solid.overlapping_pairs_resolved);
-    if (result.pattern) {
-      std::string cases;
-      for (const auto& c : result.cases) {
-        cases += (cases.empty() ? "" : ", ") + c.params.name;
-        if (c.params.loads_hole_rings()) {
-          char loaded[80];
-          std::snprintf(loaded, sizeof loaded, " (%.1f mm2 loaded, %.0f N)", c.holes.loaded_area_mm2,
-                        c.holes.total_force_n);
-          cases += loaded;
-        }
-      }
-      std::fprintf(stderr, "holes: %zu (%d dropped), gap %.1f mm; load cases: %s -> %s/loads.json\n",
-                   result.pattern->holes.size(), result.pattern->holes_dropped, result.pattern->gap.length_mm,
-                   cases.c_str(), outdir.c_str());
-    } else if (!result.cases.empty()) {
-      std::string cases;
-      for (const auto& c : result.cases) cases += (cases.empty() ? "" : ", ") + c.params.name;
-      std::fprintf(stderr, "no holes or gap; load cases: %s -> %s/loads.json\n", cases.c_str(),
-                   outdir.c_str());
-    }
-    const auto& p = result.print;
-    std::fprintf(
-        stderr,
-        "print pose: standing on the %s rim, %.0f mm tall, %.0f mm2 needs support -> %s/cast_print.stl\n",
-        p.rim == 0 ? "first" : "second", p.height_mm, p.support_area_mm2[p.rim], outdir.c_str());
-    if (result.slice)
-      std::fprintf(stderr, "PrusaSlicer: %.1f g of filament (%.0f mm3, %.3f x the cast), print time %s\n",
-                   result.slice->filament_mass_g, result.slice->filament_volume_mm3,
-                   result.slice->filament_volume_mm3 / result.solid.report.volume_mm3,
-                   result.slice->print_time_text.c_str());
-  }
-  if (analyze) {
+  orthocast::optimize::write_design_outputs(out.staging(), d.scan, config, result, d.keep_stages);
+  if (!d.quiet) print_design_summary(result, config, d.outdir);
+  if (d.analyze) {
     if (result.cases.empty())
       throw std::invalid_argument(
           "--analyze needs a load case, and this cast has none: without ventilation holes (no \"marker\") "
@@ -196,13 +226,13 @@ int run_design_command(const std::string& scan, const std::string& config_path, 
           orthocast::optimize::load_case_kind_list(orthocast::optimize::LoadedPart::rims) +
           "; directions as [x, y, z]: the preset's named ones need a marker)");
     analyze_into((out.staging() / "fea_model.stl").string(), (out.staging() / "loads.json").string(),
-                 out.staging(), outdir, export_ccx, quiet, result.slice);
+                 out.staging(), d.outdir, d.export_ccx, d.quiet, result.slice);
   }
-  orthocast::optimize::write_design_record(out.staging(), scan);
-  if (record_pdf) orthocast::optimize::write_design_record_pdf(out.staging(), *record_printer);
-  if (!quiet)
-    std::fprintf(stderr, "design record: %s/design_record.html, design_record.json%s\n", outdir.c_str(),
-                 record_pdf ? ", design_record.pdf" : "");
+  orthocast::optimize::write_design_record(out.staging(), d.scan);
+  if (d.record_pdf) orthocast::optimize::write_design_record_pdf(out.staging(), *record_printer);
+  if (!d.quiet)
+    std::fprintf(stderr, "design record: %s/design_record.html, design_record.json%s\n", d.outdir.c_str(),
+                 d.record_pdf ? ", design_record.pdf" : "");
   out.commit();
   return 0;
 }
@@ -319,32 +349,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("orthocast ") + orthocast::optimize::orthocast_version());
 
-  std::string scan, config, outdir;
-  bool keep_stages = false, quiet = false;
-  CLI::App* design =
-      app.add_subcommand("design", "scan -> closed, flared cast solid (cast.stl, design.json)");
-  design->add_option("scan", scan, "limb scan: STL (binary/ASCII), OBJ or PLY")->required();
-  design->add_option("--config,-c", config, "JSON config (see tools/examples/forearm.json)")->required();
-  design->add_option("-o,--output", outdir, "output folder (created if missing)")->required();
-  design->add_flag("--keep-stages", keep_stages, "also write every stage's mesh and the centerline (.vtk)");
-  design->add_flag("--quiet,-q", quiet, "no progress on stderr");
-  bool design_analyze = false, design_ccx = false;
-  design->add_flag("--analyze", design_analyze,
-                   "then run `orthocast analyze` on fea_model.stl with loads.json");
-  design->add_flag("--export-ccx", design_ccx, "with --analyze: also write the CalculiX deck model.inp");
-  double design_time_limit = 0, analyze_time_limit = 0;
-  design
-      ->add_option("--time-limit", design_time_limit,
-                   "stop with exit code 6 after this many seconds (wall clock), writing nothing")
-      ->check(CLI::NonNegativeNumber);
-  bool design_record_pdf = false;
-  design->add_flag(
-      "--record-pdf", design_record_pdf,
-      "also print the design record to design_record.pdf (needs Chromium: apt-get install chromium)");
-  bool design_slice = false;
-  design->add_flag("--slice", design_slice,
-                   "slice cast_print.stl with PrusaSlicer (if installed): filament mass and print time into "
-                   "design.json");
+  DesignCommand design_command;
+  CLI::App* design = add_design_command(app, design_command);
+  bool quiet = false;
+  double analyze_time_limit = 0;
 
   std::string solid, loads, analyze_out;
   bool export_ccx = false;
@@ -382,9 +390,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   return exit_code_of([&] {
-    if (*design)
-      return run_design_command(scan, config, outdir, keep_stages, quiet, design_analyze, design_ccx,
-                                design_slice, design_record_pdf, design_time_limit);
+    if (*design) return run_design_command(design_command);
     if (*analyze)
       return run_analyze_command(solid, loads, analyze_out, export_ccx, quiet, analyze_time_limit);
     if (*optimize) return run_optimize_command(opt_scan, opt_config, opt_out, quiet);
