@@ -82,6 +82,7 @@ add_executable(fem_tests
   fem/tet_mesh_test.cpp
   fem/tet_element_test.cpp
   fem/linear_solver_test.cpp
+  fem/cholmod_solver_test.cpp
   fem/petsc_solver_test.cpp
   fem/elasticity_test.cpp
   fem/boundary_loads_test.cpp
