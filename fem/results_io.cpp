@@ -26,28 +26,48 @@ void write_vtu(std::ostream& out, const TetMesh& mesh, const std::vector<NamedSo
   if (cases.empty()) throw std::invalid_argument("write_vtu needs a solution");
   const std::size_t nn = mesh.nodes.size(), ne = mesh.element_count();
   const int npe = mesh.nodes_per_element;
-  std::vector<double> nodal(nn, 0.0);
+  std::vector<double> nodal(nn, 0.0), layer_nodal;
+  const bool layers = !cases.front().solution->layer_stress_nodal.empty();
+  if (layers) layer_nodal.assign(nn, 0.0);
   for (const NamedSolution& c : cases)
-    for (std::size_t v = 0; v < nn; ++v) nodal[v] = std::max(nodal[v], c.solution->von_mises_nodal[v]);
+    for (std::size_t v = 0; v < nn; ++v) {
+      nodal[v] = std::max(nodal[v], c.solution->von_mises_nodal[v]);
+      if (layers) layer_nodal[v] = std::max(layer_nodal[v], c.solution->layer_stress_nodal[v]);
+    }
   out.precision(10);
   out << "<?xml version=\"1.0\"?>\n<!-- orthocast FEA result; units: mm, MPa -->\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
          "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n"
       << "<Piece NumberOfPoints=\"" << nn << "\" NumberOfCells=\"" << ne << "\">\n";
   out << "<PointData Vectors=\"displacement_mm\" Scalars=\"von_mises_mpa\">\n";
-  auto point_fields = [&](const std::string& prefix, const Eigen::VectorXd& u, const std::vector<double>& vm) {
+  // With a layer criterion: its equivalent stress too, and the safety factor divides the larger of the two.
+  auto point_fields = [&](const std::string& prefix, const Eigen::VectorXd& u, const std::vector<double>& vm,
+                          const std::vector<double>& layer) {
     out << "<DataArray type=\"Float64\" Name=\"" << prefix
         << "displacement_mm\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (std::size_t v = 0; v < nn; ++v) put(out, u[3 * v], ' '), put(out, u[3 * v + 1], ' '), put(out, u[3 * v + 2], '\n');
-    out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << prefix << "von_mises_mpa\" format=\"ascii\">\n";
+    for (std::size_t v = 0; v < nn; ++v)
+      put(out, u[3 * v], ' '), put(out, u[3 * v + 1], ' '), put(out, u[3 * v + 2], '\n');
+    out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << prefix
+        << "von_mises_mpa\" format=\"ascii\">\n";
     for (double x : vm) put(out, x, '\n');
-    out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << prefix << "safety_factor\" format=\"ascii\">\n";
-    for (double x : vm) put(out, x > 0 ? std::min(1e6, material.allowable() / x) : 1e6, '\n');
+    if (!layer.empty()) {
+      out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << prefix
+          << "layer_stress_mpa\" format=\"ascii\">\n";
+      for (double x : layer) put(out, x, '\n');
+    }
+    out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"" << prefix
+        << "safety_factor\" format=\"ascii\">\n";
+    for (std::size_t v = 0; v < nn; ++v) {
+      const double x = layer.empty() ? vm[v] : std::max(vm[v], layer[v]);
+      put(out, x > 0 ? std::min(1e6, material.allowable() / x) : 1e6, '\n');
+    }
     out << "</DataArray>\n";
   };
-  point_fields("", cases.front().solution->displacement, nodal);
+  point_fields("", cases.front().solution->displacement, nodal, layer_nodal);
   if (cases.size() > 1)
-    for (const NamedSolution& c : cases) point_fields(c.name + ".", c.solution->displacement, c.solution->von_mises_nodal);
+    for (const NamedSolution& c : cases)
+      point_fields(c.name + ".", c.solution->displacement, c.solution->von_mises_nodal,
+                   c.solution->layer_stress_nodal);
   out << "</PointData>\n<CellData Scalars=\"von_mises_max_gauss_mpa\">\n"
       << "<DataArray type=\"Float64\" Name=\"von_mises_max_gauss_mpa\" format=\"ascii\">\n";
   for (std::size_t e = 0; e < ne; ++e) {

@@ -23,16 +23,22 @@ std::string at(const fem::Vec3& x) {
   return "(" + f(x.x(), 1) + ", " + f(x.y(), 1) + ", " + f(x.z(), 1) + ")";
 }
 
-// The pictures of an analysis: the governing case's von Mises field (fea.vtu has every case's), the close-up
-// at the stress its safety factor divides, the scale's top at the smaller of that case's nodal peak and the
-// allowable.
+// The pictures of an analysis: the governing case's field its safety factor reads (von Mises, or the layer
+// criterion's equivalent stress where that governs; fea.vtu has every case's), the close-up at the stress its
+// safety factor divides, the scale's top at the smaller of that field's nodal peak and the allowable.
 StressView governing_view(const fem::Material& material, const fem::AnalysisResult& r,
                           fem::SafetyBasis basis) {
   StressView view;
   if (r.cases.empty()) return view;
-  view.field = r.cases.size() > 1 ? r.governing().name + ".von_mises_mpa" : "von_mises_mpa";
-  view.hot_spot = fem::safety_basis_peak(r.governing(), basis).at;
-  view.scale_top_mpa = std::min(r.governing().max_von_mises_nodal_mpa, material.allowable());
+  const fem::CaseResult& c = r.governing();
+  // Where the layer criterion governs, its equivalent stress is the field the safety factor reads.
+  const bool layers = c.safety_factor_criterion == "layers" && !c.solution.layer_stress_nodal.empty();
+  const std::string prefix = r.cases.size() > 1 ? c.name + "." : "";
+  view.field = prefix + (layers ? "layer_stress_mpa" : "von_mises_mpa");
+  view.hot_spot = fem::safety_basis_peak(c, basis).at;
+  const std::vector<double>& nodal = c.solution.layer_stress_nodal;
+  const double peak = layers ? *std::max_element(nodal.begin(), nodal.end()) : c.max_von_mises_nodal_mpa;
+  view.scale_top_mpa = std::min(peak, material.allowable());
   return view;
 }
 
@@ -475,8 +481,7 @@ void write_analysis_report(const std::filesystem::path& outdir, const std::files
         " (about 1000 g for a plaster cast) |\n\n";
   md += load_case_table(spec.safety_factor_basis, r, a.case_hot_spots);
   md += material_line(spec.material) + "\n";
-  if (!pictures.empty() && r.cases.size() > 1)
-    md += "Von Mises stress (MPa) of the governing case, " + r.governing().name + ":\n\n";
+  if (!pictures.empty() && r.cases.size() > 1) md += "The governing case, " + r.governing().name + ":\n\n";
   for (const StressPicture& p : pictures) md += "![" + p.alt + "](" + p.file + ")\n\n";
   if (pictures.empty())
     md += "(No stress pictures: f3d and xvfb-run are not installed; fea.vtu opens in ParaView.)\n\n";

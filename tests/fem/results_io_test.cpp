@@ -63,8 +63,22 @@ TEST(Vtu, HoldsEveryNodeAndElementWithItsFields) {
   // Two cases: the envelope unsuffixed, and each case's own fields.
   std::ostringstream two;
   write_vtu(two, b.mesh, {{"load", &b.solution}, {"again", &b.solution}}, kPP);
-  for (const char* field : {"von_mises_mpa", "load.von_mises_mpa", "again.displacement_mm", "again.safety_factor"})
+  for (const char* field :
+       {"von_mises_mpa", "load.von_mises_mpa", "again.displacement_mm", "again.safety_factor"})
     EXPECT_NE(two.str().find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
+  // With a layer criterion: its field, and the safety factor dividing the larger stress at each node.
+  Block layered = clamped_block();
+  layered.solution.layer_stress_nodal.assign(layered.mesh.nodes.size(), 0.0);
+  layered.solution.layer_stress_nodal[0] = 2 * layered.solution.von_mises_nodal[0] + 1;
+  std::ostringstream with_layers;
+  write_vtu(with_layers, layered.mesh, {{"load", &layered.solution}}, kPP);
+  const std::string lv = with_layers.str();
+  ASSERT_NE(lv.find("Name=\"layer_stress_mpa\""), std::string::npos);
+  std::istringstream sf(lv.substr(lv.find('\n', lv.find("Name=\"safety_factor\"")) + 1));
+  double first = 0;
+  sf >> first;
+  EXPECT_NEAR(first, kPP.allowable() / layered.solution.layer_stress_nodal[0], 1e-6 * first);
+  EXPECT_EQ(vtu.find("layer_stress_mpa"), std::string::npos);  // none without one
   const std::string types = vtu.substr(vtu.find("Name=\"types\""));
   EXPECT_EQ(count(types.substr(0, types.find("</DataArray>")), "\n24"),
             b.mesh.element_count());  // VTK_QUADRATIC_TETRA
