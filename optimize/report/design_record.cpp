@@ -44,7 +44,8 @@ class Sha256 {
 };
 
 json read_json(const std::filesystem::path& path, const char* what) {
-  return parse_json_text(read_text_file(path, what), what);
+  return load_json_file<json>(path, what,
+                              [what](const std::string& text) { return parse_json_text(text, what); });
 }
 
 json libraries() {
